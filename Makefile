@@ -1,0 +1,65 @@
+# ridefrf — C11, libc and libm only.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+BUILD   ?= build
+
+WARN = -std=c11 -Wall -Wextra -Wpedantic -Wconversion -Wshadow \
+       -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wwrite-strings
+ifeq ($(WERROR),1)
+WARN += -Werror
+endif
+ifeq ($(SANITIZE),1)
+SAN = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+endif
+FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
+FINAL_LDFLAGS = $(LDFLAGS) $(SAN)
+LIBS = -lm
+
+LIB_SRC  = $(wildcard src/*.c)
+CLI_SRC  = $(wildcard src/cli/*.c)
+TEST_SRC = $(wildcard tests/test_*.c)
+LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  = $(CLI_SRC:%.c=$(BUILD)/%.o)
+TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+LIB      = $(BUILD)/libridefrf.a
+BIN      = $(BUILD)/ridefrf
+
+.PHONY: all test bench plots install uninstall clean
+all: $(BIN)
+
+$(BUILD)/%.o: %.c $(wildcard include/ridefrf/*.h) $(wildcard src/*.h) $(wildcard src/cli/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(FINAL_CFLAGS) -c $< -o $@
+
+$(LIB): $(LIB_OBJ)
+	@rm -f $@
+	$(AR) rcs $@ $^
+
+$(BIN): $(CLI_OBJ) $(LIB)
+	$(CC) $(FINAL_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
+
+$(BUILD)/tests/%: tests/%.c tests/check.h $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(FINAL_CFLAGS) -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
+
+test: $(BIN) $(TESTS)
+	@sh tests/run.sh $(BUILD)
+
+bench: $(BIN)
+	@echo "bench: not yet implemented (issue 5)"
+
+install: $(BIN) $(LIB)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/ridefrf $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/ridefrf
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libridefrf.a
+	install -m 644 include/ridefrf/*.h $(DESTDIR)$(PREFIX)/include/ridefrf/
+	sed -e 's|@PREFIX@|$(PREFIX)|g' ridefrf.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/ridefrf $(DESTDIR)$(PREFIX)/lib/libridefrf.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
+	rm -rf $(DESTDIR)$(PREFIX)/include/ridefrf
+
+clean:
+	rm -rf $(BUILD)

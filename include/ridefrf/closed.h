@@ -1,0 +1,24 @@
+/* ridefrf — closed-form quarter-car transmissibilities (doc/models.md §1).
+ *
+ * With s = jω, body ms, wheel mu, suspension ks, cs, tire kt, ct:
+ *   D(s)  = (ms s² + cs s + ks)(mu s² + (cs+ct) s + ks + kt) − (cs s + ks)²
+ *   Ts(s) = zs/zr = (cs s + ks)(ct s + kt) / D
+ *   Tu(s) = zu/zr = (ms s² + cs s + ks)(ct s + kt) / D
+ * The model must be a validated quarter car. */
+#ifndef RIDEFRF_CLOSED_H
+#define RIDEFRF_CLOSED_H
+
+#include <complex.h>
+#include "ridefrf/model.h"
+
+typedef struct {
+    double complex ts, tu;   /* body and wheel displacement per road, m/m */
+    double complex ts_acc, tu_acc; /* accelerations, (m/s²)/m */
+    double complex travel;   /* zs − zu per road, m/m */
+    double complex tire_force; /* (kt + jω ct)(1 − Tu), N/m */
+} rf_closed;
+
+/* Evaluate at f_hz. Returns infinities (never garbage) where D = 0. */
+rf_closed rf_closed_quarter(const rf_model *m, double f_hz);
+
+#endif

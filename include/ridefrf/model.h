@@ -1,0 +1,63 @@
+/* ridefrf — vehicle model files (contract §1): parse, override, validate.
+ *
+ * A model is a kind plus a value for each key of that kind. Values live in one
+ * array indexed by rf_key so that any key can be set or swept generically. */
+#ifndef RIDEFRF_MODEL_H
+#define RIDEFRF_MODEL_H
+
+#include <stddef.h>
+#include "ridefrf/status.h"
+
+typedef enum { RF_QUARTER = 0, RF_HALF, RF_FULL } rf_model_kind;
+
+typedef enum {
+    RF_K_MS = 0, RF_K_MU, RF_K_KS, RF_K_CS, RF_K_KT, RF_K_CT,     /* quarter */
+    RF_K_IX, RF_K_IY, RF_K_A, RF_K_B, RF_K_TF, RF_K_TR,          /* geometry */
+    RF_K_MUF, RF_K_MUR, RF_K_KSF, RF_K_KSR, RF_K_CSF, RF_K_CSR,  /* per axle */
+    RF_K_KTF, RF_K_KTR, RF_K_CTF, RF_K_CTR, RF_K_KARBF, RF_K_KARBR,
+    RF_KEY_COUNT
+} rf_key;
+
+typedef struct {
+    rf_model_kind kind;
+    double v[RF_KEY_COUNT];         /* SI values; meaningful for keys of kind */
+    unsigned char set[RF_KEY_COUNT]; /* 1 where the file (or -s) gave the key */
+} rf_model;
+
+/* Name of a key ("ms", ...) and of a kind ("quarter", ...). */
+const char *rf_model_key_name(rf_key k);
+const char *rf_model_kind_name(rf_model_kind kind);
+
+/* The key called name in models of this kind, or -1. */
+int rf_model_key_find(rf_model_kind kind, const char *name);
+
+/* Whether key k belongs to models of kind, and whether it is required. */
+int rf_model_key_valid(rf_model_kind kind, rf_key k);
+int rf_model_key_required(rf_model_kind kind, rf_key k);
+
+/* Parse model text (contract §1). source names the text in messages (a path).
+ * On failure returns RF_EPARSE (or RF_EINVAL) and writes one line
+ * "SOURCE:LINE: key 'K': what is wrong" to err (errlen bytes, may be 0).
+ * Validates the result (rf_model_validate). Never prints. */
+rf_status rf_model_parse(const char *text, size_t len, const char *source,
+                         rf_model *m, char *err, size_t errlen);
+
+/* Read and parse a file; RF_EIO with a message if it cannot be read. */
+rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen);
+
+/* Override one key from "key=value" text (the CLI's -s); does not validate. */
+rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
+                       size_t errlen);
+
+/* Physical checks: required keys present, masses/inertias/stiffnesses/lengths
+ * finite and > 0, damping and anti-roll stiffness finite and >= 0, values
+ * within RF_MODEL_MAX_ABS. source may be NULL. */
+#define RF_MODEL_MAX_ABS 1e15
+rf_status rf_model_validate(const rf_model *m, const char *source, char *err,
+                            size_t errlen);
+
+/* The known key of this kind nearest to name by edit distance (for messages),
+ * or NULL when nothing is close. */
+const char *rf_model_key_nearest(rf_model_kind kind, const char *name);
+
+#endif

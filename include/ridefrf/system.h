@@ -1,0 +1,72 @@
+/* ridefrf — the linear system of a vehicle model (doc/models.md):
+ *
+ *     M x'' + C x' + K x = Kr u + Cr u' + F
+ *
+ * x: DOF displacements (n <= RF_MAX_DOF), u: road displacement under each
+ * wheel (nw <= RF_MAX_WHEEL), F: generalised force on the DOFs.
+ * Outputs (contract §3) are linear in x and u:
+ *
+ *     y = (jω)^deriv · [ (ck + jω·cc)·x + (dk + jω·dc)·u ]
+ */
+#ifndef RIDEFRF_SYSTEM_H
+#define RIDEFRF_SYSTEM_H
+
+#include <stddef.h>
+#include "ridefrf/model.h"
+#include "ridefrf/status.h"
+
+#define RF_MAX_DOF 7
+#define RF_MAX_WHEEL 4
+#define RF_NAME_MAX 24
+
+typedef struct {
+    size_t n, nw;
+    double m[RF_MAX_DOF * RF_MAX_DOF];   /* row-major n-by-n */
+    double c[RF_MAX_DOF * RF_MAX_DOF];
+    double k[RF_MAX_DOF * RF_MAX_DOF];
+    double kr[RF_MAX_DOF * RF_MAX_WHEEL]; /* row-major n-by-nw */
+    double cr[RF_MAX_DOF * RF_MAX_WHEEL];
+    char dof[RF_MAX_DOF][RF_NAME_MAX];     /* "zs", "z", "pitch", ... */
+    char wheel[RF_MAX_WHEEL][RF_NAME_MAX]; /* "road" (quarter), "f", "fl", ... */
+    double wheel_x[RF_MAX_WHEEL];          /* longitudinal offset, front +a, m */
+    double static_load[RF_MAX_WHEEL];      /* static tire load, N (g = RF_G) */
+    double wheelbase;                      /* a + b (0 for quarter car), m */
+} rf_system;
+
+#define RF_G 9.80665   /* standard gravity, m/s^2 (contract §2.4) */
+
+typedef struct {
+    char name[RF_NAME_MAX];
+    double ck[RF_MAX_DOF], cc[RF_MAX_DOF];
+    double dk[RF_MAX_WHEEL], dc[RF_MAX_WHEEL];
+    int deriv;  /* 0 displacement-like, 2 acceleration */
+} rf_output;
+
+/* An excitation: either road inputs u_w = gain_w · exp(-jω·delay_w) on the
+ * wheels with active[w], or (force_dof >= 0) a unit force on that DOF. */
+typedef struct {
+    char name[RF_NAME_MAX];
+    int force_dof;
+    unsigned char active[RF_MAX_WHEEL];
+    double delay_s[RF_MAX_WHEEL];
+} rf_input;
+
+/* Assemble M, C, K, Kr, Cr from a validated model. */
+rf_status rf_system_assemble(const rf_model *m, rf_system *s);
+
+/* Number of outputs the model offers and the i-th of them (contract §3 order:
+ * DOFs, then _acc of each, then travel..., then tire_force...). */
+size_t rf_system_output_count(const rf_system *s);
+rf_status rf_system_output(const rf_system *s, size_t i, rf_output *out);
+
+/* Look an output up by name; RF_EINVAL if the model has no such output. */
+rf_status rf_system_output_find(const rf_system *s, const char *name,
+                                rf_output *out);
+
+/* Build an input from its contract name: a wheel name, "road" (rear axle
+ * delayed by wheelbase/speed_mps; speed ignored for the quarter car) or
+ * "force:X". RF_EINVAL for an unknown name or a missing/invalid speed. */
+rf_status rf_system_input(const rf_system *s, const char *name,
+                          double speed_mps, rf_input *in);
+
+#endif
