@@ -5,6 +5,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 
+#define RF_TWO_PI 6.28318530717958647692   /* 2π, not in C11 <math.h> */
+
 /* snprintf into err (errlen may be 0, err may be NULL). */
 void rf_errorf(char *err, size_t errlen, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -24,40 +24,65 @@ typedef struct {
     unsigned char set[RF_KEY_COUNT]; /* 1 where the file (or -s) gave the key */
 } rf_model;
 
-/* Name of a key ("ms", ...) and of a kind ("quarter", ...). */
+/* Name of a key ("ms", ...) and of a kind ("quarter", ...); NULL when out of
+ * range. Static strings. */
 const char *rf_model_key_name(rf_key k);
 const char *rf_model_kind_name(rf_model_kind kind);
 
-/* The key called name in models of this kind, or -1. */
+/* The key called name (case-sensitive) in models of this kind, or -1. */
 int rf_model_key_find(rf_model_kind kind, const char *name);
 
 /* Whether key k belongs to models of kind, and whether it is required. */
 int rf_model_key_valid(rf_model_kind kind, rf_key k);
 int rf_model_key_required(rf_model_kind kind, rf_key k);
 
-/* Parse model text (contract §1). source names the text in messages (a path).
- * On failure returns RF_EPARSE (or RF_EINVAL) and writes one line
- * "SOURCE:LINE: key 'K': what is wrong" to err (errlen bytes, may be 0).
+/* Parse model text (contract §1). source names the text in messages (a path;
+ * NULL -> "model"). text holds len bytes, need not be NUL-terminated, and may
+ * be NULL only when len is 0. Lines end in LF or CRLF; a UTF-8 BOM is skipped.
+ * Lines longer than 4096 bytes, NUL or other control bytes are errors.
+ * Numbers: [+-]digits[.digits][(e|E)[+-]digits]; hex, nan, inf and trailing
+ * text are refused; -0 is stored as 0. Keys not given are 0 with set[] = 0.
+ * On failure returns RF_EPARSE (RF_EINVAL for NULL m or text), leaves *m
+ * untouched, and writes one line to err (errlen bytes, may be 0):
+ *   "SOURCE:LINE: key 'K': what is wrong"   (per-line errors, incl. ranges)
+ *   "SOURCE:LINE: what is wrong"             (no key: long line, binary, no '=')
+ *   "SOURCE: key 'K': required for a KIND model but missing"
+ *   "SOURCE: no 'model = quarter|half|full' line"
+ * An unknown key's message adds "(did you mean 'X'?)" (rf_model_key_nearest)
+ * and, when it is a key of another kind, "; 'K' is a key of ... models".
  * Validates the result (rf_model_validate). Never prints. */
 rf_status rf_model_parse(const char *text, size_t len, const char *source,
                          rf_model *m, char *err, size_t errlen);
 
-/* Read and parse a file; RF_EIO with a message if it cannot be read. */
+/* Read (at most 1 MiB) and parse a file. RF_EIO with "PATH: cannot open:
+ * <strerror>", "PATH: cannot read: ..." (e.g. a directory) or "PATH: file too
+ * large ..."; RF_ENOMEM if the read buffer cannot be allocated; otherwise as
+ * rf_model_parse with source = path. */
 rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen);
 
-/* Override one key from "key=value" text (the CLI's -s); does not validate. */
+/* Override one key from "key=value" text (the CLI's -s); does not validate
+ * ranges (call rf_model_validate after the last -s). The key must belong to
+ * m->kind; "model" cannot be overridden. Numbers as in rf_model_parse. On
+ * success sets v[] and set[]; on failure returns RF_EPARSE (RF_EINVAL for
+ * NULL or a bad m->kind), leaves *m untouched, and writes e.g.
+ * "-s ksx: unknown key for a quarter model (did you mean 'ks'?)". */
 rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
                        size_t errlen);
 
 /* Physical checks: required keys present, masses/inertias/stiffnesses/lengths
  * finite and > 0, damping and anti-roll stiffness finite and >= 0, values
- * within RF_MODEL_MAX_ABS. source may be NULL. */
+ * within RF_MODEL_MAX_ABS. source may be NULL ("model"). Returns RF_EPARSE
+ * with "SOURCE: key 'K': must be > 0 (got -3)" (or "... required for a KIND
+ * model but missing") for the first problem; RF_EINVAL for NULL/bad kind. */
 #define RF_MODEL_MAX_ABS 1e15
 rf_status rf_model_validate(const rf_model *m, const char *source, char *err,
                             size_t errlen);
 
 /* The known key of this kind nearest to name by edit distance (for messages),
- * or NULL when nothing is close. */
+ * or NULL when nothing is close. A key equal but for ASCII case wins; else the
+ * smallest optimal-string-alignment distance d (Levenshtein + adjacent swaps)
+ * with d <= 2 or d <= strlen(name)/2, and d below the longer length (so no
+ * suggestion shares no letter). Ties go to the first key in rf_key order. */
 const char *rf_model_key_nearest(rf_model_kind kind, const char *name);
 
 #endif

@@ -29,6 +29,7 @@ typedef struct {
     char dof[RF_MAX_DOF][RF_NAME_MAX];     /* "zs", "z", "pitch", ... */
     char wheel[RF_MAX_WHEEL][RF_NAME_MAX]; /* "road" (quarter), "f", "fl", ... */
     double wheel_x[RF_MAX_WHEEL];          /* longitudinal offset, front +a, m */
+    double wheel_y[RF_MAX_WHEEL];          /* lateral offset, left +t/2, m */
     double static_load[RF_MAX_WHEEL];      /* static tire load, N (g = RF_G) */
     double wheelbase;                      /* a + b (0 for quarter car), m */
 } rf_system;

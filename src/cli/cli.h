@@ -1,0 +1,67 @@
+/* ridefrf command-line tool — shared helpers for the verbs. */
+#ifndef RIDEFRF_CLI_H
+#define RIDEFRF_CLI_H
+
+#include <complex.h>
+#include <stdio.h>
+#include "ridefrf/model.h"
+#include "ridefrf/system.h"
+
+#define RF_VERSION "0.1.0"
+#define CLI_MAX_SETS 64
+#define CLI_EXIT_USAGE 2
+
+/* What every verb accepts besides its own options. */
+typedef struct {
+    const char *model_path;
+    const char *sets[CLI_MAX_SETS];
+    int nsets;
+    int csv;        /* --format csv */
+} cli_common;
+
+/* Argument scanner: long options as "--name VALUE" or "--name=VALUE". */
+typedef struct {
+    int argc, i;
+    char **argv;
+    const char *verb;
+} cli_args;
+
+/* If argv[i] is option name (taking a value when has_value), consume it and
+ * set *value; returns 1 on match, 0 if not this option, -1 on a missing
+ * value (message printed). */
+int cli_opt(cli_args *a, const char *name, int has_value, const char **value);
+
+/* Handle -s, --format and the MODEL positional; returns 1 if consumed,
+ * 0 if unknown, -1 on error (message printed). */
+int cli_common_arg(cli_args *a, cli_common *c);
+
+/* Report an unknown argument (with the nearest option name) and return 2. */
+int cli_unknown(const cli_args *a, const char *const *known);
+
+/* Print "ridefrf VERB: message" to stderr and return CLI_EXIT_USAGE. */
+int cli_fail(const char *verb, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* Load MODEL, apply -s overrides, validate, assemble. Prints the error and
+ * returns CLI_EXIT_USAGE on failure, 0 on success. */
+int cli_load(const char *verb, const cli_common *c, rf_model *m, rf_system *s);
+
+/* Parse a whole decimal/float number (for --speed and the like). */
+int cli_number(const char *text, double *out);
+
+/* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
+void cli_put_num(FILE *f, double x, int csv, int first);
+void cli_put_magphase(FILE *f, double complex h, int csv);
+
+/* Unit of an output per unit of input, for header comments. */
+const char *cli_output_unit(const rf_system *s, const rf_output *o,
+                            const rf_input *in);
+
+int cli_frf(int argc, char **argv);
+int cli_modes(int argc, char **argv);
+int cli_transmissibility(int argc, char **argv);
+
+#endif

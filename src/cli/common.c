@@ -1,0 +1,169 @@
+/* ridefrf CLI — argument scanning, model loading and number output. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "ridefrf/text.h"
+
+int cli_fail(const char *verb, const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "ridefrf %s: ", verb);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return CLI_EXIT_USAGE;
+}
+
+int cli_opt(cli_args *a, const char *name, int has_value, const char **value)
+{
+    const char *arg = a->argv[a->i];
+    size_t len = strlen(name);
+    if (strncmp(arg, name, len) != 0) return 0;
+    if (!has_value) {
+        if (arg[len] != '\0') return 0;
+        a->i++;
+        return 1;
+    }
+    if (arg[len] == '=') {
+        *value = arg + len + 1;
+        a->i++;
+        return 1;
+    }
+    if (arg[len] != '\0') return 0;
+    if (a->i + 1 >= a->argc) {
+        cli_fail(a->verb, "option %s needs a value", name);
+        return -1;
+    }
+    *value = a->argv[a->i + 1];
+    a->i += 2;
+    return 1;
+}
+
+int cli_common_arg(cli_args *a, cli_common *c)
+{
+    const char *arg = a->argv[a->i], *v = NULL;
+    int r;
+    if (strncmp(arg, "-s", 2) == 0 && strncmp(arg, "--", 2) != 0) {
+        if (arg[2] != '\0') v = arg + 2;
+        else if (a->i + 1 < a->argc) v = a->argv[++a->i];
+        else {
+            cli_fail(a->verb, "option -s needs a value key=value");
+            return -1;
+        }
+        if (c->nsets >= CLI_MAX_SETS) {
+            cli_fail(a->verb, "at most %d -s options", CLI_MAX_SETS);
+            return -1;
+        }
+        c->sets[c->nsets++] = v;
+        a->i++;
+        return 1;
+    }
+    if ((r = cli_opt(a, "--format", 1, &v)) != 0) {
+        if (r < 0) return -1;
+        if (strcmp(v, "csv") == 0) c->csv = 1;
+        else if (strcmp(v, "table") == 0) c->csv = 0;
+        else {
+            cli_fail(a->verb, "--format '%s': expected 'table' or 'csv'", v);
+            return -1;
+        }
+        return 1;
+    }
+    if (arg[0] != '-' || arg[1] == '\0') {
+        if (c->model_path) {
+            cli_fail(a->verb, "unexpected argument '%s' (the model is '%s')", arg,
+                     c->model_path);
+            return -1;
+        }
+        c->model_path = arg;
+        a->i++;
+        return 1;
+    }
+    return 0;
+}
+
+int cli_unknown(const cli_args *a, const char *const *known)
+{
+    const char *arg = a->argv[a->i], *near;
+    size_t n = 0, len = strcspn(arg, "=");
+    char name[64];
+    while (known[n]) n++;
+    snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), arg);
+    near = rf_text_nearest(name, known, n);
+    if (near)
+        return cli_fail(a->verb, "unknown option '%s' (did you mean '%s'?)", name, near);
+    return cli_fail(a->verb, "unknown option '%s' (see ridefrf %s --help)", name, a->verb);
+}
+
+int cli_load(const char *verb, const cli_common *c, rf_model *m, rf_system *s)
+{
+    char err[512];
+    int i;
+    if (!c->model_path) return cli_fail(verb, "no MODEL file given (see ridefrf %s --help)", verb);
+    if (rf_model_load(c->model_path, m, err, sizeof err) != RF_OK) {
+        fprintf(stderr, "ridefrf %s: %s\n", verb, err);
+        return CLI_EXIT_USAGE;
+    }
+    for (i = 0; i < c->nsets; i++)
+        if (rf_model_set(m, c->sets[i], err, sizeof err) != RF_OK) {
+            fprintf(stderr, "ridefrf %s: %s\n", verb, err);
+            return CLI_EXIT_USAGE;
+        }
+    if (rf_model_validate(m, c->model_path, err, sizeof err) != RF_OK) {
+        fprintf(stderr, "ridefrf %s: %s%s\n", verb, err, c->nsets ? " (after -s overrides)" : "");
+        return CLI_EXIT_USAGE;
+    }
+    if (rf_system_assemble(m, s) != RF_OK)
+        return cli_fail(verb, "%s: cannot assemble the model", c->model_path);
+    return 0;
+}
+
+int cli_number(const char *text, double *out)
+{
+    char *end;
+    *out = strtod(text, &end);
+    return end != text && *end == '\0' && isfinite(*out);
+}
+
+/* 12 significant digits: what the contract asks, and what a double resolves
+ * after an LU solve of a well-conditioned system. */
+void cli_put_num(FILE *f, double x, int csv, int first)
+{
+    if (!first) fputc(csv ? ',' : ' ', f);
+    if (isnan(x)) fputs("nan", f);
+    else if (isinf(x)) fputs(x > 0 ? "inf" : "-inf", f);
+    else fprintf(f, "%.12g", x == 0 ? 0.0 : x);  /* no "-0" */
+}
+
+void cli_put_magphase(FILE *f, double complex h, int csv)
+{
+    double ph = carg(h) * (180.0 / 3.14159265358979323846);
+    if (ph <= -180.0) ph += 360.0;
+    if (isinf(creal(h)) || isinf(cimag(h))) {
+        cli_put_num(f, INFINITY, csv, 0);
+        cli_put_num(f, NAN, csv, 0);
+        return;
+    }
+    cli_put_num(f, cabs(h), csv, 0);
+    cli_put_num(f, ph, csv, 0);
+}
+
+const char *cli_output_unit(const rf_system *s, const rf_output *o,
+                            const rf_input *in)
+{
+    static const char *road[3][3] = {
+        {"m/m", "(m/s^2)/m", "N/m"}, {"rad/m", "(rad/s^2)/m", "N/m"}, {"", "", ""}};
+    static const char *force[2][3] = {
+        {"m/N", "(m/s^2)/N", "N/N"}, {"rad/N", "(rad/s^2)/N", "N/N"}};
+    static const char *moment[2][3] = {
+        {"m/(N m)", "(m/s^2)/(N m)", "N/(N m)"}, {"rad/(N m)", "(rad/s^2)/(N m)", "N/(N m)"}};
+    int rot = strncmp(o->name, "pitch", 5) == 0 || strncmp(o->name, "roll", 4) == 0;
+    int kind = strncmp(o->name, "tire_force", 10) == 0 ? 2 : (o->deriv ? 1 : 0);
+    if (kind == 2) rot = 0;
+    if (in->force_dof < 0) return road[rot][kind];
+    const char *d = s->dof[in->force_dof];
+    if (strcmp(d, "pitch") == 0 || strcmp(d, "roll") == 0) return moment[rot][kind];
+    return force[rot][kind];
+}

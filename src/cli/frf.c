@@ -1,0 +1,166 @@
+/* ridefrf frf — frequency response table (contract §2.1). */
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/grid.h"
+#include "ridefrf/text.h"
+
+static const char *const frf_opts[] = {"--grid", "--outputs", "--input", "--speed",
+                                       "--format", "--help", NULL};
+
+static void frf_help(void)
+{
+    printf("usage: ridefrf frf MODEL [options]\n\n"
+           "Frequency response H(f) of outputs to one input, one row per frequency:\n"
+           "  X(w) = (K - w^2 M + j w C)^-1 (Kr + j w Cr)\n\n"
+           "  --grid log:FMIN:FMAX:N | lin:FMIN:FMAX:N   Hz, N points, ends included\n"
+           "                          (default log:0.1:100:500; N from 2 to 1e8)\n"
+           "  --outputs a,b,...       output names (default: every DOF); see README\n"
+           "  --input NAME            road (default), a wheel (f r | fl fr rl rr),\n"
+           "                          or force:DOF (unit force or moment on that DOF)\n"
+           "  --speed V               m/s; needed by 'road' on half and full cars\n"
+           "                          (rear axle delayed by (a+b)/V)\n"
+           "  --format table|csv      gnuplot table (default) or CSV\n"
+           "  -s key=value            override a model key (repeatable)\n\n"
+           "Columns: f_hz, then X_mag X_phase_deg per output; magnitudes per metre\n"
+           "of road (or per newton for force inputs), phase in degrees (-180, 180].\n"
+           "Limits: an undamped model exactly at a resonance prints nan, with a\n"
+           "warning on stderr; so does an ill-conditioned solve (rcond < 1e-12).\n");
+}
+
+/* Split a comma list of output names into outs; prints the error. */
+static int parse_outputs(const rf_system *s, const char *list, rf_output *outs,
+                         size_t *nout, size_t max)
+{
+    const char *p = list;
+    *nout = 0;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        char name[RF_NAME_MAX + 8];
+        if (len == 0 || len >= sizeof name)
+            return cli_fail("frf", "--outputs '%s': empty or overlong name", list);
+        memcpy(name, p, len);
+        name[len] = '\0';
+        if (*nout >= max) return cli_fail("frf", "--outputs: at most %zu outputs", max);
+        if (rf_system_output_find(s, name, &outs[*nout]) != RF_OK) {
+            const char *names[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL], *near;
+            rf_output o;
+            size_t i, n = rf_system_output_count(s);
+            static char keep[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL][RF_NAME_MAX];
+            for (i = 0; i < n; i++) {
+                rf_system_output(s, i, &o);
+                memcpy(keep[i], o.name, RF_NAME_MAX);
+                names[i] = keep[i];
+            }
+            near = rf_text_nearest(name, names, n);
+            return cli_fail("frf", "--outputs: unknown output '%s' for this model%s%s%s",
+                            name, near ? " (did you mean '" : "", near ? near : "",
+                            near ? "'?)" : "");
+        }
+        (*nout)++;
+        p += len;
+        if (*p == ',') {
+            p++;
+            if (!*p) return cli_fail("frf", "--outputs '%s': trailing comma", list);
+        }
+    }
+    return 0;
+}
+
+int cli_frf(int argc, char **argv)
+{
+    cli_args a = {argc, 1, argv, "frf"};
+    cli_common c = {0};
+    const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
+               *speed_text = NULL, *v;
+    double speed = 0;
+    rf_model m;
+    rf_system s;
+    rf_grid g;
+    rf_input in;
+    rf_output outs[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL];
+    size_t nout = 0, i, j, nsing = 0;
+    char err[256];
+    int r;
+
+    while (a.i < argc) {
+        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { frf_help(); return 0; }
+        if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
+            (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
+            (r = cli_opt(&a, "--input", 1, &input)) ||
+            (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
+            (r = cli_common_arg(&a, &c))) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        return cli_unknown(&a, frf_opts);
+    }
+    if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("frf", "%s", err);
+    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
+        return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if ((r = cli_load("frf", &c, &m, &s)) != 0) return r;
+    if (rf_system_input(&s, input, speed_text ? speed : 0, &in) != RF_OK) {
+        if (strcmp(input, "road") == 0)
+            return cli_fail("frf", "--input road on a %s car needs --speed V (m/s)",
+                            rf_model_kind_name(m.kind));
+        char names[64] = "";
+        for (i = 0; s.nw > 1 && i < s.nw; i++) {
+            strcat(names, s.wheel[i]);
+            strcat(names, ", ");
+        }
+        return cli_fail("frf", "--input '%s': not an input of this %s model "
+                        "(use road, %sor force:DOF)", input, rf_model_kind_name(m.kind), names);
+    }
+    if (outputs) {
+        if ((r = parse_outputs(&s, outputs, outs, &nout, sizeof outs / sizeof outs[0])) != 0)
+            return r;
+    } else {
+        for (nout = 0; nout < s.n; nout++) rf_system_output(&s, nout, &outs[nout]);
+    }
+
+    rf_frf *w = rf_frf_alloc(&s);
+    if (!w) return cli_fail("frf", "out of memory");
+    static char buf[1 << 16];
+    setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    if (!c.csv) {
+        printf("# ridefrf %s frf\n# model: %s (%s car)\n", RF_VERSION, c.model_path,
+               rf_model_kind_name(m.kind));
+        for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
+        if (in.force_dof >= 0)
+            printf("# input: %s (unit harmonic %s on %s, road still)\n", input,
+                   strcmp(s.dof[in.force_dof], "pitch") == 0 ||
+                   strcmp(s.dof[in.force_dof], "roll") == 0 ? "moment 1 N m" : "force 1 N",
+                   s.dof[in.force_dof]);
+        else if (strcmp(input, "road") == 0 && s.nw > 1)
+            printf("# input: road (same road under every wheel, rear delayed by "
+                   "(a+b)/V = %.12g s at V = %.12g m/s)\n", s.wheelbase / speed, speed);
+        else
+            printf("# input: %s (unit road displacement under that wheel, m)\n", input);
+        printf("# grid: %s\n# units: f_hz Hz", grid_spec);
+        for (j = 0; j < nout; j++)
+            printf("; %s_mag %s", outs[j].name, cli_output_unit(&s, &outs[j], &in));
+        printf("; *_phase_deg deg\n# f_hz");
+        for (j = 0; j < nout; j++) printf(" %s_mag %s_phase_deg", outs[j].name, outs[j].name);
+        printf("\n");
+    } else {
+        printf("f_hz");
+        for (j = 0; j < nout; j++) printf(",%s_mag,%s_phase_deg", outs[j].name, outs[j].name);
+        printf("\n");
+    }
+    for (i = 0; i < g.n; i++) {
+        double f = rf_grid_at(&g, i);
+        double complex h[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL];
+        rf_status st = rf_frf_eval(w, &in, outs, nout, f, h);
+        if (st != RF_OK) nsing++;
+        cli_put_num(stdout, f, c.csv, 1);
+        for (j = 0; j < nout; j++) cli_put_magphase(stdout, h[j], c.csv);
+        fputc('\n', stdout);
+    }
+    rf_frf_free(w);
+    if (fflush(stdout) != 0) return cli_fail("frf", "write error on stdout");
+    if (nsing)
+        fprintf(stderr, "ridefrf frf: warning: %zu of %zu frequencies hit a singular or "
+                "ill-conditioned system (undamped resonance?); see --help\n", nsing, g.n);
+    return 0;
+}

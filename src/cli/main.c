@@ -1,0 +1,51 @@
+/* ridefrf — entry point: dispatch to a verb. */
+#include <stdio.h>
+#include <string.h>
+#include "cli.h"
+#include "ridefrf/text.h"
+
+static const struct {
+    const char *name;
+    int (*run)(int, char **);
+    const char *what;
+} verbs[] = {
+    {"frf", cli_frf, "frequency response of outputs to a road or force input"},
+    {"modes", cli_modes, "natural frequencies and damping ratios"},
+    {"transmissibility", cli_transmissibility, "closed-form quarter-car transmissibility"},
+};
+#define NVERBS (sizeof verbs / sizeof verbs[0])
+
+static void usage(FILE *f)
+{
+    size_t i;
+    fprintf(f, "usage: ridefrf VERB MODEL [options]   (ridefrf VERB --help)\n\nverbs:\n");
+    for (i = 0; i < NVERBS; i++) fprintf(f, "  %-17s %s\n", verbs[i].name, verbs[i].what);
+    fprintf(f, "\nModel files: see README.md. Exit status 2 on any bad input.\n");
+}
+
+int main(int argc, char **argv)
+{
+    size_t i;
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("ridefrf %s\n", RF_VERSION);
+        return 0;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    for (i = 0; i < NVERBS; i++)
+        if (strcmp(argv[1], verbs[i].name) == 0) return verbs[i].run(argc - 1, argv + 1);
+    {
+        const char *names[NVERBS], *near;
+        for (i = 0; i < NVERBS; i++) names[i] = verbs[i].name;
+        near = rf_text_nearest(argv[1], names, NVERBS);
+        fprintf(stderr, "ridefrf: unknown verb '%s'%s%s%s (ridefrf --help lists them)\n",
+                argv[1], near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+    }
+    return CLI_EXIT_USAGE;
+}
