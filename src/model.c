@@ -1,4 +1,5 @@
 /* ridefrf — vehicle model files (contract §1): parse, override, validate. */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -7,6 +8,7 @@
 
 #include "ridefrf/model.h"
 #include "internal.h"
+#include "ridefrf/text.h"
 
 /* Longest accepted line, in bytes without the line ending. A model file line
  * is a key, a number and a comment; anything longer is not a model file. */
@@ -15,8 +17,6 @@
 #define MODEL_MAX_FILE (1024L * 1024L)
 /* Longest piece of user text quoted in a message. */
 #define MODEL_QUOTE_MAX 40
-/* Edit distance always accepted as "near" (for rf_model_key_nearest). */
-#define MODEL_NEAR_DIST 2
 
 enum { KQ = 1u << RF_QUARTER, KH = 1u << RF_HALF, KF = 1u << RF_FULL };
 enum { R_POSITIVE = 0, R_NONNEG = 1 };
@@ -101,85 +101,13 @@ int rf_model_key_find(rf_model_kind kind, const char *name)
     return key_find_n(kind, name, strlen(name));
 }
 
-/* ---- nearest name (Levenshtein) ------------------------------------------ */
-
-static int lower_ascii(int c)
-{
-    return (c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : c;
-}
-
-/* Edit distance between name (n bytes) and a short candidate (< 16 bytes):
- * Levenshtein plus adjacent transpositions ("optimal string alignment"), so
- * "cfs" is one edit from "csf". */
-static size_t edit_distance(const char *name, size_t n, const char *cand)
-{
-    size_t m = strlen(cand), r0[16], r1[16], r2[16], i, j;
-    size_t *prev2 = r0, *prev = r1, *cur = r2, *tmp;
-    if (m >= sizeof r0 / sizeof r0[0]) return (size_t)-1;
-    for (j = 0; j <= m; j++) prev[j] = j;
-    for (i = 1; i <= n; i++) {
-        cur[0] = i;
-        for (j = 1; j <= m; j++) {
-            size_t best = prev[j - 1] + (name[i - 1] == cand[j - 1] ? 0u : 1u);
-            if (prev[j] + 1 < best) best = prev[j] + 1;
-            if (cur[j - 1] + 1 < best) best = cur[j - 1] + 1;
-            if (i > 1 && j > 1 && name[i - 1] == cand[j - 2]
-                && name[i - 2] == cand[j - 1] && prev2[j - 2] + 1 < best)
-                best = prev2[j - 2] + 1;
-            cur[j] = best;
-        }
-        tmp = prev2; prev2 = prev; prev = cur; cur = tmp;
-    }
-    return prev[m];
-}
-
-static int equal_nocase(const char *a, size_t n, const char *b)
-{
-    size_t i;
-    if (strlen(b) != n) return 0;
-    for (i = 0; i < n; i++)
-        if (lower_ascii((unsigned char)a[i]) != lower_ascii((unsigned char)b[i]))
-            return 0;
-    return 1;
-}
-
-/* Whether candidate at distance d from name (n bytes) counts as near: within
- * MODEL_NEAR_DIST or half the name's length, and sharing at least one letter
- * (so "xy" does not suggest "ms"). */
-static int is_near(size_t d, size_t n, const char *cand)
-{
-    size_t m = strlen(cand), longest = n > m ? n : m;
-    return (d <= MODEL_NEAR_DIST || d <= n / 2) && d < longest;
-}
-
-/* Nearest of the candidates cands[i] for which use[i], or NULL. A match that
- * differs only in case wins outright. */
-static const char *nearest_of(const char *const *cands, const int *use, int count,
-                              const char *name, size_t n)
-{
-    const char *best = NULL;
-    size_t best_d = (size_t)-1;
-    int i;
-    for (i = 0; i < count; i++)
-        if (use[i] && equal_nocase(name, n, cands[i])) return cands[i];
-    for (i = 0; i < count; i++) {
-        size_t d;
-        if (!use[i]) continue;
-        d = edit_distance(name, n, cands[i]);
-        if (is_near(d, n, cands[i]) && d < best_d) { best = cands[i]; best_d = d; }
-    }
-    return best;
-}
-
 static const char *key_nearest_n(rf_model_kind kind, const char *name, size_t n)
 {
     const char *names[RF_KEY_COUNT];
-    int use[RF_KEY_COUNT], k;
-    for (k = 0; k < RF_KEY_COUNT; k++) {
-        names[k] = key_info[k].name;
-        use[k] = rf_model_key_valid(kind, (rf_key)k);
-    }
-    return nearest_of(names, use, RF_KEY_COUNT, name, n);
+    int k;
+    for (k = 0; k < RF_KEY_COUNT; k++)
+        names[k] = rf_model_key_valid(kind, (rf_key)k) ? key_info[k].name : NULL;
+    return rf_text_nearest(name, n, names, RF_KEY_COUNT);
 }
 
 const char *rf_model_key_nearest(rf_model_kind kind, const char *name)
@@ -190,8 +118,7 @@ const char *rf_model_key_nearest(rf_model_kind kind, const char *name)
 
 static const char *kind_nearest_n(const char *name, size_t n)
 {
-    static const int use[KIND_COUNT] = {1, 1, 1};
-    return nearest_of(kind_names, use, KIND_COUNT, name, n);
+    return rf_text_nearest(name, n, kind_names, KIND_COUNT);
 }
 
 /* ---- messages ------------------------------------------------------------ */
@@ -241,7 +168,7 @@ static int starts_nocase(const char *s, size_t n, const char *word)
     size_t w = strlen(word), i;
     if (n < w) return 0;
     for (i = 0; i < w; i++)
-        if (lower_ascii((unsigned char)s[i]) != word[i]) return 0;
+        if (tolower((unsigned char)s[i]) != word[i]) return 0;
     return 1;
 }
 

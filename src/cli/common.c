@@ -91,7 +91,7 @@ int cli_unknown(const cli_args *a, const char *const *known)
     char name[64];
     while (known[n]) n++;
     snprintf(name, sizeof name, "%.*s", (int)(len < 63 ? len : 63), arg);
-    near = rf_text_nearest(name, known, n);
+    near = rf_text_nearest(name, strlen(name), known, n);
     if (near)
         return cli_fail(a->verb, "unknown option '%s' (did you mean '%s'?)", name, near);
     return cli_fail(a->verb, "unknown option '%s' (see ridefrf %s --help)", name, a->verb);

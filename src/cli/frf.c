@@ -53,7 +53,7 @@ static int parse_outputs(const rf_system *s, const char *list, rf_output *outs,
                 memcpy(keep[i], o.name, RF_NAME_MAX);
                 names[i] = keep[i];
             }
-            near = rf_text_nearest(name, names, n);
+            near = rf_text_nearest(name, strlen(name), names, n);
             return cli_fail("frf", "--outputs: unknown output '%s' for this model%s%s%s",
                             name, near ? " (did you mean '" : "", near ? near : "",
                             near ? "'?)" : "");

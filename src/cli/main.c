@@ -43,7 +43,7 @@ int main(int argc, char **argv)
     {
         const char *names[NVERBS], *near;
         for (i = 0; i < NVERBS; i++) names[i] = verbs[i].name;
-        near = rf_text_nearest(argv[1], names, NVERBS);
+        near = rf_text_nearest(argv[1], strlen(argv[1]), names, NVERBS);
         fprintf(stderr, "ridefrf: unknown verb '%s'%s%s%s (ridefrf --help lists them)\n",
                 argv[1], near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
     }

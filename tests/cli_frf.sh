@@ -1,0 +1,83 @@
+#!/bin/sh
+# CLI tests: verbs, formats, every usage error (exit 2, message, empty stdout).
+build=${1:-build}
+bin="$build/ridefrf"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0; fail=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+
+# expect_error "message fragment" args...: status 2, stderr has it, stdout empty
+expect_error() {
+    want=$1; shift
+    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
+    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
+    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
+    ok
+}
+expect_ok() {
+    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+    [ $rc -eq 0 ] && [ -s "$tmp/out" ] && ok || bad "exit $rc: $* -> $(cat "$tmp/err")"
+}
+
+q=examples/rmit_quarter.car; h=examples/hatchback_half.car; f=examples/sedan_full.car
+for m in examples/*.car; do expect_ok modes "$m"; expect_ok frf "$m" --speed 12.5; done
+for v in frf modes transmissibility; do expect_ok $v --help; done
+expect_ok --version
+
+# transmissibility equals frf --outputs zs,zu to 1e-9 relative
+"$bin" transmissibility $q --grid log:0.1:100:300 | grep -v '^#' >"$tmp/t"
+"$bin" frf $q --outputs zs,zu --grid log:0.1:100:300 | grep -v '^#' >"$tmp/f"
+paste "$tmp/t" "$tmp/f" | awk '
+    function rel(a, b) { d = a - b; if (d < 0) d = -d; s = b < 0 ? -b : b; return d / (s > 1e-300 ? s : 1) }
+    { for (i = 1; i <= 5; i++) { r = rel($i, $(i + 5)); if (i == 3 || i == 5) r = r * 0; if (r > m) m = r }
+      # phases: compare with an absolute tolerance in degrees
+      for (i = 3; i <= 5; i += 2) { d = $i - $(i + 5); if (d < 0) d = -d; if (d > 360 - 1e-7) d = 360 - d; if (d > 1e-7) pm = 1 } }
+    END { exit (m > 1e-9 || pm || NR != 300) }' && ok || bad "transmissibility != frf"
+
+# CSV: header row, comma-separated, no comments, same numbers as the table
+"$bin" frf $q --format csv --grid lin:1:2:3 >"$tmp/c"
+head -1 "$tmp/c" | grep -qx 'f_hz,zs_mag,zs_phase_deg,zu_mag,zu_phase_deg' && ok || bad "csv header"
+[ "$(wc -l <"$tmp/c")" -eq 4 ] && ok || bad "csv rows"
+tail -3 "$tmp/c" >"$tmp/c3"; "$bin" frf $q --grid lin:1:2:3 | grep -v '^#' | tr ' ' ',' | cmp -s - "$tmp/c3" && ok || bad "csv != table"
+# the last comment line names the columns; phases in (-180, 180]
+"$bin" frf $h --input road --speed 7 --outputs z,pitch_acc,tire_force_r --grid log:0.1:50:200 >"$tmp/h"
+grep '^#' "$tmp/h" | tail -1 | grep -qx '# f_hz z_mag z_phase_deg pitch_acc_mag pitch_acc_phase_deg tire_force_r_mag tire_force_r_phase_deg' && ok || bad "header"
+grep -v '^#' "$tmp/h" | awk '{for (i = 3; i <= NF; i += 2) if ($i <= -180 || $i > 180) e = 1} END {exit e || NR != 200}' && ok || bad "phase range"
+# force input per newton, 0 Hz limit 1/k for a body force on the quarter car: 1/ks + 1/kt
+"$bin" frf $q --input force:zs --outputs zs --grid lin:0:1:2 | grep -v '^#' | head -1 |
+    awk '{w = 1/23622 + 1/212108; d = $2 - w; exit (d < 0 ? -d : d) > 1e-12 * w}' && ok || bad "force static"
+# overrides are applied and echoed
+"$bin" frf $q -s cs=1000 --grid lin:1:1.5:2 | grep -q '^# override: cs=1000' && ok || bad "override echo"
+[ "$("$bin" frf $q -s cs=1000 --grid lin:1:1.5:2 | tail -1)" != "$("$bin" frf $q --grid lin:1:1.5:2 | tail -1)" ] && ok || bad "override has effect"
+
+# usage errors
+expect_error "unknown verb 'frq' (did you mean 'frf'?)" frq $q
+expect_error "unknown option '--gird' (did you mean '--grid'?)" frf $q --gird log:1:2:3
+expect_error "option --grid needs a value" frf $q --grid
+expect_error "no MODEL file given" frf
+expect_error "cannot open" frf "$tmp/none.car"
+expect_error "unknown key for a quarter model (did you mean 'ks'?)" frf $q -s ksx=1
+expect_error "N must be a whole number from 2" frf $q --grid log:1:10:1
+expect_error "N must be a whole number from 2" frf $q --grid log:1:10:0
+expect_error "N must be a whole number from 2" frf $q --grid log:1:10:1e9
+expect_error "FMIN must be below FMAX" frf $q --grid lin:10:1:5
+expect_error "FMIN must be > 0 on a log grid" frf $q --grid log:0:10:5
+expect_error "must start with 'log:' or 'lin:'" frf $q --grid exp:1:10:5
+expect_error "expected log:FMIN:FMAX:N" frf $q --grid log:1:10
+expect_error "needs --speed" frf $h --input road
+expect_error "--speed '-3': must be a number > 0" frf $h --input road --speed -3
+expect_error "not an input of this half model" frf $h --input fl
+expect_error "not an input of this full model" frf $f --input force:zs
+expect_error "unknown output 'zz' for this model (did you mean 'z'?)" frf $h --input f --outputs z,zz
+expect_error "trailing comma" frf $q --outputs zs,
+expect_error "--format 'json': expected 'table' or 'csv'" frf $q --format json
+expect_error "must be > 0 (got -5) (after -s overrides)" modes $q -s ms=-5
+expect_error "closed forms exist for the quarter car only" transmissibility $h
+expect_error "unexpected argument" modes $q $h
+expect_error "unknown option '--shape' (did you mean '--shapes'?)" modes $q --shape
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
