@@ -8,6 +8,12 @@
 #include <stdint.h>
 #include "ridefrf/linalg.h"
 
+/* C11 CMPLX is missing from some libc/compiler pairs (clang with older
+ * glibc); the fallback is exact for the finite and NaN values used here. */
+#ifndef CMPLX
+#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
+#endif
+
 /* ---------------------------------------------------------------- LU ---- */
 
 rf_status rf_linalg_lu_decomp(size_t n, double complex *a, size_t *perm,

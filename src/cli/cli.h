@@ -60,6 +60,19 @@ void cli_put_magphase(FILE *f, double complex h, int csv);
 const char *cli_output_unit(const rf_system *s, const rf_output *o,
                             const rf_input *in);
 
+/* Shared by frf-like verbs (frf, sweep): resolve --input (prints the error,
+ * returns 2), parse --outputs, and write the table's header and rows. */
+#define CLI_MAX_OUT (2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL)
+int cli_input(const char *verb, const rf_model *m, const rf_system *s, const char *name,
+              double speed_mps, rf_input *in);
+int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,
+                      rf_output *outs, size_t *nout, size_t max);
+void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const rf_system *s,
+                      const rf_input *in, const char *grid_spec, const rf_output *outs,
+                      size_t nout);
+void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv);
+void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv);
+
 int cli_frf(int argc, char **argv);
 int cli_modes(int argc, char **argv);
 int cli_transmissibility(int argc, char **argv);

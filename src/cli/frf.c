@@ -29,9 +29,8 @@ static void frf_help(void)
            "warning on stderr; so does an ill-conditioned solve (rcond < 1e-12).\n");
 }
 
-/* Split a comma list of output names into outs; prints the error. */
-static int parse_outputs(const rf_system *s, const char *list, rf_output *outs,
-                         size_t *nout, size_t max)
+int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,
+                      rf_output *outs, size_t *nout, size_t max)
 {
     const char *p = list;
     *nout = 0;
@@ -39,22 +38,22 @@ static int parse_outputs(const rf_system *s, const char *list, rf_output *outs,
         size_t len = strcspn(p, ",");
         char name[RF_NAME_MAX + 8];
         if (len == 0 || len >= sizeof name)
-            return cli_fail("frf", "--outputs '%s': empty or overlong name", list);
+            return cli_fail(verb, "--outputs '%s': empty or overlong name", list);
         memcpy(name, p, len);
         name[len] = '\0';
-        if (*nout >= max) return cli_fail("frf", "--outputs: at most %zu outputs", max);
+        if (*nout >= max) return cli_fail(verb, "--outputs: at most %zu outputs", max);
         if (rf_system_output_find(s, name, &outs[*nout]) != RF_OK) {
-            const char *names[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL], *near;
+            const char *names[CLI_MAX_OUT], *near;
             rf_output o;
             size_t i, n = rf_system_output_count(s);
-            static char keep[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL][RF_NAME_MAX];
+            static char keep[CLI_MAX_OUT][RF_NAME_MAX];
             for (i = 0; i < n; i++) {
                 rf_system_output(s, i, &o);
                 memcpy(keep[i], o.name, RF_NAME_MAX);
                 names[i] = keep[i];
             }
             near = rf_text_nearest(name, strlen(name), names, n);
-            return cli_fail("frf", "--outputs: unknown output '%s' for this model%s%s%s",
+            return cli_fail(verb, "--outputs: unknown output '%s' for this model%s%s%s",
                             name, near ? " (did you mean '" : "", near ? near : "",
                             near ? "'?)" : "");
         }
@@ -62,7 +61,7 @@ static int parse_outputs(const rf_system *s, const char *list, rf_output *outs,
         p += len;
         if (*p == ',') {
             p++;
-            if (!*p) return cli_fail("frf", "--outputs '%s': trailing comma", list);
+            if (!*p) return cli_fail(verb, "--outputs '%s': trailing comma", list);
         }
     }
     return 0;
@@ -79,8 +78,8 @@ int cli_frf(int argc, char **argv)
     rf_system s;
     rf_grid g;
     rf_input in;
-    rf_output outs[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL];
-    size_t nout = 0, i, j, nsing = 0;
+    rf_output outs[CLI_MAX_OUT];
+    size_t nout = 0, i, nsing = 0;
     char err[256];
     int r;
 
@@ -100,20 +99,9 @@ int cli_frf(int argc, char **argv)
     if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
         return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s)", speed_text);
     if ((r = cli_load("frf", &c, &m, &s)) != 0) return r;
-    if (rf_system_input(&s, input, speed_text ? speed : 0, &in) != RF_OK) {
-        if (strcmp(input, "road") == 0)
-            return cli_fail("frf", "--input road on a %s car needs --speed V (m/s)",
-                            rf_model_kind_name(m.kind));
-        char names[64] = "";
-        for (i = 0; s.nw > 1 && i < s.nw; i++) {
-            strcat(names, s.wheel[i]);
-            strcat(names, ", ");
-        }
-        return cli_fail("frf", "--input '%s': not an input of this %s model "
-                        "(use road, %sor force:DOF)", input, rf_model_kind_name(m.kind), names);
-    }
+    if ((r = cli_input("frf", &m, &s, input, speed_text ? speed : 0, &in)) != 0) return r;
     if (outputs) {
-        if ((r = parse_outputs(&s, outputs, outs, &nout, sizeof outs / sizeof outs[0])) != 0)
+        if ((r = cli_parse_outputs("frf", &s, outputs, outs, &nout, sizeof outs / sizeof outs[0])) != 0)
             return r;
     } else {
         for (nout = 0; nout < s.n; nout++) rf_system_output(&s, nout, &outs[nout]);
@@ -124,38 +112,16 @@ int cli_frf(int argc, char **argv)
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (!c.csv) {
-        printf("# ridefrf %s frf\n# model: %s (%s car)\n", RF_VERSION, c.model_path,
-               rf_model_kind_name(m.kind));
-        for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
-        if (in.force_dof >= 0)
-            printf("# input: %s (unit harmonic %s on %s, road still)\n", input,
-                   strcmp(s.dof[in.force_dof], "pitch") == 0 ||
-                   strcmp(s.dof[in.force_dof], "roll") == 0 ? "moment 1 N m" : "force 1 N",
-                   s.dof[in.force_dof]);
-        else if (strcmp(input, "road") == 0 && s.nw > 1)
-            printf("# input: road (same road under every wheel, rear delayed by "
-                   "(a+b)/V = %.12g s at V = %.12g m/s)\n", s.wheelbase / speed, speed);
-        else
-            printf("# input: %s (unit road displacement under that wheel, m)\n", input);
-        printf("# grid: %s\n# units: f_hz Hz", grid_spec);
-        for (j = 0; j < nout; j++)
-            printf("; %s_mag %s", outs[j].name, cli_output_unit(&s, &outs[j], &in));
-        printf("; *_phase_deg deg\n# f_hz");
-        for (j = 0; j < nout; j++) printf(" %s_mag %s_phase_deg", outs[j].name, outs[j].name);
-        printf("\n");
-    } else {
-        printf("f_hz");
-        for (j = 0; j < nout; j++) printf(",%s_mag,%s_phase_deg", outs[j].name, outs[j].name);
-        printf("\n");
+        printf("# ridefrf %s frf\n", RF_VERSION);
+        cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
     }
+    cli_frf_columns(stdout, outs, nout, c.csv);
     for (i = 0; i < g.n; i++) {
         double f = rf_grid_at(&g, i);
-        double complex h[4 * RF_MAX_DOF + 4 * RF_MAX_WHEEL];
+        double complex h[CLI_MAX_OUT];
         rf_status st = rf_frf_eval(w, &in, outs, nout, f, h);
         if (st != RF_OK) nsing++;
-        cli_put_num(stdout, f, c.csv, 1);
-        for (j = 0; j < nout; j++) cli_put_magphase(stdout, h[j], c.csv);
-        fputc('\n', stdout);
+        cli_frf_row(stdout, f, h, nout, c.csv);
     }
     rf_frf_free(w);
     if (fflush(stdout) != 0) return cli_fail("frf", "write error on stdout");
@@ -163,4 +129,64 @@ int cli_frf(int argc, char **argv)
         fprintf(stderr, "ridefrf frf: warning: %zu of %zu frequencies hit a singular or "
                 "ill-conditioned system (undamped resonance?); see --help\n", nsing, g.n);
     return 0;
+}
+
+int cli_input(const char *verb, const rf_model *m, const rf_system *s, const char *name,
+              double speed_mps, rf_input *in)
+{
+    char names[64] = "";
+    size_t i;
+    if (rf_system_input(s, name, speed_mps, in) == RF_OK) return 0;
+    if (strcmp(name, "road") == 0)
+        return cli_fail(verb, "--input road on a %s car needs --speed V (m/s)",
+                        rf_model_kind_name(m->kind));
+    for (i = 0; s->nw > 1 && i < s->nw; i++) {
+        strcat(names, s->wheel[i]);
+        strcat(names, ", ");
+    }
+    return cli_fail(verb, "--input '%s': not an input of this %s model "
+                    "(use road, %sor force:DOF)", name, rf_model_kind_name(m->kind), names);
+}
+
+void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const rf_system *s,
+                      const rf_input *in, const char *grid_spec, const rf_output *outs,
+                      size_t nout)
+{
+    size_t i;
+    fprintf(out, "# model: %s (%s car)\n", c->model_path, rf_model_kind_name(m->kind));
+    for (i = 0; i < (size_t)c->nsets; i++) fprintf(out, "# override: %s\n", c->sets[i]);
+    if (in->force_dof >= 0) {
+        const char *d = s->dof[in->force_dof];
+        fprintf(out, "# input: %s (unit harmonic %s on %s, road still)\n", in->name,
+                strcmp(d, "pitch") == 0 || strcmp(d, "roll") == 0 ? "moment 1 N m" : "force 1 N", d);
+    } else if (strcmp(in->name, "road") == 0 && s->nw > 1) {
+        double delay = 0;
+        for (i = 0; i < s->nw; i++) delay = in->delay_s[i] > delay ? in->delay_s[i] : delay;
+        fprintf(out, "# input: road (same road under every wheel, rear delayed by "
+                "(a+b)/V = %.12g s)\n", delay);
+    } else {
+        fprintf(out, "# input: %s (unit road displacement under that wheel, m)\n", in->name);
+    }
+    fprintf(out, "# grid: %s\n# units: f_hz Hz", grid_spec);
+    for (i = 0; i < nout; i++)
+        fprintf(out, "; %s_mag %s", outs[i].name, cli_output_unit(s, &outs[i], in));
+    fprintf(out, "; *_phase_deg deg\n");
+}
+
+void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv)
+{
+    size_t i;
+    fputs(csv ? "f_hz" : "# f_hz", out);
+    for (i = 0; i < nout; i++)
+        fprintf(out, csv ? ",%s_mag,%s_phase_deg" : " %s_mag %s_phase_deg", outs[i].name,
+                outs[i].name);
+    fputc('\n', out);
+}
+
+void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv)
+{
+    size_t i;
+    cli_put_num(out, f_hz, csv, 1);
+    for (i = 0; i < nout; i++) cli_put_magphase(out, h[i], csv);
+    fputc('\n', out);
 }
