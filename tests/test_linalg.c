@@ -10,6 +10,12 @@
 #include "check.h"
 #include "ridefrf/linalg.h"
 
+/* C11 CMPLX is missing from some libc/compiler pairs (clang with older
+ * glibc); the fallback is exact for the finite and NaN values used here. */
+#ifndef CMPLX
+#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
+#endif
+
 #define PI 3.14159265358979323846
 #define NMAX 16
 
@@ -278,20 +284,26 @@ static int pairs_ok(size_t n, const double complex *e)
  * about 1e-7, so 1e-11 still separates "singular" from "not". */
 #define RCOND_SINGULAR 1e-11
 
+/* rcond_est of the complex matrix A - z I (0 when exactly singular). */
+static double shifted_rcond(size_t n, const double *a, double complex z)
+{
+    double complex m[5 * NMAX * NMAX];
+    size_t perm[5 * NMAX], i, j;
+    double rc = 0.0;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++) m[i * n + j] = a[i * n + j] - (i == j ? z : 0.0);
+    if (rf_linalg_lu_decomp(n, m, perm, &rc) != RF_OK) rc = 0.0;
+    return rc;
+}
+
 /* Largest rcond_est of (A - lambda I) over the eigenvalues: each should be
  * singular to working precision. */
 static double worst_shifted_rcond(size_t n, const double *a, const double complex *e)
 {
-    double complex m[5 * NMAX * NMAX];
-    size_t perm[5 * NMAX], i, j, k;
     double worst = 0.0;
-    for (k = 0; k < n; k++) {
-        double rc = 0.0;
-        for (i = 0; i < n; i++)
-            for (j = 0; j < n; j++) m[i * n + j] = a[i * n + j] - (i == j ? e[k] : 0.0);
-        if (rf_linalg_lu_decomp(n, m, perm, &rc) == RF_ESINGULAR) rc = 0.0;
-        if (rc > worst) worst = rc;
-    }
+    size_t k;
+    for (k = 0; k < n; k++)
+        if (shifted_rcond(n, a, e[k]) > worst) worst = shifted_rcond(n, a, e[k]);
     return worst;
 }
 
@@ -300,10 +312,8 @@ static double best_shifted_rcond(size_t n, const double *a, const double complex
 {
     double best = INFINITY;
     size_t k;
-    for (k = 0; k < n; k++) {
-        double r = worst_shifted_rcond(n, a, z + k) ;
-        (void)r;
-    }
+    for (k = 0; k < n; k++)
+        if (shifted_rcond(n, a, z[k]) < best) best = shifted_rcond(n, a, z[k]);
     return best;
 }
 
@@ -664,9 +674,6 @@ static void test_eig_vibration(void)
         CHECK(pairs_ok(2 * ND, e));
         CHECK_CLOSE(eig_match(2 * ND, e, want, 0.0), 0.0, 1e-13, 0.0);
         CHECK_CLOSE(worst_shifted_rcond(2 * ND, a, e), 0.0, RCOND_SINGULAR, 0.0);
-        /* ...and the test discriminates: shifts 1e-6 (relative) off. */
-        for (i = 0; i < 2 * ND; i++) e[i] *= 1.0 + 1e-6;
-        CHECK(best_shifted_rcond(2 * ND, a, e) > 100.0 * RCOND_SINGULAR);
         {
             double complex sum = 0.0;
             double trace = 0.0;
@@ -674,6 +681,9 @@ static void test_eig_vibration(void)
             CHECK_CLOSE(creal(sum), trace, 0.0, 1e-12);
             CHECK_CLOSE(cimag(sum), 0.0, 1e-12 * fabs(trace), 0.0);
         }
+        /* ...and the test discriminates: shifts 1e-6 (relative) off. */
+        for (i = 0; i < 2 * ND; i++) e[i] *= 1.0 + 1e-6;
+        CHECK(best_shifted_rcond(2 * ND, a, e) > 1000.0 * RCOND_SINGULAR);
     }
 
     /* 7-mass chain with stiffness ratio 1e4 (2e5 tyre ... 20 N/m) and mass
