@@ -2,10 +2,17 @@
 #ifndef RIDEFRF_INTERNAL_H
 #define RIDEFRF_INTERNAL_H
 
+#include <complex.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include "ridefrf/status.h"
 
 #define RF_TWO_PI 6.28318530717958647692   /* 2π, not in C11 <math.h> */
+
+/* glibc with clang lacks CMPLX (C11 7.3.9.3). */
+#ifndef CMPLX
+#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
+#endif
 
 /* snprintf into err (errlen may be 0, err may be NULL). */
 void rf_errorf(char *err, size_t errlen, const char *fmt, ...)
@@ -13,5 +20,23 @@ void rf_errorf(char *err, size_t errlen, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* Longest piece of user text quoted in a message. */
+#define RF_QUOTE_MAX 40
+/* Copy n bytes of user text into out (RF_QUOTE_MAX + 4 bytes) for quoting:
+ * non-printable bytes become '?', long text is cut with "...". */
+const char *rf_quote(const char *s, size_t n, char *out);
+
+/* Parse the n bytes at s as a plain decimal number (optional sign, digits
+ * with an optional point, optional exponent) and nothing else, with
+ * |value| <= max_abs. Hex floats, nan and inf are refused even though strtod
+ * takes them. On failure writes the problem to why and returns 0. */
+int rf_parse_decimal(const char *s, size_t n, double max_abs, double *out,
+                     char *why, size_t whylen);
+
+/* Read a whole file of at most max bytes into a malloc'd, NUL-terminated
+ * buffer (*buf, caller frees). RF_EIO ("PATH: cannot open: ..."), RF_ENOMEM. */
+rf_status rf_read_file(const char *path, size_t max, char **buf, size_t *len,
+                       char *err, size_t errlen);
 
 #endif

@@ -7,12 +7,8 @@
 #include <math.h>
 #include <stdint.h>
 #include "ridefrf/linalg.h"
+#include "internal.h"
 
-/* C11 CMPLX is missing from some libc/compiler pairs (clang with older
- * glibc); the fallback is exact for the finite and NaN values used here. */
-#ifndef CMPLX
-#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
-#endif
 
 /* ---------------------------------------------------------------- LU ---- */
 

@@ -15,8 +15,6 @@
 #define MODEL_MAX_LINE 4096
 /* Largest file rf_model_load reads: a model file is a few hundred bytes. */
 #define MODEL_MAX_FILE (1024L * 1024L)
-/* Longest piece of user text quoted in a message. */
-#define MODEL_QUOTE_MAX 40
 
 enum { KQ = 1u << RF_QUARTER, KH = 1u << RF_HALF, KF = 1u << RF_FULL };
 enum { R_POSITIVE = 0, R_NONNEG = 1 };
@@ -123,20 +121,6 @@ static const char *kind_nearest_n(const char *name, size_t n)
 
 /* ---- messages ------------------------------------------------------------ */
 
-/* Copy n bytes of user text into out for quoting: non-printable bytes become
- * '?', long text is cut with "...". out must hold MODEL_QUOTE_MAX + 4. */
-static const char *quote(const char *s, size_t n, char *out)
-{
-    size_t i, k = n > MODEL_QUOTE_MAX ? MODEL_QUOTE_MAX : n;
-    for (i = 0; i < k; i++) {
-        unsigned char c = (unsigned char)s[i];
-        out[i] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
-    }
-    if (k < n) { memcpy(out + k, "...", 3); k += 3; }
-    out[k] = '\0';
-    return out;
-}
-
 /* "must be > 0 (got -3)" etc. into buf if v is out of range for key k. */
 static int range_problem(rf_key k, double v, char *buf, size_t n)
 {
@@ -157,74 +141,6 @@ static int range_problem(rf_key k, double v, char *buf, size_t n)
         return 1;
     }
     return 0;
-}
-
-/* ---- numbers ------------------------------------------------------------- */
-
-static int is_digit(char c) { return c >= '0' && c <= '9'; }
-
-static int starts_nocase(const char *s, size_t n, const char *word)
-{
-    size_t w = strlen(word), i;
-    if (n < w) return 0;
-    for (i = 0; i < w; i++)
-        if (tolower((unsigned char)s[i]) != word[i]) return 0;
-    return 1;
-}
-
-/* Parse the n bytes at s as a decimal number (optional sign, digits with an
- * optional point, optional exponent) and nothing else. On failure writes the
- * problem to why and returns 0. Hex floats, nan and inf are refused even
- * though strtod would take them. */
-static int parse_number(const char *s, size_t n, double *out, char *why,
-                        size_t whylen)
-{
-    char buf[MODEL_MAX_LINE + 1], q[MODEL_QUOTE_MAX + 4];
-    size_t i = 0, digits = 0;
-    double v;
-    if (n == 0) { snprintf(why, whylen, "empty value"); return 0; }
-    if (n > MODEL_MAX_LINE) n = MODEL_MAX_LINE;
-    if (s[i] == '+' || s[i] == '-') i++;
-    if (starts_nocase(s + i, n - i, "nan") || starts_nocase(s + i, n - i, "inf")) {
-        snprintf(why, whylen, "value '%s' is not finite", quote(s, n, q));
-        return 0;
-    }
-    if (n - i >= 2 && s[i] == '0' && (s[i + 1] == 'x' || s[i + 1] == 'X')) {
-        snprintf(why, whylen, "value '%s': hexadecimal numbers are not accepted",
-                 quote(s, n, q));
-        return 0;
-    }
-    while (i < n && is_digit(s[i])) { i++; digits++; }
-    if (i < n && s[i] == '.') {
-        i++;
-        while (i < n && is_digit(s[i])) { i++; digits++; }
-    }
-    if (digits == 0) {
-        snprintf(why, whylen, "value '%s' is not a number", quote(s, n, q));
-        return 0;
-    }
-    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-        size_t j = i + 1, ed = 0;
-        if (j < n && (s[j] == '+' || s[j] == '-')) j++;
-        while (j < n && is_digit(s[j])) { j++; ed++; }
-        if (ed > 0) i = j;  /* else "3e" : the 'e' is trailing text */
-    }
-    if (i < n) {
-        snprintf(why, whylen, "trailing text after the number in '%s'",
-                 quote(s, n, q));
-        return 0;
-    }
-    memcpy(buf, s, n);
-    buf[n] = '\0';
-    v = strtod(buf, NULL);
-    if (!isfinite(v) || fabs(v) > RF_MODEL_MAX_ABS) {
-        snprintf(why, whylen, "magnitude must be <= %g (got '%s')",
-                 RF_MODEL_MAX_ABS, quote(s, n, q));
-        return 0;
-    }
-    if (v == 0) v = 0;  /* -0 is 0 */
-    *out = v;
-    return 1;
 }
 
 /* ---- lines --------------------------------------------------------------- */
@@ -251,7 +167,7 @@ static void trim(const char **s, size_t *n)
 static rf_status tokenize(const char *s, size_t n, const char *src,
                           unsigned line, line_tok *t, char *err, size_t errlen)
 {
-    char q[MODEL_QUOTE_MAX + 4];
+    char q[RF_QUOTE_MAX + 4];
     const char *eq;
     size_t i;
     memset(t, 0, sizeof *t);
@@ -285,7 +201,7 @@ static rf_status tokenize(const char *s, size_t n, const char *src,
     eq = memchr(s, '=', n);
     if (!eq) {
         rf_errorf(err, errlen, "%s:%u: expected 'key = value' (got '%s')", src,
-                  line, quote(s, n, q));
+                  line, rf_quote(s, n, q));
         return RF_EPARSE;
     }
     t->key = s;
@@ -300,7 +216,7 @@ static rf_status tokenize(const char *s, size_t n, const char *src,
     }
     if (t->vallen == 0) {
         rf_errorf(err, errlen, "%s:%u: key '%s': empty value", src, line,
-                  quote(t->key, t->keylen, q));
+                  rf_quote(t->key, t->keylen, q));
         return RF_EPARSE;
     }
     return RF_OK;
@@ -345,7 +261,7 @@ static int is_model_key(const line_tok *t)
 static void other_kind_note(rf_model_kind kind, const char *name, size_t n,
                             char *buf, size_t len)
 {
-    char q[MODEL_QUOTE_MAX + 4];
+    char q[RF_QUOTE_MAX + 4];
     int k, other;
     buf[0] = '\0';
     for (other = 0; other < KIND_COUNT; other++) {
@@ -355,7 +271,7 @@ static void other_kind_note(rf_model_kind kind, const char *name, size_t n,
         {
             unsigned mask = key_info[k].valid & ~(1u << kind);
             snprintf(buf, len, "; '%s' is a key of %s%s%s%s%s models",
-                     quote(name, n, q),
+                     rf_quote(name, n, q),
                      (mask & KQ) ? "quarter" : "",
                      (mask & KQ) && (mask & (KH | KF)) ? " and " : "",
                      (mask & KH) ? "half" : "",
@@ -369,19 +285,19 @@ static void other_kind_note(rf_model_kind kind, const char *name, size_t n,
 static void unknown_key_msg(rf_model_kind kind, const char *prefix,
                             const char *name, size_t n, char *err, size_t errlen)
 {
-    char q[MODEL_QUOTE_MAX + 4], note[128], hint[64];
+    char q[RF_QUOTE_MAX + 4], note[128], hint[64];
     const char *near = key_nearest_n(kind, name, n);
     other_kind_note(kind, name, n, note, sizeof note);
     hint[0] = '\0';
     if (near) snprintf(hint, sizeof hint, " (did you mean '%s'?)", near);
     rf_errorf(err, errlen, "%s key '%s': unknown key for a %s model%s%s", prefix,
-              quote(name, n, q), kind_names[kind], hint, note);
+              rf_quote(name, n, q), kind_names[kind], hint, note);
 }
 
 static rf_status find_kind(const char *text, size_t len, const char *src,
                            rf_model_kind *kind, char *err, size_t errlen)
 {
-    char q[MODEL_QUOTE_MAX + 4];
+    char q[RF_QUOTE_MAX + 4];
     line_iter it;
     line_tok t;
     const char *s;
@@ -411,7 +327,7 @@ static rf_status find_kind(const char *text, size_t len, const char *src,
                 if (near) snprintf(hint, sizeof hint, "did you mean '%s'?", near);
                 else snprintf(hint, sizeof hint, "expected quarter, half or full");
                 rf_errorf(err, errlen, "%s:%u: key 'model': unknown model '%s' (%s)",
-                          src, it.line, quote(t.val, t.vallen, q), hint);
+                          src, it.line, rf_quote(t.val, t.vallen, q), hint);
                 return RF_EPARSE;
             }
             *kind = (rf_model_kind)found;
@@ -466,7 +382,7 @@ rf_status rf_model_parse(const char *text, size_t len, const char *source,
             return RF_EPARSE;
         }
         first[k] = it.line;
-        if (!parse_number(t.val, t.vallen, &v, why, sizeof why)
+        if (!rf_parse_decimal(t.val, t.vallen, RF_MODEL_MAX_ABS, &v, why, sizeof why)
             || range_problem((rf_key)k, v, why, sizeof why)) {
             rf_errorf(err, errlen, "%s:%u: key '%s': %s", src, it.line,
                       key_info[k].name, why);
@@ -482,7 +398,6 @@ rf_status rf_model_parse(const char *text, size_t len, const char *source,
 
 rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen)
 {
-    FILE *f;
     char *buf;
     size_t got = 0;
     rf_status st;
@@ -492,39 +407,8 @@ rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen)
         rf_errorf(err, errlen, "invalid argument (NULL path or model)");
         return RF_EINVAL;
     }
-    errno = 0;
-    f = fopen(path, "rb");
-    if (!f) {
-        rf_errorf(err, errlen, "%s: cannot open: %s", path,
-                  strerror(errno ? errno : ENOENT));
-        return RF_EIO;
-    }
-    buf = malloc((size_t)MODEL_MAX_FILE + 1);
-    if (!buf) {
-        fclose(f);
-        rf_errorf(err, errlen, "%s: out of memory", path);
-        return RF_ENOMEM;
-    }
-    for (;;) {
-        size_t r = fread(buf + got, 1, (size_t)MODEL_MAX_FILE + 1 - got, f);
-        got += r;
-        if (r == 0 || got > (size_t)MODEL_MAX_FILE) break;
-    }
-    if (ferror(f)) {
-        int e = errno;
-        fclose(f);
-        free(buf);
-        rf_errorf(err, errlen, "%s: cannot read: %s", path,
-                  e ? strerror(e) : "read error");
-        return RF_EIO;
-    }
-    fclose(f);
-    if (got > (size_t)MODEL_MAX_FILE) {
-        free(buf);
-        rf_errorf(err, errlen, "%s: file too large (more than %ld bytes)", path,
-                  MODEL_MAX_FILE);
-        return RF_EIO;
-    }
+    st = rf_read_file(path, (size_t)MODEL_MAX_FILE, &buf, &got, err, errlen);
+    if (st != RF_OK) return st;
     st = rf_model_parse(buf, got, path, m, err, errlen);
     free(buf);
     return st;
@@ -533,7 +417,7 @@ rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen)
 rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
                        size_t errlen)
 {
-    char q[MODEL_QUOTE_MAX + 4], why[160];
+    char q[RF_QUOTE_MAX + 4], why[160];
     const char *s, *eq, *key, *val;
     size_t n, keylen, vallen;
     double v;
@@ -549,7 +433,7 @@ rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
     trim(&s, &n);
     eq = memchr(s, '=', n);
     if (!eq) {
-        rf_errorf(err, errlen, "-s '%s': expected key=value", quote(s, n, q));
+        rf_errorf(err, errlen, "-s '%s': expected key=value", rf_quote(s, n, q));
         return RF_EPARSE;
     }
     key = s;
@@ -559,7 +443,7 @@ rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
     trim(&key, &keylen);
     trim(&val, &vallen);
     if (keylen == 0) {
-        rf_errorf(err, errlen, "-s '%s': empty key before '='", quote(s, n, q));
+        rf_errorf(err, errlen, "-s '%s': empty key before '='", rf_quote(s, n, q));
         return RF_EPARSE;
     }
     if (keylen == 5 && memcmp(key, "model", 5) == 0) {
@@ -573,14 +457,14 @@ rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
         other_kind_note(m->kind, key, keylen, note, sizeof note);
         if (near)
             rf_errorf(err, errlen, "-s %s: unknown key for a %s model "
-                      "(did you mean '%s'?)%s", quote(key, keylen, q),
+                      "(did you mean '%s'?)%s", rf_quote(key, keylen, q),
                       kind_names[m->kind], near, note);
         else
             rf_errorf(err, errlen, "-s %s: unknown key for a %s model%s",
-                      quote(key, keylen, q), kind_names[m->kind], note);
+                      rf_quote(key, keylen, q), kind_names[m->kind], note);
         return RF_EPARSE;
     }
-    if (!parse_number(val, vallen, &v, why, sizeof why)) {
+    if (!rf_parse_decimal(val, vallen, RF_MODEL_MAX_ABS, &v, why, sizeof why)) {
         rf_errorf(err, errlen, "-s %s: %s", key_info[k].name, why);
         return RF_EPARSE;
     }

@@ -2,12 +2,8 @@
 #include <math.h>
 #include <string.h>
 #include "ridefrf/weighting.h"
+#include "internal.h"
 
-/* glibc defines CMPLX only for compilers with __builtin_complex (not every
- * clang); this fallback is exact for the finite or NaN parts used here. */
-#ifndef CMPLX
-#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
-#endif
 
 /* ISO 2631-1:1997 Table A.2; INFINITY marks an absent filter. */
 static const rf_weighting_params params[RF_WEIGHT_COUNT] = {
