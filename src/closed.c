@@ -3,22 +3,27 @@
 #include "ridefrf/closed.h"
 #include "internal.h"
 
-rf_closed rf_closed_quarter(const rf_model *m, double f_hz)
+rf_closed rf_closed_quarter_impedance(double ms, double mu, double complex susp,
+                                      double complex tire, double f_hz)
 {
-    const double *v = m->v;
-    double om = RF_TWO_PI * f_hz;
-    double complex s = CMPLX(0.0, om);
-    double complex body = v[RF_K_MS] * s * s + v[RF_K_CS] * s + v[RF_K_KS];
-    double complex susp = v[RF_K_CS] * s + v[RF_K_KS];
-    double complex tire = v[RF_K_CT] * s + v[RF_K_KT];
-    double complex d = body * (v[RF_K_MU] * s * s + susp + tire) - susp * susp;
+    double complex s = CMPLX(0.0, RF_TWO_PI * f_hz);
+    double complex body = ms * s * s + susp;
+    double complex d = body * (mu * s * s + susp + tire) - susp * susp;
     rf_closed r;
     r.ts = susp * tire / d;
     r.tu = body * tire / d;
     r.ts_acc = s * s * r.ts;
     r.tu_acc = s * s * r.tu;
     /* 1 − Tu and Ts − Tu in forms free of cancellation at low frequency */
-    r.travel = -tire * v[RF_K_MS] * s * s / d;
-    r.tire_force = tire * s * s * (v[RF_K_MU] * body + v[RF_K_MS] * susp) / d;
+    r.travel = -tire * ms * s * s / d;
+    r.tire_force = tire * s * s * (mu * body + ms * susp) / d;
     return r;
+}
+
+rf_closed rf_closed_quarter(const rf_model *m, double f_hz)
+{
+    const double *v = m->v;
+    double complex s = CMPLX(0.0, RF_TWO_PI * f_hz);
+    return rf_closed_quarter_impedance(v[RF_K_MS], v[RF_K_MU], v[RF_K_CS] * s + v[RF_K_KS],
+                                       v[RF_K_CT] * s + v[RF_K_KT], f_hz);
 }

@@ -7,7 +7,8 @@
 #include <stddef.h>
 #include "ridefrf/status.h"
 
-#define RF_TWO_PI 6.28318530717958647692   /* 2π, not in C11 <math.h> */
+#define RF_PI 3.14159265358979323846      /* π, not in C11 <math.h> */
+#define RF_TWO_PI 6.28318530717958647692   /* 2π */
 
 /* glibc with clang lacks CMPLX (C11 7.3.9.3). */
 #ifndef CMPLX

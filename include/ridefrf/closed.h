@@ -21,4 +21,10 @@ typedef struct {
 /* Evaluate at f_hz. Returns infinities (never garbage) where D = 0. */
 rf_closed rf_closed_quarter(const rf_model *m, double f_hz);
 
+/* The same with general suspension and tire impedances (force per unit
+ * deflection, N/m) at s = j2πf: zsusp replaces cs s + ks (e.g. a damper on an
+ * elastic top mount, ks + cs s kb/(kb + cs s)) and ztire replaces ct s + kt. */
+rf_closed rf_closed_quarter_impedance(double ms, double mu, double complex zsusp,
+                                      double complex ztire, double f_hz);
+
 #endif

@@ -57,9 +57,11 @@
 #define RF_COMFORT_BAND_ROUGH_G 0.06
 
 /* ISO 2631-1:1997 C.2.3 comfort reactions on the Wk-weighted RMS (m/s²).
- * Each label holds from its lower limit (inclusive) to the next limit
- * (exclusive): 0.315 exactly is "a little uncomfortable", 2.5 exactly is
- * "extremely uncomfortable". */
+ * The standard's ranges overlap (0.5-1, 0.8-1.6, 1.25-2.5, > 2); the
+ * contract makes them disjoint at 0.315, 0.63, 1.0, 1.6 and 2.5. Each label
+ * holds from its lower limit (inclusive) to the next limit (exclusive):
+ * 0.315 exactly is "a little uncomfortable", 2.5 exactly is "extremely
+ * uncomfortable". */
 #define RF_COMFORT_ISO_LITTLE 0.315
 #define RF_COMFORT_ISO_FAIRLY 0.63
 #define RF_COMFORT_ISO_UNCOMF 1.0

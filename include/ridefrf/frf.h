@@ -30,7 +30,85 @@ rf_status rf_frf_dofs(rf_frf *w, double f_hz, double complex *x);
 rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
                       size_t nout, double f_hz, double complex *h);
 
-/* Reciprocal condition estimate of the last factorisation (0 = singular). */
+/* Reciprocal condition estimate of the last factorisation (0 = singular)
+ * by rf_frf_dofs or rf_frf_eval; the batch functions leave it unspecified. */
 double rf_frf_rcond(const rf_frf *w);
+
+/* ---- batch evaluation over many frequencies ------------------------------
+ *
+ * The same responses as rf_frf_dofs and rf_frf_eval, for nf frequencies at
+ * once, agreeing with them to about 1e-13 relative on well-conditioned
+ * systems (tests/test_frf_fast.c checks 1e-12 on random vehicles).
+ *
+ * Method. The structure is read from the sparsity of M, C and K (no model
+ * kind is assumed): the DOFs are split into "wheel" blocks of one or two
+ * DOFs that couple to each other only inside the block (a 2-by-2 block is an
+ * axle joined by an anti-roll bar) and a small "body" block of at most
+ * RF_FRF_MAX_BODY DOFs. With the wheel blocks ordered first, LU of
+ * A(ω) = K − ω²M + jωC eliminates each wheel block in a few operations and
+ * leaves the Schur complement on the body block
+ *     S = A_BB − A_BW A_WW⁻¹ A_WB,
+ * which is factored densely (Doolittle form, sparse in the wheel rows).
+ * Frequencies are processed in blocks of RF_FRF_LANES, structure of arrays
+ * (separate re/im arrays), so the compiler vectorises across frequencies;
+ * on x86-64 with GCC or Clang the kernel is also compiled for AVX2 and
+ * AVX-512 and chosen at run time (target_clones).
+ *
+ * The elimination order is fixed, so every frequency is checked instead of
+ * pivoted: at each step the pivot must pass the threshold test of threshold
+ * partial pivoting (Duff, Erisman & Reid, Direct Methods for Sparse Matrices,
+ * 2nd ed., 7.8) applied to scaled partial pivoting,
+ *     |u_kk| / s_k >= RF_FRF_PIVOT_THRESHOLD · |a_ik| / s_i  for every i > k
+ * (s_i the largest |re| + |im| of the original row i), the pivot ratio
+ * min|u_kk| / max|u_kk| must be at least RF_FRF_PIVOT_RATIO_MIN, and every
+ * result must be finite. A frequency that fails any of these (near an
+ * undamped resonance, overflow, a non-finite entry) is recomputed by the
+ * dense path (rf_frf_dofs / rf_frf_eval), whose values and status it then
+ * has exactly. When the system has no such structure every frequency goes
+ * through the dense path. Nothing is allocated; the block buffers live in
+ * the workspace, so a workspace must not be used by two threads at once.
+ * The result for a frequency does not depend on the other frequencies in
+ * the batch or on where it sits in it. */
+#define RF_FRF_MAX_BODY 3
+#define RF_FRF_LANES 32
+/* Threshold of the threshold test above: a pivot may be up to ten times
+ * smaller (after row scaling) than the one scaled partial pivoting would
+ * pick, the customary choice of sparse direct solvers (UMFPACK's default). */
+#define RF_FRF_PIVOT_THRESHOLD 0.1
+/* Frequencies whose pivot ratio falls below this go to the dense path, so
+ * that the dense path's own estimate (RF_EILLCOND below 1e-12) decides the
+ * status there; the four decades of margin absorb the difference between
+ * the two pivot sequences. */
+#define RF_FRF_PIVOT_RATIO_MIN 1e-8
+
+/* DOF responses to every wheel input at nf frequencies f_hz[0..nf):
+ * x[(i·n + d)·nw + q] is DOF d's response to wheel q at f_hz[i] (nf blocks
+ * laid out as rf_frf_dofs's x). st (may be NULL) receives each frequency's
+ * status as rf_frf_dofs would return it: RF_OK, RF_EILLCOND or RF_ESINGULAR
+ * (that frequency's block of x filled with NaN); the fast path reports RF_OK
+ * for the frequencies it computes. Returns RF_EINVAL (nothing computed) for
+ * NULL pointers with nf > 0 or a non-finite frequency, else the worst
+ * per-frequency status (RF_ESINGULAR, then RF_EILLCOND, then RF_OK). */
+rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex *x,
+                       rf_status *st);
+
+/* Responses of nout outputs to one input at nf frequencies, as rf_frf_eval:
+ * h[i·nout + j] is output j at f_hz[i]. Only the DOFs the outputs read are
+ * solved for. Statuses and return value as rf_frf_batch; RF_EINVAL also for
+ * a force input naming no DOF of the system. The solve program is built per
+ * call, so call it with a few hundred frequencies or more at a time. */
+rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
+                            size_t nout, const double *f_hz, size_t nf,
+                            double complex *h, rf_status *st);
+
+/* Order of the dense block the batch path factors per frequency after
+ * eliminating the wheel blocks (1 for the quarter car, 2 half, 3 full), or
+ * n when the system has no wheel-block structure and the batch functions
+ * use the dense path throughout. */
+size_t rf_frf_batch_order(const rf_frf *w);
+
+/* Frequencies the batch functions have recomputed by the dense path (their
+ * checks failed) since the workspace was allocated. */
+size_t rf_frf_batch_fallbacks(const rf_frf *w);
 
 #endif

@@ -74,7 +74,11 @@ void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv);
 void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv);
 
 int cli_frf(int argc, char **argv);
+int cli_diagnose(int argc, char **argv);
 int cli_modes(int argc, char **argv);
 int cli_transmissibility(int argc, char **argv);
+int cli_comfort(int argc, char **argv);
+int cli_sweep(int argc, char **argv);
+int cli_compare(int argc, char **argv);
 
 #endif

@@ -4,10 +4,11 @@
 #include "cli.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
+#include "ridefrf/sweep.h"
 #include "ridefrf/text.h"
 
 static const char *const frf_opts[] = {"--grid", "--outputs", "--input", "--speed",
-                                       "--format", "--help", NULL};
+                                       "--format", "--shard", "--help", NULL};
 
 static void frf_help(void)
 {
@@ -22,7 +23,10 @@ static void frf_help(void)
            "  --speed V               m/s; needed by 'road' on half and full cars\n"
            "                          (rear axle delayed by (a+b)/V)\n"
            "  --format table|csv      gnuplot table (default) or CSV\n"
-           "  -s key=value            override a model key (repeatable)\n\n"
+           "  -s key=value            override a model key (repeatable)\n"
+           "  --shard i/n             only rows of shard i (1..n) of the grid; shards\n"
+           "                          concatenated in order equal the whole table\n"
+           "                          (only shard 1 prints the header)\n\n"
            "Columns: f_hz, then X_mag X_phase_deg per output; magnitudes per metre\n"
            "of road (or per newton for force inputs), phase in degrees (-180, 180].\n"
            "Limits: an undamped model exactly at a resonance prints nan, with a\n"
@@ -72,14 +76,14 @@ int cli_frf(int argc, char **argv)
     cli_args a = {argc, 1, argv, "frf"};
     cli_common c = {0};
     const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
-               *speed_text = NULL, *v;
+               *speed_text = NULL, *shard_text = NULL, *v;
     double speed = 0;
     rf_model m;
     rf_system s;
     rf_grid g;
     rf_input in;
     rf_output outs[CLI_MAX_OUT];
-    size_t nout = 0, i, nsing = 0;
+    size_t nout = 0, i, nsing = 0, shard = 1, nshard = 1, begin, end;
     char err[256];
     int r;
 
@@ -89,6 +93,7 @@ int cli_frf(int argc, char **argv)
             (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
             (r = cli_opt(&a, "--input", 1, &input)) ||
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
+            (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -98,6 +103,8 @@ int cli_frf(int argc, char **argv)
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("frf", "%s", err);
     if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
         return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if (shard_text && rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK)
+        return cli_fail("frf", "%s", err);
     if ((r = cli_load("frf", &c, &m, &s)) != 0) return r;
     if ((r = cli_input("frf", &m, &s, input, speed_text ? speed : 0, &in)) != 0) return r;
     if (outputs) {
@@ -111,12 +118,13 @@ int cli_frf(int argc, char **argv)
     if (!w) return cli_fail("frf", "out of memory");
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
-    if (!c.csv) {
+    if (!c.csv && shard == 1) {
         printf("# ridefrf %s frf\n", RF_VERSION);
         cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
     }
-    cli_frf_columns(stdout, outs, nout, c.csv);
-    for (i = 0; i < g.n; i++) {
+    if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);
+    rf_sweep_shard(g.n, shard, nshard, &begin, &end);
+    for (i = begin; i < end; i++) {
         double f = rf_grid_at(&g, i);
         double complex h[CLI_MAX_OUT];
         rf_status st = rf_frf_eval(w, &in, outs, nout, f, h);

@@ -12,6 +12,10 @@ static const struct {
     {"frf", cli_frf, "frequency response of outputs to a road or force input"},
     {"modes", cli_modes, "natural frequencies and damping ratios"},
     {"transmissibility", cli_transmissibility, "closed-form quarter-car transmissibility"},
+    {"comfort", cli_comfort, "ride comfort and road holding on a sine or ISO 8608 road"},
+    {"sweep", cli_sweep, "frf tables or summaries over parameter values"},
+    {"compare", cli_compare, "two settings (soft/hard): crossovers, envelope, regions"},
+    {"diagnose", cli_diagnose, "why the model and the rig disagree, and which effect fixes it"},
 };
 #define NVERBS (sizeof verbs / sizeof verbs[0])
 

@@ -1,0 +1,87 @@
+/* ridefrf — sim-to-real diagnosis (contract §2.5): where the gap between a
+ * quarter-car model and rig measurements lies, which unmodelled effect
+ * explains it, and how far the gap shrinks once it is added.
+ *
+ * Method (doc/diagnose.md):
+ *  1. residuals 20·log10(model/measured) per row; the scatter of the data
+ *     estimated from the data themselves (second differences across
+ *     frequency, the harmonic noise floor, the mean of accelerations);
+ *  2. held-out rows: the middle road amplitude when there are three or more,
+ *     the largest of two, every third frequency when there is one;
+ *  3. each candidate effect fitted on the other rows (bounded search in log
+ *     parameters, robust Huber loss over fundamentals, phases, harmonics and
+ *     mean drift, each in units of its scatter), predicted exactly (linear
+ *     effects in the frequency domain, nonlinear ones by the virtual rig);
+ *  4. ranked by held-out loss plus a penalty per parameter and for adding an
+ *     effect at all; `none` wins when no effect beats the bare model by more
+ *     than the scatter allows. */
+#ifndef RIDEFRF_DIAGNOSE_H
+#define RIDEFRF_DIAGNOSE_H
+
+#include <stddef.h>
+#include "ridefrf/effects.h"
+#include "ridefrf/measured.h"
+
+typedef enum {
+    RF_BAND_BELOW_BODY = 0, RF_BAND_BODY, RF_BAND_BETWEEN, RF_BAND_WHEEL_HOP,
+    RF_BAND_ABOVE_WHEEL_HOP, RF_BAND_COUNT
+} rf_band;
+
+const char *rf_band_name(rf_band b);
+
+typedef struct {
+    rf_effect effect;
+    double params[RF_EFFECT_MAX_PARAMS];   /* fitted on all rows */
+    double sigma[RF_EFFECT_MAX_PARAMS];    /* 1-sigma uncertainty, same units */
+    double train_params[RF_EFFECT_MAX_PARAMS]; /* fitted without the held-out rows */
+    double loss_heldout;      /* robust loss on held-out rows (train fit) */
+    double score;             /* ranking score (lower is better) */
+    double gap_after_db;      /* RMS dB over all rows, all-rows fit */
+    double heldout_gap_after_db; /* RMS dB on held-out rows, train fit */
+    double band_gap_db[RF_BAND_COUNT];  /* all-rows fit, per band (NaN: no rows) */
+    int at_bound;             /* a parameter ended on its search bound */
+} rf_diag_candidate;
+
+typedef struct {
+    double gap_before_db, heldout_gap_before_db;
+    double band_gap_before_db[RF_BAND_COUNT];
+    size_t gap_output;            /* index of rf_system outputs */
+    double gap_f_lo_hz, gap_f_hi_hz;
+    rf_band gap_band;
+    double body_hz, wheel_hop_hz; /* modal fn of the bare model */
+    /* scatter of the data, estimated from the data */
+    double noise_amp_rel, noise_phase_deg, noise_floor_rel, noise_mean_rel;
+    /* amplitude dependence of the bare residual: RMS over matched (output,
+     * f) of the difference between the largest and smallest amplitude, dB,
+     * and its ratio to what the scatter alone would give */
+    double amp_dependence_db, amp_dependence_z;
+    double heldout_amp_m;         /* NaN when frequencies were held out */
+    size_t n_rows, n_heldout;
+    size_t ncand;
+    rf_diag_candidate cand[RF_EFFECT_COUNT];  /* ranked, best first */
+    int unsure;                   /* best beats the runner-up within scatter */
+} rf_diagnosis;
+
+typedef struct {
+    const rf_effect *candidates;  /* NULL: every effect */
+    size_t ncandidates;
+    rf_rig_options rig;
+    /* called after each candidate (may be NULL), e.g. for progress */
+    void (*progress)(void *ctx, size_t done, size_t total, const char *effect);
+    void *ctx;
+} rf_diag_options;
+
+rf_diag_options rf_diag_options_default(void);
+
+/* Diagnose quarter-car model m against meas (parsed against m's system).
+ * RF_EINVAL for a non-quarter model, fewer than RF_DIAG_MIN_ROWS rows. */
+#define RF_DIAG_MIN_ROWS 6
+rf_status rf_diagnose(const rf_model *m, const rf_measured *meas,
+                      const rf_diag_options *opt, rf_diagnosis *out);
+
+/* Model amplitude and phase of every row with an effect (for tables). */
+rf_status rf_diagnose_predict(const rf_model *m, const rf_measured *meas,
+                              rf_effect e, const double *params,
+                              const rf_rig_options *rig, double *amp, double *phase_deg);
+
+#endif

@@ -1,0 +1,53 @@
+/* ridefrf — the unmodelled effects of contract §2.5: names, parameters,
+ * bounds, and the prediction of a measured test point with an effect added
+ * to a quarter-car model.
+ *
+ * Linear effects (tire damping, an elastic damper mount, a wrong parameter)
+ * are predicted exactly in the frequency domain; nonlinear ones (friction,
+ * asymmetric damper, lift-off, progressive tire) either by the virtual rig
+ * (exact, the reference) or by describing functions (fast, approximate;
+ * see rf_effect_predict_df for where they hold). */
+#ifndef RIDEFRF_EFFECTS_H
+#define RIDEFRF_EFFECTS_H
+
+#include <stddef.h>
+#include "ridefrf/model.h"
+#include "ridefrf/rig.h"
+
+typedef enum {
+    RF_EFFECT_NONE = 0,
+    RF_EFFECT_FRICTION_BODY, RF_EFFECT_FRICTION_SUSP, RF_EFFECT_DAMPER_ASYM,
+    RF_EFFECT_DAMPER_TOPMOUNT, RF_EFFECT_TIRE_LIFTOFF, RF_EFFECT_TIRE_STIFFENING,
+    RF_EFFECT_TIRE_DAMPING, RF_EFFECT_PARAM_MS, RF_EFFECT_PARAM_MU,
+    RF_EFFECT_PARAM_KS, RF_EFFECT_PARAM_CS, RF_EFFECT_PARAM_KT,
+    RF_EFFECT_COUNT
+} rf_effect;
+
+#define RF_EFFECT_MAX_PARAMS 2
+
+const char *rf_effect_name(rf_effect e);
+/* The effect called name, or -1. */
+int rf_effect_find(const char *name);
+size_t rf_effect_nparams(rf_effect e);
+const char *rf_effect_param_name(rf_effect e, size_t i);
+/* 1 when the effect keeps the model linear (amplitude-independent). */
+int rf_effect_is_linear(rf_effect e);
+
+/* Search range of each parameter for a quarter-car model m, [lo, hi] > 0,
+ * scaled from the vehicle (documented in effects.c) so that it carries over
+ * to other vehicles and magnitudes. */
+void rf_effect_bounds(rf_effect e, const rf_model *m, double lo[RF_EFFECT_MAX_PARAMS],
+                      double hi[RF_EFFECT_MAX_PARAMS]);
+
+/* Turn an effect with parameters p into a changed model and rig effects. */
+void rf_effect_apply(rf_effect e, const double *p, const rf_model *base, rf_model *m,
+                     rf_rig_effects *fx);
+
+/* Steady-state harmonics of every quarter-car output at road amplitude
+ * road_amp_m and f_hz with the effect added: exact frequency-domain
+ * solution for linear effects, the virtual rig (opt) for the others. */
+rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
+                            const rf_rig_options *opt, double f_hz, double road_amp_m,
+                            rf_rig_harmonics out[RF_RIG_NOUT]);
+
+#endif

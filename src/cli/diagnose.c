@@ -1,0 +1,347 @@
+/* ridefrf diagnose — locate and explain the model/rig gap (contract §2.5). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "cli.h"
+#include "ridefrf/diagnose.h"
+#include "ridefrf/json.h"
+#include "ridefrf/text.h"
+
+static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--help", NULL};
+
+static void diag_help(void)
+{
+    printf("usage: ridefrf diagnose MODEL MEASURED [--json] [--table FILE]\n"
+           "                        [--candidates e1,e2,...] [-s key=value]\n\n"
+           "Where the gap between a quarter-car MODEL and rig measurements lies, which\n"
+           "unmodelled effect explains it, and how far it shrinks once added.\n\n"
+           "MEASURED: whitespace table, '#' comments; the last comment line before the\n"
+           "data names the columns (default: f_hz road_amp_m output amp phase_deg);\n"
+           "optional columns mean, h2_amp, h3_amp. Several road amplitudes expected.\n\n"
+           "Method: the scatter is estimated from the data (second differences across\n"
+           "frequency, the harmonic noise floor); the middle road amplitude (or the\n"
+           "larger of two, or every third frequency of one) is held out of every fit;\n"
+           "each effect is fitted on the other rows with a robust loss over the\n"
+           "fundamentals, phases, harmonics and mean drift - linear effects exactly in\n"
+           "the frequency domain, nonlinear ones with the virtual rig - and ranked by\n"
+           "its held-out loss plus a penalty per parameter and for adding an effect.\n"
+           "'none' wins when nothing beats the bare model beyond the scatter.\n\n"
+           "  --json            one JSON object (contract keys and more)\n"
+           "  --table FILE      measured, bare and fitted amplitudes and phases per row,\n"
+           "                    one gnuplot index per (output, amplitude): see\n"
+           "                    scripts/diagnose.gp\n"
+           "  --candidates L    only these effects (default: all):");
+    for (int e = 0; e < RF_EFFECT_COUNT; e++) printf("%s%s", e % 5 ? " " : "\n                      ", rf_effect_name((rf_effect)e));
+    printf("\n");
+}
+
+static void progress(void *ctx, size_t done, size_t total, const char *effect)
+{
+    (void)ctx;
+    fprintf(stderr, "\rridefrf diagnose: %zu/%zu %-20s", done, total, effect);
+    if (done == total) fputs("\r\033[K", stderr);
+}
+
+static int parse_candidates(const char *list, rf_effect *out, size_t *n)
+{
+    const char *p = list;
+    *n = 0;
+    while (*p) {
+        size_t len = strcspn(p, ",");
+        char name[40];
+        int e;
+        if (len == 0 || len >= sizeof name)
+            return cli_fail("diagnose", "--candidates '%s': empty or overlong name", list);
+        memcpy(name, p, len);
+        name[len] = '\0';
+        e = rf_effect_find(name);
+        if (e < 0) {
+            const char *names[RF_EFFECT_COUNT], *near;
+            for (int i = 0; i < RF_EFFECT_COUNT; i++) names[i] = rf_effect_name((rf_effect)i);
+            near = rf_text_nearest(name, len, names, RF_EFFECT_COUNT);
+            return cli_fail("diagnose", "--candidates: unknown effect '%s'%s%s%s", name,
+                            near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
+        }
+        for (size_t i = 0; i < *n; i++)
+            if (out[i] == (rf_effect)e)
+                return cli_fail("diagnose", "--candidates: '%s' given twice", name);
+        out[(*n)++] = (rf_effect)e;
+        p += len;
+        if (*p == ',' && !*++p) return cli_fail("diagnose", "--candidates: trailing comma");
+    }
+    if (*n == 0) return cli_fail("diagnose", "--candidates: empty list");
+    return 0;
+}
+
+static void json_params(rf_json *j, const rf_diag_candidate *c, int with_sigma)
+{
+    size_t i, np = rf_effect_nparams(c->effect);
+    rf_json_begin_object(j);
+    for (i = 0; i < np; i++) {
+        rf_json_key(j, rf_effect_param_name(c->effect, i));
+        rf_json_number(j, c->params[i]);
+    }
+    rf_json_end_object(j);
+    if (!with_sigma) return;
+    rf_json_key(j, "params_sigma");
+    rf_json_begin_object(j);
+    for (i = 0; i < np; i++) {
+        rf_json_key(j, rf_effect_param_name(c->effect, i));
+        rf_json_number(j, c->sigma[i]);
+    }
+    rf_json_end_object(j);
+}
+
+static void json_bands(rf_json *j, const double *db)
+{
+    rf_json_begin_object(j);
+    for (int b = 0; b < RF_BAND_COUNT; b++) {
+        rf_json_key(j, rf_band_name((rf_band)b));
+        rf_json_number(j, db[b]);
+    }
+    rf_json_end_object(j);
+}
+
+static int write_json(const rf_diagnosis *d, const rf_system *s)
+{
+    rf_json j;
+    rf_output o;
+    const rf_diag_candidate *best = &d->cand[0];
+    size_t i;
+    rf_system_output(s, d->gap_output, &o);
+    rf_json_init(&j, stdout);
+    rf_json_begin_object(&j);
+    rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gap_before_db);
+    rf_json_key(&j, "gap_after_db"); rf_json_number(&j, best->gap_after_db);
+    rf_json_key(&j, "heldout_gap_before_db"); rf_json_number(&j, d->heldout_gap_before_db);
+    rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, best->heldout_gap_after_db);
+    rf_json_key(&j, "gap");
+    rf_json_begin_object(&j);
+    rf_json_key(&j, "output"); rf_json_string(&j, o.name);
+    rf_json_key(&j, "f_lo_hz"); rf_json_number(&j, d->gap_f_lo_hz);
+    rf_json_key(&j, "f_hi_hz"); rf_json_number(&j, d->gap_f_hi_hz);
+    rf_json_key(&j, "band"); rf_json_string(&j, rf_band_name(d->gap_band));
+    rf_json_end_object(&j);
+    rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
+    rf_json_key(&j, "params"); json_params(&j, best, 1);
+    rf_json_key(&j, "unsure"); rf_json_number(&j, d->unsure);
+    rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
+    rf_json_key(&j, "band_gap_after_db"); json_bands(&j, best->band_gap_db);
+    rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
+    rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
+    rf_json_key(&j, "amplitude_dependence_db"); rf_json_number(&j, d->amp_dependence_db);
+    rf_json_key(&j, "amplitude_dependence_z"); rf_json_number(&j, d->amp_dependence_z);
+    rf_json_key(&j, "scatter");
+    rf_json_begin_object(&j);
+    rf_json_key(&j, "amp_rel"); rf_json_number(&j, d->noise_amp_rel);
+    rf_json_key(&j, "phase_deg"); rf_json_number(&j, d->noise_phase_deg);
+    rf_json_key(&j, "harmonic_floor_rel"); rf_json_number(&j, d->noise_floor_rel);
+    rf_json_key(&j, "mean_rel"); rf_json_number(&j, d->noise_mean_rel);
+    rf_json_end_object(&j);
+    rf_json_key(&j, "rows"); rf_json_number(&j, (double)d->n_rows);
+    rf_json_key(&j, "heldout_rows"); rf_json_number(&j, (double)d->n_heldout);
+    rf_json_key(&j, "heldout_road_amp_m"); rf_json_number(&j, d->heldout_amp_m);
+    rf_json_key(&j, "ranking");
+    rf_json_begin_array(&j);
+    for (i = 0; i < d->ncand; i++) {
+        const rf_diag_candidate *c = &d->cand[i];
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(c->effect));
+        rf_json_key(&j, "params"); json_params(&j, c, 0);
+        rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, c->heldout_gap_after_db);
+        rf_json_key(&j, "gap_after_db"); rf_json_number(&j, c->gap_after_db);
+        rf_json_key(&j, "score"); rf_json_number(&j, c->score);
+        rf_json_key(&j, "at_bound"); rf_json_number(&j, c->at_bound);
+        rf_json_end_object(&j);
+    }
+    rf_json_end_array(&j);
+    rf_json_end_object(&j);
+    return rf_json_finish(&j) == RF_OK ? 0 : cli_fail("diagnose", "write error on stdout");
+}
+
+static void print_params(const rf_diag_candidate *c, int with_sigma)
+{
+    size_t i, np = rf_effect_nparams(c->effect);
+    for (i = 0; i < np; i++) {
+        printf(" %s = %.6g", rf_effect_param_name(c->effect, i), c->params[i]);
+        if (with_sigma) printf(" +/- %.2g", c->sigma[i]);
+    }
+}
+
+static void write_text(const rf_diagnosis *d, const rf_system *s, const char *model,
+                       const char *meas)
+{
+    const rf_diag_candidate *best = &d->cand[0], *second = d->ncand > 1 ? &d->cand[1] : NULL;
+    rf_output o;
+    int b;
+    rf_system_output(s, d->gap_output, &o);
+    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RF_VERSION, model, meas);
+    printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
+    if (isfinite(d->heldout_amp_m)) printf(" (road amplitude %.6g m)\n", d->heldout_amp_m);
+    else printf(" (every third frequency)\n");
+    printf("scatter (estimated from the data): amplitude %.3g %%, phase %.3g deg, "
+           "harmonic floor %.3g %% of the fundamental\n",
+           100 * d->noise_amp_rel, d->noise_phase_deg, 100 * d->noise_floor_rel);
+    printf("modes: body %.4g Hz, wheel hop %.4g Hz\n", d->body_hz, d->wheel_hop_hz);
+    printf("gap before: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
+           d->gap_before_db, d->heldout_gap_before_db);
+    printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n", o.name, rf_band_name(d->gap_band),
+           d->gap_f_lo_hz, d->gap_f_hi_hz);
+    printf("amplitude dependence: %.3g dB between the smallest and largest road amplitude "
+           "(%.3g times the scatter): %s\n", d->amp_dependence_db, d->amp_dependence_z,
+           d->amp_dependence_z > 3 ? "the cause is nonlinear" : "consistent with a linear cause");
+    printf("\neffect: %s", rf_effect_name(best->effect));
+    print_params(best, 1);
+    printf("%s\n", d->unsure ? "   (UNSURE: the runner-up is within the scatter)" : "");
+    if (best->at_bound) printf("  note: a parameter ended on its search bound\n");
+    printf("gap after: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
+           best->gap_after_db, best->heldout_gap_after_db);
+    printf("per band (dB RMS, before -> after):");
+    for (b = 0; b < RF_BAND_COUNT; b++)
+        if (isfinite(d->band_gap_before_db[b]))
+            printf(" %s %.3g -> %.3g", rf_band_name((rf_band)b), d->band_gap_before_db[b],
+                   best->band_gap_db[b]);
+    printf("\n");
+    if (second) {
+        printf("runner-up: %s", rf_effect_name(second->effect));
+        print_params(second, 0);
+        printf(", held-out gap %.4g dB; it lost by %.3g in score (held-out loss in scatter "
+               "units plus 2 per parameter)\n", second->heldout_gap_after_db,
+               second->score - best->score);
+    }
+    printf("\n# rank effect score heldout_gap_after_db gap_after_db params\n");
+    for (size_t i = 0; i < d->ncand; i++) {
+        const rf_diag_candidate *c = &d->cand[i];
+        printf("%zu %s %.6g %.6g %.6g", i + 1, rf_effect_name(c->effect), c->score,
+               c->heldout_gap_after_db, c->gap_after_db);
+        print_params(c, 0);
+        printf("\n");
+    }
+}
+
+/* One gnuplot index per (output, amplitude) series. */
+static int write_table(const char *path, const rf_model *m, const rf_system *s,
+                       const rf_measured *meas, const rf_diagnosis *d, const rf_rig_options *rig)
+{
+    double *amp0 = malloc(2 * meas->n * sizeof *amp0), *ph0 = amp0 ? amp0 + meas->n : NULL;
+    double *amp1 = malloc(2 * meas->n * sizeof *amp1), *ph1 = amp1 ? amp1 + meas->n : NULL;
+    FILE *f = NULL;
+    size_t o, i;
+    int rc = 0;
+    if (!amp0 || !amp1) { rc = cli_fail("diagnose", "out of memory"); goto out; }
+    if (rf_diagnose_predict(m, meas, RF_EFFECT_NONE, NULL, rig, amp0, ph0) != RF_OK ||
+        rf_diagnose_predict(m, meas, d->cand[0].effect, d->cand[0].params, rig, amp1, ph1) != RF_OK) {
+        rc = cli_fail("diagnose", "prediction failed for the table");
+        goto out;
+    }
+    f = fopen(path, "w");
+    if (!f) { rc = cli_fail("diagnose", "--table %s: cannot write", path); goto out; }
+    fprintf(f, "# ridefrf %s diagnose table: effect %s\n# blocks: one per (output, road "
+            "amplitude), gnuplot index in the order below\n", RF_VERSION,
+            rf_effect_name(d->cand[0].effect));
+    int block = 0;
+    for (o = 0; o < rf_system_output_count(s); o++) {
+        double done_amp[64];
+        size_t ndone = 0;
+        rf_output out;
+        rf_system_output(s, o, &out);
+        for (i = 0; i < meas->n; i++) {
+            const rf_meas_row *r = &meas->rows[i];
+            size_t k, j;
+            if (r->output != o) continue;
+            for (k = 0; k < ndone && done_amp[k] != r->road_amp_m; k++) {}
+            if (k < ndone || ndone == 64) continue;
+            done_amp[ndone++] = r->road_amp_m;
+            if (block++) fputs("\n\n", f);
+            fprintf(f, "# index %d: output %s, road_amp_m %.12g\n# f_hz measured_amp "
+                    "measured_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg\n",
+                    block - 1, out.name, r->road_amp_m);
+            for (j = i; j < meas->n; j++) {   /* rows of the series, in file order */
+                const rf_meas_row *q = &meas->rows[j];
+                if (q->output != o || q->road_amp_m != r->road_amp_m) continue;
+                cli_put_num(f, q->f_hz, 0, 1);
+                cli_put_num(f, q->amp, 0, 0);
+                cli_put_num(f, q->phase_deg, 0, 0);
+                cli_put_num(f, amp0[j], 0, 0);
+                cli_put_num(f, ph0[j], 0, 0);
+                cli_put_num(f, amp1[j], 0, 0);
+                cli_put_num(f, ph1[j], 0, 0);
+                fputc('\n', f);
+            }
+        }
+    }
+    if (fclose(f) != 0) rc = cli_fail("diagnose", "--table %s: write error", path);
+out:
+    free(amp0);
+    free(amp1);
+    return rc;
+}
+
+int cli_diagnose(int argc, char **argv)
+{
+    cli_args a = {argc, 1, argv, "diagnose"};
+    cli_common c = {0};
+    const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v;
+    rf_effect cands[RF_EFFECT_COUNT];
+    size_t ncand = 0;
+    int json = 0, r;
+    rf_model m;
+    rf_system s;
+    rf_measured meas;
+    rf_diagnosis d;
+    rf_diag_options opt = rf_diag_options_default();
+    char err[512];
+    rf_status st;
+
+    while (a.i < argc) {
+        if (cli_opt(&a, "--help", 0, &v) > 0) { diag_help(); return 0; }
+        if (cli_opt(&a, "--json", 0, &v) > 0) { json = 1; continue; }
+        if ((r = cli_opt(&a, "--table", 1, &table)) || (r = cli_opt(&a, "--candidates", 1, &cand_list))) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        if (c.model_path && !meas_path && argv[a.i][0] != '-') {
+            meas_path = argv[a.i++];
+            continue;
+        }
+        if ((r = cli_common_arg(&a, &c)) != 0) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        return cli_unknown(&a, diag_opts);
+    }
+    if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
+    if ((r = cli_load("diagnose", &c, &m, &s)) != 0) return r;
+    if (m.kind != RF_QUARTER)
+        return cli_fail("diagnose", "%s: diagnosis works on quarter-car models for now (this "
+                        "is a %s car)", c.model_path, rf_model_kind_name(m.kind));
+    if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
+    if (rf_measured_load(meas_path, &s, &meas, err, sizeof err) != RF_OK) {
+        fprintf(stderr, "ridefrf diagnose: %s\n", err);
+        return CLI_EXIT_USAGE;
+    }
+    if (meas.n < RF_DIAG_MIN_ROWS) {
+        rf_measured_free(&meas);
+        return cli_fail("diagnose", "%s: %zu rows; the fit needs at least %d", meas_path,
+                        meas.n, RF_DIAG_MIN_ROWS);
+    }
+    if (ncand) {
+        opt.candidates = cands;
+        opt.ncandidates = ncand;
+    }
+    if (isatty(STDERR_FILENO)) opt.progress = progress;
+    st = rf_diagnose(&m, &meas, &opt, &d);
+    if (st != RF_OK) {
+        rf_measured_free(&meas);
+        return cli_fail("diagnose", "%s: %s", meas_path, rf_strerror(st));
+    }
+    if (table && (r = write_table(table, &m, &s, &meas, &d, &opt.rig)) != 0) {
+        rf_measured_free(&meas);
+        return r;
+    }
+    rf_measured_free(&meas);
+    if (json) return write_json(&d, &s);
+    write_text(&d, &s, c.model_path, meas_path);
+    return fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
+}

@@ -1,0 +1,322 @@
+/* ridefrf sweep — frf tables (or one summary row) per parameter value. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include "cli.h"
+#include "ridefrf/comfort.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/grid.h"
+#include "ridefrf/modal.h"
+#include "ridefrf/road.h"
+#include "ridefrf/sweep.h"
+
+/* Show progress on a terminal when a shard evaluates at least this many
+ * frequencies (about a second of work); below it progress is noise. */
+#define SWEEP_PROGRESS_MIN_EVALS 2000000u
+
+static const char *const sweep_opts[] = {"--param", "--log", "--grid", "--outputs",
+                                         "--input", "--speed", "--format", "--summary",
+                                         "--shard", "--road", "--help", NULL};
+
+static void sweep_help(void)
+{
+    printf("usage: ridefrf sweep MODEL --param KEY=SPEC [--param KEY=SPEC] [options]\n\n"
+           "The frf table of MODEL once per parameter value (or grid point), one block\n"
+           "per value, blocks separated by two blank lines (gnuplot 'index').\n\n"
+           "  --param KEY=v1,v2,...        listed values\n"
+           "  --param KEY=start:stop:count count values, both ends included\n"
+           "                               (count 1 gives start)\n"
+           "      KEY is a model key or, for quarter models, a derived parameter:\n"
+           "        zeta             cs/(2 sqrt(ks ms)), sets cs\n"
+           "        mass_ratio       ms/mu, sets mu\n"
+           "        stiffness_ratio  kt/ks, sets kt\n"
+           "      Two --param options make a grid: the first is the outer loop.\n"
+           "      Model keys are applied before derived ones at each point.\n"
+           "  --log                   geometric spacing of start:stop:count ranges\n"
+           "  --grid, --outputs, --input, --speed, --format, -s   as for frf\n"
+           "  --summary               one row per value: per output the peak |H| over\n"
+           "                          the grid and its frequency, then the body and\n"
+           "                          wheel-hop modes (fn, zeta), and with --road and\n"
+           "                          --speed the comfort keys (as ridefrf comfort;\n"
+           "                          labels with '_' for ' ' in the table)\n"
+           "  --road ROAD             sine:amp=A,wavelength=L or iso8608:C (--summary)\n"
+           "  --shard i/n             compute only shard i (1..n) of the values; the\n"
+           "                          shards' outputs concatenated in order equal the\n"
+           "                          unsharded output byte for byte (only shard 1\n"
+           "                          prints the header)\n\n"
+           "Each block starts '# KEY = value' (and '(SETKEY = value)' for derived\n"
+           "parameters), then the column line. CSV: one header row, the parameter\n"
+           "values as leading columns, no blank lines.\n"
+           "Body mode: the lowest oscillatory mode with most of its kinetic energy in\n"
+           "the body DOFs; wheel hop: the lowest with most of it in the wheels.\n");
+}
+
+/* Parameter columns: each parameter, and after a derived one the key it set. */
+static void param_columns(FILE *out, const rf_sweep *sw, int csv)
+{
+    size_t j;
+    for (j = 0; j < sw->np; j++) {
+        fprintf(out, "%s%s", j == 0 ? "" : (csv ? "," : " "), sw->p[j].name);
+        if (sw->p[j].kind != RF_SWEEP_KEY)
+            fprintf(out, "%s%s", csv ? "," : " ", rf_model_key_name(sw->p[j].key));
+    }
+}
+
+static void param_values(FILE *out, const rf_sweep *sw, const double *v, const rf_model *m,
+                         int csv)
+{
+    size_t j;
+    for (j = 0; j < sw->np; j++) {
+        cli_put_num(out, v[j], csv, j == 0);
+        if (sw->p[j].kind != RF_SWEEP_KEY) cli_put_num(out, m->v[sw->p[j].key], csv, 0);
+    }
+}
+
+static void describe_sweep(FILE *out, const rf_sweep *sw)
+{
+    size_t j;
+    for (j = 0; j < sw->np; j++) {
+        const rf_sweep_param *p = &sw->p[j];
+        fprintf(out, "# %s: %s, %zu value%s", sw->np == 1 ? "sweep" : (j ? "inner" : "outer"),
+                p->name, p->count, p->count == 1 ? "" : "s");
+        if (p->range)
+            fprintf(out, " from %.12g to %.12g (%s)", p->start, p->stop,
+                    p->log ? "geometric" : "linear");
+        if (p->kind == RF_SWEEP_ZETA) fprintf(out, "; sets cs = 2 zeta sqrt(ks ms)");
+        if (p->kind == RF_SWEEP_MASS_RATIO) fprintf(out, "; sets mu = ms/mass_ratio");
+        if (p->kind == RF_SWEEP_STIFFNESS_RATIO)
+            fprintf(out, "; sets kt = stiffness_ratio ks");
+        fputc('\n', out);
+    }
+}
+
+/* A label as one whitespace-free token for the table (as ridefrf comfort). */
+static void put_label(const char *label, int csv)
+{
+    fputc(csv ? ',' : ' ', stdout);
+    for (; *label; label++) fputc(!csv && *label == ' ' ? '_' : *label, stdout);
+}
+
+/* The comfort keys of one point as columns; returns rf_comfort_eval's status
+ * (NaN columns when it could not run). */
+static rf_status put_comfort(const rf_system *s, const rf_road *road, double speed, int csv)
+{
+    rf_comfort_result res;
+    rf_comfort *w = rf_comfort_alloc(s);
+    rf_status st = RF_ENOMEM;
+    if (w) st = rf_comfort_eval(w, road, speed, 0, &res);
+    rf_comfort_free(w);
+    if (!w || st == RF_EINVAL) {
+        memset(&res, 0, sizeof res);
+        res.rms_acc = res.rms_acc_wk = res.rms_acc_g = res.rms_travel = NAN;
+        res.rms_tire_force_ratio = res.f_excitation_hz = NAN;
+        res.band = RF_COMFORT_BAND_UNDEFINED;
+        res.iso2631 = RF_COMFORT_REACTION_UNDEFINED;
+    }
+    cli_put_num(stdout, res.rms_acc, csv, 0);
+    cli_put_num(stdout, res.rms_acc_wk, csv, 0);
+    cli_put_num(stdout, res.rms_acc_g, csv, 0);
+    put_label(rf_comfort_band_name(res.band), csv);
+    put_label(rf_comfort_reaction_name(res.iso2631), csv);
+    cli_put_num(stdout, res.rms_travel, csv, 0);
+    cli_put_num(stdout, res.rms_tire_force_ratio, csv, 0);
+    if (road->kind == RF_ROAD_SINE) cli_put_num(stdout, res.f_excitation_hz, csv, 0);
+    return st;
+}
+
+int cli_sweep(int argc, char **argv)
+{
+    cli_args a = {argc, 1, argv, "sweep"};
+    cli_common c = {0};
+    const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
+               *speed_text = NULL, *shard_text = NULL, *road_text = NULL, *v, *specs[RF_SWEEP_MAX_PARAM];
+    char names[CLI_MAX_OUT][RF_NAME_MAX];
+    double speed = 0;
+    size_t nspec = 0, nout = 0, i, k, shard = 1, nshard = 1, begin, end, nsing = 0;
+    int log_spacing = 0, summary = 0, r, progress;
+    static rf_sweep sw;   /* 64 kB of listed values: not on the stack */
+    rf_model m, pm;
+    rf_system s, ps;
+    rf_grid g;
+    rf_input in;
+    rf_output outs[CLI_MAX_OUT];
+    char err[768];
+    time_t shown = 0;
+    rf_road road;
+    size_t ncomfort_warn = 0;
+
+    while (a.i < argc) {
+        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { sweep_help(); return 0; }
+        if ((r = cli_opt(&a, "--param", 1, &v)) != 0) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            if (nspec >= RF_SWEEP_MAX_PARAM)
+                return cli_fail("sweep", "at most %d --param options (a grid of two)",
+                                RF_SWEEP_MAX_PARAM);
+            specs[nspec++] = v;
+            continue;
+        }
+        if ((r = cli_opt(&a, "--log", 0, &v)) > 0) { log_spacing = 1; continue; }
+        if ((r = cli_opt(&a, "--summary", 0, &v)) > 0) { summary = 1; continue; }
+        if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
+            (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
+            (r = cli_opt(&a, "--input", 1, &input)) ||
+            (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
+            (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
+            (r = cli_opt(&a, "--road", 1, &road_text)) ||
+            (r = cli_common_arg(&a, &c))) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        return cli_unknown(&a, sweep_opts);
+    }
+    if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("sweep", "%s", err);
+    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
+        return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if (shard_text && rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK)
+        return cli_fail("sweep", "%s", err);
+    if (road_text) {
+        if (!summary) return cli_fail("sweep", "--road goes with --summary (comfort columns)");
+        if (!speed_text) return cli_fail("sweep", "--road needs --speed V (m/s)");
+        if (rf_road_parse(road_text, &road, err, sizeof err) != RF_OK)
+            return cli_fail("sweep", "%s", err);
+    }
+    if ((r = cli_load("sweep", &c, &m, &s)) != 0) return r;
+    if (nspec == 0)
+        return cli_fail("sweep", "no --param KEY=SPEC given (see ridefrf sweep --help)");
+    if (rf_sweep_init(&sw, m.kind, specs, nspec, log_spacing, err, sizeof err) != RF_OK)
+        return cli_fail("sweep", "%s", err);
+    if ((r = cli_input("sweep", &m, &s, input, speed_text ? speed : 0, &in)) != 0) return r;
+    if (outputs) {
+        if ((r = cli_parse_outputs("sweep", &s, outputs, outs, &nout, CLI_MAX_OUT)) != 0) return r;
+    } else {
+        for (nout = 0; nout < s.n; nout++) rf_system_output(&s, nout, &outs[nout]);
+    }
+    for (k = 0; k < nout; k++) memcpy(names[k], outs[k].name, RF_NAME_MAX);
+    /* every point valid before any output, in every shard alike */
+    for (i = 0; i < sw.npoints; i++)
+        if (rf_sweep_point(&sw, &m, c.model_path, i, &pm, NULL, err, sizeof err) != RF_OK)
+            return cli_fail("sweep", "%s", err);
+    rf_sweep_shard(sw.npoints, shard, nshard, &begin, &end);
+
+    static char buf[1 << 16];
+    setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    if (shard == 1) {
+        if (!c.csv) {
+            printf("# ridefrf %s sweep%s\n", RF_VERSION, summary ? " --summary" : "");
+            cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
+            describe_sweep(stdout, &sw);
+            if (summary)
+                printf("# per output X: X_peak = max |H| over the grid (units as X_mag), "
+                       "X_peak_f_hz its frequency; body_*/hop_*: body and wheel-hop modes "
+                       "(Hz, damping ratio)\n");
+            if (summary && road_text)
+                printf("# comfort keys as ridefrf comfort --road %s --speed %s (road input, "
+                       "RMS in SI units); band, iso2631: labels with '_' for ' '\n",
+                       road_text, speed_text);
+            else
+                printf("# %zu blocks, one per %s, separated by two blank lines "
+                       "(gnuplot index)\n", sw.npoints, sw.np == 1 ? "value" : "grid point");
+        }
+        if (summary) {
+            if (!c.csv) fputs("# ", stdout);
+            param_columns(stdout, &sw, c.csv);
+            for (k = 0; k < nout; k++)
+                printf(c.csv ? ",%s_peak,%s_peak_f_hz" : " %s_peak %s_peak_f_hz", names[k],
+                       names[k]);
+            fputs(c.csv ? ",body_fn_hz,body_zeta,hop_fn_hz,hop_zeta"
+                        : " body_fn_hz body_zeta hop_fn_hz hop_zeta", stdout);
+            if (road_text) {
+                static const char *const ck[] = {"rms_acc", "rms_acc_wk", "rms_acc_g", "band",
+                                                 "iso2631", "rms_travel",
+                                                 "rms_tire_force_ratio", "f_excitation_hz"};
+                size_t nck = road.kind == RF_ROAD_SINE ? 8 : 7;
+                for (k = 0; k < nck; k++) printf("%s%s", c.csv ? "," : " ", ck[k]);
+            }
+            fputc('\n', stdout);
+        } else if (c.csv) {
+            param_columns(stdout, &sw, 1);
+            fputc(',', stdout);
+            cli_frf_columns(stdout, outs, nout, 1);
+        }
+    }
+
+    progress = isatty(fileno(stderr)) &&
+               (double)(end - begin) * (double)g.n >= (double)SWEEP_PROGRESS_MIN_EVALS;
+    for (i = begin; i < end; i++) {
+        double pv[RF_SWEEP_MAX_PARAM], peak[CLI_MAX_OUT], peak_f[CLI_MAX_OUT];
+        rf_frf *w;
+        size_t j;
+        rf_sweep_point(&sw, &m, c.model_path, i, &pm, pv, err, sizeof err);
+        if (rf_system_assemble(&pm, &ps) != RF_OK ||
+            rf_system_input(&ps, input, speed_text ? speed : 0, &in) != RF_OK)
+            return cli_fail("sweep", "cannot assemble the model at point %zu", i + 1);
+        for (k = 0; k < nout; k++) {
+            rf_system_output_find(&ps, names[k], &outs[k]);
+            peak[k] = NAN;
+            peak_f[k] = NAN;
+        }
+        if (!(w = rf_frf_alloc(&ps))) return cli_fail("sweep", "out of memory");
+        if (!summary && !c.csv) {
+            if (i > 0) fputs("\n\n", stdout);
+            fputs("# ", stdout);
+            for (j = 0; j < sw.np; j++) {
+                printf("%s%s = %.12g", j ? "; " : "", sw.p[j].name, pv[j]);
+                if (sw.p[j].kind != RF_SWEEP_KEY)
+                    printf(" (%s = %.12g)", rf_model_key_name(sw.p[j].key), pm.v[sw.p[j].key]);
+            }
+            fputc('\n', stdout);
+            cli_frf_columns(stdout, outs, nout, 0);
+        }
+        for (j = 0; j < g.n; j++) {
+            double f = rf_grid_at(&g, j);
+            double complex h[CLI_MAX_OUT];
+            if (rf_frf_eval(w, &in, outs, nout, f, h) != RF_OK) nsing++;
+            if (summary) {
+                for (k = 0; k < nout; k++) {
+                    double mag = cabs(h[k]);
+                    if (mag > peak[k] || (isnan(peak[k]) && !isnan(mag))) {
+                        peak[k] = mag;
+                        peak_f[k] = f;
+                    }
+                }
+            } else {
+                if (c.csv) {
+                    param_values(stdout, &sw, pv, &pm, 1);
+                    fputc(',', stdout);
+                }
+                cli_frf_row(stdout, f, h, nout, c.csv);
+            }
+        }
+        rf_frf_free(w);
+        if (summary) {
+            rf_mode body, hop;
+            rf_sweep_modes(&ps, &body, &hop);
+            param_values(stdout, &sw, pv, &pm, c.csv);
+            for (k = 0; k < nout; k++) {
+                cli_put_num(stdout, peak[k], c.csv, 0);
+                cli_put_num(stdout, peak_f[k], c.csv, 0);
+            }
+            cli_put_num(stdout, body.fn_hz, c.csv, 0);
+            cli_put_num(stdout, body.zeta, c.csv, 0);
+            cli_put_num(stdout, hop.fn_hz, c.csv, 0);
+            cli_put_num(stdout, hop.zeta, c.csv, 0);
+            if (road_text && put_comfort(&ps, &road, speed, c.csv) != RF_OK) ncomfort_warn++;
+            fputc('\n', stdout);
+        }
+        if (progress && time(NULL) != shown) {
+            shown = time(NULL);
+            fprintf(stderr, "\rridefrf sweep: %zu/%zu points", i + 1 - begin, end - begin);
+        }
+    }
+    if (progress) fprintf(stderr, "\rridefrf sweep: %zu/%zu points\n", end - begin, end - begin);
+    if (fflush(stdout) != 0) return cli_fail("sweep", "write error on stdout");
+    if (ncomfort_warn)
+        fprintf(stderr, "ridefrf sweep: warning: the comfort integral of %zu points did not "
+                "converge or hit a singular solve (see ridefrf comfort)\n", ncomfort_warn);
+    if (nsing)
+        fprintf(stderr, "ridefrf sweep: warning: %zu frequencies hit a singular or "
+                "ill-conditioned system (undamped resonance?)\n", nsing);
+    return 0;
+}

@@ -1,0 +1,711 @@
+/* ridefrf — sim-to-real diagnosis (see diagnose.h and doc/diagnose.md). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/diagnose.h"
+#include "ridefrf/modal.h"
+#include "internal.h"
+
+/* Huber threshold, in units of the scatter: quadratic within, linear beyond,
+ * so a few outliers cannot drag a fit. */
+#define DIAG_HUBER 3.0
+/* Scatter of a harmonic amplitude in log units once above the noise floor:
+ * harmonics are small differences of large signals and less repeatable than
+ * fundamentals. */
+#define DIAG_SIGMA_HARM 0.5
+/* Lower bounds on the estimated scatter, so noise-free data stay finite. */
+#define DIAG_MIN_AMP_REL 1e-4
+#define DIAG_MIN_PHASE_DEG 0.01
+#define DIAG_MIN_FLOOR_REL 1e-6
+/* Ranking penalties, in units of the scaled loss: per parameter (AIC) and
+ * for claiming an effect at all (a 1-parameter effect must beat the bare
+ * model by more than 2 + DIAG_EFFECT_COST). */
+#define DIAG_PARAM_COST 2.0
+#define DIAG_EFFECT_COST 8.0
+/* Coarse log-spaced grid for each parameter, then golden-section (1-D) or
+ * Nelder–Mead (2-D) refinement to DIAG_TOL_LOG in ln(parameter). */
+#define DIAG_GRID_1D 13
+#define DIAG_GRID_2D 7
+#define DIAG_TOL_LOG 2e-3
+#define DIAG_NM_MAX_EVAL 80
+/* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
+ * s·sqrt(−ln 0.75). */
+#define DIAG_RAYLEIGH_Q25 0.536328
+#define DIAG_MAD_TO_SIGMA 1.482602
+
+static const char *const band_names[RF_BAND_COUNT] = {
+    "below_body", "body", "between", "wheel_hop", "above_wheel_hop"};
+
+const char *rf_band_name(rf_band b)
+{
+    return (unsigned)b < RF_BAND_COUNT ? band_names[b] : NULL;
+}
+
+rf_diag_options rf_diag_options_default(void)
+{
+    rf_diag_options o;
+    memset(&o, 0, sizeof o);
+    o.rig = rf_rig_options_default();
+    return o;
+}
+
+/* ---- working state ------------------------------------------------------ */
+
+typedef struct {
+    const rf_model *m;
+    const rf_measured *meas;
+    const rf_rig_options *rig;
+    size_t npt;
+    double *pt_f, *pt_a;          /* unique test points */
+    size_t *row_pt;               /* point of each row */
+    unsigned char *pt_held;       /* point is held out */
+    unsigned char *row_held;
+    rf_rig_harmonics *pred;       /* npt × RF_RIG_NOUT */
+    double sa, sp, floor, sm;     /* scatter: amp (ln), phase (deg), floor, mean */
+    size_t nterms_train, nterms_held;
+} diag;
+
+enum { SET_TRAIN, SET_HELD, SET_ALL };
+
+static int in_set(const diag *d, size_t i, int set)
+{
+    return set == SET_ALL || (set == SET_HELD) == (d->row_held[i] != 0);
+}
+
+static double huber(double r)
+{
+    double a = fabs(r);
+    return a <= DIAG_HUBER ? r * r : 2 * DIAG_HUBER * a - DIAG_HUBER * DIAG_HUBER;
+}
+
+static double wrap_deg(double x)
+{
+    x = fmod(x, 360.0);
+    if (x > 180) x -= 360;
+    if (x <= -180) x += 360;
+    return x;
+}
+
+/* Predict every point that rows of set need. */
+static rf_status predict(diag *d, rf_effect e, const double *p, int set)
+{
+    size_t k;
+    for (k = 0; k < d->npt; k++) {
+        if (set != SET_ALL && (set == SET_HELD) != (d->pt_held[k] != 0)) continue;
+        rf_status st = rf_effect_predict(e, p, d->m, d->rig, d->pt_f[k], d->pt_a[k],
+                                         &d->pred[k * RF_RIG_NOUT]);
+        if (st != RF_OK) return st;
+    }
+    return RF_OK;
+}
+
+/* Robust loss of the current predictions over the rows of set. */
+static double loss(const diag *d, int set)
+{
+    double L = 0;
+    size_t i;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        const rf_rig_harmonics *h = &d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output];
+        double fl = d->floor * r->amp;
+        if (!in_set(d, i, set)) continue;
+        L += huber(log(h->amp / r->amp) / d->sa);
+        if (isfinite(r->phase_deg)) L += huber(wrap_deg(h->phase_deg - r->phase_deg) / d->sp);
+        if (isfinite(r->mean)) L += huber((h->mean - r->mean) / (d->sm * r->amp));
+        if (isfinite(r->h2_amp))
+            L += huber(0.5 * log((h->h2_amp * h->h2_amp + fl * fl) /
+                                 (r->h2_amp * r->h2_amp + fl * fl)) / DIAG_SIGMA_HARM);
+        if (isfinite(r->h3_amp))
+            L += huber(0.5 * log((h->h3_amp * h->h3_amp + fl * fl) /
+                                 (r->h3_amp * r->h3_amp + fl * fl)) / DIAG_SIGMA_HARM);
+    }
+    return isfinite(L) ? L : HUGE_VAL;
+}
+
+static size_t count_terms(const diag *d, int set)
+{
+    size_t i, n = 0;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (!in_set(d, i, set)) continue;
+        n += 1u + (isfinite(r->phase_deg) ? 1u : 0u) + (isfinite(r->mean) ? 1u : 0u) +
+             (isfinite(r->h2_amp) ? 1u : 0u) + (isfinite(r->h3_amp) ? 1u : 0u);
+    }
+    return n;
+}
+
+/* RMS of 20 log10(model/measured) over rows of set, optionally one band. */
+static double gap_db(const diag *d, int set, const double *band_lo, int band)
+{
+    double s = 0;
+    size_t i, n = 0;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (!in_set(d, i, set)) continue;
+        if (band >= 0 && !(r->f_hz >= band_lo[band] && r->f_hz < band_lo[band + 1])) continue;
+        double x = 20 * log10(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].amp / r->amp);
+        s += x * x;
+        n++;
+    }
+    return n ? sqrt(s / (double)n) : NAN;
+}
+
+/* ---- scatter of the data ------------------------------------------------- */
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double quantile(double *v, size_t n, double q)
+{
+    if (n == 0) return NAN;
+    qsort(v, n, sizeof *v, cmp_double);
+    return v[(size_t)(q * (double)(n - 1) + 0.5)];
+}
+
+typedef struct {
+    size_t output, row;
+    double amp, f;
+} series_key;
+
+static int series_cmp(const void *pa, const void *pb)
+{
+    const series_key *a = pa, *b = pb;
+    if (a->output != b->output) return a->output < b->output ? -1 : 1;
+    if (a->amp != b->amp) return a->amp < b->amp ? -1 : 1;
+    return (a->f > b->f) - (a->f < b->f);
+}
+
+/* Rows in (output, road amplitude, frequency) order; caller frees. */
+static size_t *series_order(const rf_measured *m)
+{
+    series_key *k = malloc(m->n * sizeof *k);
+    size_t *order = malloc(m->n * sizeof *order), i;
+    if (!k || !order) {
+        free(k);
+        free(order);
+        return NULL;
+    }
+    for (i = 0; i < m->n; i++)
+        k[i] = (series_key){m->rows[i].output, i, m->rows[i].road_amp_m, m->rows[i].f_hz};
+    qsort(k, m->n, sizeof *k, series_cmp);
+    for (i = 0; i < m->n; i++) order[i] = k[i].row;
+    free(k);
+    return order;
+}
+
+static int same_series(const rf_meas_row *a, const rf_meas_row *b)
+{
+    return a->output == b->output && a->road_amp_m == b->road_amp_m;
+}
+
+/* Scatter from second differences across frequency of the bare residual:
+ * noise is independent from row to row, a model error is smooth, so
+ * r_i − (r_{i−1} + r_{i+1})/2 carries the noise (variance 1.5 σ²) and little
+ * of the error; the median makes it robust to resonances. */
+static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
+{
+    const rf_measured *m = d->meas;
+    size_t i, na = 0, np = 0, nh = 0, nm = 0;
+    double *da = work, *dp = work + m->n, *hv = work + 2 * m->n, *mv = work + 4 * m->n;
+    for (i = 1; i + 1 < m->n; i++) {
+        const rf_meas_row *a = &m->rows[order[i - 1]], *b = &m->rows[order[i]],
+                          *c = &m->rows[order[i + 1]];
+        if (!same_series(a, b) || !same_series(b, c)) continue;
+        double ra = log(d->pred[d->row_pt[order[i - 1]] * RF_RIG_NOUT + a->output].amp / a->amp);
+        double rb = log(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + b->output].amp / b->amp);
+        double rc = log(d->pred[d->row_pt[order[i + 1]] * RF_RIG_NOUT + c->output].amp / c->amp);
+        da[na++] = fabs(rb - 0.5 * (ra + rc));
+        if (isfinite(a->phase_deg) && isfinite(b->phase_deg) && isfinite(c->phase_deg)) {
+            double pa = wrap_deg(d->pred[d->row_pt[order[i - 1]] * RF_RIG_NOUT + a->output].phase_deg - a->phase_deg);
+            double pb = wrap_deg(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + b->output].phase_deg - b->phase_deg);
+            double pc = wrap_deg(d->pred[d->row_pt[order[i + 1]] * RF_RIG_NOUT + c->output].phase_deg - c->phase_deg);
+            dp[np++] = fabs(wrap_deg(pb - 0.5 * (pa + pc)));
+        }
+    }
+    for (i = 0; i < m->n; i++) {
+        const rf_meas_row *r = &m->rows[i];
+        if (isfinite(r->h2_amp)) hv[nh++] = r->h2_amp / r->amp;
+        if (isfinite(r->h3_amp)) hv[nh++] = r->h3_amp / r->amp;
+        /* the mean of an acceleration is zero in any periodic steady state */
+        if (isfinite(r->mean) && (r->output == RF_RIG_ZS_ACC || r->output == RF_RIG_ZU_ACC))
+            mv[nm++] = fabs(r->mean / r->amp);
+    }
+    d->sa = na ? DIAG_MAD_TO_SIGMA * quantile(da, na, 0.5) / sqrt(1.5) : 0.01;
+    d->sp = np ? DIAG_MAD_TO_SIGMA * quantile(dp, np, 0.5) / sqrt(1.5) : 0.5;
+    d->floor = nh ? quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
+    d->sm = nm ? DIAG_MAD_TO_SIGMA * quantile(mv, nm, 0.5) : d->floor;
+    if (!(d->sa >= DIAG_MIN_AMP_REL)) d->sa = DIAG_MIN_AMP_REL;
+    if (!(d->sp >= DIAG_MIN_PHASE_DEG)) d->sp = DIAG_MIN_PHASE_DEG;
+    if (!(d->floor >= DIAG_MIN_FLOOR_REL)) d->floor = DIAG_MIN_FLOOR_REL;
+    if (!(d->sm >= DIAG_MIN_FLOOR_REL)) d->sm = DIAG_MIN_FLOOR_REL;
+    return RF_OK;
+}
+
+/* ---- fitting ------------------------------------------------------------ */
+
+typedef struct {
+    diag *d;
+    rf_effect e;
+    int set;
+    size_t nevals;
+    rf_status st;
+} objective;
+
+/* Loss at log-parameters u. */
+static double eval_u(objective *o, const double *u)
+{
+    double p[RF_EFFECT_MAX_PARAMS];
+    size_t i, np = rf_effect_nparams(o->e);
+    rf_status st;
+    for (i = 0; i < np; i++) p[i] = exp(u[i]);
+    o->nevals++;
+    st = predict(o->d, o->e, p, o->set);
+    if (st != RF_OK) {
+        o->st = st;
+        return HUGE_VAL;
+    }
+    return loss(o->d, o->set);
+}
+
+/* Golden-section search of eval_u over [a, b] in coordinate 0. */
+static double golden(objective *o, double a, double b, double *u)
+{
+    const double g = 0.6180339887498949;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a), f1, f2;
+    u[0] = x1; f1 = eval_u(o, u);
+    u[0] = x2; f2 = eval_u(o, u);
+    while (b - a > DIAG_TOL_LOG) {
+        if (f1 <= f2) {
+            b = x2; x2 = x1; f2 = f1;
+            x1 = b - g * (b - a);
+            u[0] = x1; f1 = eval_u(o, u);
+        } else {
+            a = x1; x1 = x2; f1 = f2;
+            x2 = a + g * (b - a);
+            u[0] = x2; f2 = eval_u(o, u);
+        }
+    }
+    u[0] = f1 <= f2 ? x1 : x2;
+    return f1 <= f2 ? f1 : f2;
+}
+
+/* Nelder–Mead in 2-D from u with initial step h, inside [lo, hi]. */
+static double nelder_mead(objective *o, double *u, const double *h, const double *lo,
+                          const double *hi)
+{
+    double x[3][2], f[3];
+    size_t i, j, it;
+    for (i = 0; i < 3; i++) {
+        x[i][0] = u[0] + (i == 1 ? h[0] : 0);
+        x[i][1] = u[1] + (i == 2 ? h[1] : 0);
+        for (j = 0; j < 2; j++) x[i][j] = fmin(hi[j], fmax(lo[j], x[i][j]));
+        f[i] = eval_u(o, x[i]);
+    }
+    for (it = 0; o->nevals < DIAG_NM_MAX_EVAL + 20 && it < DIAG_NM_MAX_EVAL; it++) {
+        size_t b = 0, w = 0, s;
+        for (i = 1; i < 3; i++) {
+            if (f[i] < f[b]) b = i;
+            if (f[i] > f[w]) w = i;
+        }
+        s = 3 - b - w;
+        if (s == b || s == w) s = (b + 1) % 3 == w ? (b + 2) % 3 : (b + 1) % 3;
+        if (fabs(x[w][0] - x[b][0]) < DIAG_TOL_LOG && fabs(x[w][1] - x[b][1]) < DIAG_TOL_LOG &&
+            fabs(x[s][0] - x[b][0]) < DIAG_TOL_LOG && fabs(x[s][1] - x[b][1]) < DIAG_TOL_LOG)
+            break;
+        double c[2], r[2], fr;
+        for (j = 0; j < 2; j++) {
+            c[j] = 0.5 * (x[b][j] + x[s][j]);
+            r[j] = fmin(hi[j], fmax(lo[j], 2 * c[j] - x[w][j]));
+        }
+        fr = eval_u(o, r);
+        if (fr < f[b]) {
+            double e2[2], fe;
+            for (j = 0; j < 2; j++) e2[j] = fmin(hi[j], fmax(lo[j], 3 * c[j] - 2 * x[w][j]));
+            fe = eval_u(o, e2);
+            if (fe < fr) { memcpy(x[w], e2, sizeof e2); f[w] = fe; }
+            else { memcpy(x[w], r, sizeof r); f[w] = fr; }
+        } else if (fr < f[s]) {
+            memcpy(x[w], r, sizeof r);
+            f[w] = fr;
+        } else {
+            double k[2], fk;
+            for (j = 0; j < 2; j++) k[j] = 0.5 * (c[j] + x[w][j]);
+            fk = eval_u(o, k);
+            if (fk < f[w]) { memcpy(x[w], k, sizeof k); f[w] = fk; }
+            else {
+                for (i = 0; i < 3; i++)
+                    if (i != b) {
+                        for (j = 0; j < 2; j++) x[i][j] = 0.5 * (x[i][j] + x[b][j]);
+                        f[i] = eval_u(o, x[i]);
+                    }
+            }
+        }
+    }
+    j = 0;
+    for (i = 1; i < 3; i++)
+        if (f[i] < f[j]) j = i;
+    u[0] = x[j][0];
+    u[1] = x[j][1];
+    return f[j];
+}
+
+/* Fit effect e on rows of set: coarse grid, then local refinement within
+ * one grid step of the best grid point (around start when start != NULL). */
+static double fit(diag *d, rf_effect e, int set, const double *start, double *p_out,
+                  int *at_bound, rf_status *st)
+{
+    double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS], ulo[2], uhi[2], u[2] = {0, 0}, best[2] = {0, 0};
+    double L, Lbest = HUGE_VAL;
+    size_t np = rf_effect_nparams(e), i, j;
+    objective o = {d, e, set, 0, RF_OK};
+    rf_effect_bounds(e, d->m, lo, hi);
+    for (i = 0; i < np; i++) {
+        ulo[i] = log(lo[i]);
+        uhi[i] = log(hi[i]);
+    }
+    if (np == 0) {
+        Lbest = eval_u(&o, u);
+        *st = o.st;
+        *at_bound = 0;
+        return Lbest;
+    }
+    if (np == 1) {
+        double step = (uhi[0] - ulo[0]) / (DIAG_GRID_1D - 1), a, b;
+        if (start) {
+            best[0] = log(start[0]);
+            step = 0.25;   /* a refit on more rows moves the optimum little */
+        } else {
+            for (i = 0; i < DIAG_GRID_1D; i++) {
+                u[0] = ulo[0] + step * (double)i;
+                L = eval_u(&o, u);
+                if (L < Lbest) { Lbest = L; best[0] = u[0]; }
+            }
+        }
+        a = fmax(ulo[0], best[0] - step);
+        b = fmin(uhi[0], best[0] + step);
+        u[0] = best[0];
+        Lbest = golden(&o, a, b, u);
+        p_out[0] = exp(u[0]);
+        *at_bound = u[0] - ulo[0] < 2 * DIAG_TOL_LOG || uhi[0] - u[0] < 2 * DIAG_TOL_LOG;
+    } else {
+        double step[2] = {(uhi[0] - ulo[0]) / (DIAG_GRID_2D - 1),
+                          (uhi[1] - ulo[1]) / (DIAG_GRID_2D - 1)};
+        if (start) {
+            best[0] = log(start[0]);
+            best[1] = log(start[1]);
+            step[0] = step[1] = 0.25;
+        } else {
+            for (i = 0; i < DIAG_GRID_2D; i++)
+                for (j = 0; j < DIAG_GRID_2D; j++) {
+                    u[0] = ulo[0] + step[0] * (double)i;
+                    u[1] = ulo[1] + step[1] * (double)j;
+                    L = eval_u(&o, u);
+                    if (L < Lbest) { Lbest = L; best[0] = u[0]; best[1] = u[1]; }
+                }
+        }
+        double h[2] = {0.5 * step[0], 0.5 * step[1]};
+        o.nevals = 0;
+        Lbest = nelder_mead(&o, best, h, ulo, uhi);
+        for (i = 0; i < 2; i++) p_out[i] = exp(best[i]);
+        *at_bound = 0;
+        for (i = 0; i < 2; i++)
+            if (best[i] - ulo[i] < 2 * DIAG_TOL_LOG || uhi[i] - best[i] < 2 * DIAG_TOL_LOG)
+                *at_bound = 1;
+    }
+    *st = o.st;
+    return Lbest;
+}
+
+/* 1-sigma uncertainty of each parameter from the curvature of the loss in
+ * ln p at the optimum (the loss is a χ² in scatter units, scaled by its
+ * reduced value when the fit is worse than the scatter). */
+static void uncertainty(diag *d, rf_effect e, const double *p, double L0, double scale,
+                        double *sigma)
+{
+    size_t i, np = rf_effect_nparams(e);
+    objective o = {d, e, SET_ALL, 0, RF_OK};
+    const double h = 0.02;
+    for (i = 0; i < np; i++) {
+        double u[2] = {log(p[0]), np > 1 ? log(p[1]) : 0}, up, um, c;
+        u[i] += h; up = eval_u(&o, u);
+        u[i] -= 2 * h; um = eval_u(&o, u);
+        c = (up - 2 * L0 + um) / (h * h);
+        sigma[i] = c > 0 ? p[i] * sqrt(2.0 * scale / c) : INFINITY;
+    }
+}
+
+/* ---- the diagnosis ------------------------------------------------------ */
+
+typedef struct {
+    double amp, f;
+    size_t row;
+} point_key;
+
+static int point_cmp(const void *pa, const void *pb)
+{
+    const point_key *a = pa, *b = pb;
+    if (a->amp != b->amp) return a->amp < b->amp ? -1 : 1;
+    return (a->f > b->f) - (a->f < b->f);
+}
+
+/* Unique (road amplitude, frequency) points; the rig gives every output of
+ * a point in one run. */
+static rf_status make_points(diag *d)
+{
+    const rf_measured *m = d->meas;
+    point_key *k = malloc(m->n * sizeof *k);
+    size_t i;
+    if (!k) return RF_ENOMEM;
+    for (i = 0; i < m->n; i++) k[i] = (point_key){m->rows[i].road_amp_m, m->rows[i].f_hz, i};
+    qsort(k, m->n, sizeof *k, point_cmp);
+    d->npt = 0;
+    for (i = 0; i < m->n; i++) {
+        if (i == 0 || k[i].amp != k[i - 1].amp || k[i].f != k[i - 1].f) {
+            d->pt_f[d->npt] = k[i].f;
+            d->pt_a[d->npt] = k[i].amp;
+            d->npt++;
+        }
+        d->row_pt[k[i].row] = d->npt - 1;
+    }
+    free(k);
+    return RF_OK;
+}
+
+/* Hold out the middle road amplitude (three or more), the larger (two), or
+ * every third test frequency (one). Returns the held amplitude or NaN. */
+static double hold_out(diag *d)
+{
+    double held;
+    size_t nlev = 0, i, k;
+    double *amps = malloc(d->npt * sizeof *amps);
+    if (!amps) return NAN;
+    for (k = 0; k < d->npt; k++)   /* points are sorted by amplitude */
+        if (k == 0 || d->pt_a[k] != d->pt_a[k - 1]) amps[nlev++] = d->pt_a[k];
+    if (nlev >= 2) {
+        held = nlev == 2 ? amps[1] : amps[nlev / 2];
+        for (k = 0; k < d->npt; k++) d->pt_held[k] = d->pt_a[k] == held;
+    } else {
+        held = NAN;
+        for (k = 0; k < d->npt; k++) d->pt_held[k] = (k % 3) == 1;
+    }
+    for (i = 0; i < d->meas->n; i++) d->row_held[i] = d->pt_held[d->row_pt[i]];
+    free(amps);
+    return held;
+}
+
+static rf_band band_of(double f, const double *lo)
+{
+    int b;
+    for (b = RF_BAND_COUNT - 1; b > 0; b--)
+        if (f >= lo[b]) return (rf_band)b;
+    return RF_BAND_BELOW_BODY;
+}
+
+/* Where the bare residual concentrates: the (output, band) holding the
+ * largest share of the squared dB residual, over at least two rows. */
+static void locate(const diag *d, const double *band_lo, rf_diagnosis *out)
+{
+    double ss[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL][RF_BAND_COUNT] = {{0}};
+    size_t cnt[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL][RF_BAND_COUNT] = {{0}};
+    double best = -1;
+    size_t i, o, b;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        double x = 20 * log10(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].amp / r->amp);
+        b = band_of(r->f_hz, band_lo);
+        ss[r->output][b] += x * x;
+        cnt[r->output][b]++;
+    }
+    for (o = 0; o < RF_RIG_NOUT; o++)
+        for (b = 0; b < RF_BAND_COUNT; b++)
+            if (cnt[o][b] >= 2 && ss[o][b] > best) {
+                best = ss[o][b];
+                out->gap_output = o;
+                out->gap_band = (rf_band)b;
+            }
+    out->gap_f_lo_hz = INFINITY;
+    out->gap_f_hi_hz = -INFINITY;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (r->output != out->gap_output || band_of(r->f_hz, band_lo) != out->gap_band) continue;
+        out->gap_f_lo_hz = fmin(out->gap_f_lo_hz, r->f_hz);
+        out->gap_f_hi_hz = fmax(out->gap_f_hi_hz, r->f_hz);
+    }
+}
+
+/* Difference of the bare residual between the largest and the smallest road
+ * amplitude at matched (output, frequency): zero for a linear cause. */
+static void amplitude_dependence(const diag *d, const size_t *order, rf_diagnosis *out)
+{
+    const rf_measured *m = d->meas;
+    double amin = INFINITY, amax = -INFINITY, s = 0;
+    size_t i, j, n = 0;
+    for (i = 0; i < m->n; i++) {
+        amin = fmin(amin, m->rows[i].road_amp_m);
+        amax = fmax(amax, m->rows[i].road_amp_m);
+    }
+    out->amp_dependence_db = out->amp_dependence_z = 0;
+    if (!(amax > amin)) return;
+    for (i = 0; i < m->n; i++) {
+        const rf_meas_row *a = &m->rows[order[i]];
+        if (a->road_amp_m != amin) continue;
+        for (j = 0; j < m->n; j++) {   /* rows of one output are contiguous */
+            const rf_meas_row *b = &m->rows[order[j]];
+            if (b->output != a->output || b->road_amp_m != amax || b->f_hz != a->f_hz) continue;
+            double ra = 20 * log10(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + a->output].amp / a->amp);
+            double rb = 20 * log10(d->pred[d->row_pt[order[j]] * RF_RIG_NOUT + b->output].amp / b->amp);
+            s += (rb - ra) * (rb - ra);
+            n++;
+            break;
+        }
+    }
+    if (!n) return;
+    out->amp_dependence_db = sqrt(s / (double)n);
+    out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
+}
+
+static int by_score(const void *pa, const void *pb)
+{
+    const rf_diag_candidate *a = pa, *b = pb;
+    return (a->score > b->score) - (a->score < b->score);
+}
+
+rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_options *opt,
+                      rf_diagnosis *out)
+{
+    static const rf_effect all[] = {
+        RF_EFFECT_NONE, RF_EFFECT_FRICTION_BODY, RF_EFFECT_FRICTION_SUSP, RF_EFFECT_DAMPER_ASYM,
+        RF_EFFECT_DAMPER_TOPMOUNT, RF_EFFECT_TIRE_LIFTOFF, RF_EFFECT_TIRE_STIFFENING,
+        RF_EFFECT_TIRE_DAMPING, RF_EFFECT_PARAM_MS, RF_EFFECT_PARAM_MU, RF_EFFECT_PARAM_KS,
+        RF_EFFECT_PARAM_CS, RF_EFFECT_PARAM_KT};
+    const rf_effect *cands = opt && opt->candidates ? opt->candidates : all;
+    size_t ncand = opt && opt->candidates ? opt->ncandidates : sizeof all / sizeof all[0];
+    rf_diag_options dflt = rf_diag_options_default();
+    rf_system sys;
+    rf_mode modes[RF_MAX_MODE];
+    size_t nmodes, i, c, n;
+    double band_lo[RF_BAND_COUNT + 1], *work = NULL, scale;
+    size_t *order = NULL;
+    diag d;
+    rf_status st;
+
+    if (!m || !meas || !out || m->kind != RF_QUARTER || meas->n < RF_DIAG_MIN_ROWS ||
+        ncand == 0 || ncand > RF_EFFECT_COUNT)
+        return RF_EINVAL;
+    if (!opt) opt = &dflt;
+    memset(out, 0, sizeof *out);
+    memset(&d, 0, sizeof d);
+    d.m = m;
+    d.meas = meas;
+    d.rig = &opt->rig;
+    n = meas->n;
+    d.pt_f = malloc(n * sizeof *d.pt_f);
+    d.pt_a = malloc(n * sizeof *d.pt_a);
+    d.row_pt = malloc(n * sizeof *d.row_pt);
+    d.pt_held = malloc(n);
+    d.row_held = malloc(n);
+    d.pred = malloc(n * RF_RIG_NOUT * sizeof *d.pred);
+    work = malloc(5 * n * sizeof *work);
+    order = series_order(meas);
+    st = RF_ENOMEM;
+    if (!d.pt_f || !d.pt_a || !d.row_pt || !d.pt_held || !d.row_held || !d.pred || !work || !order)
+        goto done;
+    if ((st = make_points(&d)) != RF_OK) goto done;
+    out->heldout_amp_m = hold_out(&d);
+    out->n_rows = n;
+    for (i = 0; i < n; i++) out->n_heldout += d.row_held[i];
+
+    /* bands from the bare model's modes */
+    if ((st = rf_system_assemble(m, &sys)) != RF_OK) goto done;
+    if ((st = rf_modal_analyze(&sys, 0, modes, &nmodes)) != RF_OK) goto done;
+    out->body_hz = modes[0].fn_hz;
+    out->wheel_hop_hz = modes[nmodes - 1].fn_hz;
+    band_lo[RF_BAND_BELOW_BODY] = -INFINITY;
+    band_lo[RF_BAND_BODY] = out->body_hz / sqrt(2.0);
+    band_lo[RF_BAND_BETWEEN] = out->body_hz * sqrt(2.0);
+    band_lo[RF_BAND_WHEEL_HOP] = fmax(band_lo[RF_BAND_BETWEEN], out->wheel_hop_hz / sqrt(2.0));
+    band_lo[RF_BAND_ABOVE_WHEEL_HOP] = out->wheel_hop_hz * sqrt(2.0);
+    band_lo[RF_BAND_COUNT] = INFINITY;
+
+    /* the bare model: gap, scatter, location, amplitude dependence */
+    if ((st = predict(&d, RF_EFFECT_NONE, NULL, SET_ALL)) != RF_OK) goto done;
+    out->gap_before_db = gap_db(&d, SET_ALL, band_lo, -1);
+    out->heldout_gap_before_db = gap_db(&d, SET_HELD, band_lo, -1);
+    for (i = 0; i < RF_BAND_COUNT; i++) out->band_gap_before_db[i] = gap_db(&d, SET_ALL, band_lo, (int)i);
+    estimate_scatter(&d, order, work);
+    out->noise_amp_rel = d.sa;
+    out->noise_phase_deg = d.sp;
+    out->noise_floor_rel = d.floor;
+    out->noise_mean_rel = d.sm;
+    locate(&d, band_lo, out);
+    amplitude_dependence(&d, order, out);
+    d.nterms_held = count_terms(&d, SET_HELD);
+
+    for (c = 0; c < ncand; c++) {
+        rf_diag_candidate *cd = &out->cand[c];
+        rf_effect e = cands[c];
+        int at_bound = 0;
+        memset(cd, 0, sizeof *cd);
+        cd->effect = e;
+        fit(&d, e, SET_TRAIN, NULL, cd->train_params, &at_bound, &st);
+        if (st != RF_OK) goto done;
+        if ((st = predict(&d, e, cd->train_params, SET_HELD)) != RF_OK) goto done;
+        cd->loss_heldout = loss(&d, SET_HELD);
+        cd->heldout_gap_after_db = gap_db(&d, SET_HELD, band_lo, -1);
+        double Lall = fit(&d, e, SET_ALL, rf_effect_nparams(e) ? cd->train_params : NULL,
+                          cd->params, &cd->at_bound, &st);
+        if (st != RF_OK) goto done;
+        if ((st = predict(&d, e, cd->params, SET_ALL)) != RF_OK) goto done;
+        cd->gap_after_db = gap_db(&d, SET_ALL, band_lo, -1);
+        for (i = 0; i < RF_BAND_COUNT; i++) cd->band_gap_db[i] = gap_db(&d, SET_ALL, band_lo, (int)i);
+        scale = fmax(1.0, Lall / (double)count_terms(&d, SET_ALL));
+        uncertainty(&d, e, cd->params, Lall, scale, cd->sigma);
+        if (opt->progress) opt->progress(opt->ctx, c + 1, ncand, rf_effect_name(e));
+    }
+    /* rank: held-out loss in units of the best held-out reduced loss, plus
+     * penalties per parameter and for claiming an effect */
+    {
+        double best = HUGE_VAL;
+        for (c = 0; c < ncand; c++) best = fmin(best, out->cand[c].loss_heldout);
+        scale = fmax(1.0, best / (double)(d.nterms_held ? d.nterms_held : 1));
+        for (c = 0; c < ncand; c++) {
+            rf_diag_candidate *cd = &out->cand[c];
+            size_t k = rf_effect_nparams(cd->effect);
+            cd->score = cd->loss_heldout / scale + DIAG_PARAM_COST * (double)k +
+                        (cd->effect == RF_EFFECT_NONE ? 0.0 : DIAG_EFFECT_COST);
+        }
+        qsort(out->cand, ncand, sizeof out->cand[0], by_score);
+        out->ncand = ncand;
+        out->unsure = ncand > 1 && out->cand[1].score - out->cand[0].score < DIAG_EFFECT_COST;
+    }
+    st = RF_OK;
+done:
+    free(d.pt_f);
+    free(d.pt_a);
+    free(d.row_pt);
+    free(d.pt_held);
+    free(d.row_held);
+    free(d.pred);
+    free(work);
+    free(order);
+    return st;
+}
+
+rf_status rf_diagnose_predict(const rf_model *m, const rf_measured *meas, rf_effect e,
+                              const double *params, const rf_rig_options *rig, double *amp,
+                              double *phase_deg)
+{
+    size_t i;
+    rf_rig_harmonics h[RF_RIG_NOUT];
+    for (i = 0; i < meas->n; i++) {
+        const rf_meas_row *r = &meas->rows[i];
+        rf_status st = rf_effect_predict(e, params, m, rig, r->f_hz, r->road_amp_m, h);
+        if (st != RF_OK) return st;
+        amp[i] = h[r->output].amp;
+        phase_deg[i] = h[r->output].phase_deg;
+    }
+    return RF_OK;
+}

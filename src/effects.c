@@ -1,0 +1,141 @@
+/* ridefrf — effect registry and prediction (see effects.h). */
+#include <math.h>
+#include <string.h>
+#include "ridefrf/closed.h"
+#include "ridefrf/effects.h"
+#include "ridefrf/system.h"
+#include "internal.h"
+
+static const struct {
+    const char *name;
+    size_t np;
+    const char *param[RF_EFFECT_MAX_PARAMS];
+    int linear;
+    rf_key key;        /* the model key it changes, for param_* and tire_damping */
+} info[RF_EFFECT_COUNT] = {
+    {"none", 0, {NULL, NULL}, 1, RF_KEY_COUNT},
+    {"friction_body", 1, {"F", NULL}, 0, RF_KEY_COUNT},
+    {"friction_susp", 1, {"F", NULL}, 0, RF_KEY_COUNT},
+    {"damper_asym", 2, {"c_comp", "c_reb"}, 0, RF_KEY_COUNT},
+    {"damper_topmount", 1, {"kb", NULL}, 1, RF_KEY_COUNT},
+    {"tire_liftoff", 1, {"static_load", NULL}, 0, RF_KEY_COUNT},
+    {"tire_stiffening", 1, {"k3", NULL}, 0, RF_KEY_COUNT},
+    {"tire_damping", 1, {"ct", NULL}, 1, RF_K_CT},
+    {"param_ms", 1, {"ms", NULL}, 1, RF_K_MS},
+    {"param_mu", 1, {"mu", NULL}, 1, RF_K_MU},
+    {"param_ks", 1, {"ks", NULL}, 1, RF_K_KS},
+    {"param_cs", 1, {"cs", NULL}, 1, RF_K_CS},
+    {"param_kt", 1, {"kt", NULL}, 1, RF_K_KT},
+};
+
+const char *rf_effect_name(rf_effect e)
+{
+    return (unsigned)e < RF_EFFECT_COUNT ? info[e].name : NULL;
+}
+
+int rf_effect_find(const char *name)
+{
+    int e;
+    for (e = 0; e < RF_EFFECT_COUNT; e++)
+        if (strcmp(name, info[e].name) == 0) return e;
+    return -1;
+}
+
+size_t rf_effect_nparams(rf_effect e) { return info[e].np; }
+
+const char *rf_effect_param_name(rf_effect e, size_t i)
+{
+    return i < info[e].np ? info[e].param[i] : NULL;
+}
+
+int rf_effect_is_linear(rf_effect e) { return info[e].linear; }
+
+/* Search ranges, all relative to the vehicle:
+ *  friction F: 0.05% .. 30% of the static tire load (stick-slip appears
+ *    well inside; beyond 30% the body barely moves at rig amplitudes);
+ *  damper coefficients: cs/10 .. 10 cs;
+ *  top-mount kb: 0.3 ks .. 3000 ks (stiffer is indistinguishable from rigid);
+ *  lift-off static load: 2% .. 300% of (ms + mu) g;
+ *  tire k3: kt/d² · [1e-4, 1e4], d = (ms + mu) g / kt the static tire
+ *    deflection (k3 d² = kt doubles the stiffness at that deflection);
+ *  ct: 0.1% .. 100% of critical wheel damping 2√(kt mu);
+ *  parameter errors: a factor 1/4 .. 4 of the model value. */
+void rf_effect_bounds(rf_effect e, const rf_model *m, double lo[RF_EFFECT_MAX_PARAMS],
+                      double hi[RF_EFFECT_MAX_PARAMS])
+{
+    const double *v = m->v;
+    double load = (v[RF_K_MS] + v[RF_K_MU]) * RF_G;
+    double cs = v[RF_K_CS] > 0 ? v[RF_K_CS] : 0.3 * 2 * sqrt(v[RF_K_KS] * v[RF_K_MS]);
+    double dstat = load / v[RF_K_KT];
+    switch (e) {
+    case RF_EFFECT_FRICTION_BODY:
+    case RF_EFFECT_FRICTION_SUSP: lo[0] = 5e-4 * load; hi[0] = 0.3 * load; break;
+    case RF_EFFECT_DAMPER_ASYM: lo[0] = lo[1] = 0.1 * cs; hi[0] = hi[1] = 10 * cs; break;
+    case RF_EFFECT_DAMPER_TOPMOUNT: lo[0] = 0.3 * v[RF_K_KS]; hi[0] = 3000 * v[RF_K_KS]; break;
+    case RF_EFFECT_TIRE_LIFTOFF: lo[0] = 0.02 * load; hi[0] = 3 * load; break;
+    case RF_EFFECT_TIRE_STIFFENING:
+        lo[0] = 1e-4 * v[RF_K_KT] / (dstat * dstat);
+        hi[0] = 1e4 * v[RF_K_KT] / (dstat * dstat);
+        break;
+    case RF_EFFECT_TIRE_DAMPING:
+        lo[0] = 1e-3 * 2 * sqrt(v[RF_K_KT] * v[RF_K_MU]);
+        hi[0] = 2 * sqrt(v[RF_K_KT] * v[RF_K_MU]);
+        break;
+    case RF_EFFECT_NONE: break;
+    default: lo[0] = 0.25 * v[info[e].key]; hi[0] = 4 * v[info[e].key]; break;
+    }
+}
+
+void rf_effect_apply(rf_effect e, const double *p, const rf_model *base, rf_model *m,
+                     rf_rig_effects *fx)
+{
+    *m = *base;
+    *fx = rf_rig_effects_none();
+    switch (e) {
+    case RF_EFFECT_NONE: break;
+    case RF_EFFECT_FRICTION_BODY: fx->friction_body_n = p[0]; break;
+    case RF_EFFECT_FRICTION_SUSP: fx->friction_susp_n = p[0]; break;
+    case RF_EFFECT_DAMPER_ASYM: fx->c_comp = p[0]; fx->c_reb = p[1]; break;
+    case RF_EFFECT_DAMPER_TOPMOUNT: fx->kb = p[0]; break;
+    case RF_EFFECT_TIRE_LIFTOFF: fx->static_load_n = p[0]; break;
+    case RF_EFFECT_TIRE_STIFFENING: fx->k3 = p[0]; break;
+    default:
+        m->v[info[e].key] = p[0];
+        m->set[info[e].key] = 1;
+        break;
+    }
+}
+
+static void put(rf_rig_harmonics *h, double complex x, double amp)
+{
+    double ph = carg(x) * (360.0 / RF_TWO_PI);
+    h->amp = cabs(x) * amp;
+    h->phase_deg = ph <= -180.0 ? ph + 360.0 : ph;
+    h->mean = h->h2_amp = h->h3_amp = 0.0;
+}
+
+rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
+                            const rf_rig_options *opt, double f_hz, double road_amp_m,
+                            rf_rig_harmonics out[RF_RIG_NOUT])
+{
+    rf_model m;
+    rf_rig_effects fx;
+    if ((unsigned)e >= RF_EFFECT_COUNT || base->kind != RF_QUARTER) return RF_EINVAL;
+    rf_effect_apply(e, p, base, &m, &fx);
+    if (!info[e].linear) return rf_rig_point(&m, &fx, opt, f_hz, road_amp_m, out);
+    {
+        const double *v = m.v;
+        double complex s = CMPLX(0.0, RF_TWO_PI * f_hz), damper = v[RF_K_CS] * s;
+        if (e == RF_EFFECT_DAMPER_TOPMOUNT) damper = damper * p[0] / (p[0] + damper);
+        rf_closed c = rf_closed_quarter_impedance(v[RF_K_MS], v[RF_K_MU], v[RF_K_KS] + damper,
+                                                  v[RF_K_KT] + v[RF_K_CT] * s, f_hz);
+        /* phases are relative to the road's sin, as the rig reports them */
+        put(&out[RF_RIG_ZS], c.ts, road_amp_m);
+        put(&out[RF_RIG_ZU], c.tu, road_amp_m);
+        put(&out[RF_RIG_ZS_ACC], c.ts_acc, road_amp_m);
+        put(&out[RF_RIG_ZU_ACC], c.tu_acc, road_amp_m);
+        put(&out[RF_RIG_TRAVEL], c.travel, road_amp_m);
+        put(&out[RF_RIG_TIRE_FORCE], c.tire_force, road_amp_m);
+    }
+    return RF_OK;
+}

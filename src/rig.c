@@ -1,0 +1,1094 @@
+/* ridefrf — the virtual quarter-car rig (equations in rig.h).
+ *
+ * Integrator: classical fixed-step RK4 with h = T/n, n a whole number of
+ * steps per cycle, so that samples fall on the same phases in every cycle
+ * and the DFT over whole cycles is exact for harmonics below n/2. The road's
+ * sin/cos at the half steps come from a rotation recurrence (reset at every
+ * cycle start), so a step costs four force evaluations and no libm call.
+ *
+ * Non-smooth forces. A Coulomb element is a discrete mode (slipping in a
+ * direction, or stuck); its force jumps at a velocity reversal, which RK4
+ * must not step across. After every step the event functions are checked:
+ * slipping, dir·v < 0 (the relative velocity reversed); stuck, |λ| > F (the
+ * force needed to hold exceeds the limit). A triggered event is located on
+ * the step fraction θ by the Illinois method (each trial is one RK4 step of
+ * length θH from the step start), the mode is switched there and the rest of
+ * the step is integrated in the new mode. Kinks (lift-off, asymmetric damper,
+ * table breakpoints) keep the force continuous and are stepped across: the
+ * local error there is O(h³) instead of O(h⁵), two per cycle, far below the
+ * tolerance (verified by halving h, tests/test_rig.c).
+ *
+ * Defaults, chosen by the halving study in tests/test_rig.c (every effect,
+ * 0.5–20 Hz, 2–15 mm): steps_per_mode 60 (h·|λ|max ≈ 0.1, against the RK4
+ * stability limit 2.8) and steps_per_cycle_min 100 change the fundamentals by
+ * < 1e-5 relative when h is halved, and match the exact linear FRF to < 1e-6.
+ *
+ * Steady state: start from the steady state of a linearised rig (describing
+ * functions: damper, friction c_eq = 4F/(πωV), k_eq = kt + ¾k3X²); run
+ * settle_cycles; then compare the harmonics of consecutive blocks of
+ * measure_cycles. A transient decaying as exp(−σt) leaves, after a block
+ * change δ, a remainder of about δ·r/(1 − r), r = exp(−σ·T_block), with σ
+ * the slowest decay rate of the linearised rig; the block is accepted when
+ * δ/(1 − r) < steady_tol. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/linalg.h"
+#include "ridefrf/rig.h"
+#include "internal.h"
+
+enum { DAMP_LIN, DAMP_ASYM, DAMP_TABLE };
+#define NS_MAX 5
+#define NEL 2   /* friction elements: body, suspension */
+
+/* Largest number of located events within one step; a Zeno-like cascade
+ * beyond it finishes the step in the current mode (the next step's check
+ * picks it up again). */
+#define RIG_MAX_EVENTS_PER_STEP 16
+/* Event time resolution as a fraction of the step. */
+#define RIG_EVENT_TOL 1e-11
+/* Steps per cycle above which a point is refused (about 1e-5 Hz). */
+#define RIG_MAX_STEPS_PER_CYCLE 100000000.0
+/* Describing-function iterations for the initial state. */
+#define RIG_DF_ITER 12
+/* Cap on the extrapolation factor 1/(1 − r) of the steady-state test
+ * (undamped models: the exact linear start leaves no transient). */
+#define RIG_MAX_EXTRAP 1000.0
+/* Safety margin on the expected tire deflection for the tangent stiffness
+ * kt + 3 k3 X² used in the step choice. */
+#define RIG_DEFLECTION_MARGIN 1.5
+
+typedef struct {
+    double ms, mu, ks, kt, ct, k3;
+    int damp;
+    double cs, c_comp, c_reb;
+    const rf_damper_table *tab;
+    double tab_f0;
+    int mount;
+    double kb;
+    int liftoff;
+    double load;
+    double fr[NEL];   /* friction limits, N (0: element absent) */
+    double amp, w;
+    size_t ns;
+    int has_events;   /* friction or kinks present */
+} rig;
+
+typedef struct {
+    int stick[NEL];
+    double dir[NEL];  /* slip direction ±1 while not stuck */
+} rig_mode;
+
+rf_rig_effects rf_rig_effects_none(void)
+{
+    rf_rig_effects e;
+    e.friction_body_n = 0;
+    e.friction_susp_n = 0;
+    e.c_comp = NAN;
+    e.c_reb = NAN;
+    e.kb = INFINITY;
+    e.static_load_n = NAN;
+    e.k3 = 0;
+    e.damper = NULL;
+    return e;
+}
+
+rf_rig_options rf_rig_options_default(void)
+{
+    rf_rig_options o;
+    o.steps_per_cycle_min = 100;
+    o.settle_cycles = 2;
+    o.measure_cycles = 3;
+    o.steps_per_mode = 60;
+    o.steady_tol = 1e-5;
+    o.max_time_s = 120;
+    return o;
+}
+
+/* ---- damper characteristic ---------------------------------------------- */
+
+static size_t seg_of(const double *x, size_t n, double v)
+{
+    size_t lo = 0, hi = n - 1;
+    if (v <= x[0]) return 0;
+    if (v >= x[n - 1]) return n - 2;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (x[mid] <= v) lo = mid;
+        else hi = mid;
+    }
+    return lo;
+}
+
+static double interp(const double *x, const double *y, size_t n, double v)
+{
+    size_t i = seg_of(x, n, v);
+    return y[i] + (y[i + 1] - y[i]) * (v - x[i]) / (x[i + 1] - x[i]);
+}
+
+static double damper_force(const rig *r, double v)
+{
+    switch (r->damp) {
+    case DAMP_ASYM: return v < 0 ? r->c_comp * v : r->c_reb * v;
+    case DAMP_TABLE: return interp(r->tab->v, r->tab->f, r->tab->n, v) - r->tab_f0;
+    default: return r->cs * v;
+    }
+}
+
+/* Inverse of damper_force (strictly increasing when a mount is present). */
+static double damper_rate(const rig *r, double f)
+{
+    switch (r->damp) {
+    case DAMP_ASYM: return f < 0 ? f / r->c_comp : f / r->c_reb;
+    case DAMP_TABLE: return interp(r->tab->f, r->tab->v, r->tab->n, f + r->tab_f0);
+    default: return f / r->cs;
+    }
+}
+
+static void damper_slopes(const rig *r, double *lo, double *hi)
+{
+    size_t i;
+    switch (r->damp) {
+    case DAMP_ASYM:
+        *lo = fmin(r->c_comp, r->c_reb);
+        *hi = fmax(r->c_comp, r->c_reb);
+        return;
+    case DAMP_TABLE:
+        *lo = INFINITY;
+        *hi = 0;
+        for (i = 0; i + 1 < r->tab->n; i++) {
+            double s = (r->tab->f[i + 1] - r->tab->f[i]) / (r->tab->v[i + 1] - r->tab->v[i]);
+            *lo = fmin(*lo, s);
+            *hi = fmax(*hi, s);
+        }
+        return;
+    default:
+        *lo = *hi = r->cs;
+    }
+}
+
+/* Describing function of the damper at velocity amplitude V:
+ * c_eq = (1/(πV)) ∫ F(V sin θ) sin θ dθ over one period (midpoint rule). */
+#define RIG_DF_POINTS 64
+static double damper_ceq(const rig *r, double V)
+{
+    double s = 0;
+    int i;
+    if (r->damp == DAMP_LIN) return r->cs;
+    if (r->damp == DAMP_ASYM) return 0.5 * (r->c_comp + r->c_reb);
+    if (!(V > 0)) {
+        size_t k = seg_of(r->tab->v, r->tab->n, 0);
+        return (r->tab->f[k + 1] - r->tab->f[k]) / (r->tab->v[k + 1] - r->tab->v[k]);
+    }
+    for (i = 0; i < RIG_DF_POINTS; i++) {
+        double th = RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS, sn = sin(th);
+        s += damper_force(r, V * sn) * sn;
+    }
+    return s * (RF_TWO_PI / RIG_DF_POINTS) / (3.14159265358979323846 * V);
+}
+
+/* ---- equations of motion ------------------------------------------------- */
+
+/* Derivatives dy of state y (zs, zs', zu, zu', p) in mode md at road (zr, vr);
+ * lam: force held (stuck) or transmitted (slipping) by each friction element,
+ * positive when it pushes the body down; *ft: dynamic tire force. */
+static void rig_eval(const rig *r, const rig_mode *md, double zr, double vr,
+                     const double *y, double *dy, double *lam, double *ft)
+{
+    double d = y[0] - y[2], fd, fsus, x = zr - y[2], tire, fb, fu, lb, ls, as, au;
+    if (r->mount) {
+        fd = r->kb * (y[0] - y[4]);
+        dy[4] = y[3] + damper_rate(r, fd);
+    } else {
+        fd = damper_force(r, y[1] - y[3]);
+        dy[4] = 0;
+    }
+    fsus = r->ks * d + fd;
+    tire = r->kt * x + r->ct * (vr - y[3]);
+    if (r->k3 != 0) tire += r->k3 * x * x * x;
+    if (r->liftoff && r->load + tire < 0) tire = -r->load;
+    fb = -fsus;
+    fu = fsus + tire;
+    lb = md->stick[0] ? 0 : r->fr[0] * md->dir[0];
+    ls = md->stick[1] ? 0 : r->fr[1] * md->dir[1];
+    if (!md->stick[0] && !md->stick[1]) {
+        as = (fb - lb - ls) / r->ms;
+        au = (fu + ls) / r->mu;
+    } else if (!md->stick[1]) {          /* body locked to the frame */
+        as = 0;
+        lb = fb - ls;
+        au = (fu + ls) / r->mu;
+    } else if (!md->stick[0]) {          /* body and wheel move together */
+        as = au = (fb + fu - lb) / (r->ms + r->mu);
+        ls = r->mu * au - fu;
+    } else {                             /* both locked */
+        as = au = 0;
+        ls = -fu;
+        lb = fb + fu;
+    }
+    dy[0] = y[1];
+    dy[1] = as;
+    dy[2] = y[3];
+    dy[3] = au;
+    lam[0] = lb;
+    lam[1] = ls;
+    *ft = tire;
+}
+
+static double el_velocity(int i, const double *y) { return i == 0 ? y[1] : y[1] - y[3]; }
+
+/* The outputs (RF_RIG_* order) at a state y with derivative dy. */
+static void outputs_of(const double *y, const double *dy, double ft, double *o)
+{
+    o[RF_RIG_ZS] = y[0];
+    o[RF_RIG_ZU] = y[2];
+    o[RF_RIG_ZS_ACC] = dy[1];
+    o[RF_RIG_ZU_ACC] = dy[3];
+    o[RF_RIG_TRAVEL] = y[0] - y[2];
+    o[RF_RIG_TIRE_FORCE] = ft;
+}
+
+/* Outputs at the RK4 stages of one step: g0 at the start, gm = g2 + g3 at
+ * the middle, ge = g4 at the end. Integrating y·w(t) with these is RK4 on
+ * the quadrature q' = y·w (Simpson's weights h/6, 4h/6, h/6), so the DFT
+ * integrals have the integrator's order, and a located event, which falls
+ * on a sub-step boundary, costs them nothing. */
+typedef struct {
+    double g0[RF_RIG_NOUT], gm[RF_RIG_NOUT], ge[RF_RIG_NOUT];
+} stage_out;
+
+/* One RK4 step of length H from y (k1 = f(y), ft1 its tire force, given);
+ * road at mid and end; stage outputs to g when not NULL. */
+static void rk4(const rig *r, const rig_mode *md, const double *y, const double *k1, double ft1,
+                double H, double zm, double vm, double ze, double ve, double *out, stage_out *g)
+{
+    double k2[NS_MAX], k3[NS_MAX], k4[NS_MAX], t[NS_MAX], lam[NEL], ft2, ft3, ft4;
+    size_t i, n = NS_MAX;   /* the unused p state stays 0 */
+    for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k1[i];
+    rig_eval(r, md, zm, vm, t, k2, lam, &ft2);
+    if (g) outputs_of(t, k2, ft2, g->gm);
+    for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k2[i];
+    rig_eval(r, md, zm, vm, t, k3, lam, &ft3);
+    if (g) {
+        double o[RF_RIG_NOUT];
+        int q;
+        outputs_of(t, k3, ft3, o);
+        for (q = 0; q < RF_RIG_NOUT; q++) g->gm[q] += o[q];
+    }
+    for (i = 0; i < n; i++) t[i] = y[i] + H * k3[i];
+    rig_eval(r, md, ze, ve, t, k4, lam, &ft4);
+    if (g) {
+        outputs_of(t, k4, ft4, g->ge);
+        outputs_of(y, k1, ft1, g->g0);
+    }
+    for (i = 0; i < n; i++) out[i] = y[i] + H / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+}
+
+/* DFT integrals of one output over a block: ∫y dt, then ∫y·sin kφ dt,
+ * ∫y·cos kφ dt for k = 1, 2, 3 (φ = ωt from the block start). */
+#define NSUM 7
+typedef double block_sums[RF_RIG_NOUT][NSUM];
+
+/* Weights 1, sin φ, cos φ, sin 2φ, cos 2φ, sin 3φ, cos 3φ from sin φ, cos φ. */
+static void weights(double sn, double cs, double *w)
+{
+    w[0] = 1;
+    w[1] = sn;
+    w[2] = cs;
+    w[3] = 2 * sn * cs;
+    w[4] = cs * cs - sn * sn;
+    w[5] = sn * (3 - 4 * sn * sn);
+    w[6] = cs * (4 * cs * cs - 3);
+}
+
+static void accumulate(block_sums sums, const stage_out *g, double H, const double *w0,
+                       const double *wm, const double *we)
+{
+    int q, j;
+    double c = H / 6.0;
+    for (q = 0; q < RF_RIG_NOUT; q++) {
+        double a = c * g->g0[q], b = 2 * c * g->gm[q], e = c * g->ge[q];
+        for (j = 0; j < NSUM; j++) sums[q][j] += a * w0[j] + b * wm[j] + e * we[j];
+    }
+}
+
+/* ---- simulation state ---------------------------------------------------- */
+
+typedef struct {
+    rig r;
+    rig_mode md;
+    double y[NS_MAX], k1[NS_MAX], lam[NEL], ft;  /* k1, lam, ft: f at y */
+    size_t n;        /* steps per cycle */
+    double h, cd, sd;  /* step; rotation by ω h / 2 */
+    size_t events;
+} sim;
+
+static void road_at(const rig *r, double tau, double *z, double *v)
+{
+    double ph = r->w * tau;
+    *z = r->amp * sin(ph);
+    *v = r->amp * r->w * cos(ph);
+}
+
+static void clamp_stuck(const rig *r, const rig_mode *md, double *y)
+{
+    if (md->stick[0] && md->stick[1]) {
+        y[1] = y[3] = 0;
+    } else if (md->stick[0]) {
+        y[1] = 0;
+    } else if (md->stick[1]) {
+        double v = (r->ms * y[1] + r->mu * y[3]) / (r->ms + r->mu);
+        y[1] = y[3] = v;
+    }
+}
+
+/* Release stuck elements whose holding force exceeds their limit (largest
+ * excess first), then refresh f at the state. */
+static void resolve(sim *s, double zr, double vr)
+{
+    int it;
+    for (it = 0; it <= NEL; it++) {
+        int i, worst = -1;
+        double excess = 1;
+        rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+        for (i = 0; i < NEL; i++)
+            if (s->md.stick[i] && fabs(s->lam[i]) > excess * s->r.fr[i]) {
+                excess = fabs(s->lam[i]) / s->r.fr[i];
+                worst = i;
+            }
+        if (worst < 0) return;
+        s->md.stick[worst] = 0;
+        s->md.dir[worst] = s->lam[worst] > 0 ? 1.0 : -1.0;
+    }
+    rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+}
+
+/* Event function of friction element i: >= 0 while its mode holds. */
+static double event_g(const rig *r, const rig_mode *md, int i, const double *y,
+                      const double *lam)
+{
+    if (r->fr[i] <= 0) return 1;
+    if (md->stick[i]) return r->fr[i] - fabs(lam[i]);
+    return md->dir[i] * el_velocity(i, y);
+}
+
+/* Kinks: where a force is continuous but its slope jumps (the tire leaving
+ * the road, the damper's compression/rebound switch or table breakpoints).
+ * RK4 across a kink loses two orders (local error O(h³)), so crossings are
+ * located like friction events, without a mode change. Kink variable j:
+ * 0 the total tire force (breakpoint 0), 1 the damper's argument (travel
+ * rate, or the force through a top mount). */
+#define NKINK 2
+static const double zero_break = 0;
+
+static const double *kink_breaks(const rig *r, int j, size_t *nb)
+{
+    *nb = 0;
+    if (j == 0) {
+        if (!r->liftoff) return NULL;
+        *nb = 1;
+        return &zero_break;
+    }
+    if (r->damp == DAMP_ASYM) {
+        *nb = 1;
+        return &zero_break;
+    }
+    if (r->damp == DAMP_TABLE && r->tab->n > 2) {
+        *nb = r->tab->n - 2;
+        return r->mount ? r->tab->f + 1 : r->tab->v + 1;
+    }
+    return NULL;
+}
+
+static double kink_u(const rig *r, int j, const double *y, double zr, double vr)
+{
+    if (j == 0) {
+        double x = zr - y[2];
+        return r->load + r->kt * x + r->k3 * x * x * x + r->ct * (vr - y[3]);
+    }
+    if (r->mount) return r->kb * (y[0] - y[4]) + (r->damp == DAMP_TABLE ? r->tab_f0 : 0);
+    return y[1] - y[3];
+}
+
+/* The first breakpoint crossed going from u0 to u1 (crossing b: u0 < b <= u1
+ * upward, u1 < b <= u0 downward); 0 if none. */
+static int kink_cross(const double *bp, size_t nb, double u0, double u1, double *b)
+{
+    size_t lo, hi;
+    if (nb == 0 || u0 == u1) return 0;
+    /* lo = number of breakpoints <= u0 */
+    lo = 0;
+    hi = nb;
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (bp[mid] <= u0) lo = mid + 1;
+        else hi = mid;
+    }
+    if (u1 > u0) {
+        if (lo >= nb || bp[lo] > u1) return 0;
+        *b = bp[lo];
+        return 1;
+    }
+    if (lo == 0 || !(bp[lo - 1] > u1)) return 0;
+    *b = bp[lo - 1];
+    return 1;
+}
+
+typedef struct {
+    const sim *s;
+    const double *y0, *k1;
+    double tau0, H;
+    int el;              /* friction element, or NEL + kink variable */
+    double kb, kdir;     /* kink: breakpoint and crossing direction */
+    double y[NS_MAX], lam[NEL];
+} trial;
+
+static double trial_g(trial *t, double th)
+{
+    double zm, vm, ze, ve, dy[NS_MAX], ft;
+    const rig *r = &t->s->r;
+    road_at(r, t->tau0 + 0.5 * th * t->H, &zm, &vm);
+    road_at(r, t->tau0 + th * t->H, &ze, &ve);
+    rk4(r, &t->s->md, t->y0, t->k1, 0, th * t->H, zm, vm, ze, ve, t->y, NULL);
+    if (t->el >= NEL) return t->kdir * (t->kb - kink_u(r, t->el - NEL, t->y, ze, ve));
+    if (t->s->md.stick[t->el]) rig_eval(r, &t->s->md, ze, ve, t->y, dy, t->lam, &ft);
+    return event_g(r, &t->s->md, t->el, t->y, t->lam);
+}
+
+/* Smallest θ in (0, 1] where the event function turns negative, given
+ * g(0) = g0 >= 0 (or about) and g(1) = g1 < 0: Illinois regula falsi,
+ * bisecting while the lower end sits at g = 0. Returns the upper bracket. */
+static double locate(trial *t, double g0, double g1)
+{
+    double lo = 0, hi = 1, glo = g0, ghi = g1;
+    int side = 0, it;
+    for (it = 0; it < 200 && hi - lo > RIG_EVENT_TOL; it++) {
+        double th, g;
+        if (glo <= 0 || ghi >= 0) th = 0.5 * (lo + hi);
+        else th = lo + glo * (hi - lo) / (glo - ghi);
+        if (!(th > lo && th < hi)) th = 0.5 * (lo + hi);
+        g = trial_g(t, th);
+        if (g < 0) {
+            hi = th;
+            ghi = g;
+            if (side == -1) glo *= 0.5;
+            side = -1;
+        } else {
+            lo = th;
+            glo = g;
+            if (side == 1) ghi *= 0.5;
+            side = 1;
+        }
+    }
+    return hi;
+}
+
+/* Whether anything happens between state y0 (road z0, v0) and ye (road ze,
+ * ve; lame its friction forces). */
+static int any_event(const sim *s, const double *y0, double z0, double v0, const double *ye,
+                     double ze, double ve, const double *lame)
+{
+    int i;
+    for (i = 0; i < NEL; i++)
+        if (event_g(&s->r, &s->md, i, ye, lame) < 0) return 1;
+    for (i = 0; i < NKINK; i++) {
+        size_t nb;
+        const double *bp = kink_breaks(&s->r, i, &nb);
+        double b;
+        if (nb && kink_cross(bp, nb, kink_u(&s->r, i, y0, z0, v0), kink_u(&s->r, i, ye, ze, ve), &b))
+            return 1;
+    }
+    return 0;
+}
+
+static void weights_at(const rig *r, double tau, double *w)
+{
+    double ph = r->w * tau;
+    weights(sin(ph), cos(ph), w);
+}
+
+/* Advance one grid step from in-cycle time tau0 (road at start, mid and end
+ * and the DFT weights there given), adding to sums. */
+static void step(sim *s, double tau0, double z0, double v0, double zm, double vm, double ze,
+                 double ve, const double *w0, const double *wm, const double *we,
+                 block_sums sums)
+{
+    double ye[NS_MAX], ke[NS_MAX], lame[NEL], fte;
+    double y0[NS_MAX], lam0[NEL], tau = tau0, tend = tau0 + s->h, H = s->h;
+    int nev, i;
+    size_t j, n = NS_MAX;
+    stage_out g;
+
+    rk4(&s->r, &s->md, s->y, s->k1, s->ft, H, zm, vm, ze, ve, ye, &g);
+    rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
+    if (s->r.has_events && any_event(s, s->y, z0, v0, ye, ze, ve, lame)) {
+        double wa[NSUM], wb[NSUM], wc[NSUM];
+        memcpy(y0, s->y, sizeof y0);
+        memcpy(lam0, s->lam, sizeof lam0);
+        for (nev = 0;; nev++) {
+            double th = 1, zr, vr, zm2, vm2, ze2, ve2, zs0, vs0;
+            int which = -1;
+            trial t;
+            road_at(&s->r, tau, &zs0, &vs0);
+            t.s = s;
+            t.y0 = y0;
+            t.k1 = s->k1;
+            t.tau0 = tau;
+            t.H = H;
+            for (i = 0; i < NEL; i++) {
+                double g1 = event_g(&s->r, &s->md, i, ye, lame), gz, thi;
+                if (!(g1 < 0)) continue;
+                gz = event_g(&s->r, &s->md, i, y0, lam0);
+                t.el = i;
+                thi = locate(&t, gz, g1);
+                if (thi < th || which < 0) {
+                    th = thi;
+                    which = i;
+                }
+            }
+            for (i = 0; i < NKINK; i++) {
+                size_t nb;
+                const double *bp = kink_breaks(&s->r, i, &nb);
+                double u0, u1, thi;
+                if (!nb) continue;
+                u0 = kink_u(&s->r, i, y0, zs0, vs0);
+                u1 = kink_u(&s->r, i, ye, ze, ve);
+                if (!kink_cross(bp, nb, u0, u1, &t.kb)) continue;
+                t.kdir = u1 > u0 ? 1.0 : -1.0;
+                t.el = NEL + i;
+                thi = locate(&t, t.kdir * (t.kb - u0), t.kdir * (t.kb - u1));
+                if (thi < th || which < 0) {
+                    th = thi;
+                    which = NEL + i;
+                }
+            }
+            /* integrate to the event, then switch the mode there */
+            road_at(&s->r, tau + 0.5 * th * H, &zm2, &vm2);
+            road_at(&s->r, tau + th * H, &ze2, &ve2);
+            rk4(&s->r, &s->md, y0, s->k1, s->ft, th * H, zm2, vm2, ze2, ve2, s->y, &g);
+            weights_at(&s->r, tau, wa);
+            weights_at(&s->r, tau + 0.5 * th * H, wb);
+            tau += th * H;
+            weights_at(&s->r, tau, wc);
+            accumulate(sums, &g, th * H, wa, wb, wc);
+            zr = ze2;
+            vr = ve2;
+            if (which >= NEL) {
+                /* a kink: nothing switches */
+            } else if (s->md.stick[which]) {
+                rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+                s->md.stick[which] = 0;
+                s->md.dir[which] = s->lam[which] > 0 ? 1.0 : -1.0;
+            } else {
+                s->md.stick[which] = 1;
+                clamp_stuck(&s->r, &s->md, s->y);
+            }
+            resolve(s, zr, vr);
+            s->events++;
+            memcpy(y0, s->y, sizeof y0);
+            memcpy(lam0, s->lam, sizeof lam0);
+            H = tend - tau;
+            if (H <= RIG_EVENT_TOL * s->h) {
+                memcpy(ye, s->y, sizeof ye);
+                break;
+            }
+            road_at(&s->r, tau + 0.5 * H, &zm2, &vm2);
+            rk4(&s->r, &s->md, y0, s->k1, s->ft, H, zm2, vm2, ze, ve, ye, &g);
+            rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
+            if (nev + 1 >= RIG_MAX_EVENTS_PER_STEP ||
+                !any_event(s, y0, zr, vr, ye, ze, ve, lame)) {
+                weights_at(&s->r, tau, wa);
+                weights_at(&s->r, tau + 0.5 * H, wb);
+                accumulate(sums, &g, H, wa, wb, we);
+                break;
+            }
+        }
+        clamp_stuck(&s->r, &s->md, ye);
+        rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
+    } else {
+        accumulate(sums, &g, H, w0, wm, we);
+    }
+    for (j = 0; j < n; j++) {
+        s->y[j] = ye[j];
+        s->k1[j] = ke[j];
+    }
+    s->lam[0] = lame[0];
+    s->lam[1] = lame[1];
+    s->ft = fte;
+}
+
+/* Simulate one cycle from the current state, adding to sums; fn (if set)
+ * receives the grid samples. */
+static void run_cycle(sim *s, block_sums sums, rf_rig_sample_fn fn, void *ctx, double t0)
+{
+    double sn = 0, cs = 1, w0[NSUM], wm[NSUM], we[NSUM];
+    size_t k;
+    weights(sn, cs, w0);
+    for (k = 0; k < s->n; k++) {
+        double s1, c1, s2, c2;
+        if (fn) {
+            double o[RF_RIG_NOUT];
+            outputs_of(s->y, s->k1, s->ft, o);
+            fn(ctx, t0 + (double)k * s->h, s->r.amp * sn, o);
+        }
+        s1 = sn * s->cd + cs * s->sd;
+        c1 = cs * s->cd - sn * s->sd;
+        if (k + 1 == s->n) {
+            s2 = 0;
+            c2 = 1;
+        } else {
+            s2 = s1 * s->cd + c1 * s->sd;
+            c2 = c1 * s->cd - s1 * s->sd;
+        }
+        weights(s1, c1, wm);
+        weights(s2, c2, we);
+        step(s, (double)k * s->h, s->r.amp * sn, s->r.amp * s->r.w * cs, s->r.amp * s1, s->r.amp * s->r.w * c1, s->r.amp * s2,
+             s->r.amp * s->r.w * c2, w0, wm, we, sums);
+        sn = s2;
+        cs = c2;
+        memcpy(w0, we, sizeof w0);
+    }
+}
+
+/* Complex amplitude of harmonic k (a_sin + j a_cos) from block integrals
+ * over duration dur. */
+static double complex harmonic(const double *sum, int k, double dur)
+{
+    return CMPLX(2.0 * sum[2 * k - 1] / dur, 2.0 * sum[2 * k] / dur);
+}
+
+static void harmonics_of(block_sums sums, double dur, rf_rig_harmonics *out)
+{
+    int q;
+    for (q = 0; q < RF_RIG_NOUT; q++) {
+        double complex x1 = harmonic(sums[q], 1, dur);
+        double ph = atan2(cimag(x1), creal(x1)) * (360.0 / RF_TWO_PI);
+        if (ph <= -180.0) ph += 360.0;
+        out[q].amp = cabs(x1);
+        out[q].phase_deg = out[q].amp > 0 ? ph : 0.0;
+        out[q].mean = sums[q][0] / dur;
+        out[q].h2_amp = cabs(harmonic(sums[q], 2, dur));
+        out[q].h3_amp = cabs(harmonic(sums[q], 3, dur));
+    }
+}
+
+/* Largest change between two blocks' harmonics, relative to each output's
+ * fundamental (floor: scale[q], a small part of its linear estimate). */
+static double block_change(block_sums a, block_sums b, double dur, const double *scale)
+{
+    double worst = 0;
+    int q, k;
+    for (q = 0; q < RF_RIG_NOUT; q++) {
+        double ref = cabs(harmonic(b[q], 1, dur)) + scale[q], d;
+        d = fabs(a[q][0] - b[q][0]) / dur;
+        for (k = 1; k <= 3; k++) d = fmax(d, cabs(harmonic(a[q], k, dur) - harmonic(b[q], k, dur)));
+        if (ref > 0) worst = fmax(worst, d / ref);
+    }
+    return worst;
+}
+
+/* ---- linearised rig: initial state, step size, decay rate --------------- */
+
+typedef struct {
+    double complex xs, xu, p;   /* complex amplitudes, x(t) = Im(X e^{jωt}) */
+    double cd, cfb, cfs, kt;    /* equivalent coefficients used */
+} lin_state;
+
+static void lin_solve(const rig *r, double w, double cd, double cfb, double cfs, double kt,
+                      lin_state *ls)
+{
+    double complex jw = CMPLX(0, w), zd, zs, zt, a11, a22, det;
+    zd = r->mount ? jw * cd * r->kb / (r->kb + jw * cd) : jw * cd;
+    zs = r->ks + zd + jw * cfs;
+    zt = kt + jw * r->ct;
+    a11 = -w * w * r->ms + zs + jw * cfb;
+    a22 = -w * w * r->mu + zs + zt;
+    det = a11 * a22 - zs * zs;
+    ls->xs = zs * zt * r->amp / det;
+    ls->xu = a11 * zt * r->amp / det;
+    ls->p = r->mount ? (r->kb * ls->xs + jw * cd * ls->xu) / (r->kb + jw * cd) : ls->xs;
+    ls->cd = cd;
+    ls->cfb = cfb;
+    ls->cfs = cfs;
+    ls->kt = kt;
+}
+
+/* Fixed point of the describing functions at (ω, A), geometric relaxation
+ * for the friction terms (their c_eq ~ 1/V is stiff as a map). */
+static void lin_describe(const rig *r, lin_state *ls)
+{
+    double w = r->w, cd = damper_ceq(r, 0), cfb = 0, cfs = 0, kt = r->kt;
+    double ccrit = 2.0 * sqrt((r->ks + r->kt) * (r->ms + r->mu));
+    double cap = 1e3 * ccrit;  /* a locked element, numerically */
+    int it;
+    if (r->damp == DAMP_TABLE) cd = damper_ceq(r, 0.1);
+    lin_solve(r, w, cd, cfb, cfs, kt, ls);
+    for (it = 0; it < RIG_DF_ITER; it++) {
+        double complex jw = CMPLX(0, w);
+        double vd = cabs(jw * (ls->p - ls->xu)), vb = cabs(jw * ls->xs);
+        double vs = cabs(jw * (ls->xs - ls->xu)), x = cabs(r->amp - ls->xu), t;
+        cd = damper_ceq(r, vd);
+        kt = r->kt + 0.75 * r->k3 * x * x;
+        if (kt < 0.1 * r->kt) kt = 0.1 * r->kt;
+        if (r->fr[0] > 0) {
+            t = vb > 0 ? fmin(4.0 * r->fr[0] / (3.14159265358979323846 * vb), cap) : cap;
+            cfb = cfb > 0 ? sqrt(cfb * t) : t;
+        }
+        if (r->fr[1] > 0) {
+            t = vs > 0 ? fmin(4.0 * r->fr[1] / (3.14159265358979323846 * vs), cap) : cap;
+            cfs = cfs > 0 ? sqrt(cfs * t) : t;
+        }
+        lin_solve(r, w, cd, cfb, cfs, kt, ls);
+    }
+}
+
+/* Eigenvalues of the free linearised rig with damper slope c and tire
+ * stiffness kt: largest |λ| and smallest decay rate −Re λ. */
+static rf_status lin_eig(const rig *r, double c, double kt, double *lmax, double *sigma)
+{
+    double a[NS_MAX * NS_MAX];
+    double complex ev[NS_MAX];
+    size_t n = r->mount ? 5 : 4, i;
+    rf_status st;
+    memset(a, 0, sizeof a);
+#define A(i, j) a[(i) * n + (j)]
+    A(0, 1) = 1;
+    A(2, 3) = 1;
+    A(1, 0) = -r->ks / r->ms;
+    A(1, 2) = r->ks / r->ms;
+    A(3, 0) = r->ks / r->mu;
+    A(3, 2) = -(r->ks + kt) / r->mu;
+    A(3, 3) = -r->ct / r->mu;
+    if (r->mount) {
+        A(1, 0) -= r->kb / r->ms;
+        A(1, 4) = r->kb / r->ms;
+        A(3, 0) += r->kb / r->mu;
+        A(3, 4) = -r->kb / r->mu;
+        A(4, 3) = 1;
+        A(4, 0) = r->kb / c;
+        A(4, 4) = -r->kb / c;
+    } else {
+        A(1, 1) = -c / r->ms;
+        A(1, 3) = c / r->ms;
+        A(3, 1) += c / r->mu;
+        A(3, 3) -= c / r->mu;
+    }
+#undef A
+    st = rf_linalg_eig_real(n, a, ev);
+    if (st != RF_OK) return st;
+    *lmax = 0;
+    *sigma = INFINITY;
+    for (i = 0; i < n; i++) {
+        *lmax = fmax(*lmax, cabs(ev[i]));
+        *sigma = fmin(*sigma, -creal(ev[i]));
+    }
+    return RF_OK;
+}
+
+/* ---- validation ---------------------------------------------------------- */
+
+static int table_ok(const rf_damper_table *t, int strict)
+{
+    size_t i;
+    if (t->n < 2 || t->n > RF_RIG_TABLE_MAX) return 0;
+    for (i = 0; i < t->n; i++)
+        if (!isfinite(t->v[i]) || !isfinite(t->f[i])) return 0;
+    for (i = 0; i + 1 < t->n; i++) {
+        if (!(t->v[i + 1] > t->v[i])) return 0;
+        if (strict ? !(t->f[i + 1] > t->f[i]) : !(t->f[i + 1] >= t->f[i])) return 0;
+    }
+    return 1;
+}
+
+static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, double f_hz,
+                           double amp, rig *r)
+{
+    const double *v;
+    memset(r, 0, sizeof *r);
+    if (!m || !e || m->kind != RF_QUARTER) return RF_EINVAL;
+    if (rf_model_validate(m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
+    if (!(isfinite(f_hz) && f_hz > 0 && isfinite(amp) && amp > 0)) return RF_EINVAL;
+    v = m->v;
+    r->ms = v[RF_K_MS];
+    r->mu = v[RF_K_MU];
+    r->ks = v[RF_K_KS];
+    r->cs = v[RF_K_CS];
+    r->kt = v[RF_K_KT];
+    r->ct = v[RF_K_CT];
+    r->k3 = e->k3;
+    if (!isfinite(e->k3)) return RF_EINVAL;
+    if (!(isfinite(e->friction_body_n) && e->friction_body_n >= 0 &&
+          isfinite(e->friction_susp_n) && e->friction_susp_n >= 0))
+        return RF_EINVAL;
+    r->fr[0] = e->friction_body_n;
+    r->fr[1] = e->friction_susp_n;
+    if (!(e->kb > 0)) return RF_EINVAL;   /* also NaN */
+    r->mount = isfinite(e->kb);
+    r->kb = e->kb;
+    if (!isnan(e->static_load_n)) {
+        if (!(isfinite(e->static_load_n) && e->static_load_n > 0)) return RF_EINVAL;
+        r->liftoff = 1;
+        r->load = e->static_load_n;
+    }
+    if (e->damper) {
+        if (!table_ok(e->damper, r->mount)) return RF_EINVAL;
+        r->damp = DAMP_TABLE;
+        r->tab = e->damper;
+        r->tab_f0 = interp(e->damper->v, e->damper->f, e->damper->n, 0);
+    } else if (!isnan(e->c_comp) || !isnan(e->c_reb)) {
+        r->c_comp = isnan(e->c_comp) ? r->cs : e->c_comp;
+        r->c_reb = isnan(e->c_reb) ? r->cs : e->c_reb;
+        if (!(isfinite(r->c_comp) && r->c_comp >= 0 && isfinite(r->c_reb) && r->c_reb >= 0))
+            return RF_EINVAL;
+        r->damp = DAMP_ASYM;
+        if (r->mount && !(r->c_comp > 0 && r->c_reb > 0)) return RF_EINVAL;
+    } else {
+        r->damp = DAMP_LIN;
+        if (r->mount && !(r->cs > 0)) return RF_EINVAL;
+    }
+    r->amp = amp;
+    r->w = RF_TWO_PI * f_hz;
+    r->has_events = r->fr[0] > 0 || r->fr[1] > 0 || r->liftoff || r->damp != DAMP_LIN;
+    r->ns = r->mount ? 5 : 4;
+    return RF_OK;
+}
+
+static int options_ok(const rf_rig_options *o)
+{
+    return isfinite(o->steps_per_cycle_min) && o->steps_per_cycle_min >= 8 &&
+           o->steps_per_cycle_min <= RIG_MAX_STEPS_PER_CYCLE &&
+           isfinite(o->settle_cycles) && o->settle_cycles >= 0 && o->settle_cycles <= 1e9 &&
+           isfinite(o->measure_cycles) && o->measure_cycles >= 1 && o->measure_cycles <= 1e9 &&
+           isfinite(o->steps_per_mode) && o->steps_per_mode >= 8 && o->steps_per_mode <= 1e6 &&
+           isfinite(o->steady_tol) && o->steady_tol > 0 &&
+           isfinite(o->max_time_s) && o->max_time_s > 0;
+}
+
+/* ---- the point ----------------------------------------------------------- */
+
+rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
+                          const rf_rig_options *opt, double f_hz, double road_amp_m,
+                          rf_rig_harmonics out[RF_RIG_NOUT], rf_rig_info *info,
+                          rf_rig_sample_fn fn, void *ctx)
+{
+    rf_rig_options o = opt ? *opt : rf_rig_options_default();
+    sim s;
+    lin_state ls;
+    double clo, chi, lmax = 0, sigma = INFINITY, l1, s1, x, kt_tan, fmax_hz, T, nd, tblock;
+    double scale[RF_RIG_NOUT], extrap, change = INFINITY, zr, vr, maxc;
+    double complex jw, lin[RF_RIG_NOUT];
+    size_t settle, meas, cyc, c, q, i;
+    block_sums prev, cur;
+    double y_start[NS_MAX], k_start[NS_MAX], lam_start[NEL], ft_start;
+    rig_mode md_start;
+    rf_status st;
+
+    if (!out || !options_ok(&o)) return RF_EINVAL;
+    memset(&s, 0, sizeof s);
+    if ((st = rig_setup(m, e, f_hz, road_amp_m, &s.r)) != RF_OK) return st;
+
+    /* linearised rig: initial state, step, decay rate */
+    lin_describe(&s.r, &ls);
+    x = cabs(s.r.amp - ls.xu) * RIG_DEFLECTION_MARGIN;
+    kt_tan = s.r.kt + 3.0 * fabs(s.r.k3) * x * x;
+    damper_slopes(&s.r, &clo, &chi);
+    if (s.r.mount) clo = fmin(clo, ls.cd);
+    if ((st = lin_eig(&s.r, clo, kt_tan, &l1, &s1)) != RF_OK) return st;
+    lmax = fmax(lmax, l1);
+    if ((st = lin_eig(&s.r, chi, kt_tan, &l1, &s1)) != RF_OK) return st;
+    lmax = fmax(lmax, l1);
+    if ((st = lin_eig(&s.r, ls.cd, s.r.kt, &l1, &sigma)) != RF_OK) return st;
+    lmax = fmax(lmax, l1);
+    fmax_hz = lmax / RF_TWO_PI;
+    T = 1.0 / f_hz;
+    nd = ceil(fmax(o.steps_per_cycle_min, o.steps_per_mode * fmax_hz * T) - 1e-9);
+    if (!(nd <= RIG_MAX_STEPS_PER_CYCLE)) return RF_EINVAL;
+    s.n = (size_t)nd;
+    s.h = T / nd;
+    s.cd = cos(0.5 * s.r.w * s.h);
+    s.sd = sin(0.5 * s.r.w * s.h);
+
+    /* initial state and modes */
+    jw = CMPLX(0, s.r.w);
+    s.y[0] = cimag(ls.xs);
+    s.y[1] = s.r.w * creal(ls.xs);   /* x'(0) = Im(jωX) */
+    s.y[2] = cimag(ls.xu);
+    s.y[3] = s.r.w * creal(ls.xu);
+    s.y[4] = cimag(ls.p);
+    for (i = 0; i < NEL; i++) {
+        double vel = el_velocity((int)i, s.y);
+        if (s.r.fr[i] <= 0) continue;
+        if (vel != 0) s.md.dir[i] = vel > 0 ? 1.0 : -1.0;
+        else s.md.stick[i] = 1;
+    }
+    clamp_stuck(&s.r, &s.md, s.y);
+    road_at(&s.r, 0, &zr, &vr);
+    resolve(&s, zr, vr);
+
+    /* floors for the relative change: a millionth of the linear estimate */
+    lin[RF_RIG_ZS] = ls.xs;
+    lin[RF_RIG_ZU] = ls.xu;
+    lin[RF_RIG_ZS_ACC] = -s.r.w * s.r.w * ls.xs;
+    lin[RF_RIG_ZU_ACC] = -s.r.w * s.r.w * ls.xu;
+    lin[RF_RIG_TRAVEL] = ls.xs - ls.xu;
+    lin[RF_RIG_TIRE_FORCE] = (s.r.kt + jw * s.r.ct) * (s.r.amp - ls.xu);
+    for (q = 0; q < RF_RIG_NOUT; q++) scale[q] = 1e-6 * cabs(lin[q]) + DBL_MIN;
+
+    settle = (size_t)ceil(o.settle_cycles);
+    meas = (size_t)ceil(o.measure_cycles);
+    tblock = (double)meas * T;
+    extrap = sigma > 0 ? 1.0 / (1.0 - exp(-sigma * tblock)) : RIG_MAX_EXTRAP;
+    if (!(extrap <= RIG_MAX_EXTRAP)) extrap = RIG_MAX_EXTRAP;
+    maxc = fmax((double)(settle + 2 * meas), ceil(o.max_time_s * f_hz));
+
+    for (cyc = 0; cyc < settle; cyc++) {
+        memset(cur, 0, sizeof cur);
+        run_cycle(&s, cur, NULL, NULL, 0);
+    }
+    memset(prev, 0, sizeof prev);
+    for (c = 0;; c++) {
+        memcpy(y_start, s.y, sizeof y_start);
+        memcpy(k_start, s.k1, sizeof k_start);
+        memcpy(lam_start, s.lam, sizeof lam_start);
+        ft_start = s.ft;
+        md_start = s.md;
+        memset(cur, 0, sizeof cur);
+        for (i = 0; i < meas; i++) run_cycle(&s, cur, NULL, NULL, 0);
+        cyc += meas;
+        if (c > 0) {
+            change = block_change(cur, prev, tblock, scale) * extrap;
+            if (change < o.steady_tol) break;
+        }
+        memcpy(prev, cur, sizeof prev);
+        if ((double)(cyc + meas) > maxc) {
+            if (info) {
+                info->h_s = s.h;
+                info->f_max_hz = fmax_hz;
+                info->steps_per_cycle = s.n;
+                info->cycles = cyc;
+                info->events = s.events;
+                info->change = change;
+            }
+            return RF_ENOCONV;
+        }
+    }
+    harmonics_of(cur, tblock, out);
+    if (info) {
+        info->h_s = s.h;
+        info->f_max_hz = fmax_hz;
+        info->steps_per_cycle = s.n;
+        info->cycles = cyc;
+        info->events = s.events;
+        info->change = change;
+    }
+    if (fn) {  /* replay the reported block exactly */
+        memcpy(s.y, y_start, sizeof y_start);
+        memcpy(s.k1, k_start, sizeof k_start);
+        memcpy(s.lam, lam_start, sizeof lam_start);
+        s.ft = ft_start;
+        s.md = md_start;
+        memset(cur, 0, sizeof cur);
+        for (i = 0; i < meas; i++) run_cycle(&s, cur, fn, ctx, (double)i * T);
+    }
+    return RF_OK;
+}
+
+rf_status rf_rig_point(const rf_model *m, const rf_rig_effects *e,
+                       const rf_rig_options *opt, double f_hz, double road_amp_m,
+                       rf_rig_harmonics out[RF_RIG_NOUT])
+{
+    return rf_rig_point_ex(m, e, opt, f_hz, road_amp_m, out, NULL, NULL, NULL);
+}
+
+/* ---- damper tables ------------------------------------------------------- */
+
+#define TABLE_MAX_BYTES (1u << 20)
+
+rf_status rf_rig_table_parse(const char *text, size_t len, const char *source,
+                             rf_damper_table *t, char *err, size_t errlen)
+{
+    rf_damper_table tab;
+    size_t pos = 0, line = 0;
+    const char *src = source ? source : "table";
+    if (!t || (!text && len)) return RF_EINVAL;
+    tab.n = 0;
+    while (pos < len) {
+        size_t end = pos, i, k = 0;
+        double val[2];
+        line++;
+        while (end < len && text[end] != '\n') end++;
+        i = pos;
+        for (;;) {
+            size_t a;
+            char why[128];
+            while (i < end && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' ||
+                               text[i] == ','))
+                i++;
+            if (i >= end || text[i] == '#') break;
+            a = i;
+            while (i < end && text[i] != ' ' && text[i] != '\t' && text[i] != '\r' &&
+                   text[i] != ',' && text[i] != '#')
+                i++;
+            if (k >= 2) {
+                rf_errorf(err, errlen, "%s:%zu: more than two columns (want v_mps F_n)", src, line);
+                return RF_EPARSE;
+            }
+            if (!rf_parse_decimal(text + a, i - a, 1e12, &val[k], why, sizeof why)) {
+                rf_errorf(err, errlen, "%s:%zu: %s column: %s", src, line,
+                          k == 0 ? "velocity" : "force", why);
+                return RF_EPARSE;
+            }
+            k++;
+        }
+        if (k == 1) {
+            rf_errorf(err, errlen, "%s:%zu: one number; want two columns v_mps F_n", src, line);
+            return RF_EPARSE;
+        }
+        if (k == 2) {
+            if (tab.n >= RF_RIG_TABLE_MAX) {
+                rf_errorf(err, errlen, "%s:%zu: more than %d rows", src, line, RF_RIG_TABLE_MAX);
+                return RF_EPARSE;
+            }
+            if (tab.n > 0 && !(val[0] > tab.v[tab.n - 1])) {
+                rf_errorf(err, errlen, "%s:%zu: velocity %g not above the previous row's %g "
+                          "(rows must be in strictly increasing v)", src, line, val[0],
+                          tab.v[tab.n - 1]);
+                return RF_EPARSE;
+            }
+            if (tab.n > 0 && val[1] < tab.f[tab.n - 1]) {
+                rf_errorf(err, errlen, "%s:%zu: force %g below the previous row's %g "
+                          "(a damper force must not fall as v rises)", src, line, val[1],
+                          tab.f[tab.n - 1]);
+                return RF_EPARSE;
+            }
+            tab.v[tab.n] = val[0];
+            tab.f[tab.n] = val[1];
+            tab.n++;
+        }
+        pos = end + 1;
+    }
+    if (tab.n < 2) {
+        rf_errorf(err, errlen, "%s: needs at least 2 rows of v_mps F_n (got %zu)", src, tab.n);
+        return RF_EPARSE;
+    }
+    *t = tab;
+    return RF_OK;
+}
+
+rf_status rf_rig_table_load(const char *path, rf_damper_table *t, char *err, size_t errlen)
+{
+    char *buf;
+    size_t len;
+    rf_status st;
+    if (!path || !t) return RF_EINVAL;
+    if ((st = rf_read_file(path, TABLE_MAX_BYTES, &buf, &len, err, errlen)) != RF_OK) return st;
+    if (memchr(buf, '\0', len)) {
+        free(buf);
+        rf_errorf(err, errlen, "%s: binary file (NUL byte)", path);
+        return RF_EPARSE;
+    }
+    st = rf_rig_table_parse(buf, len, path, t, err, errlen);
+    free(buf);
+    return st;
+}
