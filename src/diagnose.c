@@ -28,6 +28,11 @@
 #define DIAG_GRID_2D 7
 #define DIAG_TOL_LOG 2e-3
 #define DIAG_NM_MAX_EVAL 80
+/* The coarse grid runs on every third test point of the fit rows: enough to
+ * place the optimum within a grid step, a third of the rig's cost. */
+#define DIAG_SCREEN_EVERY 3
+#define DIAG_RIG_STEADY_TOL 1e-4
+#define DIAG_RIG_MAX_TIME_S 40.0
 /* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
  * s·sqrt(−ln 0.75). */
 #define DIAG_RAYLEIGH_Q25 0.536328
@@ -46,6 +51,10 @@ rf_diag_options rf_diag_options_default(void)
     rf_diag_options o;
     memset(&o, 0, sizeof o);
     o.rig = rf_rig_options_default();
+    /* the data carry ~1% noise: settle to 1e-4, and give a point that never
+     * settles (sustained stick-slip, bouncing) 40 s before reporting it */
+    o.rig.steady_tol = DIAG_RIG_STEADY_TOL;
+    o.rig.max_time_s = DIAG_RIG_MAX_TIME_S;
     return o;
 }
 
@@ -59,17 +68,29 @@ typedef struct {
     double *pt_f, *pt_a;          /* unique test points */
     size_t *row_pt;               /* point of each row */
     unsigned char *pt_held;       /* point is held out */
-    unsigned char *row_held;
     rf_rig_harmonics *pred;       /* npt × RF_RIG_NOUT */
     double sa, sp, floor, sm;     /* scatter: amp (ln), phase (deg), floor, mean */
     size_t nterms_train, nterms_held;
 } diag;
 
-enum { SET_TRAIN, SET_HELD, SET_ALL };
+/* Row sets: the fit rows, the held-out rows, all, and the screening subset
+ * of the fit rows (every DIAG_SCREEN_EVERY-th test point) on which the coarse
+ * parameter grid is evaluated. */
+enum { SET_TRAIN, SET_HELD, SET_ALL, SET_SCREEN };
+
+static int pt_in(const diag *d, size_t k, int set)
+{
+    switch (set) {
+    case SET_ALL: return 1;
+    case SET_HELD: return d->pt_held[k] != 0;
+    case SET_TRAIN: return d->pt_held[k] == 0;
+    default: return d->pt_held[k] == 0 && k % DIAG_SCREEN_EVERY == 0;
+    }
+}
 
 static int in_set(const diag *d, size_t i, int set)
 {
-    return set == SET_ALL || (set == SET_HELD) == (d->row_held[i] != 0);
+    return pt_in(d, d->row_pt[i], set);
 }
 
 static double huber(double r)
@@ -91,10 +112,12 @@ static rf_status predict(diag *d, rf_effect e, const double *p, int set)
 {
     size_t k;
     for (k = 0; k < d->npt; k++) {
-        if (set != SET_ALL && (set == SET_HELD) != (d->pt_held[k] != 0)) continue;
+        if (!pt_in(d, k, set)) continue;
         rf_status st = rf_effect_predict(e, p, d->m, d->rig, d->pt_f[k], d->pt_a[k],
                                          &d->pred[k * RF_RIG_NOUT]);
-        if (st != RF_OK) return st;
+        /* a rig that never settles (sustained stick-slip or bouncing that is
+         * not periodic) still reports its last cycles: the loss judges them */
+        if (st != RF_OK && st != RF_ENOCONV) return st;
     }
     return RF_OK;
 }
@@ -357,6 +380,7 @@ static double nelder_mead(objective *o, double *u, const double *h, const double
 static double fit(diag *d, rf_effect e, int set, const double *start, double *p_out,
                   int *at_bound, rf_status *st)
 {
+    objective coarse = {d, e, set == SET_TRAIN ? SET_SCREEN : set, 0, RF_OK};
     double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS], ulo[2], uhi[2], u[2] = {0, 0}, best[2] = {0, 0};
     double L, Lbest = HUGE_VAL;
     size_t np = rf_effect_nparams(e), i, j;
@@ -380,7 +404,7 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
         } else {
             for (i = 0; i < DIAG_GRID_1D; i++) {
                 u[0] = ulo[0] + step * (double)i;
-                L = eval_u(&o, u);
+                L = eval_u(&coarse, u);
                 if (L < Lbest) { Lbest = L; best[0] = u[0]; }
             }
         }
@@ -402,7 +426,7 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
                 for (j = 0; j < DIAG_GRID_2D; j++) {
                     u[0] = ulo[0] + step[0] * (double)i;
                     u[1] = ulo[1] + step[1] * (double)j;
-                    L = eval_u(&o, u);
+                    L = eval_u(&coarse, u);
                     if (L < Lbest) { Lbest = L; best[0] = u[0]; best[1] = u[1]; }
                 }
         }
@@ -415,7 +439,7 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
             if (best[i] - ulo[i] < 2 * DIAG_TOL_LOG || uhi[i] - best[i] < 2 * DIAG_TOL_LOG)
                 *at_bound = 1;
     }
-    *st = o.st;
+    *st = o.st != RF_OK ? o.st : coarse.st;
     return Lbest;
 }
 
@@ -479,7 +503,7 @@ static rf_status make_points(diag *d)
 static double hold_out(diag *d)
 {
     double held;
-    size_t nlev = 0, i, k;
+    size_t nlev = 0, k;
     double *amps = malloc(d->npt * sizeof *amps);
     if (!amps) return NAN;
     for (k = 0; k < d->npt; k++)   /* points are sorted by amplitude */
@@ -491,7 +515,6 @@ static double hold_out(diag *d)
         held = NAN;
         for (k = 0; k < d->npt; k++) d->pt_held[k] = (k % 3) == 1;
     }
-    for (i = 0; i < d->meas->n; i++) d->row_held[i] = d->pt_held[d->row_pt[i]];
     free(amps);
     return held;
 }
@@ -567,6 +590,16 @@ static void amplitude_dependence(const diag *d, const size_t *order, rf_diagnosi
     out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
 }
 
+/* Parameters and all-rows gaps of a candidate from the current predictions. */
+static void summarize(const diag *d, rf_diag_candidate *cd, const double *p,
+                      const double *band_lo)
+{
+    size_t i;
+    for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) cd->params[i] = i < rf_effect_nparams(cd->effect) ? p[i] : 0;
+    cd->gap_after_db = gap_db(d, SET_ALL, band_lo, -1);
+    for (i = 0; i < RF_BAND_COUNT; i++) cd->band_gap_db[i] = gap_db(d, SET_ALL, band_lo, (int)i);
+}
+
 static int by_score(const void *pa, const void *pb)
 {
     const rf_diag_candidate *a = pa, *b = pb;
@@ -606,17 +639,16 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     d.pt_a = malloc(n * sizeof *d.pt_a);
     d.row_pt = malloc(n * sizeof *d.row_pt);
     d.pt_held = malloc(n);
-    d.row_held = malloc(n);
     d.pred = malloc(n * RF_RIG_NOUT * sizeof *d.pred);
     work = malloc(5 * n * sizeof *work);
     order = series_order(meas);
     st = RF_ENOMEM;
-    if (!d.pt_f || !d.pt_a || !d.row_pt || !d.pt_held || !d.row_held || !d.pred || !work || !order)
+    if (!d.pt_f || !d.pt_a || !d.row_pt || !d.pt_held || !d.pred || !work || !order)
         goto done;
     if ((st = make_points(&d)) != RF_OK) goto done;
     out->heldout_amp_m = hold_out(&d);
     out->n_rows = n;
-    for (i = 0; i < n; i++) out->n_heldout += d.row_held[i];
+    for (i = 0; i < n; i++) out->n_heldout += d.pt_held[d.row_pt[i]];
 
     /* bands from the bare model's modes */
     if ((st = rf_system_assemble(m, &sys)) != RF_OK) goto done;
@@ -647,23 +679,16 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     for (c = 0; c < ncand; c++) {
         rf_diag_candidate *cd = &out->cand[c];
         rf_effect e = cands[c];
-        int at_bound = 0;
         memset(cd, 0, sizeof *cd);
         cd->effect = e;
-        fit(&d, e, SET_TRAIN, NULL, cd->train_params, &at_bound, &st);
+        fit(&d, e, SET_TRAIN, NULL, cd->train_params, &cd->at_bound, &st);
         if (st != RF_OK) goto done;
-        if ((st = predict(&d, e, cd->train_params, SET_HELD)) != RF_OK) goto done;
+        if ((st = predict(&d, e, cd->train_params, SET_ALL)) != RF_OK) goto done;
         cd->loss_heldout = loss(&d, SET_HELD);
         cd->heldout_gap_after_db = gap_db(&d, SET_HELD, band_lo, -1);
-        double Lall = fit(&d, e, SET_ALL, rf_effect_nparams(e) ? cd->train_params : NULL,
-                          cd->params, &cd->at_bound, &st);
-        if (st != RF_OK) goto done;
-        if ((st = predict(&d, e, cd->params, SET_ALL)) != RF_OK) goto done;
-        cd->gap_after_db = gap_db(&d, SET_ALL, band_lo, -1);
-        for (i = 0; i < RF_BAND_COUNT; i++) cd->band_gap_db[i] = gap_db(&d, SET_ALL, band_lo, (int)i);
-        scale = fmax(1.0, Lall / (double)count_terms(&d, SET_ALL));
-        uncertainty(&d, e, cd->params, Lall, scale, cd->sigma);
-        if (opt->progress) opt->progress(opt->ctx, c + 1, ncand, rf_effect_name(e));
+        summarize(&d, cd, cd->train_params, band_lo);
+        for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) cd->sigma[i] = NAN;
+        if (opt->progress) opt->progress(opt->ctx, c + 1, ncand + 1, rf_effect_name(e));
     }
     /* rank: held-out loss in units of the best held-out reduced loss, plus
      * penalties per parameter and for claiming an effect */
@@ -681,13 +706,25 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         out->ncand = ncand;
         out->unsure = ncand > 1 && out->cand[1].score - out->cand[0].score < DIAG_EFFECT_COST;
     }
+    /* the chosen effect, refitted on every row, with its uncertainty */
+    {
+        rf_diag_candidate *cd = &out->cand[0];
+        size_t np = rf_effect_nparams(cd->effect);
+        double Lall = fit(&d, cd->effect, SET_ALL, np ? cd->train_params : NULL, cd->params,
+                          &cd->at_bound, &st);
+        if (st != RF_OK) goto done;
+        if ((st = predict(&d, cd->effect, cd->params, SET_ALL)) != RF_OK) goto done;
+        summarize(&d, cd, cd->params, band_lo);
+        scale = fmax(1.0, Lall / (double)count_terms(&d, SET_ALL));
+        uncertainty(&d, cd->effect, cd->params, Lall, scale, cd->sigma);
+        if (opt->progress) opt->progress(opt->ctx, ncand + 1, ncand + 1, rf_effect_name(cd->effect));
+    }
     st = RF_OK;
 done:
     free(d.pt_f);
     free(d.pt_a);
     free(d.row_pt);
     free(d.pt_held);
-    free(d.row_held);
     free(d.pred);
     free(work);
     free(order);

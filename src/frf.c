@@ -6,6 +6,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdio.h>
 #include "ridefrf/frf.h"
 #include "ridefrf/linalg.h"
 #include "internal.h"
@@ -66,6 +67,7 @@ struct rf_frf {
     bprog solve;         /* its current solve program */
     int solve_dofs;      /* solve holds rf_frf_batch's program */
     unsigned char dofs_bs[RF_MAX_DOF][RF_MAX_WHEEL];
+    unsigned char scat[RF_MAX_DOF * RF_MAX_WHEEL]; /* slot of x[d·nw + q] */
     size_t fallbacks;
     double *arena;       /* NSLOT slots of 2·LANES doubles */
 };
@@ -389,6 +391,7 @@ static void plan_build(rf_frf *w)
     if (best_mask) {
         w->plan.structured = 1;
         w->plan.nbody = n - best_nw;
+        if (getenv("RF_DBG")) fprintf(stderr, "lu ops %zu terms %zu cost %zu\n", w->plan.lu.nops, w->plan.lu.nterms, best_cost);
     }
 }
 
@@ -397,28 +400,127 @@ size_t rf_frf_batch_fallbacks(const rf_frf *w) { return w->fallbacks; }
 
 /* ---------------------------------------------------------- kernels ---- */
 
+/* Lane loops. Each is a function of restrict pointers so that the
+ * compiler knows the slots are disjoint and vectorises it; they are inlined
+ * into the kernels (and into each of their target clones). */
+static inline void k_entry(double *restrict d, double *restrict sc, const double *restrict om,
+                           double kk, double mm, double cc)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double re = kk - om[v] * om[v] * mm, im = om[v] * cc;
+        double a = fabs(re) + fabs(im);
+        d[v] = re;
+        d[LANES + v] = im;
+        sc[v] = a > sc[v] ? a : sc[v];
+    }
+}
+
+static inline void k_load(double *restrict xr, double *restrict xi, const double *restrict d)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) { xr[v] = d[v]; xi[v] = d[LANES + v]; }
+}
+
+static inline void k_store(double *restrict d, const double *restrict xr,
+                           const double *restrict xi)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) { d[v] = xr[v]; d[LANES + v] = xi[v]; }
+}
+
+/* x −= a·b over CHUNK lanes (a, b point into slots of LANES) */
+#define CHUNK 8
+static inline void k_dot8(double *restrict xr, double *restrict xi, const double *restrict a,
+                          const double *restrict b)
+{
+    size_t v;
+    for (v = 0; v < CHUNK; v++) {
+        double pre = a[v] * b[v] - a[LANES + v] * b[LANES + v];
+        double pim = a[v] * b[LANES + v] + a[LANES + v] * b[v];
+        xr[v] -= pre;
+        xi[v] -= pim;
+    }
+}
+
+/* x −= a·b */
+static inline void k_dot(double *restrict xr, double *restrict xi, const double *restrict a,
+                         const double *restrict b)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double pre = a[v] * b[v] - a[LANES + v] * b[LANES + v];
+        double pim = a[v] * b[LANES + v] + a[LANES + v] * b[v];
+        xr[v] -= pre;
+        xi[v] -= pim;
+    }
+}
+
+/* threshold test: q = min(q, |p|·s_i − τ·|x|·s_k), −1 if that is NaN */
+static inline void k_check(double *restrict q, const double *restrict p,
+                           const double *restrict si, const double *restrict sk,
+                           const double *restrict xr, const double *restrict xi)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double m = (fabs(p[v]) + fabs(p[LANES + v])) * si[v] -
+                   RF_FRF_PIVOT_THRESHOLD * (fabs(xr[v]) + fabs(xi[v])) * sk[v];
+        double qq = m < q[v] ? m : q[v];
+        q[v] = m == m ? qq : -1.0;
+    }
+}
+
+/* x ·= r */
+static inline void k_scale(double *restrict xr, double *restrict xi, const double *restrict r)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double re = xr[v] * r[v] - xi[v] * r[LANES + v];
+        double im = xr[v] * r[LANES + v] + xi[v] * r[v];
+        xr[v] = re;
+        xi[v] = im;
+    }
+}
+
+/* r = 1/x; a pivot whose |x|² is not a normal double fails the check; the
+ * pivot range in pr gets |x| */
+static inline void k_recip(double *restrict r, double *restrict q, double *restrict pr,
+                           const double *restrict xr, const double *restrict xi)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double den = xr[v] * xr[v] + xi[v] * xi[v];
+        double inv = 1.0 / den, m = fabs(xr[v]) + fabs(xi[v]);
+        int fine = den >= DBL_MIN && den <= DBL_MAX;
+        r[v] = xr[v] * inv;
+        r[LANES + v] = -xi[v] * inv;
+        q[v] = fine ? q[v] : -1.0;
+        pr[v] = m < pr[v] ? m : pr[v];
+        pr[LANES + v] = m > pr[LANES + v] ? m : pr[LANES + v];
+    }
+}
+
+/* fin += (x − x): stays 0 while x is finite */
+static inline void k_fin(double *restrict fin, const double *restrict xr,
+                         const double *restrict xi)
+{
+    size_t v;
+    for (v = 0; v < LANES; v++) fin[v] += (xr[v] - xr[v]) + (xi[v] - xi[v]);
+}
+
 /* ω per lane, A's entries, row scales s_i = max_j |re a_ij| + |im a_ij|, and
  * the check accumulators. */
 RF_HOT static void blk_assemble(const rf_system *s, const bplan *pl, double *restrict ar)
 {
-    const double *om = SLOT(ar, S_OM);
     double *q = SLOT(ar, S_Q), *pr = SLOT(ar, S_PR);
     size_t e, v, i;
     for (i = 0; i < s->n; i++) {
         double *sc = SLOT(ar, S_SCALE + i);
         for (v = 0; v < LANES; v++) sc[v] = 0.0;
     }
-    for (e = 0; e < pl->nent; e++) {
-        double *d = SLOT(ar, pl->ent_slot[e]), *sc = SLOT(ar, S_SCALE + pl->ent_row[e]);
-        double kk = s->k[pl->ent_src[e]], mm = s->m[pl->ent_src[e]], cc = s->c[pl->ent_src[e]];
-        for (v = 0; v < LANES; v++) {
-            double re = kk - om[v] * om[v] * mm, im = om[v] * cc;
-            double a = fabs(re) + fabs(im);
-            d[v] = re;
-            d[LANES + v] = im;
-            sc[v] = a > sc[v] ? a : sc[v];
-        }
-    }
+    for (e = 0; e < pl->nent; e++)
+        k_entry(SLOT(ar, pl->ent_slot[e]), SLOT(ar, S_SCALE + pl->ent_row[e]), SLOT(ar, S_OM),
+                s->k[pl->ent_src[e]], s->m[pl->ent_src[e]], s->c[pl->ent_src[e]]);
     for (v = 0; v < LANES; v++) {
         q[v] = INFINITY;        /* smallest threshold margin */
         q[LANES + v] = 0.0;     /* sum of (x − x): 0 while all results are finite */
@@ -433,59 +535,30 @@ RF_HOT static void blk_assemble(const rf_system *s, const bplan *pl, double *res
 RF_HOT static void blk_run(double *restrict ar, const bprog *g)
 {
     double *q = SLOT(ar, S_Q), *pr = SLOT(ar, S_PR);
-    size_t o, t, v;
+    size_t o, t, v, c;
     for (o = 0; o < g->nops; o++) {
         const bop *op = &g->ops[o];
+        const unsigned char *tm = g->terms + 2 * op->t0;
         double *d = SLOT(ar, op->d);
         double xr[LANES], xi[LANES];
-        if (op->flags & F_INIT)
-            for (v = 0; v < LANES; v++) { xr[v] = d[v]; xi[v] = d[LANES + v]; }
-        else
-            for (v = 0; v < LANES; v++) { xr[v] = 0.0; xi[v] = 0.0; }
-        for (t = 0; t < op->nt; t++) {
-            const double *a = SLOT(ar, g->terms[2 * (op->t0 + t)]);
-            const double *b = SLOT(ar, g->terms[2 * (op->t0 + t) + 1]);
-            for (v = 0; v < LANES; v++) {
-                double pre = a[v] * b[v] - a[LANES + v] * b[LANES + v];
-                double pim = a[v] * b[LANES + v] + a[LANES + v] * b[v];
-                xr[v] -= pre;
-                xi[v] -= pim;
-            }
+        /* the sum in chunks of CHUNK lanes, so the accumulators stay in
+         * registers across the terms */
+        for (c = 0; c < LANES; c += CHUNK) {
+            double ur[CHUNK], ui[CHUNK];
+            if (op->flags & F_INIT)
+                for (v = 0; v < CHUNK; v++) { ur[v] = d[c + v]; ui[v] = d[LANES + c + v]; }
+            else
+                for (v = 0; v < CHUNK; v++) ur[v] = ui[v] = 0.0;
+            for (t = 0; t < op->nt; t++)
+                k_dot8(ur, ui, SLOT(ar, tm[2 * t]) + c, SLOT(ar, tm[2 * t + 1]) + c);
+            for (v = 0; v < CHUNK; v++) { xr[c + v] = ur[v]; xi[c + v] = ui[v]; }
         }
-        if (op->flags & F_CHECK) {
-            const double *p = SLOT(ar, op->piv), *si = SLOT(ar, op->si), *sk = SLOT(ar, op->sk);
-            for (v = 0; v < LANES; v++) {
-                double m = (fabs(p[v]) + fabs(p[LANES + v])) * si[v] -
-                           RF_FRF_PIVOT_THRESHOLD * (fabs(xr[v]) + fabs(xi[v])) * sk[v];
-                double qq = m < q[v] ? m : q[v];
-                q[v] = m == m ? qq : -1.0;
-            }
-        }
-        if (op->flags & F_SCALE) {
-            const double *r = SLOT(ar, op->r);
-            for (v = 0; v < LANES; v++) {
-                double re = xr[v] * r[v] - xi[v] * r[LANES + v];
-                double im = xr[v] * r[LANES + v] + xi[v] * r[v];
-                xr[v] = re;
-                xi[v] = im;
-            }
-        }
-        for (v = 0; v < LANES; v++) { d[v] = xr[v]; d[LANES + v] = xi[v]; }
-        if (op->flags & F_RECIP) {
-            double *r = SLOT(ar, op->r);
-            for (v = 0; v < LANES; v++) {
-                double den = xr[v] * xr[v] + xi[v] * xi[v];
-                double inv = 1.0 / den, m = fabs(xr[v]) + fabs(xi[v]);
-                int fine = den >= DBL_MIN && den <= DBL_MAX;
-                r[v] = xr[v] * inv;
-                r[LANES + v] = -xi[v] * inv;
-                q[v] = fine ? q[v] : -1.0;
-                pr[v] = m < pr[v] ? m : pr[v];
-                pr[LANES + v] = m > pr[LANES + v] ? m : pr[LANES + v];
-            }
-        }
-        if (op->flags & F_FIN)
-            for (v = 0; v < LANES; v++) q[LANES + v] += (xr[v] - xr[v]) + (xi[v] - xi[v]);
+        if (op->flags & F_CHECK)
+            k_check(q, SLOT(ar, op->piv), SLOT(ar, op->si), SLOT(ar, op->sk), xr, xi);
+        if (op->flags & F_SCALE) k_scale(xr, xi, SLOT(ar, op->r));
+        k_store(d, xr, xi);
+        if (op->flags & F_RECIP) k_recip(SLOT(ar, op->r), q, pr, xr, xi);
+        if (op->flags & F_FIN) k_fin(q + LANES, xr, xi);
     }
 }
 
@@ -536,6 +609,19 @@ RF_HOT static void blk_rhs_dofs(const rf_system *s, const bplan *pl,
         }
 }
 
+/* Lanes to interleaved complex output: out[v·ne + e] = slot sl[e], lane v
+ * (0 for slot 0), for the first cnt lanes. */
+RF_HOT static void blk_scatter(const double *restrict ar, const unsigned char *sl, size_t ne,
+                               size_t cnt, double complex *restrict out)
+{
+    size_t v, e;
+    for (v = 0; v < cnt; v++)
+        for (e = 0; e < ne; e++) {
+            const double *src = SLOT(ar, sl[e]);
+            out[v * ne + e] = sl[e] ? CMPLX(src[v], src[LANES + v]) : 0.0;
+        }
+}
+
 rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex *x,
                        rf_status *st)
 {
@@ -557,33 +643,23 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
     }
     if (!w->solve_dofs) {
         unsigned char bpat[RF_MAX_DOF][RF_MAX_WHEEL], need[RF_MAX_DOF];
-        size_t next = w->plan.nslot;
+        size_t next = w->plan.nslot, d, q;
         memset(need, 1, sizeof need);
         dofs_pattern(s, &w->plan, bpat);
         plan_solve(&w->plan, n, nw, bpat, need, w->dofs_bs, &next, &w->solve);
+        for (d = 0; d < n; d++)
+            for (q = 0; q < nw; q++) w->scat[d * nw + q] = w->dofs_bs[w->plan.pos[d]][q];
         w->solve_dofs = 1;
     }
     for (i0 = 0; i0 < nf; i0 += LANES) {
-        size_t cnt = nf - i0 < LANES ? nf - i0 : LANES, v, d, q;
+        size_t cnt = nf - i0 < LANES ? nf - i0 : LANES, v;
         double *ar = w->arena;
         blk_omega(ar, f_hz + i0, cnt);
         blk_assemble(s, &w->plan, ar);
         blk_run(ar, &w->plan.lu);
         blk_rhs_dofs(s, &w->plan, w->dofs_bs, ar);
         blk_run(ar, &w->solve);
-        for (d = 0; d < n; d++)
-            for (q = 0; q < nw; q++) {
-                unsigned slot = w->dofs_bs[w->plan.pos[d]][q];
-                double *out = (double *)(x + i0 * n * nw + d * nw + q);
-                const double *src = SLOT(ar, slot);
-                if (slot)
-                    for (v = 0; v < cnt; v++) {
-                        out[2 * n * nw * v] = src[v];
-                        out[2 * n * nw * v + 1] = src[LANES + v];
-                    }
-                else
-                    for (v = 0; v < cnt; v++) out[2 * n * nw * v] = out[2 * n * nw * v + 1] = 0.0;
-            }
+        blk_scatter(ar, w->scat, n * nw, cnt, x + i0 * n * nw);
         for (v = 0; v < cnt; v++) {
             rf_status r = RF_OK;
             if (!lane_ok(ar, v)) {

@@ -673,6 +673,12 @@ static void harmonics_of(block_sums sums, double dur, rf_rig_harmonics *out)
     }
 }
 
+/* The mean and the 2nd/3rd harmonics are evidence at the 0.1 %-of-the-
+ * fundamental level (the practice data's noise floor), so their block
+ * change is held to this multiple of steady_tol; the slow mean drift of
+ * asymmetric effects would otherwise set the run length. */
+#define RIG_OTHER_TOL_FACTOR 10.0
+
 /* Largest change between two blocks' harmonics, relative to each output's
  * fundamental (floor: scale[q], a small part of its linear estimate). */
 static double block_change(block_sums a, block_sums b, double dur, const double *scale)
@@ -680,9 +686,11 @@ static double block_change(block_sums a, block_sums b, double dur, const double 
     double worst = 0;
     int q, k;
     for (q = 0; q < RF_RIG_NOUT; q++) {
-        double ref = cabs(harmonic(b[q], 1, dur)) + scale[q], d;
+        double ref = cabs(harmonic(b[q], 1, dur)) + scale[q], d1, d;
+        d1 = cabs(harmonic(a[q], 1, dur) - harmonic(b[q], 1, dur));
         d = fabs(a[q][0] - b[q][0]) / dur;
-        for (k = 1; k <= 3; k++) d = fmax(d, cabs(harmonic(a[q], k, dur) - harmonic(b[q], k, dur)));
+        for (k = 2; k <= 3; k++) d = fmax(d, cabs(harmonic(a[q], k, dur) - harmonic(b[q], k, dur)));
+        d = fmax(d1, d / RIG_OTHER_TOL_FACTOR);
         if (ref > 0) worst = fmax(worst, d / ref);
     }
     return worst;
@@ -692,6 +700,8 @@ static double block_change(block_sums a, block_sums b, double dur, const double 
 
 typedef struct {
     double complex xs, xu, p;   /* complex amplitudes, x(t) = Im(X e^{jωt}) */
+    double mean;                /* static offset of zs, zu and p */
+    double mean_travel;         /* extra offset of zs and p (damper bias) */
     double cd, cfb, cfs, kt;    /* equivalent coefficients used */
 } lin_state;
 
@@ -714,14 +724,90 @@ static void lin_solve(const rig *r, double w, double cd, double cfb, double cfs,
     ls->kt = kt;
 }
 
+/* Mean of the damper force at velocity amplitude V (asymmetric dampers
+ * push the body off its static position). */
+static double damper_bias(const rig *r, double V)
+{
+    double s = 0;
+    int i;
+    if (r->damp == DAMP_LIN) return 0;
+    if (r->damp == DAMP_ASYM) return (r->c_reb - r->c_comp) * V / 3.14159265358979323846;
+    for (i = 0; i < RIG_DF_POINTS; i++)
+        s += damper_force(r, V * sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS));
+    return s / RIG_DF_POINTS;
+}
+
+/* Lift-off tire under deflection m + X sin θ: the offset m that keeps the
+ * mean dynamic force zero (the rig's weight is carried on average), and the
+ * equivalent stiffness of the fundamental. */
+static void tire_describe(const rig *r, double X, double *m, double *keq)
+{
+    double lo = -X - 1.0, hi = X + 1.0, s = 0;
+    int it, i;
+    for (it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi), mean = 0;
+        for (i = 0; i < RIG_DF_POINTS; i++) {
+            double x = mid + X * sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS);
+            mean += fmax(0.0, r->load + r->kt * x + r->k3 * x * x * x) - r->load;
+        }
+        if (mean > 0) hi = mid;
+        else lo = mid;
+    }
+    *m = 0.5 * (lo + hi);
+    if (!(X > 0)) {
+        *keq = r->kt;
+        return;
+    }
+    for (i = 0; i < RIG_DF_POINTS; i++) {
+        double sn = sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS), x = *m + X * sn;
+        s += (fmax(0.0, r->load + r->kt * x + r->k3 * x * x * x) - r->load) * sn;
+    }
+    *keq = s * 2.0 / (RIG_DF_POINTS * X);
+}
+
+/* Exactly locked starts: a friction element that can hold through the whole
+ * linear locked cycle starts stuck (undamped locked systems would otherwise
+ * keep their start-up transient for ever). Returns 1 when used. */
+static int lin_locked(const rig *r, lin_state *ls)
+{
+    double w = r->w;
+    double complex jw = CMPLX(0, w), zt = r->kt + jw * r->ct;
+    memset(ls, 0, sizeof *ls);
+    ls->cd = damper_ceq(r, 0);
+    ls->kt = r->kt;
+    if (r->liftoff || r->k3 != 0 || r->damp != DAMP_LIN) return 0;
+    if (r->fr[1] > 0 && r->fr[0] == 0) {
+        double complex x = zt * r->amp / (-w * w * (r->ms + r->mu) + zt);
+        double complex hold = -w * w * r->mu * x - zt * (r->amp - x);
+        if (cabs(hold) <= r->fr[1] * (1 - 1e-9)) {
+            ls->xs = ls->xu = ls->p = x;
+            return 1;
+        }
+    }
+    if (r->fr[0] > 0 && r->fr[1] == 0) {
+        double cd = r->cs;
+        double complex zd = r->mount ? jw * cd * r->kb / (r->kb + jw * cd) : jw * cd;
+        double complex xu = zt * r->amp / (-w * w * r->mu + r->ks + zd + zt);
+        double complex hold = (r->ks + zd) * xu;
+        if (cabs(hold) <= r->fr[0] * (1 - 1e-9)) {
+            ls->xs = 0;
+            ls->xu = xu;
+            ls->p = r->mount ? jw * cd * xu / (r->kb + jw * cd) : 0;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* Fixed point of the describing functions at (ω, A), geometric relaxation
  * for the friction terms (their c_eq ~ 1/V is stiff as a map). */
 static void lin_describe(const rig *r, lin_state *ls)
 {
-    double w = r->w, cd = damper_ceq(r, 0), cfb = 0, cfs = 0, kt = r->kt;
+    double w = r->w, cd = damper_ceq(r, 0), cfb = 0, cfs = 0, kt = r->kt, m = 0, bias = 0;
     double ccrit = 2.0 * sqrt((r->ks + r->kt) * (r->ms + r->mu));
     double cap = 1e3 * ccrit;  /* a locked element, numerically */
     int it;
+    if (lin_locked(r, ls)) return;
     if (r->damp == DAMP_TABLE) cd = damper_ceq(r, 0.1);
     lin_solve(r, w, cd, cfb, cfs, kt, ls);
     for (it = 0; it < RIG_DF_ITER; it++) {
@@ -729,8 +815,13 @@ static void lin_describe(const rig *r, lin_state *ls)
         double vd = cabs(jw * (ls->p - ls->xu)), vb = cabs(jw * ls->xs);
         double vs = cabs(jw * (ls->xs - ls->xu)), x = cabs(r->amp - ls->xu), t;
         cd = damper_ceq(r, vd);
-        kt = r->kt + 0.75 * r->k3 * x * x;
-        if (kt < 0.1 * r->kt) kt = 0.1 * r->kt;
+        bias = damper_bias(r, vd);
+        if (r->liftoff) {
+            tire_describe(r, x, &m, &kt);
+        } else {
+            kt = r->kt + 0.75 * r->k3 * x * x;
+        }
+        if (kt < 0.05 * r->kt) kt = 0.05 * r->kt;
         if (r->fr[0] > 0) {
             t = vb > 0 ? fmin(4.0 * r->fr[0] / (3.14159265358979323846 * vb), cap) : cap;
             cfb = cfb > 0 ? sqrt(cfb * t) : t;
@@ -741,6 +832,11 @@ static void lin_describe(const rig *r, lin_state *ls)
         }
         lin_solve(r, w, cd, cfb, cfs, kt, ls);
     }
+    /* mean tire deflection m: zu (and all above it) sits m lower; the
+     * damper's bias shortens the suspension by bias/ks (and the mount by
+     * bias/kb) */
+    ls->mean = -m;
+    ls->mean_travel = -bias / r->ks;
 }
 
 /* Eigenvalues of the free linearised rig with damper slope c and tire
@@ -911,11 +1007,12 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
 
     /* initial state and modes */
     jw = CMPLX(0, s.r.w);
-    s.y[0] = cimag(ls.xs);
+    s.y[0] = cimag(ls.xs) + ls.mean + ls.mean_travel;
     s.y[1] = s.r.w * creal(ls.xs);   /* x'(0) = Im(jωX) */
-    s.y[2] = cimag(ls.xu);
+    s.y[2] = cimag(ls.xu) + ls.mean;
     s.y[3] = s.r.w * creal(ls.xu);
-    s.y[4] = cimag(ls.p);
+    s.y[4] = cimag(ls.p) + ls.mean + ls.mean_travel -
+             (s.r.mount ? damper_bias(&s.r, cabs(jw * (ls.p - ls.xu))) / s.r.kb : 0);
     for (i = 0; i < NEL; i++) {
         double vel = el_velocity((int)i, s.y);
         if (s.r.fr[i] <= 0) continue;

@@ -31,14 +31,15 @@ const char *rf_band_name(rf_band b);
 
 typedef struct {
     rf_effect effect;
-    double params[RF_EFFECT_MAX_PARAMS];   /* fitted on all rows */
-    double sigma[RF_EFFECT_MAX_PARAMS];    /* 1-sigma uncertainty, same units */
+    double params[RF_EFFECT_MAX_PARAMS];   /* the chosen effect (rank 1): fitted
+                                              on all rows; the others: = train_params */
+    double sigma[RF_EFFECT_MAX_PARAMS];    /* 1-sigma uncertainty (rank 1; NaN else) */
     double train_params[RF_EFFECT_MAX_PARAMS]; /* fitted without the held-out rows */
     double loss_heldout;      /* robust loss on held-out rows (train fit) */
     double score;             /* ranking score (lower is better) */
-    double gap_after_db;      /* RMS dB over all rows, all-rows fit */
+    double gap_after_db;      /* RMS dB over all rows, with params */
     double heldout_gap_after_db; /* RMS dB on held-out rows, train fit */
-    double band_gap_db[RF_BAND_COUNT];  /* all-rows fit, per band (NaN: no rows) */
+    double band_gap_db[RF_BAND_COUNT];  /* the same per band (NaN: no rows) */
     int at_bound;             /* a parameter ended on its search bound */
 } rf_diag_candidate;
 
