@@ -47,8 +47,16 @@ $(BUILD)/tests/%: tests/%.c tests/check.h $(LIB)
 test: $(BIN) $(TESTS)
 	@sh tests/run.sh $(BUILD)
 
-bench: $(BIN)
-	@echo "bench: not yet implemented (issue 5)"
+# The benchmark is built with the library's flags (no -march: the kernels
+# dispatch at run time) and times every engine path against a dense-LU
+# baseline in the same binary; see bench/README.md.
+BENCH = $(BUILD)/bench/bench
+$(BENCH): bench/bench.c $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(FINAL_CFLAGS) $(FINAL_LDFLAGS) -o $@ bench/bench.c $(LIB) $(LIBS)
+
+bench: $(BIN) $(BENCH)
+	$(BENCH) $(BIN) examples
 
 install: $(BIN) $(LIB)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/ridefrf $(DESTDIR)$(PREFIX)/lib/pkgconfig

@@ -17,11 +17,17 @@
 #define DIAG_MIN_AMP_REL 1e-4
 #define DIAG_MIN_PHASE_DEG 0.01
 #define DIAG_MIN_FLOOR_REL 1e-6
-/* Ranking penalties, in units of the scaled loss: per parameter (AIC) and
- * for claiming an effect at all (a 1-parameter effect must beat the bare
- * model by more than 2 + DIAG_EFFECT_COST). */
+/* A model amplitude below this fraction of the measured one counts as this
+ * (−120 dB): a locked element must not make the loss infinite. */
+#define DIAG_AMP_TINY 1e-6
+/* Ranking: held-out loss (in units of the best candidate's reduced loss)
+ * plus DIAG_PARAM_COST per parameter. Candidates within DIAG_PARSIMONY of the
+ * best score are indistinguishable on this data: the simplest of them is
+ * chosen (fewest parameters, then linear before nonlinear), so `none` wins
+ * when nothing beats it clearly, and a wrong linear parameter is not taken
+ * for a nonlinearity that reduces to it. */
 #define DIAG_PARAM_COST 2.0
-#define DIAG_EFFECT_COST 8.0
+#define DIAG_PARSIMONY 8.0
 /* Coarse log-spaced grid for each parameter, then golden-section (1-D) or
  * Nelder–Mead (2-D) refinement to DIAG_TOL_LOG in ln(parameter). */
 #define DIAG_GRID_1D 13
@@ -31,6 +37,7 @@
 /* The coarse grid runs on every third test point of the fit rows: enough to
  * place the optimum within a grid step, a third of the rig's cost. */
 #define DIAG_SCREEN_EVERY 3
+#define DIAG_HOLD_EVERY 3
 #define DIAG_RIG_STEADY_TOL 1e-4
 #define DIAG_RIG_MAX_TIME_S 40.0
 /* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
@@ -132,7 +139,7 @@ static double loss(const diag *d, int set)
         const rf_rig_harmonics *h = &d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output];
         double fl = d->floor * r->amp;
         if (!in_set(d, i, set)) continue;
-        L += huber(log(h->amp / r->amp) / d->sa);
+        L += huber(log(fmax(h->amp, DIAG_AMP_TINY * r->amp) / r->amp) / d->sa);
         if (isfinite(r->phase_deg)) L += huber(wrap_deg(h->phase_deg - r->phase_deg) / d->sp);
         if (isfinite(r->mean)) L += huber((h->mean - r->mean) / (d->sm * r->amp));
         if (isfinite(r->h2_amp))
@@ -157,6 +164,21 @@ static size_t count_terms(const diag *d, int set)
     return n;
 }
 
+/* 20 log10(model/measured) of row i, the model floored at DIAG_AMP_TINY. */
+static double res_db(const diag *d, size_t i)
+{
+    const rf_meas_row *r = &d->meas->rows[i];
+    double a = d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].amp;
+    return 20 * log10(fmax(a, DIAG_AMP_TINY * r->amp) / r->amp);
+}
+
+/* Phase of the model minus the measured phase of row i, degrees. */
+static double res_deg(const diag *d, size_t i)
+{
+    const rf_meas_row *r = &d->meas->rows[i];
+    return wrap_deg(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].phase_deg - r->phase_deg);
+}
+
 /* RMS of 20 log10(model/measured) over rows of set, optionally one band. */
 static double gap_db(const diag *d, int set, const double *band_lo, int band)
 {
@@ -166,8 +188,7 @@ static double gap_db(const diag *d, int set, const double *band_lo, int band)
         const rf_meas_row *r = &d->meas->rows[i];
         if (!in_set(d, i, set)) continue;
         if (band >= 0 && !(r->f_hz >= band_lo[band] && r->f_hz < band_lo[band + 1])) continue;
-        double x = 20 * log10(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].amp / r->amp);
-        s += x * x;
+        s += res_db(d, i) * res_db(d, i);
         n++;
     }
     return n ? sqrt(s / (double)n) : NAN;
@@ -237,14 +258,10 @@ static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
         const rf_meas_row *a = &m->rows[order[i - 1]], *b = &m->rows[order[i]],
                           *c = &m->rows[order[i + 1]];
         if (!same_series(a, b) || !same_series(b, c)) continue;
-        double ra = log(d->pred[d->row_pt[order[i - 1]] * RF_RIG_NOUT + a->output].amp / a->amp);
-        double rb = log(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + b->output].amp / b->amp);
-        double rc = log(d->pred[d->row_pt[order[i + 1]] * RF_RIG_NOUT + c->output].amp / c->amp);
-        da[na++] = fabs(rb - 0.5 * (ra + rc));
+        double ra = res_db(d, order[i - 1]), rb = res_db(d, order[i]), rc = res_db(d, order[i + 1]);
+        da[na++] = fabs(rb - 0.5 * (ra + rc)) * (log(10.0) / 20);   /* ln units */
         if (isfinite(a->phase_deg) && isfinite(b->phase_deg) && isfinite(c->phase_deg)) {
-            double pa = wrap_deg(d->pred[d->row_pt[order[i - 1]] * RF_RIG_NOUT + a->output].phase_deg - a->phase_deg);
-            double pb = wrap_deg(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + b->output].phase_deg - b->phase_deg);
-            double pc = wrap_deg(d->pred[d->row_pt[order[i + 1]] * RF_RIG_NOUT + c->output].phase_deg - c->phase_deg);
+            double pa = res_deg(d, order[i - 1]), pb = res_deg(d, order[i]), pc = res_deg(d, order[i + 1]);
             dp[np++] = fabs(wrap_deg(pb - 0.5 * (pa + pc)));
         }
     }
@@ -498,22 +515,23 @@ static rf_status make_points(diag *d)
     return RF_OK;
 }
 
-/* Hold out the middle road amplitude (three or more), the larger (two), or
- * every third test frequency (one). Returns the held amplitude or NaN. */
+/* Held-out points: the middle road amplitude whole (the larger of two), and
+ * every DIAG_HOLD_EVERY-th test frequency of the other amplitudes, so that an
+ * effect seen only at the largest amplitude (lift-off) is still tested on
+ * rows no fit has seen. With one amplitude, only the frequencies. Returns the
+ * whole held amplitude or NaN. */
 static double hold_out(diag *d)
 {
-    double held;
-    size_t nlev = 0, k;
+    double held = NAN;
+    size_t nlev = 0, k, j = 0;
     double *amps = malloc(d->npt * sizeof *amps);
     if (!amps) return NAN;
-    for (k = 0; k < d->npt; k++)   /* points are sorted by amplitude */
+    for (k = 0; k < d->npt; k++)   /* points are sorted by amplitude, then f */
         if (k == 0 || d->pt_a[k] != d->pt_a[k - 1]) amps[nlev++] = d->pt_a[k];
-    if (nlev >= 2) {
-        held = nlev == 2 ? amps[1] : amps[nlev / 2];
-        for (k = 0; k < d->npt; k++) d->pt_held[k] = d->pt_a[k] == held;
-    } else {
-        held = NAN;
-        for (k = 0; k < d->npt; k++) d->pt_held[k] = (k % 3) == 1;
+    if (nlev >= 2) held = nlev == 2 ? amps[1] : amps[nlev / 2];
+    for (k = 0; k < d->npt; k++) {
+        j = (k == 0 || d->pt_a[k] != d->pt_a[k - 1]) ? 0 : j + 1;
+        d->pt_held[k] = d->pt_a[k] == held || j % DIAG_HOLD_EVERY == 1;
     }
     free(amps);
     return held;
@@ -537,7 +555,7 @@ static void locate(const diag *d, const double *band_lo, rf_diagnosis *out)
     size_t i, o, b;
     for (i = 0; i < d->meas->n; i++) {
         const rf_meas_row *r = &d->meas->rows[i];
-        double x = 20 * log10(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].amp / r->amp);
+        double x = res_db(d, i);
         b = band_of(r->f_hz, band_lo);
         ss[r->output][b] += x * x;
         cnt[r->output][b]++;
@@ -578,8 +596,7 @@ static void amplitude_dependence(const diag *d, const size_t *order, rf_diagnosi
         for (j = 0; j < m->n; j++) {   /* rows of one output are contiguous */
             const rf_meas_row *b = &m->rows[order[j]];
             if (b->output != a->output || b->road_amp_m != amax || b->f_hz != a->f_hz) continue;
-            double ra = 20 * log10(d->pred[d->row_pt[order[i]] * RF_RIG_NOUT + a->output].amp / a->amp);
-            double rb = 20 * log10(d->pred[d->row_pt[order[j]] * RF_RIG_NOUT + b->output].amp / b->amp);
+            double ra = res_db(d, order[i]), rb = res_db(d, order[j]);
             s += (rb - ra) * (rb - ra);
             n++;
             break;
@@ -598,6 +615,14 @@ static void summarize(const diag *d, rf_diag_candidate *cd, const double *p,
     for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) cd->params[i] = i < rf_effect_nparams(cd->effect) ? p[i] : 0;
     cd->gap_after_db = gap_db(d, SET_ALL, band_lo, -1);
     for (i = 0; i < RF_BAND_COUNT; i++) cd->band_gap_db[i] = gap_db(d, SET_ALL, band_lo, (int)i);
+}
+
+/* Whether effect a is simpler than b: fewer parameters, then linear. */
+static int simpler(rf_effect a, rf_effect b)
+{
+    size_t na = rf_effect_nparams(a), nb = rf_effect_nparams(b);
+    if (na != nb) return na < nb;
+    return rf_effect_is_linear(a) && !rf_effect_is_linear(b);
 }
 
 static int by_score(const void *pa, const void *pb)
@@ -698,13 +723,26 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         scale = fmax(1.0, best / (double)(d.nterms_held ? d.nterms_held : 1));
         for (c = 0; c < ncand; c++) {
             rf_diag_candidate *cd = &out->cand[c];
-            size_t k = rf_effect_nparams(cd->effect);
-            cd->score = cd->loss_heldout / scale + DIAG_PARAM_COST * (double)k +
-                        (cd->effect == RF_EFFECT_NONE ? 0.0 : DIAG_EFFECT_COST);
+            cd->score = cd->loss_heldout / scale +
+                        DIAG_PARAM_COST * (double)rf_effect_nparams(cd->effect);
         }
         qsort(out->cand, ncand, sizeof out->cand[0], by_score);
         out->ncand = ncand;
-        out->unsure = ncand > 1 && out->cand[1].score - out->cand[0].score < DIAG_EFFECT_COST;
+        /* parsimony among the indistinguishable: move the simplest first */
+        {
+            size_t pick = 0;
+            for (c = 1; c < ncand && out->cand[c].score <= out->cand[0].score + DIAG_PARSIMONY; c++)
+                if (simpler(out->cand[c].effect, out->cand[pick].effect)) pick = c;
+            rf_diag_candidate chosen = out->cand[pick];
+            memmove(&out->cand[1], &out->cand[0], pick * sizeof out->cand[0]);
+            out->cand[0] = chosen;
+        }
+        /* unsure: another explanation no more complex fits as well */
+        out->unsure = 0;
+        for (c = 1; c < ncand; c++)
+            if (out->cand[c].score <= out->cand[0].score + DIAG_PARSIMONY &&
+                !simpler(out->cand[0].effect, out->cand[c].effect))
+                out->unsure = 1;
     }
     /* the chosen effect, refitted on every row, with its uncertainty */
     {
@@ -740,7 +778,7 @@ rf_status rf_diagnose_predict(const rf_model *m, const rf_measured *meas, rf_eff
     for (i = 0; i < meas->n; i++) {
         const rf_meas_row *r = &meas->rows[i];
         rf_status st = rf_effect_predict(e, params, m, rig, r->f_hz, r->road_amp_m, h);
-        if (st != RF_OK) return st;
+        if (st != RF_OK && st != RF_ENOCONV) return st;   /* as in predict() */
         amp[i] = h[r->output].amp;
         phase_deg[i] = h[r->output].phase_deg;
     }

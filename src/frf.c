@@ -6,7 +6,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdio.h>
 #include "ridefrf/frf.h"
 #include "ridefrf/linalg.h"
 #include "internal.h"
@@ -391,7 +390,6 @@ static void plan_build(rf_frf *w)
     if (best_mask) {
         w->plan.structured = 1;
         w->plan.nbody = n - best_nw;
-        if (getenv("RF_DBG")) fprintf(stderr, "lu ops %zu terms %zu cost %zu\n", w->plan.lu.nops, w->plan.lu.nterms, best_cost);
     }
 }
 
@@ -416,23 +414,14 @@ static inline void k_entry(double *restrict d, double *restrict sc, const double
     }
 }
 
-static inline void k_load(double *restrict xr, double *restrict xi, const double *restrict d)
-{
-    size_t v;
-    for (v = 0; v < LANES; v++) { xr[v] = d[v]; xi[v] = d[LANES + v]; }
-}
-
-static inline void k_store(double *restrict d, const double *restrict xr,
-                           const double *restrict xi)
-{
-    size_t v;
-    for (v = 0; v < LANES; v++) { d[v] = xr[v]; d[LANES + v] = xi[v]; }
-}
-
-/* x −= a·b over CHUNK lanes (a, b point into slots of LANES) */
+/* The helpers below work on CHUNK lanes starting at lane c: x (xr, xi) is
+ * the chunk's accumulator, slot pointers are already offset by c, and a0 is
+ * the arena offset by c (for the fixed slots S_Q and S_PR). */
 #define CHUNK 8
-static inline void k_dot8(double *restrict xr, double *restrict xi, const double *restrict a,
-                          const double *restrict b)
+
+/* x −= a·b */
+static inline void k_dot(double *restrict xr, double *restrict xi, const double *restrict a,
+                         const double *restrict b)
 {
     size_t v;
     for (v = 0; v < CHUNK; v++) {
@@ -443,26 +432,14 @@ static inline void k_dot8(double *restrict xr, double *restrict xi, const double
     }
 }
 
-/* x −= a·b */
-static inline void k_dot(double *restrict xr, double *restrict xi, const double *restrict a,
-                         const double *restrict b)
-{
-    size_t v;
-    for (v = 0; v < LANES; v++) {
-        double pre = a[v] * b[v] - a[LANES + v] * b[LANES + v];
-        double pim = a[v] * b[LANES + v] + a[LANES + v] * b[v];
-        xr[v] -= pre;
-        xi[v] -= pim;
-    }
-}
-
 /* threshold test: q = min(q, |p|·s_i − τ·|x|·s_k), −1 if that is NaN */
-static inline void k_check(double *restrict q, const double *restrict p,
+static inline void k_check(double *restrict a0, const double *restrict p,
                            const double *restrict si, const double *restrict sk,
                            const double *restrict xr, const double *restrict xi)
 {
+    double *q = SLOT(a0, S_Q);
     size_t v;
-    for (v = 0; v < LANES; v++) {
+    for (v = 0; v < CHUNK; v++) {
         double m = (fabs(p[v]) + fabs(p[LANES + v])) * si[v] -
                    RF_FRF_PIVOT_THRESHOLD * (fabs(xr[v]) + fabs(xi[v])) * sk[v];
         double qq = m < q[v] ? m : q[v];
@@ -474,7 +451,7 @@ static inline void k_check(double *restrict q, const double *restrict p,
 static inline void k_scale(double *restrict xr, double *restrict xi, const double *restrict r)
 {
     size_t v;
-    for (v = 0; v < LANES; v++) {
+    for (v = 0; v < CHUNK; v++) {
         double re = xr[v] * r[v] - xi[v] * r[LANES + v];
         double im = xr[v] * r[LANES + v] + xi[v] * r[v];
         xr[v] = re;
@@ -483,12 +460,13 @@ static inline void k_scale(double *restrict xr, double *restrict xi, const doubl
 }
 
 /* r = 1/x; a pivot whose |x|² is not a normal double fails the check; the
- * pivot range in pr gets |x| */
-static inline void k_recip(double *restrict r, double *restrict q, double *restrict pr,
+ * pivot range (S_PR) gets |x| */
+static inline void k_recip(double *restrict r, double *restrict a0,
                            const double *restrict xr, const double *restrict xi)
 {
+    double *q = SLOT(a0, S_Q), *pr = SLOT(a0, S_PR);
     size_t v;
-    for (v = 0; v < LANES; v++) {
+    for (v = 0; v < CHUNK; v++) {
         double den = xr[v] * xr[v] + xi[v] * xi[v];
         double inv = 1.0 / den, m = fabs(xr[v]) + fabs(xi[v]);
         int fine = den >= DBL_MIN && den <= DBL_MAX;
@@ -500,12 +478,13 @@ static inline void k_recip(double *restrict r, double *restrict q, double *restr
     }
 }
 
-/* fin += (x − x): stays 0 while x is finite */
-static inline void k_fin(double *restrict fin, const double *restrict xr,
+/* fin (the imaginary half of S_Q) += (x − x): stays 0 while x is finite */
+static inline void k_fin(double *restrict a0, const double *restrict xr,
                          const double *restrict xi)
 {
+    double *fin = SLOT(a0, S_Q) + LANES;
     size_t v;
-    for (v = 0; v < LANES; v++) fin[v] += (xr[v] - xr[v]) + (xi[v] - xi[v]);
+    for (v = 0; v < CHUNK; v++) fin[v] += (xr[v] - xr[v]) + (xi[v] - xi[v]);
 }
 
 /* ω per lane, A's entries, row scales s_i = max_j |re a_ij| + |im a_ij|, and
@@ -534,31 +513,28 @@ RF_HOT static void blk_assemble(const rf_system *s, const bplan *pl, double *res
  * pivot (with the pivot range) and the finiteness test its flags ask for. */
 RF_HOT static void blk_run(double *restrict ar, const bprog *g)
 {
-    double *q = SLOT(ar, S_Q), *pr = SLOT(ar, S_PR);
     size_t o, t, v, c;
     for (o = 0; o < g->nops; o++) {
         const bop *op = &g->ops[o];
         const unsigned char *tm = g->terms + 2 * op->t0;
-        double *d = SLOT(ar, op->d);
-        double xr[LANES], xi[LANES];
-        /* the sum in chunks of CHUNK lanes, so the accumulators stay in
-         * registers across the terms */
+        unsigned flags = op->flags;
+        double *d = SLOT(ar, op->d), *r = SLOT(ar, op->r);
+        const double *piv = SLOT(ar, op->piv), *si = SLOT(ar, op->si), *sk = SLOT(ar, op->sk);
+        /* CHUNK lanes at a time, so the sums stay in registers */
         for (c = 0; c < LANES; c += CHUNK) {
-            double ur[CHUNK], ui[CHUNK];
-            if (op->flags & F_INIT)
-                for (v = 0; v < CHUNK; v++) { ur[v] = d[c + v]; ui[v] = d[LANES + c + v]; }
+            double xr[CHUNK], xi[CHUNK];
+            if (flags & F_INIT)
+                for (v = 0; v < CHUNK; v++) { xr[v] = d[c + v]; xi[v] = d[LANES + c + v]; }
             else
-                for (v = 0; v < CHUNK; v++) ur[v] = ui[v] = 0.0;
+                for (v = 0; v < CHUNK; v++) xr[v] = xi[v] = 0.0;
             for (t = 0; t < op->nt; t++)
-                k_dot8(ur, ui, SLOT(ar, tm[2 * t]) + c, SLOT(ar, tm[2 * t + 1]) + c);
-            for (v = 0; v < CHUNK; v++) { xr[c + v] = ur[v]; xi[c + v] = ui[v]; }
+                k_dot(xr, xi, SLOT(ar, tm[2 * t]) + c, SLOT(ar, tm[2 * t + 1]) + c);
+            if (flags & F_CHECK) k_check(ar + c, piv + c, si + c, sk + c, xr, xi);
+            if (flags & F_SCALE) k_scale(xr, xi, r + c);
+            for (v = 0; v < CHUNK; v++) { d[c + v] = xr[v]; d[LANES + c + v] = xi[v]; }
+            if (flags & F_RECIP) k_recip(r + c, ar + c, xr, xi);
+            if (flags & F_FIN) k_fin(ar + c, xr, xi);
         }
-        if (op->flags & F_CHECK)
-            k_check(q, SLOT(ar, op->piv), SLOT(ar, op->si), SLOT(ar, op->sk), xr, xi);
-        if (op->flags & F_SCALE) k_scale(xr, xi, SLOT(ar, op->r));
-        k_store(d, xr, xi);
-        if (op->flags & F_RECIP) k_recip(SLOT(ar, op->r), q, pr, xr, xi);
-        if (op->flags & F_FIN) k_fin(q + LANES, xr, xi);
     }
 }
 

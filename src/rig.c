@@ -1,35 +1,49 @@
 /* ridefrf — the virtual quarter-car rig (equations in rig.h).
  *
  * Integrator: classical fixed-step RK4 with h = T/n, n a whole number of
- * steps per cycle, so that samples fall on the same phases in every cycle
- * and the DFT over whole cycles is exact for harmonics below n/2. The road's
+ * steps per cycle, so that every cycle starts on the grid. The road's
  * sin/cos at the half steps come from a rotation recurrence (reset at every
- * cycle start), so a step costs four force evaluations and no libm call.
+ * cycle start), so a regular step costs four force evaluations and no libm
+ * call.
  *
  * Non-smooth forces. A Coulomb element is a discrete mode (slipping in a
  * direction, or stuck); its force jumps at a velocity reversal, which RK4
  * must not step across. After every step the event functions are checked:
  * slipping, dir·v < 0 (the relative velocity reversed); stuck, |λ| > F (the
- * force needed to hold exceeds the limit). A triggered event is located on
- * the step fraction θ by the Illinois method (each trial is one RK4 step of
- * length θH from the step start), the mode is switched there and the rest of
- * the step is integrated in the new mode. Kinks (lift-off, asymmetric damper,
- * table breakpoints) keep the force continuous and are stepped across: the
- * local error there is O(h³) instead of O(h⁵), two per cycle, far below the
- * tolerance (verified by halving h, tests/test_rig.c).
+ * force needed to hold exceeds the limit). Kinks (the tire leaving the
+ * road, the damper's compression/rebound switch, table breakpoints) keep
+ * the force continuous but cost RK4 two orders (local error O(h³): 2.5e-4
+ * relative at 100 steps per cycle, measured), so their crossings are events
+ * too. An event is located on the step fraction θ by the Illinois method
+ * (each trial is one RK4 step of length θH from the step start), the mode is
+ * switched there and the rest of the step is integrated in the new mode.
  *
- * Defaults, chosen by the halving study in tests/test_rig.c (every effect,
- * 0.5–20 Hz, 2–15 mm): steps_per_mode 60 (h·|λ|max ≈ 0.1, against the RK4
- * stability limit 2.8) and steps_per_cycle_min 100 change the fundamentals by
- * < 1e-5 relative when h is halved, and match the exact linear FRF to < 1e-6.
+ * DFT. The harmonics are integrals ∫ y·{1, sin kωt, cos kωt} dt over whole
+ * cycles, accumulated with the RK4 stage values (Simpson's weights), i.e.
+ * RK4 applied to the quadrature q' = y·w. Sampling the outputs on the grid
+ * instead would lose accuracy at every jump of the acceleration (O(h): 0.5 %
+ * with friction, measured) and every kink (O(h²)).
+ *
+ * Defaults, from the halving study in tests/test_rig.c (every effect, the
+ * two frictions together, a table with and without a top mount; 0.5–20 Hz,
+ * 3 and 15 mm): steps_per_mode 60 (h·|λ|max ≈ 0.1, against the RK4
+ * stability limit 2.8) and steps_per_cycle_min 100. Halving h changes the
+ * fundamentals by < 2e-6 relative and mean/h2/h3 by < 1e-5 of the
+ * fundamental; with no effect the rig matches the closed-form FRF to < 1e-6
+ * (amplitude) and < 1e-4 deg (phase). Cost on the practice vehicle: 0.25 ms
+ * per (f, A) point linear, 0.5–2 ms with a nonlinear effect (mostly spent
+ * settling the slow mean drift of asymmetric effects).
  *
  * Steady state: start from the steady state of a linearised rig (describing
- * functions: damper, friction c_eq = 4F/(πωV), k_eq = kt + ¾k3X²); run
- * settle_cycles; then compare the harmonics of consecutive blocks of
- * measure_cycles. A transient decaying as exp(−σt) leaves, after a block
- * change δ, a remainder of about δ·r/(1 − r), r = exp(−σ·T_block), with σ
- * the slowest decay rate of the linearised rig; the block is accepted when
- * δ/(1 − r) < steady_tol. */
+ * functions: damper, friction c_eq = 4F/(πωV), k_eq = kt + ¾k3X², lift-off,
+ * and the mean offsets that asymmetric effects cause; a friction element
+ * that can hold all cycle starts exactly locked); run settle_cycles (2);
+ * then compare the harmonics of consecutive blocks of measure_cycles (3). A
+ * transient decaying as exp(−σt) leaves, after a block change δ, a remainder
+ * of about δ·r/(1 − r), r = exp(−σ·T_block), σ the slowest decay rate of the
+ * linearised rig; the block is accepted when δ/(1 − r) < steady_tol (1e-5;
+ * 1e-4 for mean, h2, h3). With no effect this takes 8 cycles; the practice
+ * cases' simulator settled >= max(8 s, 10 cycles) and agrees (tests). */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -975,6 +989,7 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
     double scale[RF_RIG_NOUT], extrap, change = INFINITY, zr, vr, maxc;
     double complex jw, lin[RF_RIG_NOUT];
     size_t settle, meas, cyc, c, q, i;
+    int settled = 1;
     block_sums prev, cur;
     double y_start[NS_MAX], k_start[NS_MAX], lam_start[NEL], ft_start;
     rig_mode md_start;
@@ -1059,15 +1074,8 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
         }
         memcpy(prev, cur, sizeof prev);
         if ((double)(cyc + meas) > maxc) {
-            if (info) {
-                info->h_s = s.h;
-                info->f_max_hz = fmax_hz;
-                info->steps_per_cycle = s.n;
-                info->cycles = cyc;
-                info->events = s.events;
-                info->change = change;
-            }
-            return RF_ENOCONV;
+            settled = 0;   /* report the last block anyway */
+            break;
         }
     }
     harmonics_of(cur, tblock, out);
@@ -1088,7 +1096,7 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
         memset(cur, 0, sizeof cur);
         for (i = 0; i < meas; i++) run_cycle(&s, cur, fn, ctx, (double)i * T);
     }
-    return RF_OK;
+    return settled ? RF_OK : RF_ENOCONV;
 }
 
 rf_status rf_rig_point(const rf_model *m, const rf_rig_effects *e,

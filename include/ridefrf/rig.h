@@ -120,7 +120,8 @@ typedef void (*rf_rig_sample_fn)(void *ctx, double t_s, double zr_m,
  * non-quarter or invalid model, bad effects (negative friction, kb <= 0,
  * a top mount on a damper that is not strictly increasing, ...), bad options
  * or f_hz, road_amp_m not finite and > 0; RF_ENOCONV if the response does not
- * settle within max_time_s. Allocates nothing. */
+ * settle within max_time_s (out then holds the last block, still usable as
+ * an estimate of a response that is not periodic). Allocates nothing. */
 rf_status rf_rig_point(const rf_model *m, const rf_rig_effects *e,
                        const rf_rig_options *opt, double f_hz, double road_amp_m,
                        rf_rig_harmonics out[RF_RIG_NOUT]);

@@ -80,5 +80,6 @@ int cli_transmissibility(int argc, char **argv);
 int cli_comfort(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
 int cli_compare(int argc, char **argv);
+int cli_rig(int argc, char **argv);
 
 #endif

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "ridefrf/fmt.h"
 #include "ridefrf/text.h"
 
 int cli_fail(const char *verb, const char *fmt, ...)
@@ -128,13 +129,14 @@ int cli_number(const char *text, double *out)
 }
 
 /* 12 significant digits: what the contract asks, and what a double resolves
- * after an LU solve of a well-conditioned system. */
+ * after an LU solve of a well-conditioned system. rf_fmt_g writes exactly
+ * what printf("%.12g") would, several times faster (tables of 1e6 rows). */
 void cli_put_num(FILE *f, double x, int csv, int first)
 {
-    if (!first) fputc(csv ? ',' : ' ', f);
-    if (isnan(x)) fputs("nan", f);
-    else if (isinf(x)) fputs(x > 0 ? "inf" : "-inf", f);
-    else fprintf(f, "%.12g", x == 0 ? 0.0 : x);  /* no "-0" */
+    char buf[RF_FMT_G_MAX + 1], *p = buf;
+    if (!first) *p++ = csv ? ',' : ' ';
+    p += rf_fmt_g(p, x == 0 ? 0.0 : x, 12);  /* no "-0"; nan, inf, -inf */
+    fwrite(buf, 1, (size_t)(p - buf), f);
 }
 
 void cli_put_magphase(FILE *f, double complex h, int csv)

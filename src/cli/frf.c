@@ -124,12 +124,19 @@ int cli_frf(int argc, char **argv)
     }
     if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);
     rf_sweep_shard(g.n, shard, nshard, &begin, &end);
-    for (i = begin; i < end; i++) {
-        double f = rf_grid_at(&g, i);
-        double complex h[CLI_MAX_OUT];
-        rf_status st = rf_frf_eval(w, &in, outs, nout, f, h);
-        if (st != RF_OK) nsing++;
-        cli_frf_row(stdout, f, h, nout, c.csv);
+    for (i = begin; i < end;) {   /* blocks of frequencies through the batch path */
+        enum { BLOCK = 512 };
+        static double f[BLOCK];
+        static double complex h[BLOCK * CLI_MAX_OUT];
+        static rf_status st[BLOCK];
+        size_t k, nb = end - i < BLOCK ? end - i : BLOCK;
+        for (k = 0; k < nb; k++) f[k] = rf_grid_at(&g, i + k);
+        rf_frf_batch_eval(w, &in, outs, nout, f, nb, h, st);
+        for (k = 0; k < nb; k++) {
+            if (st[k] != RF_OK) nsing++;
+            cli_frf_row(stdout, f[k], h + k * nout, nout, c.csv);
+        }
+        i += nb;
     }
     rf_frf_free(w);
     if (fflush(stdout) != 0) return cli_fail("frf", "write error on stdout");

@@ -16,6 +16,7 @@ static const struct {
     {"sweep", cli_sweep, "frf tables or summaries over parameter values"},
     {"compare", cli_compare, "two settings (soft/hard): crossovers, envelope, regions"},
     {"diagnose", cli_diagnose, "why the model and the rig disagree, and which effect fixes it"},
+    {"rig", cli_rig, "virtual quarter-car test rig: stepped-sine measurements with effects"},
 };
 #define NVERBS (sizeof verbs / sizeof verbs[0])
 

@@ -1,0 +1,305 @@
+/* ridefrf benchmarks (make bench): each engine path against a plain
+ * baseline compiled into this binary, a dense complex LU with partial
+ * pivoting per frequency, on the same frequencies (log-spaced 0.1-100 Hz).
+ * Prints one line per case,
+ *     bench: <case> <N> <value> <unit> (<ratio>x baseline)
+ * and, for each, the largest difference from the baseline,
+ *     check: <case> <N> max_rel_diff <d>
+ * (normwise per input for the all-DOF cases, relative per value otherwise).
+ * Exits 1 if any difference exceeds 1e-12.
+ *
+ * usage: bench RIDEFRF_BINARY EXAMPLES_DIR */
+#define _DEFAULT_SOURCE   /* wait4 */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#include "ridefrf/closed.h"
+#include "ridefrf/fmt.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/model.h"
+#include "ridefrf/system.h"
+
+#define CHUNK 1024      /* frequencies per call: flat memory in N */
+#define TOL 1e-12
+#define TWO_PI 6.28318530717958647692
+
+static int failed;
+
+static double now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* ---- the baseline: dense LU with partial pivoting, one frequency ---- */
+static void base_dofs(const rf_system *s, double f_hz, double complex *x)
+{
+    size_t n = s->n, nw = s->nw, i, j, k, q;
+    double om = TWO_PI * f_hz;
+    double complex a[RF_MAX_DOF][RF_MAX_DOF], b[RF_MAX_DOF][RF_MAX_WHEEL];
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++)
+            a[i][j] = s->k[i * n + j] - om * om * s->m[i * n + j] + I * (om * s->c[i * n + j]);
+        for (q = 0; q < nw; q++) b[i][q] = s->kr[i * nw + q] + I * (om * s->cr[i * nw + q]);
+    }
+    for (k = 0; k < n; k++) {
+        size_t p = k;
+        for (i = k + 1; i < n; i++)
+            if (cabs(a[i][k]) > cabs(a[p][k])) p = i;
+        if (p != k) {
+            for (j = 0; j < n; j++) { double complex t = a[k][j]; a[k][j] = a[p][j]; a[p][j] = t; }
+            for (q = 0; q < nw; q++) { double complex t = b[k][q]; b[k][q] = b[p][q]; b[p][q] = t; }
+        }
+        for (i = k + 1; i < n; i++) {
+            double complex l = a[i][k] / a[k][k];
+            for (j = k + 1; j < n; j++) a[i][j] -= l * a[k][j];
+            for (q = 0; q < nw; q++) b[i][q] -= l * b[k][q];
+        }
+    }
+    for (k = n; k-- > 0;)
+        for (q = 0; q < nw; q++) {
+            double complex t = b[k][q];
+            for (j = k + 1; j < n; j++) t -= a[k][j] * x[j * nw + q];
+            x[k * nw + q] = t / a[k][k];
+        }
+}
+
+static double grid_at(size_t i, size_t n) { return 0.1 * pow(1000.0, (double)i / (double)(n - 1)); }
+
+static void report(const char *name, size_t n, double value, const char *unit, double ratio,
+                   double diff)
+{
+    printf("bench: %s %zu %.4g %s (%.3gx baseline)\n", name, n, value, unit, ratio);
+    if (diff >= 0) {
+        printf("check: %s %zu max_rel_diff %.2g\n", name, n, diff);
+        if (!(diff <= TOL)) failed = 1;
+    }
+    fflush(stdout);
+}
+
+static int load(const char *dir, const char *file, rf_model *m, rf_system *s)
+{
+    char path[512], err[512];
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    if (rf_model_load(path, m, err, sizeof err) != RF_OK ||
+        rf_model_validate(m, path, err, sizeof err) != RF_OK ||
+        rf_system_assemble(m, s) != RF_OK) {
+        fprintf(stderr, "bench: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+enum { MIMO, SISO, CLOSED };
+
+/* One case over n frequencies, in chunks: engine and baseline timed chunk
+ * by chunk on the same frequencies, then compared. */
+static void run_case(const char *name, int kind, const rf_model *m, const rf_system *s,
+                     size_t n)
+{
+    static double f[CHUNK];
+    static double complex x[CHUNK * RF_MAX_DOF * RF_MAX_WHEEL], xb[CHUNK * RF_MAX_DOF * RF_MAX_WHEEL];
+    size_t nc = s->n * s->nw, i0, i, d, q;
+    double t_eng = 0, t_base = 0, diff = 0, t0;
+    rf_frf *w = rf_frf_alloc(s);
+    rf_input in;
+    rf_output o;
+    rf_system_input(s, s->wheel[0], 0, &in);
+    rf_system_output(s, 0, &o);   /* the first DOF: zs or z */
+    for (i0 = 0; i0 < n; i0 += CHUNK) {
+        size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
+        for (i = 0; i < cnt; i++) f[i] = grid_at(i0 + i, n);
+        t0 = now();
+        if (kind == MIMO) rf_frf_batch(w, f, cnt, x, NULL);
+        else if (kind == SISO) rf_frf_batch_eval(w, &in, &o, 1, f, cnt, x, NULL);
+        else
+            for (i = 0; i < cnt; i++) {
+                rf_closed c = rf_closed_quarter(m, f[i]);
+                x[2 * i] = c.ts;
+                x[2 * i + 1] = c.tu;
+            }
+        t_eng += now() - t0;
+        t0 = now();
+        for (i = 0; i < cnt; i++) base_dofs(s, f[i], xb + i * nc);
+        t_base += now() - t0;
+        for (i = 0; i < cnt; i++) {
+            if (kind == SISO) {
+                double e = cabs(x[i] - xb[i * nc]) / cabs(xb[i * nc]);
+                if (e > diff || e != e) diff = e;
+                continue;
+            }
+            for (q = 0; q < s->nw; q++) {
+                double sc = 0;
+                for (d = 0; d < s->n; d++)
+                    if (cabs(xb[i * nc + d * s->nw + q]) > sc) sc = cabs(xb[i * nc + d * s->nw + q]);
+                for (d = 0; d < s->n; d++) {
+                    double e = cabs(x[i * nc + d * s->nw + q] - xb[i * nc + d * s->nw + q]) /
+                               (kind == CLOSED ? cabs(xb[i * nc + d * s->nw + q]) : sc);
+                    if (e > diff || e != e) diff = e;
+                }
+            }
+        }
+    }
+    report(name, n, (double)n / t_eng, "freq/s", t_base / t_eng, diff);
+    rf_frf_free(w);
+}
+
+/* 1e4 damping ratios × 1e3 frequencies on the quarter car: body
+ * transmissibility curves, workspace per curve, against the baseline. */
+static void sweep_zeta(const rf_model *base)
+{
+    enum { NZ = 10000, NFQ = 1000 };
+    static double f[NFQ];
+    static double complex h[NFQ], xb[2];
+    size_t i, z;
+    double t_eng = 0, t_base = 0, diff = 0, t0;
+    for (i = 0; i < NFQ; i++) f[i] = grid_at(i, NFQ);
+    for (z = 0; z < NZ; z++) {
+        rf_model m = *base;
+        rf_system s;
+        rf_frf *w;
+        rf_input in;
+        rf_output o;
+        double zeta = 0.05 + 0.95 * (double)z / (NZ - 1);
+        m.v[RF_K_CS] = 2 * zeta * sqrt(m.v[RF_K_KS] * m.v[RF_K_MS]);
+        t0 = now();
+        rf_system_assemble(&m, &s);
+        w = rf_frf_alloc(&s);
+        rf_system_input(&s, "road", 0, &in);
+        rf_system_output(&s, 0, &o);
+        rf_frf_batch_eval(w, &in, &o, 1, f, NFQ, h, NULL);
+        rf_frf_free(w);
+        t_eng += now() - t0;
+        t0 = now();
+        rf_system_assemble(&m, &s);
+        for (i = 0; i < NFQ; i++) {
+            double e;
+            base_dofs(&s, f[i], xb);
+            e = cabs(h[i] - xb[0]) / cabs(xb[0]);   /* compared inside: cheap */
+            if (e > diff || e != e) diff = e;
+        }
+        t_base += now() - t0;
+    }
+    report("sweep_zeta", (size_t)NZ, NZ / t_eng, "curves/s", t_base / t_eng, diff);
+}
+
+/* Peak RSS (kB) and wall time of `ridefrf frf` writing rows to /dev/null. */
+static long table_run(const char *bin, const char *model, size_t rows, double *secs)
+{
+    char grid[64];
+    struct rusage ru;
+    int status;
+    double t0 = now();
+    pid_t pid;
+    snprintf(grid, sizeof grid, "log:0.1:100:%zu", rows);
+    pid = fork();
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, (char *)NULL);
+        _exit(127);
+    }
+    if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "bench: %s frf %s failed\n", bin, model);
+        failed = 1;
+        return -1;
+    }
+    *secs = now() - t0;
+    return ru.ru_maxrss;
+}
+
+/* rf_fmt_g against snprintf on table-like numbers; byte-identical too. */
+static double fmt_speed(double *ratio)
+{
+    enum { NV = 1000000 };
+    static double v[NV];
+    char a[64], b[64];
+    size_t i, len = 0;
+    double t0, t1, t2;
+    unsigned long long r = 88172645463325252ull;
+    for (i = 0; i < NV; i++) {
+        r ^= r << 13; r ^= r >> 7; r ^= r << 17;
+        v[i] = exp(-20 + 32 * (double)(r >> 11) / 9007199254740992.0) * (r & 1 ? 1 : -1);
+    }
+    t0 = now();
+    for (i = 0; i < NV; i++) len += rf_fmt_g(a, v[i], 12);
+    t1 = now();
+    for (i = 0; i < NV; i++) len += (size_t)snprintf(b, sizeof b, "%.12g", v[i]);
+    t2 = now();
+    for (i = 0; i < NV; i += 7) {
+        rf_fmt_g(a, v[i], 12);
+        snprintf(b, sizeof b, "%.12g", v[i]);
+        if (strcmp(a, b)) failed = 1;
+    }
+    *ratio = (t2 - t1) / (t1 - t0);
+    return len ? NV / (t1 - t0) : 0;
+}
+
+int main(int argc, char **argv)
+{
+    static const size_t ns[3] = {1000, 100000, 1000000};
+    rf_model q, h, fm;
+    rf_system qs, hs, fs;
+    char model[512];
+    size_t k;
+    if (argc < 3) {
+        fprintf(stderr, "usage: bench RIDEFRF_BINARY EXAMPLES_DIR\n");
+        return 2;
+    }
+    if (load(argv[2], "rmit_quarter.car", &q, &qs) || load(argv[2], "hatchback_half.car", &h, &hs) ||
+        load(argv[2], "sedan_full.car", &fm, &fs))
+        return 2;
+    {
+        rf_frf *w = rf_frf_alloc(&fs);
+        printf("# full car: body block of order %zu after eliminating the wheels\n",
+               rf_frf_batch_order(w));
+        rf_frf_free(w);
+    }
+    for (k = 0; k < 3; k++) run_case("quarter_closed", CLOSED, &q, &qs, ns[k]);
+    for (k = 0; k < 3; k++) run_case("quarter_mimo", MIMO, &q, &qs, ns[k]);
+    for (k = 0; k < 3; k++) run_case("half_mimo", MIMO, &h, &hs, ns[k]);
+    for (k = 0; k < 3; k++) run_case("full_mimo", MIMO, &fm, &fs, ns[k]);
+    for (k = 0; k < 3; k++) run_case("full_siso", SISO, &fm, &fs, ns[k]);
+    sweep_zeta(&q);
+    {
+        double ratio, rate = fmt_speed(&ratio);
+        report("fmt_g12", 1000000, rate, "numbers/s", ratio, -1);
+    }
+    {
+        double s6 = 0, s7 = 0, tc;
+        long r6, r7;
+        static double f[CHUNK];
+        static double complex hh[CHUNK * RF_MAX_DOF];
+        rf_frf *w = rf_frf_alloc(&fs);
+        rf_input in;
+        rf_output o[RF_MAX_DOF];
+        size_t i0, i;
+        snprintf(model, sizeof model, "%s/sedan_full.car", argv[2]);
+        r6 = table_run(argv[1], model, 1000000, &s6);
+        r7 = table_run(argv[1], model, 10000000, &s7);
+        report("table_rss", 1000000, (double)r6, "kB", 1.0, -1);
+        report("table_rss", 10000000, (double)r7, "kB", (double)r7 / (double)r6, -1);
+        /* the table's cost next to computing the same numbers */
+        rf_system_input(&fs, "fl", 0, &in);
+        for (i = 0; i < fs.n; i++) rf_system_output(&fs, i, &o[i]);
+        tc = now();
+        for (i0 = 0; i0 < 1000000; i0 += CHUNK) {
+            for (i = 0; i < CHUNK; i++) f[i] = grid_at(i0 + i, 1000000);
+            rf_frf_batch_eval(w, &in, o, fs.n, f, CHUNK, hh, NULL);
+        }
+        tc = now() - tc;
+        rf_frf_free(w);
+        report("table_rows", 1000000, 1e6 / s6, "rows/s", tc / s6, -1);
+        report("table_rows", 10000000, 1e7 / s7, "rows/s", tc * 10 / s7, -1);
+    }
+    if (failed) fprintf(stderr, "bench: FAILED (difference above %g or a run failed)\n", TOL);
+    return failed;
+}

@@ -1,0 +1,505 @@
+/* ridefrf rig — the virtual quarter-car rig: stepped-sine measurements in
+ * the MEASURED format of contract §2.5, with known effects and noise. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "ridefrf/effects.h"
+#include "ridefrf/grid.h"
+#include "ridefrf/rig.h"
+#include "ridefrf/text.h"
+
+static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs", "--outputs",
+                                       "--noise", "--seed", "--damper-table", "--timeseries",
+                                       "--format", "--help", NULL};
+
+/* Harmonic and mean noise floor with --noise: complex Gaussian of RMS
+ * 0.1 % of the fundamental on h2 and h3, N(0, 0.1 %) on the mean, as in the
+ * practice cases (../shared/cases/README.md). */
+#define RIG_NOISE_FLOOR 1e-3
+#define RIG_MAX_LIST 4096
+#define RIG_MAX_EFFECTS 16
+
+static const char *const out_names[RF_RIG_NOUT] = {"zs", "zu", "zs_acc", "zu_acc", "travel",
+                                                   "tire_force"};
+
+static void rig_help(void)
+{
+    printf("usage: ridefrf rig MODEL [options]   (quarter car)\n\n"
+           "Virtual test rig: time-domain simulation of the quarter car on a road\n"
+           "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
+           "the fundamental (amp, phase_deg), the mean drift and the 2nd/3rd harmonic\n"
+           "amplitudes of each output as a MEASURED table (contract 2.5), rows ordered\n"
+           "by amplitude, then output, then frequency.\n\n"
+           "  --effect NAME:P=V[,P=V]  add an effect (repeatable; they combine):\n"
+           "      friction_body:F=N        Coulomb friction body-rig frame (stick-slip)\n"
+           "      friction_susp:F=N        Coulomb friction across the suspension\n"
+           "      damper_asym:c_comp=C,c_reb=C   compression/rebound coefficients\n"
+           "                               (one may be omitted: it keeps the model cs)\n"
+           "      damper_topmount:kb=K     damper in series with a mount of stiffness K\n"
+           "      tire_liftoff[:static_load=N]   tire cannot pull; without a value the\n"
+           "                               static load is (ms+mu)*9.80665\n"
+           "      tire_stiffening:k3=K3    tire force kt x + k3 x^3 (N/m^3)\n"
+           "      tire_damping:ct=C        sets the model's ct\n"
+           "      param_ms:ms=V (param_mu, param_ks, param_cs, param_kt)  sets that key\n"
+           "      none                     nothing\n"
+           "  --amps A1,A2,...        road amplitudes, m (default 0.002,0.004,0.007)\n"
+           "  --grid log|lin:FMIN:FMAX:N   frequencies (default log:0.5:20:30)\n"
+           "  --freqs F1,F2,...       explicit frequencies, Hz (instead of --grid)\n"
+           "  --outputs a,b,...       zs zu zs_acc zu_acc travel tire_force\n"
+           "                          (default zs_acc,zu_acc,travel,tire_force)\n"
+           "  --noise REL[,PHASE_DEG] amp*(1 + REL N(0,1)), phase + PHASE_DEG N(0,1),\n"
+           "                          mean and h2/h3 with a 0.1%%-of-amp noise floor\n"
+           "                          (default: no noise; PHASE_DEG default 0)\n"
+           "  --seed N                seed of the noise generator (default 1)\n"
+           "  --damper-table FILE     damper force table: lines 'v_mps F_n', '#'\n"
+           "                          comments, v ascending, compression negative;\n"
+           "                          replaces cs (and damper_asym)\n"
+           "  --timeseries FILE       also write the raw signals of the measured cycles\n"
+           "                          (t zr zs zu zs_acc zu_acc travel tire_force);\n"
+           "                          needs exactly one frequency and one amplitude\n"
+           "  --format table|csv      gnuplot table (default) or CSV\n"
+           "  -s key=value            override a model key (repeatable)\n\n"
+           "Integrator: RK4, h = min(T/100, 1/(60 f_max)), stick-slip, lift-off and\n"
+           "damper kinks located inside the step; steady state when two blocks of 3\n"
+           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n");
+}
+
+/* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
+
+typedef struct {
+    uint64_t s;
+    int have;
+    double spare;
+} rng;
+
+static double rng_uniform(rng *r)
+{
+    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);  /* (0, 1) */
+}
+
+static double rng_normal(rng *r)
+{
+    double u, v;
+    if (r->have) {
+        r->have = 0;
+        return r->spare;
+    }
+    u = rng_uniform(r);
+    v = rng_uniform(r);
+    r->spare = sqrt(-2 * log(u)) * sin(6.28318530717958647692 * v);
+    r->have = 1;
+    return sqrt(-2 * log(u)) * cos(6.28318530717958647692 * v);
+}
+
+/* ---- parsing ------------------------------------------------------------ */
+
+static int parse_list(const char *verb, const char *opt, const char *text, double *v,
+                      size_t *n, size_t max, int positive)
+{
+    const char *p = text;
+    *n = 0;
+    while (1) {
+        size_t len = strcspn(p, ",");
+        char buf[64];
+        if (len == 0 || len >= sizeof buf)
+            return cli_fail(verb, "%s '%s': empty or overlong entry", opt, text);
+        memcpy(buf, p, len);
+        buf[len] = '\0';
+        if (*n >= max) return cli_fail(verb, "%s: at most %zu values", opt, max);
+        if (!cli_number(buf, &v[*n]) || (positive && !(v[*n] > 0)))
+            return cli_fail(verb, "%s: '%s' is not a number%s", opt, buf,
+                            positive ? " > 0" : "");
+        (*n)++;
+        p += len;
+        if (!*p) return 0;
+        p++;
+    }
+}
+
+typedef struct {
+    rf_effect e;
+    double p[RF_EFFECT_MAX_PARAMS];
+    int given[RF_EFFECT_MAX_PARAMS];
+    const char *text;
+} effect_arg;
+
+static int parse_effect(const char *text, effect_arg *ea)
+{
+    const char *colon = strchr(text, ':'), *p;
+    size_t len = colon ? (size_t)(colon - text) : strlen(text), i, np;
+    char name[64];
+    int e;
+    memset(ea, 0, sizeof *ea);
+    ea->text = text;
+    if (len == 0 || len >= sizeof name) return cli_fail("rig", "--effect '%s': no effect name", text);
+    memcpy(name, text, len);
+    name[len] = '\0';
+    e = rf_effect_find(name);
+    if (e < 0) {
+        const char *names[RF_EFFECT_COUNT], *near;
+        for (i = 0; i < RF_EFFECT_COUNT; i++) names[i] = rf_effect_name((rf_effect)i);
+        near = rf_text_nearest(name, len, names, RF_EFFECT_COUNT);
+        return cli_fail("rig", "--effect: unknown effect '%s'%s%s%s", name,
+                        near ? " (did you mean '" : " (see ridefrf rig --help)",
+                        near ? near : "", near ? "'?)" : "");
+    }
+    ea->e = (rf_effect)e;
+    np = rf_effect_nparams(ea->e);
+    for (p = colon ? colon + 1 : NULL; p && *p;) {
+        size_t plen = strcspn(p, ","), klen = strcspn(p, "=");
+        char key[64], val[64];
+        size_t k;
+        if (klen >= plen || klen == 0 || klen >= sizeof key || plen - klen - 1 >= sizeof val)
+            return cli_fail("rig", "--effect '%s': expected P=V, got '%.*s'", text, (int)plen, p);
+        memcpy(key, p, klen);
+        key[klen] = '\0';
+        memcpy(val, p + klen + 1, plen - klen - 1);
+        val[plen - klen - 1] = '\0';
+        for (k = 0; k < np && strcmp(rf_effect_param_name(ea->e, k), key) != 0; k++) {}
+        if (k == np) {
+            const char *names[RF_EFFECT_MAX_PARAMS], *near;
+            for (i = 0; i < np; i++) names[i] = rf_effect_param_name(ea->e, i);
+            near = np ? rf_text_nearest(key, klen, names, np) : NULL;
+            if (np == 0)
+                return cli_fail("rig", "--effect %s takes no parameters (got '%s')", name, key);
+            return cli_fail("rig", "--effect %s: unknown parameter '%s'%s%s%s", name, key,
+                            near ? " (did you mean '" : " (it takes ",
+                            near ? near : rf_effect_param_name(ea->e, 0), near ? "'?)" : ")");
+        }
+        if (ea->given[k]) return cli_fail("rig", "--effect %s: %s given twice", name, key);
+        if (!cli_number(val, &ea->p[k]))
+            return cli_fail("rig", "--effect %s: %s='%s' is not a number", name, key, val);
+        ea->given[k] = 1;
+        p += plen;
+        if (*p == ',') p++;
+    }
+    /* required parameters */
+    if (ea->e == RF_EFFECT_DAMPER_ASYM) {
+        if (!ea->given[0] && !ea->given[1])
+            return cli_fail("rig", "--effect damper_asym needs c_comp=... and/or c_reb=...");
+    } else if (ea->e != RF_EFFECT_TIRE_LIFTOFF) {
+        for (i = 0; i < np; i++)
+            if (!ea->given[i])
+                return cli_fail("rig", "--effect %s needs %s=VALUE", name,
+                                rf_effect_param_name(ea->e, i));
+    }
+    return 0;
+}
+
+/* Apply one effect to the model and rig effects; checks values. */
+static int apply_effect(const effect_arg *ea, rf_model *m, rf_rig_effects *fx)
+{
+    const char *name = rf_effect_name(ea->e);
+    const double *p = ea->p;
+    switch (ea->e) {
+    case RF_EFFECT_NONE: return 0;
+    case RF_EFFECT_FRICTION_BODY:
+    case RF_EFFECT_FRICTION_SUSP:
+        if (!(p[0] >= 0)) return cli_fail("rig", "--effect %s: F must be >= 0 (N)", name);
+        if (ea->e == RF_EFFECT_FRICTION_BODY) fx->friction_body_n = p[0];
+        else fx->friction_susp_n = p[0];
+        return 0;
+    case RF_EFFECT_DAMPER_ASYM:
+        if ((ea->given[0] && !(p[0] >= 0)) || (ea->given[1] && !(p[1] >= 0)))
+            return cli_fail("rig", "--effect damper_asym: coefficients must be >= 0 (N s/m)");
+        if (ea->given[0]) fx->c_comp = p[0];
+        if (ea->given[1]) fx->c_reb = p[1];
+        return 0;
+    case RF_EFFECT_DAMPER_TOPMOUNT:
+        if (!(p[0] > 0)) return cli_fail("rig", "--effect damper_topmount: kb must be > 0 (N/m)");
+        fx->kb = p[0];
+        return 0;
+    case RF_EFFECT_TIRE_LIFTOFF:
+        fx->static_load_n = ea->given[0] ? p[0] : (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G;
+        if (!(fx->static_load_n > 0))
+            return cli_fail("rig", "--effect tire_liftoff: static_load must be > 0 (N)");
+        return 0;
+    case RF_EFFECT_TIRE_STIFFENING:
+        fx->k3 = p[0];
+        return 0;
+    default: {
+        /* tire_damping and param_*: the key of the same name */
+        const char *key = rf_effect_param_name(ea->e, 0);
+        int k = rf_model_key_find(RF_QUARTER, key);
+        if (k < 0) return cli_fail("rig", "--effect %s: no model key %s", name, key);
+        m->v[k] = p[0];
+        m->set[k] = 1;
+        return 0;
+    }
+    }
+}
+
+/* ---- output ------------------------------------------------------------- */
+
+typedef struct {
+    FILE *f;
+    int csv;
+} ts_ctx;
+
+static void ts_sample(void *ctx, double t, double zr, const double y[RF_RIG_NOUT])
+{
+    ts_ctx *c = ctx;
+    int q;
+    cli_put_num(c->f, t, c->csv, 1);
+    cli_put_num(c->f, zr, c->csv, 0);
+    for (q = 0; q < RF_RIG_NOUT; q++) cli_put_num(c->f, y[q], c->csv, 0);
+    fputc('\n', c->f);
+}
+
+static void describe_truth(FILE *out, const effect_arg *ea, size_t ne, const rf_rig_effects *fx,
+                           const char *table)
+{
+    size_t i, k;
+    fprintf(out, "# truth:");
+    if (ne == 0 && !table) fprintf(out, " none (the linear model)");
+    for (i = 0; i < ne; i++) {
+        size_t np = rf_effect_nparams(ea[i].e);
+        fprintf(out, " %s", rf_effect_name(ea[i].e));
+        for (k = 0; k < np; k++) {
+            double v = ea[i].given[k] ? ea[i].p[k]
+                       : ea[i].e == RF_EFFECT_TIRE_LIFTOFF ? fx->static_load_n : NAN;
+            if (!ea[i].given[k] && ea[i].e != RF_EFFECT_TIRE_LIFTOFF) continue;
+            fprintf(out, "%s%s=%.12g%s", k ? "," : ":", rf_effect_param_name(ea[i].e, k), v,
+                    ea[i].given[k] ? "" : " (the model's static load)");
+        }
+        if (i + 1 < ne) fputc(';', out);
+    }
+    if (table) fprintf(out, "%s damper table %s", ne ? ";" : "", table);
+    fputc('\n', out);
+}
+
+int cli_rig(int argc, char **argv)
+{
+    cli_args a = {argc, 1, argv, "rig"};
+    cli_common c = {0};
+    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = "0.002,0.004,0.007",
+               *outputs = "zs_acc,zu_acc,travel,tire_force", *noise_text = NULL,
+               *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *v;
+    const char *effects_text[RIG_MAX_EFFECTS];
+    effect_arg ea[RIG_MAX_EFFECTS];
+    size_t ne = 0, namps = 0, nf = 0, nout = 0, i, j, q;
+    static double amps[RIG_MAX_LIST], flist[RIG_MAX_LIST];
+    double noise_rel = 0, noise_ph = 0, noise[2];
+    unsigned long long seed = 1;
+    int outsel[RF_RIG_NOUT], r;
+    rf_model m;
+    rf_system s;
+    rf_grid g;
+    rf_rig_effects fx = rf_rig_effects_none();
+    static rf_damper_table table;
+    rf_rig_harmonics *res;
+    char err[512];
+    rng gen;
+
+    while (a.i < argc) {
+        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { rig_help(); return 0; }
+        if ((r = cli_opt(&a, "--effect", 1, &v)) != 0) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            if (ne >= RIG_MAX_EFFECTS) return cli_fail("rig", "at most %d --effect options", RIG_MAX_EFFECTS);
+            effects_text[ne++] = v;
+            continue;
+        }
+        if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
+            (r = cli_opt(&a, "--freqs", 1, &freqs_text)) ||
+            (r = cli_opt(&a, "--amps", 1, &amps_text)) ||
+            (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
+            (r = cli_opt(&a, "--noise", 1, &noise_text)) ||
+            (r = cli_opt(&a, "--seed", 1, &seed_text)) ||
+            (r = cli_opt(&a, "--damper-table", 1, &table_path)) ||
+            (r = cli_opt(&a, "--timeseries", 1, &ts_path)) ||
+            (r = cli_common_arg(&a, &c))) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        return cli_unknown(&a, rig_opts);
+    }
+
+    /* everything is checked before the first point is simulated */
+    for (i = 0; i < ne; i++)
+        if ((r = parse_effect(effects_text[i], &ea[i])) != 0) return r;
+    if (grid_spec && freqs_text) return cli_fail("rig", "give --grid or --freqs, not both");
+    if (freqs_text) {
+        if ((r = parse_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
+    } else {
+        if (!grid_spec) grid_spec = "log:0.5:20:30";
+        if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("rig", "%s", err);
+        if (g.n > RIG_MAX_LIST) return cli_fail("rig", "--grid: at most %d frequencies", RIG_MAX_LIST);
+        if (!(g.fmin_hz > 0)) return cli_fail("rig", "--grid: frequencies must be > 0");
+        nf = g.n;
+        for (i = 0; i < nf; i++) flist[i] = rf_grid_at(&g, i);
+    }
+    if ((r = parse_list("rig", "--amps", amps_text, amps, &namps, RIG_MAX_LIST, 1)) != 0) return r;
+    {
+        const char *p = outputs;
+        while (*p) {
+            size_t len = strcspn(p, ",");
+            for (q = 0; q < RF_RIG_NOUT && !(strlen(out_names[q]) == len &&
+                                            strncmp(out_names[q], p, len) == 0); q++) {}
+            if (q == RF_RIG_NOUT) {
+                const char *near = rf_text_nearest(p, len, out_names, RF_RIG_NOUT);
+                return cli_fail("rig", "--outputs: unknown output '%.*s'%s%s%s", (int)len, p,
+                                near ? " (did you mean '" : " (see ridefrf rig --help)",
+                                near ? near : "", near ? "'?)" : "");
+            }
+            if (nout >= RF_RIG_NOUT) return cli_fail("rig", "--outputs: at most %d outputs", RF_RIG_NOUT);
+            outsel[nout++] = (int)q;
+            p += len;
+            if (*p == ',' && !*++p) return cli_fail("rig", "--outputs '%s': trailing comma", outputs);
+        }
+        if (nout == 0) return cli_fail("rig", "--outputs: empty list");
+    }
+    if (noise_text) {
+        size_t nn;
+        if ((r = parse_list("rig", "--noise", noise_text, noise, &nn, 2, 0)) != 0) return r;
+        noise_rel = noise[0];
+        noise_ph = nn > 1 ? noise[1] : 0;
+        if (!(noise_rel >= 0 && noise_ph >= 0))
+            return cli_fail("rig", "--noise '%s': REL and PHASE_DEG must be >= 0", noise_text);
+    }
+    if (seed_text) {
+        char *end;
+        if (seed_text[0] == '-' || !(seed = strtoull(seed_text, &end, 10), *end == '\0' && end != seed_text))
+            return cli_fail("rig", "--seed '%s': must be a non-negative integer", seed_text);
+    }
+    if (ts_path && (nf != 1 || namps != 1))
+        return cli_fail("rig", "--timeseries needs exactly one frequency (e.g. --freqs 1.85) "
+                        "and one amplitude (got %zu and %zu)", nf, namps);
+    if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
+    if (m.kind != RF_QUARTER)
+        return cli_fail("rig", "%s: the rig is a quarter car (model = %s)", c.model_path,
+                        rf_model_kind_name(m.kind));
+    for (i = 0; i < ne; i++)
+        if ((r = apply_effect(&ea[i], &m, &fx)) != 0) return r;
+    for (i = 0; i < ne; i++)   /* the static load of the vehicle as simulated */
+        if (ea[i].e == RF_EFFECT_TIRE_LIFTOFF && !ea[i].given[0])
+            fx.static_load_n = (m.v[RF_K_MS] + m.v[RF_K_MU]) * RF_G;
+    if (rf_model_validate(&m, c.model_path, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "%s (after --effect)", err);
+    if (table_path) {
+        if (rf_rig_table_load(table_path, &table, err, sizeof err) != RF_OK)
+            return cli_fail("rig", "--damper-table: %s", err);
+        fx.damper = &table;
+        if (isfinite(fx.kb)) {
+            for (i = 0; i + 1 < table.n; i++)
+                if (!(table.f[i + 1] > table.f[i]))
+                    return cli_fail("rig", "--damper-table %s: with damper_topmount the force "
+                                    "must rise strictly with v (rows %zu-%zu are flat)",
+                                    table_path, i + 1, i + 2);
+        }
+    }
+    if (isfinite(fx.kb) && !fx.damper) {
+        double cc = isnan(fx.c_comp) ? m.v[RF_K_CS] : fx.c_comp, cr = isnan(fx.c_reb) ? m.v[RF_K_CS] : fx.c_reb;
+        if (!(cc > 0 && cr > 0))
+            return cli_fail("rig", "--effect damper_topmount needs a damper coefficient > 0");
+    }
+
+    res = malloc(nf * RF_RIG_NOUT * sizeof *res);
+    if (!res) return cli_fail("rig", "out of memory");
+    gen.s = seed;
+    gen.have = 0;
+    static char buf[1 << 16];
+    setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    if (!c.csv) {
+        printf("# ridefrf %s rig\n", RF_VERSION);
+        printf("# virtual quarter-car rig, stepped-sine road input zr = road_amp_m * sin(2 pi f t)\n");
+        printf("# model: %s (quarter car)\n", c.model_path);
+        for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
+        describe_truth(stdout, ea, ne, &fx, table_path);
+        printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
+               "tire load %.12g N\n", m.v[RF_K_MS], m.v[RF_K_MU], m.v[RF_K_KS], m.v[RF_K_CS],
+               m.v[RF_K_KT], m.v[RF_K_CT], (m.v[RF_K_MS] + m.v[RF_K_MU]) * RF_G);
+        printf("# amps:");
+        for (i = 0; i < namps; i++) printf("%s%.12g", i ? "," : " ", amps[i]);
+        printf(" m; frequencies: ");
+        if (freqs_text) printf("%s Hz\n", freqs_text);
+        else printf("%s\n", grid_spec);
+        if (noise_text)
+            printf("# noise: amp*(1 + %.12g N(0,1)), phase + %.12g deg N(0,1); mean + 0.1%% amp N(0,1), "
+                   "h2/h3 with a complex noise floor of 0.1%% amp; seed %llu\n", noise_rel,
+                   noise_ph, seed);
+        else
+            printf("# noise: none\n");
+        printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
+               "at steady state (src/rig.c)\n");
+        printf("# amp: fundamental amplitude (zs, zu, travel m; *_acc m/s^2; tire_force N, dynamic);"
+               " phase_deg: relative to the road displacement, (-180, 180]\n");
+        printf("# mean: response mean minus its static value; h2_amp, h3_amp: 2nd/3rd harmonic "
+               "amplitudes\n");
+        printf("# f_hz road_amp_m output amp phase_deg mean h2_amp h3_amp\n");
+    } else {
+        printf("f_hz,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
+    }
+    for (j = 0; j < namps; j++) {
+        for (i = 0; i < nf; i++) {
+            rf_status st;
+            if (ts_path) {
+                ts_ctx tc;
+                tc.f = fopen(ts_path, "w");
+                tc.csv = c.csv;
+                if (!tc.f) {
+                    free(res);
+                    return cli_fail("rig", "--timeseries %s: cannot open for writing", ts_path);
+                }
+                if (!c.csv)
+                    fprintf(tc.f, "# ridefrf %s rig time series: measured cycles at f = %.12g Hz, "
+                            "road_amp_m = %.12g; t from the block start (s)\n"
+                            "# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N "
+                            "(dynamic)\n# t zr zs zu zs_acc zu_acc travel tire_force\n",
+                            RF_VERSION, flist[i], amps[j]);
+                else
+                    fprintf(tc.f, "t,zr,zs,zu,zs_acc,zu_acc,travel,tire_force\n");
+                st = rf_rig_point_ex(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT], NULL,
+                                     ts_sample, &tc);
+                if (fclose(tc.f) != 0) {
+                    free(res);
+                    return cli_fail("rig", "--timeseries %s: write error", ts_path);
+                }
+            } else {
+                st = rf_rig_point(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT]);
+            }
+            if (st != RF_OK) {
+                fflush(stdout);
+                fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[i], amps[j],
+                        rf_strerror(st));
+                free(res);
+                return CLI_EXIT_USAGE;
+            }
+        }
+        for (q = 0; q < nout; q++)
+            for (i = 0; i < nf; i++) {
+                rf_rig_harmonics h = res[i * RF_RIG_NOUT + (size_t)outsel[q]];
+                if (noise_text) {
+                    double fl = RIG_NOISE_FLOOR * h.amp, s2 = sqrt(0.5);
+                    double h2r = h.h2_amp + fl * s2 * rng_normal(&gen), h2i = fl * s2 * rng_normal(&gen);
+                    double h3r = h.h3_amp + fl * s2 * rng_normal(&gen), h3i = fl * s2 * rng_normal(&gen);
+                    h.mean += fl * rng_normal(&gen);
+                    h.h2_amp = hypot(h2r, h2i);
+                    h.h3_amp = hypot(h3r, h3i);
+                    h.amp *= 1 + noise_rel * rng_normal(&gen);
+                    h.phase_deg += noise_ph * rng_normal(&gen);
+                    h.phase_deg = fmod(h.phase_deg, 360.0);
+                    if (h.phase_deg > 180) h.phase_deg -= 360;
+                    if (h.phase_deg <= -180) h.phase_deg += 360;
+                }
+                cli_put_num(stdout, flist[i], c.csv, 1);
+                cli_put_num(stdout, amps[j], c.csv, 0);
+                printf(c.csv ? ",%s" : " %s", out_names[outsel[q]]);
+                cli_put_num(stdout, h.amp, c.csv, 0);
+                cli_put_num(stdout, h.phase_deg, c.csv, 0);
+                cli_put_num(stdout, h.mean, c.csv, 0);
+                cli_put_num(stdout, h.h2_amp, c.csv, 0);
+                cli_put_num(stdout, h.h3_amp, c.csv, 0);
+                putchar('\n');
+            }
+    }
+    free(res);
+    if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
+    return 0;
+}
