@@ -244,6 +244,31 @@ static uint64_t scaled(uint64_t m, int e, int s, int *fr)
     return digits_big_down(m, e, -s, fr);
 }
 
+/* The prec (<= 18) decimal digits of q < 10^prec, zero-padded, two at a
+ * time in 32-bit arithmetic. */
+static void put_digits(char *dig, uint64_t q, int prec)
+{
+    static const char pairs[201] =
+        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+        "8081828384858687888990919293949596979899";
+    char t[24];
+    uint32_t blk[3];
+    int i, j;
+    blk[2] = (uint32_t)(q % 100000000u);
+    q /= 100000000u;
+    blk[1] = (uint32_t)(q % 100000000u);
+    blk[0] = (uint32_t)(q / 100000000u);
+    for (i = 0; i < 3; i++) {   /* 8 digits each: t[0..24) */
+        uint32_t a = blk[i] / 10000u, b = blk[i] % 10000u;
+        memcpy(t + 8 * i, pairs + 2 * (a / 100u), 2);
+        memcpy(t + 8 * i + 2, pairs + 2 * (a % 100u), 2);
+        memcpy(t + 8 * i + 4, pairs + 2 * (b / 100u), 2);
+        memcpy(t + 8 * i + 6, pairs + 2 * (b % 100u), 2);
+    }
+    for (j = 0; j < prec; j++) dig[j] = t[24 - prec + j];
+}
+
 size_t rf_fmt_g(char *buf, double x, int prec)
 {
     uint64_t bits, m, q, lim;
@@ -280,7 +305,7 @@ size_t rf_fmt_g(char *buf, double x, int prec)
     }
     if (fr == FR_ABOVE || (fr == FR_HALF && (q & 1u))) q++;
     if (q == lim) { q /= 10; E++; }
-    for (i = prec - 1; i >= 0; i--) { dig[i] = (char)('0' + q % 10); q /= 10; }
+    put_digits(dig, q, prec);
     nd = prec;
     while (nd > 1 && dig[nd - 1] == '0') nd--;   /* %g drops trailing zeros */
     if (E < -4 || E >= prec) {

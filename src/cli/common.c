@@ -135,8 +135,10 @@ void cli_put_num(FILE *f, double x, int csv, int first)
 {
     char buf[RF_FMT_G_MAX + 1], *p = buf;
     if (!first) *p++ = csv ? ',' : ' ';
+    const char *c;
     p += rf_fmt_g(p, x == 0 ? 0.0 : x, 12);  /* no "-0"; nan, inf, -inf */
-    fwrite(buf, 1, (size_t)(p - buf), f);
+    /* the CLI is single-threaded: no stream locking per character */
+    for (c = buf; c < p; c++) putc_unlocked(*c, f);
 }
 
 void cli_put_magphase(FILE *f, double complex h, int csv)

@@ -1,0 +1,72 @@
+# Reads a ridefrf table and prints what a gnuplot script needs to label it.
+# Called from the scripts in this directory through gnuplot's system():
+#   awk -v what=cols   -f tabinfo.awk FILE   column names (the last '#' line
+#                                            before the first data row)
+#   awk -v what=titles -f tabinfo.awk FILE   one double-quoted title per block
+#                                            (the '#' line before each block's
+#                                            column line: '# KEY = value'),
+#                                            numbers shortened to 4 digits
+#   awk -v what=diag   -f tabinfo.awk FILE   diagnose --table: 'output amp'
+#                                            per block, from '# index N: ...'
+#   awk -v what=meta -v key=model -f ...     the text after '# model: '
+#   awk -v what=unit -v col=zs_mag -f ...    that column's unit from '# units:'
+#                                            (m/s^2 written m/s²)
+# Works on one file; prints nothing for what it does not find.
+
+function short(s,    out, n) {
+    # every decimal number in s to 4 significant digits
+    out = ""
+    while (match(s, /-?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?/)) {
+        n = substr(s, RSTART, RLENGTH)
+        out = out substr(s, 1, RSTART - 1) sprintf("%.4g", n + 0)
+        s = substr(s, RSTART + RLENGTH)
+    }
+    return out s
+}
+function pretty(u) {
+    gsub(/\^2/, "²", u)
+    return u
+}
+BEGIN { ncom = 0; indata = 0; done_cols = 0 }
+/^#/ {
+    line = $0
+    sub(/^# ?/, "", line)
+    if (indata) { ncom = 0; indata = 0 }
+    com[++ncom] = line
+    if (what == "meta" && index(line, key ": ") == 1 && !done_meta) {
+        print substr(line, length(key) + 3); done_meta = 1
+    }
+    if (what == "unit" && index(line, "units: ") == 1 && !done_unit) {
+        n = split(substr(line, 8), parts, /; */)
+        for (i = 1; i <= n; i++) {
+            # "NAME UNIT" or "NAME1, NAME2 UNIT"; "*_phase_deg deg" is a wildcard
+            m = split(parts[i], tok, " ")
+            for (j = 1; j < m && tok[j] ~ /,$/; j++) ;
+            u = tok[j + 1]
+            for (k = j + 2; k <= m; k++) u = u " " tok[k]
+            for (k = 1; k <= j; k++) {
+                nm = tok[k]; sub(/,$/, "", nm)
+                if (nm == col && !done_unit) { print pretty(u); done_unit = 1 }
+                if (nm ~ /^\*_/ && length(col) > length(nm) - 1 &&
+                    substr(col, length(col) - length(nm) + 2) == substr(nm, 2)) wild = u
+            }
+        }
+        if (!done_unit && wild != "") { print pretty(wild); done_unit = 1 }
+    }
+    next
+}
+NF == 0 { next }
+{
+    if (!indata) {
+        indata = 1
+        if (what == "cols" && !done_cols) { print com[ncom]; done_cols = 1 }
+        t = (ncom >= 2) ? com[ncom - 1] : ""
+        if (what == "titles") printf "\"%s\" ", short(t)
+        if (what == "diag" && match(t, /^index [0-9]+: output /)) {
+            rest = substr(t, RLENGTH + 1)
+            sub(/, road_amp_m /, " ", rest)
+            printf "%s ", rest
+        }
+    }
+}
+END { if (what == "titles" || what == "diag") printf "\n" }
