@@ -14,7 +14,8 @@ nout = (words(cols) - 1) / 2
 name(i) = substr(word(cols, 2 * i), 1, strlen(word(cols, 2 * i)) - 4)
 array unit[nout]
 do for [i = 1:nout] { unit[i] = info("unit", "-v col=" . word(cols, 2 * i)) }
-if (!exists("ttl")) { ttl = info("meta", "-v key=model") . "\ninput: " . info("meta", "-v key=input") }
+ov = info("overrides", "")
+if (!exists("ttl")) { ttl = info("meta", "-v key=model") . (ov ne "" ? ", with " . ov : "") . "\ninput: " . info("meta", "-v key=input") }
 
 # Phase unwrapped along each curve (the table's phase is in (-180, 180]):
 # a jump of more than 180 deg between rows is taken as a wrap.
@@ -29,6 +30,7 @@ set output out
 set multiplot layout 2,1 title ttl
 set logscale x
 set format x "%g"
+set xtics add ("0.2" 0.2, "0.5" 0.5, "2" 2, "5" 5, "20" 20, "50" 50)
 set grid xtics mxtics ytics
 set mxtics 10
 if (exists("fmin") && exists("fmax")) { set xrange [fmin:fmax] } else { set autoscale xfix }

@@ -9,6 +9,8 @@
 #   awk -v what=diag   -f tabinfo.awk FILE   diagnose --table: 'output amp'
 #                                            per block, from '# index N: ...'
 #   awk -v what=meta -v key=model -f ...     the text after '# model: '
+#   awk -v what=overrides -f tabinfo.awk F  the '# override: k=v' values, joined
+#                                            by ', '
 #   awk -v what=unit -v col=zs_mag -f ...    that column's unit from '# units:'
 #                                            (m/s^2 written m/s²)
 # Works on one file; prints nothing for what it does not find.
@@ -36,6 +38,8 @@ BEGIN { ncom = 0; indata = 0; done_cols = 0 }
     if (what == "meta" && index(line, key ": ") == 1 && !done_meta) {
         print substr(line, length(key) + 3); done_meta = 1
     }
+    if (what == "overrides" && index(line, "override: ") == 1)
+        ov = ov (ov == "" ? "" : ", ") substr(line, 11)
     if (what == "unit" && index(line, "units: ") == 1 && !done_unit) {
         n = split(substr(line, 8), parts, /; */)
         for (i = 1; i <= n; i++) {
@@ -69,4 +73,6 @@ NF == 0 { next }
         }
     }
 }
-END { if (what == "titles" || what == "diag") printf "\n" }
+END {
+    if (what == "overrides" && ov != "") print ov
+    if (what == "titles" || what == "diag") printf "\n" }

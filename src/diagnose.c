@@ -34,9 +34,9 @@
 #define DIAG_GRID_2D 7
 #define DIAG_TOL_LOG 2e-3
 #define DIAG_NM_MAX_EVAL 80
-/* The coarse grid runs on every third test point of the fit rows: enough to
- * place the optimum within a grid step, a third of the rig's cost. */
-#define DIAG_SCREEN_EVERY 3
+/* The coarse grid runs on describing functions; the exact refinement then
+ * searches DIAG_DF_REACH grid steps either side of their optimum. */
+#define DIAG_DF_REACH 2.0
 #define DIAG_HOLD_EVERY 3
 #define DIAG_RIG_STEADY_TOL 1e-4
 #define DIAG_RIG_MAX_TIME_S 40.0
@@ -80,18 +80,15 @@ typedef struct {
     size_t nterms_train, nterms_held;
 } diag;
 
-/* Row sets: the fit rows, the held-out rows, all, and the screening subset
- * of the fit rows (every DIAG_SCREEN_EVERY-th test point) on which the coarse
- * parameter grid is evaluated. */
-enum { SET_TRAIN, SET_HELD, SET_ALL, SET_SCREEN };
+/* Row sets: the fit rows, the held-out rows, all. */
+enum { SET_TRAIN, SET_HELD, SET_ALL };
 
 static int pt_in(const diag *d, size_t k, int set)
 {
     switch (set) {
     case SET_ALL: return 1;
     case SET_HELD: return d->pt_held[k] != 0;
-    case SET_TRAIN: return d->pt_held[k] == 0;
-    default: return d->pt_held[k] == 0 && k % DIAG_SCREEN_EVERY == 0;
+    default: return d->pt_held[k] == 0;
     }
 }
 
@@ -114,19 +111,28 @@ static double wrap_deg(double x)
     return x;
 }
 
-/* Predict every point that rows of set need. */
-static rf_status predict(diag *d, rf_effect e, const double *p, int set)
+/* Predict every point that rows of set need: exactly (linear effects in
+ * the frequency domain, nonlinear ones by the rig) or, with df, by
+ * describing functions. */
+static rf_status predict_with(diag *d, rf_effect e, const double *p, int set, int df)
 {
     size_t k;
     for (k = 0; k < d->npt; k++) {
         if (!pt_in(d, k, set)) continue;
-        rf_status st = rf_effect_predict(e, p, d->m, d->rig, d->pt_f[k], d->pt_a[k],
-                                         &d->pred[k * RF_RIG_NOUT]);
+        rf_status st = df ? rf_effect_predict_df(e, p, d->m, d->pt_f[k], d->pt_a[k],
+                                                 &d->pred[k * RF_RIG_NOUT])
+                          : rf_effect_predict(e, p, d->m, d->rig, d->pt_f[k], d->pt_a[k],
+                                              &d->pred[k * RF_RIG_NOUT]);
         /* a rig that never settles (sustained stick-slip or bouncing that is
          * not periodic) still reports its last cycles: the loss judges them */
         if (st != RF_OK && st != RF_ENOCONV) return st;
     }
     return RF_OK;
+}
+
+static rf_status predict(diag *d, rf_effect e, const double *p, int set)
+{
+    return predict_with(d, e, p, set, 0);
 }
 
 /* Robust loss of the current predictions over the rows of set. */
@@ -290,6 +296,7 @@ typedef struct {
     diag *d;
     rf_effect e;
     int set;
+    int df;          /* describing functions instead of the rig */
     size_t nevals;
     rf_status st;
 } objective;
@@ -302,7 +309,7 @@ static double eval_u(objective *o, const double *u)
     rf_status st;
     for (i = 0; i < np; i++) p[i] = exp(u[i]);
     o->nevals++;
-    st = predict(o->d, o->e, p, o->set);
+    st = predict_with(o->d, o->e, p, o->set, o->df);
     if (st != RF_OK) {
         o->st = st;
         return HUGE_VAL;
@@ -397,11 +404,16 @@ static double nelder_mead(objective *o, double *u, const double *h, const double
 static double fit(diag *d, rf_effect e, int set, const double *start, double *p_out,
                   int *at_bound, rf_status *st)
 {
-    objective coarse = {d, e, set == SET_TRAIN ? SET_SCREEN : set, 0, RF_OK};
+    /* the coarse grid by describing functions: they may be off by a factor
+     * where elements stick, so the exact refinement searches two grid steps
+     * either side of their optimum */
+    int nonlinear = !rf_effect_is_linear(e);
+    objective coarse = {d, e, set, nonlinear, 0, RF_OK};
+    double reach = nonlinear ? DIAG_DF_REACH : 1.0;
     double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS], ulo[2], uhi[2], u[2] = {0, 0}, best[2] = {0, 0};
     double L, Lbest = HUGE_VAL;
     size_t np = rf_effect_nparams(e), i, j;
-    objective o = {d, e, set, 0, RF_OK};
+    objective o = {d, e, set, 0, 0, RF_OK};
     rf_effect_bounds(e, d->m, lo, hi);
     for (i = 0; i < np; i++) {
         ulo[i] = log(lo[i]);
@@ -425,8 +437,8 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
                 if (L < Lbest) { Lbest = L; best[0] = u[0]; }
             }
         }
-        a = fmax(ulo[0], best[0] - step);
-        b = fmin(uhi[0], best[0] + step);
+        a = fmax(ulo[0], best[0] - reach * step);
+        b = fmin(uhi[0], best[0] + reach * step);
         u[0] = best[0];
         Lbest = golden(&o, a, b, u);
         p_out[0] = exp(u[0]);
@@ -447,7 +459,7 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
                     if (L < Lbest) { Lbest = L; best[0] = u[0]; best[1] = u[1]; }
                 }
         }
-        double h[2] = {0.5 * step[0], 0.5 * step[1]};
+        double h[2] = {0.5 * reach * step[0], 0.5 * reach * step[1]};
         o.nevals = 0;
         Lbest = nelder_mead(&o, best, h, ulo, uhi);
         for (i = 0; i < 2; i++) p_out[i] = exp(best[i]);
@@ -467,7 +479,7 @@ static void uncertainty(diag *d, rf_effect e, const double *p, double L0, double
                         double *sigma)
 {
     size_t i, np = rf_effect_nparams(e);
-    objective o = {d, e, SET_ALL, 0, RF_OK};
+    objective o = {d, e, SET_ALL, 0, 0, RF_OK};
     const double h = 0.02;
     for (i = 0; i < np; i++) {
         double u[2] = {log(p[0]), np > 1 ? log(p[1]) : 0}, up, um, c;

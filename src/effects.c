@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 #include "ridefrf/closed.h"
+#include "ridefrf/describing.h"
 #include "ridefrf/effects.h"
 #include "ridefrf/system.h"
 #include "internal.h"
@@ -114,6 +115,24 @@ static void put(rf_rig_harmonics *h, double complex x, double amp)
     h->mean = h->h2_amp = h->h3_amp = 0.0;
 }
 
+/* Exact frequency-domain solution of a linear effect. */
+static void predict_linear(rf_effect e, const double *p, const rf_model *m, double f_hz,
+                           double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT])
+{
+    const double *v = m->v;
+    double complex s = CMPLX(0.0, RF_TWO_PI * f_hz), damper = v[RF_K_CS] * s;
+    if (e == RF_EFFECT_DAMPER_TOPMOUNT) damper = damper * p[0] / (p[0] + damper);
+    rf_closed c = rf_closed_quarter_impedance(v[RF_K_MS], v[RF_K_MU], v[RF_K_KS] + damper,
+                                              v[RF_K_KT] + v[RF_K_CT] * s, f_hz);
+    /* phases are relative to the road's sin, as the rig reports them */
+    put(&out[RF_RIG_ZS], c.ts, road_amp_m);
+    put(&out[RF_RIG_ZU], c.tu, road_amp_m);
+    put(&out[RF_RIG_ZS_ACC], c.ts_acc, road_amp_m);
+    put(&out[RF_RIG_ZU_ACC], c.tu_acc, road_amp_m);
+    put(&out[RF_RIG_TRAVEL], c.travel, road_amp_m);
+    put(&out[RF_RIG_TIRE_FORCE], c.tire_force, road_amp_m);
+}
+
 rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
                             const rf_rig_options *opt, double f_hz, double road_amp_m,
                             rf_rig_harmonics out[RF_RIG_NOUT])
@@ -123,19 +142,19 @@ rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
     if ((unsigned)e >= RF_EFFECT_COUNT || base->kind != RF_QUARTER) return RF_EINVAL;
     rf_effect_apply(e, p, base, &m, &fx);
     if (!info[e].linear) return rf_rig_point(&m, &fx, opt, f_hz, road_amp_m, out);
-    {
-        const double *v = m.v;
-        double complex s = CMPLX(0.0, RF_TWO_PI * f_hz), damper = v[RF_K_CS] * s;
-        if (e == RF_EFFECT_DAMPER_TOPMOUNT) damper = damper * p[0] / (p[0] + damper);
-        rf_closed c = rf_closed_quarter_impedance(v[RF_K_MS], v[RF_K_MU], v[RF_K_KS] + damper,
-                                                  v[RF_K_KT] + v[RF_K_CT] * s, f_hz);
-        /* phases are relative to the road's sin, as the rig reports them */
-        put(&out[RF_RIG_ZS], c.ts, road_amp_m);
-        put(&out[RF_RIG_ZU], c.tu, road_amp_m);
-        put(&out[RF_RIG_ZS_ACC], c.ts_acc, road_amp_m);
-        put(&out[RF_RIG_ZU_ACC], c.tu_acc, road_amp_m);
-        put(&out[RF_RIG_TRAVEL], c.travel, road_amp_m);
-        put(&out[RF_RIG_TIRE_FORCE], c.tire_force, road_amp_m);
-    }
+    predict_linear(e, p, &m, f_hz, road_amp_m, out);
+    return RF_OK;
+}
+
+rf_status rf_effect_predict_df(rf_effect e, const double *p, const rf_model *base,
+                               double f_hz, double road_amp_m,
+                               rf_rig_harmonics out[RF_RIG_NOUT])
+{
+    rf_model m;
+    rf_rig_effects fx;
+    if ((unsigned)e >= RF_EFFECT_COUNT || base->kind != RF_QUARTER) return RF_EINVAL;
+    rf_effect_apply(e, p, base, &m, &fx);
+    if (!info[e].linear) return rf_describing_point(&m, &fx, f_hz, road_amp_m, out);
+    predict_linear(e, p, &m, f_hz, road_amp_m, out);
     return RF_OK;
 }

@@ -50,4 +50,11 @@ rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
                             const rf_rig_options *opt, double f_hz, double road_amp_m,
                             rf_rig_harmonics out[RF_RIG_NOUT]);
 
+/* The same by describing functions (describing.h) for nonlinear effects:
+ * microseconds instead of milliseconds, approximate where elements stick or
+ * contact is lost for much of the cycle. */
+rf_status rf_effect_predict_df(rf_effect e, const double *p, const rf_model *base,
+                               double f_hz, double road_amp_m,
+                               rf_rig_harmonics out[RF_RIG_NOUT]);
+
 #endif
