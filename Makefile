@@ -58,6 +58,11 @@ $(BENCH): bench/bench.c $(LIB)
 bench: $(BIN) $(BENCH)
 	$(BENCH) $(BIN) examples
 
+# PNGs of every example and seed reproduction in $(BUILD)/plots (needs
+# gnuplot; see scripts/plots.sh). CI checks them with tests/plots.sh.
+plots: $(BIN)
+	sh scripts/plots.sh $(BUILD)
+
 install: $(BIN) $(LIB)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/ridefrf $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/ridefrf

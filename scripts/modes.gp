@@ -38,7 +38,8 @@ unset logscale y
 set format y "%g"
 set yrange [0:1.15]
 set ylabel "damping ratio zeta"
-set xlabel "mode (dominant DOF)"
+set xlabel "mode (dominant DOF)" offset 0,-0.6
+set bmargin 5
 plot in using c_m:c_z:xticlabels(xlab(column(c_m))) with boxes lc 2 title "zeta = -Re lambda/|lambda|", \
      '' using c_m:c_z:(sprintf("%.3f", column(c_z))) with labels offset 0,0.8 notitle
 unset multiplot

@@ -750,7 +750,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
             out->cand[0] = chosen;
         }
         /* unsure: another explanation no more complex fits as well */
-        out->unsure = 0;
+        out->unsure = n < RF_DIAG_FEW_ROWS;
         for (c = 1; c < ncand; c++)
             if (out->cand[c].score <= out->cand[0].score + DIAG_PARSIMONY &&
                 !simpler(out->cand[0].effect, out->cand[c].effect))

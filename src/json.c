@@ -127,6 +127,12 @@ void rf_json_null(rf_json *j)
     fputs("null", j->f);
 }
 
+void rf_json_bool(rf_json *j, int b)
+{
+    if (!before_value(j)) return;
+    fputs(b ? "true" : "false", j->f);
+}
+
 rf_status rf_json_finish(rf_json *j)
 {
     if (!j || !j->f) return RF_EINVAL;

@@ -60,7 +60,8 @@ typedef struct {
     size_t n_rows, n_heldout;
     size_t ncand;
     rf_diag_candidate cand[RF_EFFECT_COUNT];  /* ranked, best first */
-    int unsure;                   /* best beats the runner-up within scatter */
+    int unsure;                   /* another explanation fits as well, or
+                                     fewer than RF_DIAG_FEW_ROWS rows */
 } rf_diagnosis;
 
 typedef struct {
@@ -76,7 +77,10 @@ rf_diag_options rf_diag_options_default(void);
 
 /* Diagnose quarter-car model m against meas (parsed against m's system).
  * RF_EINVAL for a non-quarter model, fewer than RF_DIAG_MIN_ROWS rows. */
-#define RF_DIAG_MIN_ROWS 6
+#define RF_DIAG_MIN_ROWS 4
+/* Below this many rows a diagnosis is reported as unsure whatever the
+ * scores: the scatter cannot be estimated and one held-out row decides. */
+#define RF_DIAG_FEW_ROWS 24
 rf_status rf_diagnose(const rf_model *m, const rf_measured *meas,
                       const rf_diag_options *opt, rf_diagnosis *out);
 

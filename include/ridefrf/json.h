@@ -49,6 +49,7 @@ void rf_json_key(rf_json *j, const char *key);
 void rf_json_string(rf_json *j, const char *s);
 void rf_json_number(rf_json *j, double x);
 void rf_json_null(rf_json *j);
+void rf_json_bool(rf_json *j, int b);
 
 /* Ends the document with a newline. RF_EINVAL if the calls were misused or
  * containers are left open, RF_EIO if the FILE reports an error; RF_OK

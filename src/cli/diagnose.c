@@ -125,7 +125,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_end_object(&j);
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
     rf_json_key(&j, "params"); json_params(&j, best, 1);
-    rf_json_key(&j, "unsure"); rf_json_number(&j, d->unsure);
+    rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
     rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
     rf_json_key(&j, "band_gap_after_db"); json_bands(&j, best->band_gap_db);
     rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
@@ -152,7 +152,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
         rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, c->heldout_gap_after_db);
         rf_json_key(&j, "gap_after_db"); rf_json_number(&j, c->gap_after_db);
         rf_json_key(&j, "score"); rf_json_number(&j, c->score);
-        rf_json_key(&j, "at_bound"); rf_json_number(&j, c->at_bound);
+        rf_json_key(&j, "at_bound"); rf_json_bool(&j, c->at_bound);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -169,31 +169,45 @@ static void print_params(const rf_diag_candidate *c, int with_sigma)
     }
 }
 
-static void write_text(const rf_diagnosis *d, const rf_system *s, const char *model,
-                       const char *meas)
+static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measured *meas,
+                       const char *model, const char *meas_path)
 {
     const rf_diag_candidate *best = &d->cand[0], *second = d->ncand > 1 ? &d->cand[1] : NULL;
     rf_output o;
     int b;
     rf_system_output(s, d->gap_output, &o);
-    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RF_VERSION, model, meas);
+    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RF_VERSION, model, meas_path);
     printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
-    if (isfinite(d->heldout_amp_m)) printf(" (road amplitude %.6g m)\n", d->heldout_amp_m);
+    if (isfinite(d->heldout_amp_m))
+        printf(" (road amplitude %.6g m, and every third frequency of the others)\n",
+               d->heldout_amp_m);
     else printf(" (every third frequency)\n");
-    printf("scatter (estimated from the data): amplitude %.3g %%, phase %.3g deg, "
-           "harmonic floor %.3g %% of the fundamental\n",
-           100 * d->noise_amp_rel, d->noise_phase_deg, 100 * d->noise_floor_rel);
+    printf("scatter (estimated from the data): amplitude %.3g %%, phase %.3g deg",
+           100 * d->noise_amp_rel, d->noise_phase_deg);
+    if (meas->has & ((1u << RF_COL_H2) | (1u << RF_COL_H3)))
+        printf(", harmonic floor %.3g %% of the fundamental", 100 * d->noise_floor_rel);
+    printf("\n");
     printf("modes: body %.4g Hz, wheel hop %.4g Hz\n", d->body_hz, d->wheel_hop_hz);
     printf("gap before: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
            d->gap_before_db, d->heldout_gap_before_db);
     printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n", o.name, rf_band_name(d->gap_band),
            d->gap_f_lo_hz, d->gap_f_hi_hz);
-    printf("amplitude dependence: %.3g dB between the smallest and largest road amplitude "
-           "(%.3g times the scatter): %s\n", d->amp_dependence_db, d->amp_dependence_z,
-           d->amp_dependence_z > 3 ? "the cause is nonlinear" : "consistent with a linear cause");
+    if (isfinite(d->heldout_amp_m) || d->amp_dependence_db > 0)
+        printf("amplitude dependence: %.3g dB between the smallest and largest road amplitude "
+               "(%.3g times the scatter): %s\n", d->amp_dependence_db, d->amp_dependence_z,
+               d->amp_dependence_z > 3 ? "the cause is nonlinear" : "consistent with a linear cause");
+    else
+        printf("amplitude dependence: one road amplitude only, cannot tell linear from "
+               "nonlinear causes\n");
     printf("\neffect: %s", rf_effect_name(best->effect));
     print_params(best, 1);
-    printf("%s\n", d->unsure ? "   (UNSURE: the runner-up is within the scatter)" : "");
+    if (d->n_rows < RF_DIAG_FEW_ROWS)
+        printf("   (UNSURE: only %zu rows; at least %d are needed to estimate the scatter and "
+               "separate the candidates)\n", d->n_rows, RF_DIAG_FEW_ROWS);
+    else if (d->unsure)
+        printf("   (UNSURE: the runner-up explains the data as well, within the scatter)\n");
+    else
+        printf("\n");
     if (best->at_bound) printf("  note: a parameter ended on its search bound\n");
     printf("gap after: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
            best->gap_after_db, best->heldout_gap_after_db);
@@ -322,9 +336,10 @@ int cli_diagnose(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     if (meas.n < RF_DIAG_MIN_ROWS) {
+        size_t n = meas.n;
         rf_measured_free(&meas);
-        return cli_fail("diagnose", "%s: %zu rows; the fit needs at least %d", meas_path,
-                        meas.n, RF_DIAG_MIN_ROWS);
+        return cli_fail("diagnose", "%s: %zu rows; the fit needs at least %d", meas_path, n,
+                        RF_DIAG_MIN_ROWS);
     }
     if (ncand) {
         opt.candidates = cands;
@@ -340,8 +355,9 @@ int cli_diagnose(int argc, char **argv)
         rf_measured_free(&meas);
         return r;
     }
+    if (json) r = write_json(&d, &s);
+    else write_text(&d, &s, &meas, c.model_path, meas_path);
     rf_measured_free(&meas);
-    if (json) return write_json(&d, &s);
-    write_text(&d, &s, c.model_path, meas_path);
+    if (json) return r;
     return fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
 }
