@@ -45,7 +45,7 @@ $(BUILD)/tests/%: tests/%.c tests/check.h $(LIB)
 	$(CC) $(FINAL_CFLAGS) -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
 
 test: $(BIN) $(TESTS)
-	@sh tests/run.sh $(BUILD)
+	@bash tests/run.sh $(BUILD)
 
 # The benchmark is built with the library's flags (no -march: the kernels
 # dispatch at run time) and times every engine path against a dense-LU

@@ -1,17 +1,37 @@
-#!/bin/sh
-# Run every test program and shell test; print one total "N passed, M failed".
+#!/bin/bash
+# Run every test program and shell test, JOBS at a time (default: the number
+# of cores; the slow diagnosis suite first), then report each in a fixed order
+# and one total "N passed, M failed".
 build=${1:-build}
-total_p=0; total_f=0
-for t in "$build"/tests/test_* tests/cli_*.sh; do
+jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+tests=()
+for t in "$build"/tests/test_diagnose "$build"/tests/test_* tests/cli_*.sh; do
     [ -e "$t" ] || continue
-    case "$t" in *.sh) cmd="sh $t $build";; *) cmd="$t";; esac
-    out=$($cmd 2>&1); rc=$?
-    line=$(printf '%s\n' "$out" | grep -E '^[0-9]+ passed, [0-9]+ failed$' | tail -1)
+    case " ${tests[*]} " in *" $t "*) continue;; esac
+    tests+=("$t")
+done
+run_one() {   # test, output file
+    case "$1" in *.sh) sh "$1" "$build";; *) "$1";; esac >"$2" 2>&1
+    echo $? >"$2.rc"
+}
+i=0
+for t in "${tests[@]}"; do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+    run_one "$t" "$tmp/$i" &
+    i=$((i + 1))
+done
+wait
+total_p=0; total_f=0; i=0
+for t in "${tests[@]}"; do
+    out="$tmp/$i"; rc=$(cat "$out.rc"); i=$((i + 1))
+    line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$out" | tail -1)
     p=$(printf '%s' "$line" | sed -n 's/^\([0-9]*\) passed.*/\1/p')
     f=$(printf '%s' "$line" | sed -n 's/.*passed, \([0-9]*\) failed$/\1/p')
     [ -n "$p" ] || { p=0; f=1; }
-    [ $rc -ne 0 ] && [ "$f" -eq 0 ] && f=1
-    if [ "$f" -ne 0 ]; then printf '%s\n' "$out" | grep -v -E '^[0-9]+ passed' | tail -20; fi
+    [ "$rc" -ne 0 ] && [ "$f" -eq 0 ] && f=1
+    if [ "$f" -ne 0 ]; then grep -v -E '^[0-9]+ passed' "$out" | tail -20; fi
     printf '%-40s %s\n' "$(basename "$t")" "${line:-crashed (exit $rc)}"
     total_p=$((total_p + p)); total_f=$((total_f + f))
 done

@@ -14,7 +14,7 @@ static void modes_help(void)
            "  fn_hz = |lambda|/2pi   fd_hz = |Im lambda|/2pi   zeta = -Re lambda/|lambda|\n"
            "An overdamped real pole is its own row with fd_hz = 0 and zeta = 1.\n"
            "  --shapes   add, per DOF, the mode-shape amplitude (largest = 1) and phase\n"
-           "             in degrees, and the dominant DOF\n");
+           "             in degrees, and the dominant DOF (largest kinetic energy)\n");
 }
 
 int cli_modes(int argc, char **argv)
@@ -57,10 +57,14 @@ int cli_modes(int argc, char **argv)
         cli_put_num(stdout, md[i].fd_hz, c.csv, 0);
         cli_put_num(stdout, md[i].zeta, c.csv, 0);
         if (shapes) {
+            /* dominant: the DOF with the largest share of the kinetic
+             * energy m_jj |x_j|^2 (amplitudes in m and rad do not compare) */
             size_t dom = 0;
+            double e, best = -1;
             for (j = 0; j < s.n; j++) {
                 cli_put_magphase(stdout, md[i].shape[j], c.csv);
-                if (cabs(md[i].shape[j]) > cabs(md[i].shape[dom])) dom = j;
+                e = s.m[j * s.n + j] * cabs(md[i].shape[j]) * cabs(md[i].shape[j]);
+                if (e > best) { best = e; dom = j; }
             }
             printf("%c%s", sep, s.dof[dom]);
         }
