@@ -76,3 +76,41 @@ uninstall:
 
 clean:
 	rm -rf $(BUILD)
+
+# ---- fuzzing (tests/fuzz/README.md) ----------------------------------------
+# libFuzzer harnesses built with clang, -fsanitize=fuzzer,address,undefined;
+# `make fuzz` runs each for FUZZ_SECONDS on a scratch copy of its seed corpus
+# (tests/fuzz/corpus/<target>/ is only read) and ends with one
+# "N passed, M failed" line (one check per harness). Crash inputs are left in
+# $(BUILD)/fuzz/<target>-crash-*: add them to the corpus, where
+# tests/test_fuzz_corpus.c replays them in `make test`.
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 30
+FUZZ_TARGETS  = model measured table timeseries
+FUZZ_FLAGS    = -std=c11 -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
+                -fno-omit-frame-pointer -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itests/fuzz
+FUZZ_OBJ      = $(LIB_SRC:%.c=$(BUILD)/fuzz/obj/%.o)
+FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
+
+$(BUILD)/fuzz/obj/%.o: %.c $(wildcard include/ridefrf/*.h) $(wildcard src/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_OBJ)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) -lm
+
+.PHONY: fuzz fuzz-build
+fuzz-build: $(FUZZ_BIN)
+
+fuzz: $(FUZZ_BIN)
+	@p=0; f=0; for t in $(FUZZ_TARGETS); do \
+	    mkdir -p $(BUILD)/fuzz/corpus-$$t; \
+	    if $(BUILD)/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 \
+	         -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
+	         -artifact_prefix=$(BUILD)/fuzz/$$t- $(BUILD)/fuzz/corpus-$$t \
+	         tests/fuzz/corpus/$$t >$(BUILD)/fuzz/$$t.log 2>&1; then \
+	        p=$$((p + 1)); echo "fuzz_$$t: ok ($$(grep -m1 'stat::number_of_executed_units' \
+	            $(BUILD)/fuzz/$$t.log | awk '{print $$2}') runs in $(FUZZ_SECONDS) s)"; \
+	    else f=$$((f + 1)); echo "fuzz_$$t: FAILED, see $(BUILD)/fuzz/$$t.log"; \
+	        tail -30 $(BUILD)/fuzz/$$t.log; fi; \
+	done; echo "$$p passed, $$f failed"; [ $$f -eq 0 ]

@@ -27,6 +27,7 @@
 #include "ridefrf/system.h"
 
 #define CHUNK 1024      /* frequencies per call: flat memory in N */
+#define REPS 3          /* each chunk is timed REPS times and the fastest kept */
 #define TOL 1e-12
 #define TWO_PI 6.28318530717958647692
 
@@ -101,7 +102,8 @@ static int load(const char *dir, const char *file, rf_model *m, rf_system *s)
 enum { MIMO, SISO, CLOSED };
 
 /* One case over n frequencies, in chunks: engine and baseline timed chunk
- * by chunk on the same frequencies, then compared. */
+ * by chunk on the same frequencies (each the fastest of REPS runs, which
+ * filters out other processes on a shared machine), then compared. */
 static void run_case(const char *name, int kind, const rf_model *m, const rf_system *s,
                      size_t n)
 {
@@ -116,20 +118,30 @@ static void run_case(const char *name, int kind, const rf_model *m, const rf_sys
     rf_system_output(s, 0, &o);   /* the first DOF: zs or z */
     for (i0 = 0; i0 < n; i0 += CHUNK) {
         size_t cnt = n - i0 < CHUNK ? n - i0 : CHUNK;
+        double best_eng = INFINITY, best_base = INFINITY;
+        int r;
         for (i = 0; i < cnt; i++) f[i] = grid_at(i0 + i, n);
-        t0 = now();
-        if (kind == MIMO) rf_frf_batch(w, f, cnt, x, NULL);
-        else if (kind == SISO) rf_frf_batch_eval(w, &in, &o, 1, f, cnt, x, NULL);
-        else
-            for (i = 0; i < cnt; i++) {
-                rf_closed c = rf_closed_quarter(m, f[i]);
-                x[2 * i] = c.ts;
-                x[2 * i + 1] = c.tu;
-            }
-        t_eng += now() - t0;
-        t0 = now();
-        for (i = 0; i < cnt; i++) base_dofs(s, f[i], xb + i * nc);
-        t_base += now() - t0;
+        for (r = 0; r < REPS; r++) {
+            t0 = now();
+            if (kind == MIMO) rf_frf_batch(w, f, cnt, x, NULL);
+            else if (kind == SISO) rf_frf_batch_eval(w, &in, &o, 1, f, cnt, x, NULL);
+            else
+                for (i = 0; i < cnt; i++) {
+                    rf_closed c = rf_closed_quarter(m, f[i]);
+                    x[2 * i] = c.ts;
+                    x[2 * i + 1] = c.tu;
+                }
+            t0 = now() - t0;
+            if (t0 < best_eng) best_eng = t0;
+        }
+        for (r = 0; r < REPS; r++) {
+            t0 = now();
+            for (i = 0; i < cnt; i++) base_dofs(s, f[i], xb + i * nc);
+            t0 = now() - t0;
+            if (t0 < best_base) best_base = t0;
+        }
+        t_eng += best_eng;
+        t_base += best_base;
         for (i = 0; i < cnt; i++) {
             if (kind == SISO) {
                 double e = cabs(x[i] - xb[i * nc]) / cabs(xb[i * nc]);
@@ -191,8 +203,10 @@ static void sweep_zeta(const rf_model *base)
     report("sweep_zeta", (size_t)NZ, NZ / t_eng, "curves/s", t_base / t_eng, diff);
 }
 
-/* Peak RSS (kB) and wall time of `ridefrf frf` writing rows to /dev/null. */
-static long table_run(const char *bin, const char *model, size_t rows, double *secs)
+/* Peak RSS (kB) and wall time of `ridefrf frf --format FORMAT` writing rows
+ * to /dev/null. */
+static long table_run(const char *bin, const char *model, const char *format, size_t rows,
+                      double *secs)
 {
     char grid[64];
     struct rusage ru;
@@ -203,7 +217,9 @@ static long table_run(const char *bin, const char *model, size_t rows, double *s
     pid = fork();
     if (pid == 0) {
         if (!freopen("/dev/null", "w", stdout)) _exit(127);
-        execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, (char *)NULL);
+        if (strcmp(format, "binary") == 0 && !freopen("/dev/null", "w", stderr)) _exit(127);
+        execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, "--format", format,
+              (char *)NULL);
         _exit(127);
     }
     if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) ||
@@ -274,7 +290,7 @@ int main(int argc, char **argv)
         report("fmt_g12", 1000000, rate, "numbers/s", ratio, -1);
     }
     {
-        double s6 = 0, s7 = 0, tc;
+        double s6 = 0, s7 = 0, b6 = 0, b7 = 0, tc;
         long r6, r7;
         static double f[CHUNK];
         static double complex hh[CHUNK * RF_MAX_DOF];
@@ -283,22 +299,35 @@ int main(int argc, char **argv)
         rf_output o[RF_MAX_DOF];
         size_t i0, i;
         snprintf(model, sizeof model, "%s/sedan_full.car", argv[2]);
-        r6 = table_run(argv[1], model, 1000000, &s6);
-        r7 = table_run(argv[1], model, 10000000, &s7);
+        r6 = table_run(argv[1], model, "table", 1000000, &s6);
+        r7 = table_run(argv[1], model, "table", 10000000, &s7);
+        table_run(argv[1], model, "binary", 1000000, &b6);
+        table_run(argv[1], model, "binary", 10000000, &b7);
         report("table_rss", 1000000, (double)r6, "kB", 1.0, -1);
         report("table_rss", 10000000, (double)r7, "kB", (double)r7 / (double)r6, -1);
         /* the table's cost next to computing the same numbers */
         rf_system_input(&fs, "fl", 0, &in);
         for (i = 0; i < fs.n; i++) rf_system_output(&fs, i, &o[i]);
-        tc = now();
+        tc = 0;
         for (i0 = 0; i0 < 1000000; i0 += CHUNK) {
-            for (i = 0; i < CHUNK; i++) f[i] = grid_at(i0 + i, 1000000);
-            rf_frf_batch_eval(w, &in, o, fs.n, f, CHUNK, hh, NULL);
+            double best = INFINITY, t0;
+            int r;
+            for (r = 0; r < REPS; r++) {
+                t0 = now();
+                for (i = 0; i < CHUNK; i++) f[i] = grid_at(i0 + i, 1000000);
+                rf_frf_batch_eval(w, &in, o, fs.n, f, CHUNK, hh, NULL);
+                t0 = now() - t0;
+                if (t0 < best) best = t0;
+            }
+            tc += best;
         }
-        tc = now() - tc;
         rf_frf_free(w);
         report("table_rows", 1000000, 1e6 / s6, "rows/s", tc / s6, -1);
         report("table_rows", 10000000, 1e7 / s7, "rows/s", tc * 10 / s7, -1);
+        report("binary_rows", 1000000, 1e6 / b6, "rows/s", tc / b6, -1);
+        report("binary_rows", 10000000, 1e7 / b7, "rows/s", tc * 10 / b7, -1);
+        printf("# writing 1e7 rows costs %.3g times computing them as a table, "
+               "%.3g times as --format binary\n", s7 / (tc * 10), b7 / (tc * 10));
     }
     if (failed) fprintf(stderr, "bench: FAILED (difference above %g or a run failed)\n", TOL);
     return failed;

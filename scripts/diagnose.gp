@@ -45,8 +45,6 @@ set mxtics 10
 set grid xtics mxtics ytics
 set key top left font "Sans,8" spacing 0.9
 set xlabel "frequency, Hz"
-set autoscale xfix
-set offsets graph 0.02, graph 0.02, 0, 0
 do for [k = 1:no] {
     o = word(outs, k)
     set title o

@@ -109,5 +109,14 @@ tab diagnose_report.txt diagnose examples/hegazy2013_rig.car "$data/diagnose_mea
     --table "$data/diagnose_friction_body.tab" &&
     png diagnose diagnose_friction_body.tab diagnose_friction_body.png
 
+# the paper's own measured RMS values (examples/hegazy2013/measured.tsv, four
+# points at one amplitude) against the rig's model
+if [ -f examples/hegazy2013/measured.tsv ]; then
+    tab diagnose_hegazy2013_report.txt diagnose examples/hegazy2013_rig.car examples/hegazy2013/measured.tsv \
+        --table "$data/diagnose_hegazy2013.tab" &&
+        png diagnose diagnose_hegazy2013.tab diagnose_hegazy2013_measured.png \
+            "ttl='seed 000: the rig paper measured RMS (as fundamentals) against hegazy2013_rig.car'"
+fi
+
 echo "plots.sh: $made PNGs in $out"
 [ "$fail" -eq 0 ]

@@ -24,7 +24,7 @@ nb = words(titles)
 if (nb < 1) { print "sweep.gp: ", in, ": no '# KEY = value' blocks"; exit status 1 }
 u = info("unit", "-v col=" . output . "_mag")
 ov = info("overrides", "")
-if (!exists("ttl")) { ttl = info("meta", "-v key=model") . (ov ne "" ? ", with " . ov : "") . ": " . output . ", input " . info("meta", "-v key=input") }
+if (!exists("ttl")) { ttl = info("meta", "-v key=model") . (ov ne "" ? ", with " . ov : "") . "\n" . output . ", input " . info("meta", "-v key=input") }
 if (!exists("db")) { db = 0 }
 unwrap(p) = ($0 == 0) ? (uw_off = 0, uw_last = p) : \
     (uw_v = p + uw_off, \
@@ -41,7 +41,10 @@ set mxtics 10
 set grid xtics mxtics ytics
 if (exists("fmin") && exists("fmax")) { set xrange [fmin:fmax] } else { set autoscale xfix }
 set key outside right top
-set rmargin 30
+# room for the longest block title in the key
+maxlen = 0
+do for [b = 1:nb] { if (strlen(word(titles, b)) > maxlen) { maxlen = strlen(word(titles, b)) } }
+set rmargin (maxlen + 8 > 20 ? maxlen + 8 : 20)
 set lmargin 10
 if (db) {
     set multiplot layout 2,1 title ttl

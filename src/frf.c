@@ -13,48 +13,58 @@
 /* Below this reciprocal pivot ratio the solve has lost more than ~12 of the
  * 16 decimal digits, so results are reported as ill-conditioned. */
 #define RF_FRF_RCOND_WARN 1e-12
+/* The pivot ratio of the LU overestimates the reciprocal condition number,
+ * by 400 and more next to an undamped resonance (where the error is
+ * eps/rcond); below this ratio the true 1-norm rcond, 1/(‖A‖₁‖A⁻¹‖₁), is
+ * computed from the explicit inverse (n <= 7: a few hundred flops) and
+ * decides the status instead. */
+#define RF_FRF_RCOND_EXACT 1e-6
+/* Low-frequency regime: for ω² below RF_FRF_LOWFREQ · max_i K_ii/M_ii the
+ * road responses are computed in relative coordinates, x = x0 + ξ with
+ * x0 = K⁻¹Kr u the static response and
+ *     (K − ω²M + jωC) ξ = ω²M x0 + jω(Cr − C K⁻¹Kr) u,
+ * so that travel and tire force, which are O(ω²) differences of O(1)
+ * displacements there, keep their digits (direct: relative error
+ * eps/(ω² m/k), 1e-7 at 1e-4 Hz for a car). Above it the direct form
+ * loses at most ~6 digits less than that bound, i.e. stays below ~1e-10. */
+#define RF_FRF_LOWFREQ 1e-6
+/* A static gain (or G entry) below this fraction of the sum of its terms'
+ * magnitudes is an exact zero (a statically determinate load path: travel
+ * and tire force under a rigid lift) blurred by the double rounding of the
+ * assembled K and C, amplified by K's condition; a genuine static gain,
+ * e.g. the warp of a full car under one wheel, is of the order of its terms. */
+#define RF_FRF_STATIC_ZERO 1e-11
 
 /* Batch path data; the code is at the end of the file. */
-/* See frf.h for the method. The LU of A(ω) in a fixed order is compiled,
- * once per workspace, into a list of operations on "slots": each slot is
- * one complex quantity for RF_FRF_LANES frequencies (re[L] then im[L]).
- * Every operation is  d = (d or 0) − Σ a_t·b_t, optionally followed by a
- * threshold check, a scaling by a reciprocal pivot, the reciprocal itself
- * and a finiteness test; the inner loops run over the lanes. */
-
 #define LANES RF_FRF_LANES
-#define NSLOT 120          /* fixed slots + 49 matrix + 28 right-hand sides */
-#define NOP_LU 64          /* at most n² entries */
-#define NOP_SOLVE 128      /* forward and back substitution, n·nw each */
-#define NTERM 640          /* (a, b) pairs over all operations */
+#define NBMAX RF_FRF_MAX_BODY
+#define NBLK (RF_MAX_DOF - 1)   /* wheel blocks: at least one body DOF remains */
 
-enum { F_INIT = 1, F_SCALE = 2, F_CHECK = 4, F_RECIP = 8, F_FIN = 16 };
-/* fixed slots */
-enum { S_OM = 0, S_Q = 1, S_PR = 2, S_SCALE = 3, S_RECIP = S_SCALE + RF_MAX_DOF,
-       S_U = S_RECIP + RF_MAX_DOF, S_FREE = S_U + RF_MAX_WHEEL };
-
+/* One entry of A(ω) = K − ω²M + jωC: k − ω²m + jωc. */
 typedef struct {
-    unsigned char d, r, flags, si, sk, piv;
-    unsigned short t0, nt;
-} bop;
+    double k, m, c;
+} kcoef;
 
+/* A wheel block of one or two DOFs and its coupling to the body. */
 typedef struct {
-    size_t nops, nterms;
-    bop ops[NOP_SOLVE];
-    unsigned char terms[2 * NTERM];
-} bprog;
+    size_t size, dof[2];
+    size_t row;              /* its first row in the solution rows (V_X) */
+    kcoef a[2][2];           /* the block */
+    kcoef wb[2][NBMAX];      /* its rows, body columns */
+    kcoef bw[NBMAX][2];      /* body rows, its columns */
+} kblock;
 
 typedef struct {
     int structured;
-    size_t nbody, nslot;
-    size_t ord[RF_MAX_DOF], pos[RF_MAX_DOF];  /* position -> DOF, DOF -> position */
-    unsigned char as[RF_MAX_DOF][RF_MAX_DOF]; /* slot of L\U entry (positions), 0 = none */
-    unsigned char orig[RF_MAX_DOF][RF_MAX_DOF];
-    size_t nent;                              /* assembled entries of A */
-    unsigned char ent_slot[RF_MAX_DOF * RF_MAX_DOF], ent_row[RF_MAX_DOF * RF_MAX_DOF];
-    unsigned short ent_src[RF_MAX_DOF * RF_MAX_DOF];
-    bprog lu;
-} bplan;
+    size_t nbody, nblk;
+    size_t body[NBMAX];              /* body DOFs, in elimination order */
+    kblock blk[NBLK];
+    kcoef bb[NBMAX][NBMAX];          /* body block */
+    kcoef brow[NBMAX][RF_MAX_DOF];   /* body rows, every column (row scales) */
+    size_t row[RF_MAX_DOF];          /* DOF -> solution row: wheel rows, then body */
+    size_t nfwd;                     /* wheel rows and wheel inputs with Kr, Cr != 0 */
+    size_t fwd_row[RF_MAX_DOF * RF_MAX_WHEEL], fwd_q[RF_MAX_DOF * RF_MAX_WHEEL];
+} kplan;
 
 struct rf_frf {
     rf_system s;
@@ -62,16 +72,21 @@ struct rf_frf {
     double complex x[RF_MAX_DOF * RF_MAX_WHEEL];
     size_t perm[RF_MAX_DOF];
     double rcond;
-    bplan plan;          /* batch path: elimination order and LU program */
-    bprog solve;         /* its current solve program */
-    int solve_dofs;      /* solve holds rf_frf_batch's program */
-    unsigned char dofs_bs[RF_MAX_DOF][RF_MAX_WHEEL];
-    unsigned char scat[RF_MAX_DOF * RF_MAX_WHEEL]; /* slot of x[d·nw + q] */
+    kplan plan;          /* batch path: wheel blocks and body block */
     size_t fallbacks;
-    double *arena;       /* NSLOT slots of 2·LANES doubles */
+    double *arena;       /* the batch path's lanes, V_END vectors of LANES doubles */
+    /* low-frequency path: static influence R = K⁻¹Kr (long double and
+     * double, n-by-nw), G = Cr − C R (rounded to 0 where it is zero but for
+     * the rounding of the assembly), and the ω² below which it is used
+     * (0: off, K singular or ill-conditioned) */
+    long double r0l[RF_MAX_DOF * RF_MAX_WHEEL];
+    double r0[RF_MAX_DOF * RF_MAX_WHEEL], g0[RF_MAX_DOF * RF_MAX_WHEEL];
+    double om2_low;
 };
 
 static void plan_build(rf_frf *w);
+static size_t arena_bytes(void);
+static void static_build(rf_frf *w);
 
 rf_frf *rf_frf_alloc(const rf_system *s)
 {
@@ -80,9 +95,11 @@ rf_frf *rf_frf_alloc(const rf_system *s)
     w = calloc(1, sizeof *w);
     if (!w) return NULL;
     w->s = *s;
-    w->arena = calloc(NSLOT * 2 * LANES, sizeof(double));
+    w->arena = aligned_alloc(64, arena_bytes());
     if (!w->arena) { free(w); return NULL; }
+    memset(w->arena, 0, arena_bytes());
     plan_build(w);
+    static_build(w);
     return w;
 }
 
@@ -94,7 +111,30 @@ void rf_frf_free(rf_frf *w)
 
 double rf_frf_rcond(const rf_frf *w) { return w->rcond; }
 
-/* Factor K − ω²M + jωC into the workspace. */
+/* 1/(‖A‖₁‖A⁻¹‖₁) for A = K − ω²M + jωC factored in w->a. */
+static double rcond_1norm(const rf_frf *w, double om)
+{
+    const rf_system *s = &w->s;
+    double complex x[RF_MAX_DOF * RF_MAX_DOF];
+    double an = 0, xn = 0;
+    size_t i, j, n = s->n;
+    for (i = 0; i < n * n; i++) x[i] = i % (n + 1) == 0 ? 1.0 : 0.0;
+    rf_linalg_lu_solve(n, w->a, w->perm, n, x);
+    for (j = 0; j < n; j++) {
+        double ca = 0, cx = 0;
+        for (i = 0; i < n; i++) {
+            size_t k = i * n + j;
+            ca += cabs(CMPLX(s->k[k] - om * om * s->m[k], om * s->c[k]));
+            cx += cabs(x[k]);
+        }
+        an = ca > an ? ca : an;
+        xn = cx > xn ? cx : xn;
+    }
+    return isfinite(an * xn) && an * xn > 0 ? 1.0 / (an * xn) : 0.0;
+}
+
+/* Factor K − ω²M + jωC into the workspace. RF_EINVAL (ω so large that an
+ * entry overflows) is reported as RF_ESINGULAR: no usable factorisation. */
 static rf_status factor(rf_frf *w, double om)
 {
     const rf_system *s = &w->s;
@@ -103,8 +143,88 @@ static rf_status factor(rf_frf *w, double om)
     for (i = 0; i < nn; i++)
         w->a[i] = CMPLX(s->k[i] - om * om * s->m[i], om * s->c[i]);
     st = rf_linalg_lu_decomp(s->n, w->a, w->perm, &w->rcond);
+    if (st == RF_EINVAL) st = RF_ESINGULAR;
+    if (st == RF_OK && w->rcond < RF_FRF_RCOND_EXACT) w->rcond = rcond_1norm(w, om);
     if (st == RF_OK && w->rcond < RF_FRF_RCOND_WARN) st = RF_EILLCOND;
     return st;
+}
+
+/* R = K⁻¹Kr by Gaussian elimination with partial pivoting in long double,
+ * G = Cr − C R, and the low-frequency threshold (RF_FRF_LOWFREQ). */
+static void static_build(rf_frf *w)
+{
+    const rf_system *s = &w->s;
+    size_t n = s->n, nw = s->nw, i, j, k, p, q;
+    long double a[RF_MAX_DOF * RF_MAX_DOF], *r = w->r0l, pmin = INFINITY, pmax = 0;
+    double kmax = 0;
+    w->om2_low = 0;
+    for (i = 0; i < n * n; i++) a[i] = s->k[i];
+    for (i = 0; i < n * nw; i++) r[i] = s->kr[i];
+    for (k = 0; k < n; k++) {
+        p = k;
+        for (i = k + 1; i < n; i++)
+            if (fabsl(a[i * n + k]) > fabsl(a[p * n + k])) p = i;
+        if (!(fabsl(a[p * n + k]) > 0)) return;
+        for (j = 0; j < n && p != k; j++) {
+            long double t = a[k * n + j]; a[k * n + j] = a[p * n + j]; a[p * n + j] = t;
+        }
+        for (q = 0; q < nw && p != k; q++) {
+            long double t = r[k * nw + q]; r[k * nw + q] = r[p * nw + q]; r[p * nw + q] = t;
+        }
+        for (i = k + 1; i < n; i++) {
+            long double l = a[i * n + k] / a[k * n + k];
+            for (j = k; j < n; j++) a[i * n + j] -= l * a[k * n + j];
+            for (q = 0; q < nw; q++) r[i * nw + q] -= l * r[k * nw + q];
+        }
+        pmin = fminl(pmin, fabsl(a[k * n + k]));
+        pmax = fmaxl(pmax, fabsl(a[k * n + k]));
+    }
+    if (!(pmin >= RF_FRF_RCOND_EXACT * pmax)) return;   /* K itself near-singular */
+    for (k = n; k-- > 0;)
+        for (q = 0; q < nw; q++) {
+            for (j = k + 1; j < n; j++) r[k * nw + q] -= a[k * n + j] * r[j * nw + q];
+            r[k * nw + q] /= a[k * n + k];
+        }
+    for (i = 0; i < n; i++)
+        for (q = 0; q < nw; q++) {
+            long double g = s->cr[i * nw + q], t = fabsl(g);
+            for (j = 0; j < n; j++) {
+                g -= (long double)s->c[i * n + j] * r[j * nw + q];
+                t += fabsl((long double)s->c[i * n + j] * r[j * nw + q]);
+            }
+            w->g0[i * nw + q] = fabsl(g) <= RF_FRF_STATIC_ZERO * t ? 0.0 : (double)g;
+            w->r0[i * nw + q] = (double)r[i * nw + q];
+            if (!isfinite(w->r0[i * nw + q]) || !isfinite(w->g0[i * nw + q])) return;
+        }
+    for (i = 0; i < n; i++)
+        if (s->m[i * n + i] > 0 && s->k[i * n + i] / s->m[i * n + i] > kmax)
+            kmax = s->k[i * n + i] / s->m[i * n + i];
+    w->om2_low = RF_FRF_LOWFREQ * kmax;
+}
+
+static int lowfreq(const rf_frf *w, double om) { return om * om < w->om2_low; }
+
+/* ξ = x − x0 for nrhs road-input vectors u (nw-by-nrhs), A factored:
+ * A ξ = ω²M x0 + jω G u with x0 = R u (also returned, n-by-nrhs). */
+static void rel_solve(rf_frf *w, double om, const double complex *u, size_t nrhs,
+                      double complex *x0, double complex *xi)
+{
+    const rf_system *s = &w->s;
+    size_t n = s->n, nw = s->nw, i, j, q, c;
+    for (i = 0; i < n; i++)
+        for (c = 0; c < nrhs; c++) {
+            double complex v = 0;
+            for (q = 0; q < nw; q++) v += w->r0[i * nw + q] * u[q * nrhs + c];
+            x0[i * nrhs + c] = v;
+        }
+    for (i = 0; i < n; i++)
+        for (c = 0; c < nrhs; c++) {
+            double complex v = 0;
+            for (j = 0; j < n; j++) v += om * om * s->m[i * n + j] * x0[j * nrhs + c];
+            for (q = 0; q < nw; q++) v += CMPLX(0.0, om * w->g0[i * nw + q]) * u[q * nrhs + c];
+            xi[i * nrhs + c] = v;
+        }
+    rf_linalg_lu_solve(n, w->a, w->perm, nrhs, xi);
 }
 
 rf_status rf_frf_dofs(rf_frf *w, double f_hz, double complex *x)
@@ -117,8 +237,49 @@ rf_status rf_frf_dofs(rf_frf *w, double f_hz, double complex *x)
         for (i = 0; i < n; i++) x[i] = CMPLX(NAN, NAN);
         return st;
     }
+    if (lowfreq(w, om)) {   /* x = R + ξ, column by column */
+        double complex u[RF_MAX_WHEEL * RF_MAX_WHEEL], x0[RF_MAX_DOF * RF_MAX_WHEEL];
+        for (i = 0; i < s->nw * s->nw; i++) u[i] = i % (s->nw + 1) == 0 ? 1.0 : 0.0;
+        rel_solve(w, om, u, s->nw, x0, x);
+        for (i = 0; i < n; i++) x[i] += x0[i];
+        return st;
+    }
     for (i = 0; i < n; i++) x[i] = CMPLX(s->kr[i], om * s->cr[i]);
     rf_linalg_lu_solve(s->n, w->a, w->perm, s->nw, x);
+    return st;
+}
+
+/* Outputs in relative coordinates: y = (jω)^deriv [Σ_q (Sk_q + jω Sc_q) u_q
+ * + (ck + jω cc)·ξ] with the static gains Sk = ck·R + dk, Sc = cc·R + dc
+ * summed in long double and taken as 0 where they vanish but for the
+ * rounding of the assembly (travel, tire force on determinate suspensions). */
+static rf_status eval_rel(const rf_frf *w, const rf_output *outs, size_t nout, double om,
+                          const double complex *u, const double complex *xi,
+                          double complex *h, rf_status st)
+{
+    const rf_system *s = &w->s;
+    size_t n = s->n, nw = s->nw, i, j, q;
+    for (j = 0; j < nout; j++) {
+        const rf_output *o = &outs[j];
+        double complex y = 0, jw = CMPLX(0.0, om);
+        for (q = 0; q < nw; q++) {
+            long double sk = o->dk[q], sc = o->dc[q], tk = fabsl(sk), tc = fabsl(sc);
+            for (i = 0; i < n; i++) {
+                long double r = w->r0l[i * nw + q];
+                sk += (long double)o->ck[i] * r;
+                sc += (long double)o->cc[i] * r;
+                tk += fabsl((long double)o->ck[i] * r);
+                tc += fabsl((long double)o->cc[i] * r);
+            }
+            if (fabsl(sk) <= RF_FRF_STATIC_ZERO * tk) sk = 0;
+            if (fabsl(sc) <= RF_FRF_STATIC_ZERO * tc) sc = 0;
+            if (sk != 0 || sc != 0) y += CMPLX((double)sk, om * (double)sc) * u[q];
+        }
+        for (i = 0; i < n; i++)
+            if (o->ck[i] != 0 || o->cc[i] != 0) y += CMPLX(o->ck[i], om * o->cc[i]) * xi[i];
+        for (i = 0; i < (size_t)o->deriv; i++) y *= jw;
+        h[j] = y;
+    }
     return st;
 }
 
@@ -136,6 +297,15 @@ rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
         if (st != RF_ESINGULAR) {
             xd[in->force_dof] = 1.0;
             rf_linalg_lu_solve(n, w->a, w->perm, 1, xd);
+        }
+    } else if (lowfreq(w, om)) {
+        double complex x0[RF_MAX_DOF];
+        for (q = 0; q < nw; q++)
+            if (in->active[q]) u[q] = cexp(CMPLX(0.0, -om * in->delay_s[q]));
+        st = factor(w, om);
+        if (st != RF_ESINGULAR) {
+            rel_solve(w, om, u, 1, x0, xd);
+            return eval_rel(w, outs, nout, om, u, xd, h, st);
         }
     } else {
         st = rf_frf_dofs(w, f_hz, w->x);
@@ -160,6 +330,20 @@ rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
 
 /* ======================================================= batch path ==== */
 
+/* See frf.h for the method. plan_build reads the wheel blocks and the body
+ * block into tables of (k, m, c) coefficients once per workspace. Per block
+ * of LANES frequencies a kernel specialised at compile time for the body
+ * order NB and the number of right-hand sides R (kern_NB_R) assembles each
+ * entry k − ω²m + jωc in registers, eliminates every wheel block into the
+ * Schur complement, factors and solves the body block and back-substitutes
+ * into the wheel blocks: the LU of A in the fixed order (wheel blocks
+ * first), written out. Each step is one loop over the lanes with a
+ * straight-line body (the small loops inside are unrolled), so the
+ * compiler vectorises it across frequencies; the lane data is structure of
+ * arrays (re[LANES] then im[LANES]). Structurally zero coefficients are
+ * carried as zeros: exact, 0·finite = 0, and a non-finite value fails the
+ * checks anyway. */
+
 /* The kernels are also compiled for AVX2 and AVX-512 and picked at load
  * time where the toolchain supports it (GNU ifunc on x86-64 ELF); define
  * RF_NO_TARGET_CLONES to build the portable code only. */
@@ -172,8 +356,47 @@ rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
 #ifndef RF_HOT
 #define RF_HOT
 #endif
+/* The lane loops are inlined into each kernel, where NB and R are
+ * constants, and the loops over them unrolled before vectorisation. */
+#if defined(__GNUC__)
+#define RF_INLINE inline __attribute__((always_inline))
+#define RF_UNROLL _Pragma("GCC unroll 8")
+#else
+#define RF_INLINE inline
+#define RF_UNROLL
+#endif
 
-#define SLOT(ar, k) ((ar) + (size_t)2 * LANES * (k))
+/* The arena, in vectors of LANES doubles. Solution rows (V_X) hold, per
+ * DOF, R complex lane vectors (re then im): first the right-hand side,
+ * then the solution, in place. */
+enum {
+    V_OM = 0,                          /* ω */
+    V_CHK = 1,                         /* C_Q, C_FIN, C_PMIN, C_PMAX */
+    V_Y = 5,                           /* one output (re, im) */
+    V_SB = 7,                          /* body row scales */
+    V_S = V_SB + NBMAX,                /* Schur complement, NB × NB complex */
+    V_U = V_S + 2 * NBMAX * NBMAX,     /* exp(−jω delay) per wheel */
+    V_PIV = V_U + 2 * RF_MAX_WHEEL,    /* per wheel block: 1/u11, 1/u22, l21 */
+    V_M = V_PIV + 6 * NBLK,            /* per wheel row: its multipliers (see k_fwd) */
+    V_X = V_M + 2 * NBMAX * NBLK,
+    V_END = V_X + 2 * RF_MAX_WHEEL * RF_MAX_DOF
+};
+/* the per-lane checks: smallest threshold margin (−1: failed), sum of
+ * (x − x) over the results (0 while all are finite), smallest pivot and
+ * largest pivot or row scale */
+enum { C_Q, C_FIN, C_PMIN, C_PMAX };
+#define VEC(ar, k) ((ar) + (size_t)LANES * (size_t)(k))
+
+static size_t arena_bytes(void) { return (size_t)V_END * LANES * sizeof(double); }
+
+static kcoef coef(const rf_system *s, size_t i, size_t j)
+{
+    kcoef e;
+    e.k = s->k[i * s->n + j];
+    e.m = s->m[i * s->n + j];
+    e.c = s->c[i * s->n + j];
+    return e;
+}
 
 /* Structural pattern of A: entry (i, j) of M, C or K non-zero, or i == j. */
 static int nz(const rf_system *s, size_t i, size_t j)
@@ -182,215 +405,79 @@ static int nz(const rf_system *s, size_t i, size_t j)
     return i == j || s->m[k] != 0 || s->c[k] != 0 || s->k[k] != 0;
 }
 
-static int op_begin(bprog *g, size_t d, size_t r, unsigned flags, size_t si, size_t sk,
-                    size_t piv)
-{
-    bop *o;
-    if (g->nops >= NOP_SOLVE) return -1;
-    o = &g->ops[g->nops++];
-    o->d = (unsigned char)d;
-    o->r = (unsigned char)r;
-    o->flags = (unsigned char)flags;
-    o->si = (unsigned char)si;
-    o->sk = (unsigned char)sk;
-    o->piv = (unsigned char)piv;
-    o->t0 = (unsigned short)g->nterms;
-    o->nt = 0;
-    return 0;
-}
-
-static int op_term(bprog *g, size_t a, size_t b)
-{
-    if (g->nterms >= NTERM) return -1;
-    g->terms[2 * g->nterms] = (unsigned char)a;
-    g->terms[2 * g->nterms + 1] = (unsigned char)b;
-    g->nterms++;
-    g->ops[g->nops - 1].nt++;
-    return 0;
-}
-
-/* Doolittle LU of A in the order pl->ord without pivoting, symbolically:
- * entry (i, j) (positions) is computed once, at step min(i, j), as
- *   u_kj = a_kj − Σ_{p<k} l_kp u_pj,   l_ik = (a_ik − Σ_{p<k} l_ip u_pk) / u_kk,
- * keeping only structurally non-zero terms; fill-in gets a fresh slot.
- * Returns the program's cost (operations plus terms), SIZE_MAX on overflow. */
-static size_t plan_lu(const rf_system *s, bplan *pl)
-{
-    size_t n = s->n, i, j, k, p, next = S_FREE;
-    bprog *g = &pl->lu;
-    int bad = 0;
-    memset(pl->as, 0, sizeof pl->as);
-    memset(pl->orig, 0, sizeof pl->orig);
-    g->nops = g->nterms = 0;
-    pl->nent = 0;
-    for (i = 0; i < n; i++) pl->pos[pl->ord[i]] = i;
-    for (i = 0; i < n; i++)
-        for (j = 0; j < n; j++)
-            if (nz(s, pl->ord[i], pl->ord[j])) {
-                pl->as[i][j] = (unsigned char)next++;
-                pl->orig[i][j] = 1;
-                pl->ent_slot[pl->nent] = pl->as[i][j];
-                pl->ent_row[pl->nent] = (unsigned char)i;
-                pl->ent_src[pl->nent] = (unsigned short)(pl->ord[i] * n + pl->ord[j]);
-                pl->nent++;
-            }
-    for (k = 0; k < n; k++) {
-        for (j = k; j < n; j++) {
-            size_t nt = 0;
-            unsigned flags;
-            for (p = 0; p < k; p++) nt += pl->as[k][p] && pl->as[p][j];
-            if (j > k && nt == 0) continue;   /* zero, or the original entry */
-            if (!pl->as[k][j]) pl->as[k][j] = (unsigned char)next++;
-            flags = (pl->orig[k][j] ? F_INIT : 0) | (j == k ? F_RECIP : 0);
-            bad |= op_begin(g, pl->as[k][j], S_RECIP + k, flags, 0, 0, 0);
-            for (p = 0; p < k; p++)
-                if (pl->as[k][p] && pl->as[p][j]) bad |= op_term(g, pl->as[k][p], pl->as[p][j]);
-        }
-        for (i = k + 1; i < n; i++) {
-            size_t nt = 0;
-            for (p = 0; p < k; p++) nt += pl->as[i][p] && pl->as[p][k];
-            if (!pl->as[i][k] && nt == 0) continue;
-            if (!pl->as[i][k]) pl->as[i][k] = (unsigned char)next++;
-            bad |= op_begin(g, pl->as[i][k], S_RECIP + k,
-                            (pl->orig[i][k] ? F_INIT : 0) | F_SCALE | F_CHECK, S_SCALE + i,
-                            S_SCALE + k, pl->as[k][k]);
-            for (p = 0; p < k; p++)
-                if (pl->as[i][p] && pl->as[p][k]) bad |= op_term(g, pl->as[i][p], pl->as[p][k]);
-        }
-    }
-    pl->nslot = next;
-    return bad ? SIZE_MAX : g->nops + g->nterms;
-}
-
-/* Forward (unit L) and back (U) substitution for nrhs right-hand sides whose
- * non-zero initial entries (positions) are bpat; bs receives each entry's
- * slot (0: structurally zero). Back substitution computes only the
- * positions in need and those they depend on (need is updated). Slots are
- * taken from *next. Returns the cost, SIZE_MAX on overflow. */
-static size_t plan_solve(const bplan *pl, size_t n, size_t nrhs,
-                         unsigned char bpat[RF_MAX_DOF][RF_MAX_WHEEL],
-                         unsigned char need[RF_MAX_DOF],
-                         unsigned char bs[RF_MAX_DOF][RF_MAX_WHEEL], size_t *next, bprog *g)
-{
-    size_t i, j, k, q;
-    int bad = 0;
-    g->nops = g->nterms = 0;
-    for (i = 0; i < n; i++)
-        for (q = 0; q < nrhs; q++) bs[i][q] = bpat[i][q] ? (unsigned char)(*next)++ : 0;
-    for (i = 0; i < n; i++)
-        for (q = 0; q < nrhs; q++) {
-            size_t nt = 0;
-            for (j = 0; j < i; j++) nt += pl->as[i][j] && bs[j][q];
-            if (nt == 0) continue;
-            if (!bs[i][q] && nt) bs[i][q] = (unsigned char)(*next)++;
-            bad |= op_begin(g, bs[i][q], 0, bpat[i][q] ? F_INIT : 0, 0, 0, 0);
-            for (j = 0; j < i; j++)
-                if (pl->as[i][j] && bs[j][q]) bad |= op_term(g, pl->as[i][j], bs[j][q]);
-        }
-    for (k = 0; k < n; k++)
-        if (need[k])
-            for (j = k + 1; j < n; j++)
-                if (pl->as[k][j]) need[j] = 1;
-    for (k = n; k-- > 0;) {
-        if (!need[k]) continue;
-        for (q = 0; q < nrhs; q++) {
-            size_t nt = 0;
-            unsigned flags = F_SCALE | F_FIN;
-            for (j = k + 1; j < n; j++) nt += pl->as[k][j] && bs[j][q];
-            if (!bs[k][q] && nt == 0) continue;
-            if (bs[k][q]) flags |= F_INIT;
-            else bs[k][q] = (unsigned char)(*next)++;
-            bad |= op_begin(g, bs[k][q], S_RECIP + k, flags, 0, 0, 0);
-            for (j = k + 1; j < n; j++)
-                if (pl->as[k][j] && bs[j][q]) bad |= op_term(g, pl->as[k][j], bs[j][q]);
-        }
-    }
-    if (*next > NSLOT) bad = 1;
-    return bad ? SIZE_MAX : g->nops + g->nterms;
-}
-
-/* Right-hand-side pattern of rf_frf_batch: column q of Kr + jωCr. */
-static void dofs_pattern(const rf_system *s, const bplan *pl,
-                         unsigned char bpat[RF_MAX_DOF][RF_MAX_WHEEL])
-{
-    size_t i, q;
-    memset(bpat, 0, sizeof(unsigned char) * RF_MAX_DOF * RF_MAX_WHEEL);
-    for (i = 0; i < s->n; i++)
-        for (q = 0; q < s->nw; q++)
-            bpat[pl->pos[i]][q] = s->kr[i * s->nw + q] != 0 || s->cr[i * s->nw + q] != 0;
-}
-
 /* Choose the wheel set W: every DOF of W has at most one neighbour in W (so
- * W falls into 1- and 2-DOF blocks) and at most RF_FRF_MAX_BODY DOFs remain.
- * Most blocks first; among those the cheapest LU plus solve for every wheel
- * input, then fewer 2-DOF blocks, then higher DOF numbers (the quarter car
- * eliminates zu, not zs). All 2ⁿ subsets are tried (n <= 7). */
+ * W falls into 1- and 2-DOF blocks) and 1 to RF_FRF_MAX_BODY DOFs remain.
+ * Most blocks first, then fewer 2-DOF blocks, then higher DOF numbers (the
+ * quarter car eliminates zu, not zs). All 2ⁿ subsets are tried (n <= 7). */
 static void plan_build(rf_frf *w)
 {
     const rf_system *s = &w->s;
-    size_t n = s->n, best_cost = SIZE_MAX, best_pair = 0, best_nw = 0, best_blocks = 0;
+    kplan *pl = &w->plan;
+    size_t n = s->n, best_pair = 0, best_blocks = 0, i, j, t, nb = 0, nrow = 0;
+    size_t partner[RF_MAX_DOF];
     unsigned best_mask = 0, mask;
-    static const unsigned char all[RF_MAX_DOF] = {1, 1, 1, 1, 1, 1, 1};
-    bplan cand;
-    bprog scratch;
-    w->plan.structured = 0;
-    w->plan.nbody = n;
+    unsigned char placed[RF_MAX_DOF] = {0};
+    memset(pl, 0, sizeof *pl);
+    pl->nbody = n;
     for (mask = 1; mask < (1u << n); mask++) {
-        size_t nwh = 0, npair = 0, i, j, o = 0, cost, next;
-        unsigned char placed[RF_MAX_DOF] = {0}, bpat[RF_MAX_DOF][RF_MAX_WHEEL],
-                      need[RF_MAX_DOF], bs[RF_MAX_DOF][RF_MAX_WHEEL];
-        size_t partner[RF_MAX_DOF];
+        size_t nwh = 0, npair = 0;
         int ok = 1;
         for (i = 0; i < n; i++) {
             size_t deg = 0;
             if (!(mask >> i & 1u)) continue;
             nwh++;
-            partner[i] = n;
             for (j = 0; j < n; j++)
-                if (j != i && (mask >> j & 1u) && (nz(s, i, j) || nz(s, j, i))) {
-                    deg++;
-                    partner[i] = j;
-                }
+                if (j != i && (mask >> j & 1u) && (nz(s, i, j) || nz(s, j, i))) deg++;
             if (deg > 1) ok = 0;
             npair += deg;
         }
         npair /= 2;
-        if (!ok || n - nwh > RF_FRF_MAX_BODY) continue;
-        for (i = 0; i < n; i++) {
-            if (!(mask >> i & 1u) || placed[i]) continue;
-            cand.ord[o++] = i;
-            placed[i] = 1;
-            if (partner[i] < n && !placed[partner[i]]) {
-                cand.ord[o++] = partner[i];
-                placed[partner[i]] = 1;
+        if (!ok || nwh == n || n - nwh > NBMAX) continue;
+        if (nwh - npair > best_blocks || (nwh - npair == best_blocks && npair <= best_pair)) {
+            best_blocks = nwh - npair;
+            best_pair = npair;
+            best_mask = mask;
+        }
+    }
+    if (!best_mask) return;
+    for (i = 0; i < n; i++) {
+        partner[i] = n;
+        for (j = 0; j < n; j++)
+            if (j != i && (best_mask >> i & best_mask >> j & 1u) && (nz(s, i, j) || nz(s, j, i)))
+                partner[i] = j;
+        if (!(best_mask >> i & 1u)) pl->body[nb++] = i;
+    }
+    pl->nbody = nb;
+    for (i = 0; i < n; i++) {
+        kblock *b = &pl->blk[pl->nblk];
+        if (!(best_mask >> i & 1u) || placed[i]) continue;
+        b->size = partner[i] < n ? 2 : 1;
+        b->dof[0] = i;
+        b->dof[1] = partner[i] < n ? partner[i] : i;
+        b->row = nrow;
+        for (t = 0; t < b->size; t++) {
+            placed[b->dof[t]] = 1;
+            pl->row[b->dof[t]] = nrow++;
+            for (j = 0; j < b->size; j++) b->a[t][j] = coef(s, b->dof[t], b->dof[j]);
+            for (j = 0; j < nb; j++) {
+                b->wb[t][j] = coef(s, b->dof[t], pl->body[j]);
+                b->bw[j][t] = coef(s, pl->body[j], b->dof[t]);
             }
         }
-        for (i = 0; i < n; i++)
-            if (!(mask >> i & 1u)) cand.ord[o++] = i;
-        cost = plan_lu(s, &cand);
-        if (cost == SIZE_MAX) continue;
-        dofs_pattern(s, &cand, bpat);
-        memcpy(need, all, sizeof need);
-        next = cand.nslot;
-        j = plan_solve(&cand, n, s->nw, bpat, need, bs, &next, &scratch);
-        if (j == SIZE_MAX) continue;
-        cost += j;
-        /* blocks = nwh − npair */
-        if (nwh - npair > best_blocks ||
-            (nwh - npair == best_blocks &&
-             (cost < best_cost || (cost == best_cost && npair <= best_pair)))) {
-            best_blocks = nwh - npair;
-            best_cost = cost;
-            best_pair = npair;
-            best_nw = nwh;
-            best_mask = mask;
-            w->plan = cand;
-        }
+        pl->nblk++;
     }
-    if (best_mask) {
-        w->plan.structured = 1;
-        w->plan.nbody = n - best_nw;
+    for (i = 0; i < n; i++)
+        for (t = 0; t < s->nw && pl->row[i] < nrow; t++)
+            if (s->kr[i * s->nw + t] != 0 || s->cr[i * s->nw + t] != 0) {
+                pl->fwd_row[pl->nfwd] = pl->row[i];
+                pl->fwd_q[pl->nfwd++] = t;
+            }
+    for (i = 0; i < nb; i++) {
+        pl->row[pl->body[i]] = nrow + i;
+        for (j = 0; j < nb; j++) pl->bb[i][j] = coef(s, pl->body[i], pl->body[j]);
+        for (j = 0; j < n; j++) pl->brow[i][j] = coef(s, pl->body[i], j);
     }
+    pl->structured = 1;
 }
 
 size_t rf_frf_batch_order(const rf_frf *w) { return w->plan.nbody; }
@@ -398,158 +485,541 @@ size_t rf_frf_batch_fallbacks(const rf_frf *w) { return w->fallbacks; }
 
 /* ---------------------------------------------------------- kernels ---- */
 
-/* Lane loops. Each is a function of restrict pointers so that the
- * compiler knows the slots are disjoint and vectorises it; they are inlined
- * into the kernels (and into each of their target clones). */
-static inline void k_entry(double *restrict d, double *restrict sc, const double *restrict om,
-                           double kk, double mm, double cc)
+/* Lane v of complex vector t of a solution row (or of S) */
+#define RE(p, t) (p)[(size_t)LANES * (2 * (t)) + v]
+#define IM(p, t) (p)[(size_t)LANES * (2 * (t) + 1) + v]
+
+static RF_INLINE double l1(double re, double im) { return fabs(re) + fabs(im); }
+
+/* 1/p for a pivot p: the lane fails (q = −1) unless |p|² is a normal
+ * double; the pivot range gets |p|₁, which is returned. */
+static RF_INLINE double k_pivot(double pr, double pi, double *rr, double *ri, double *q,
+                                double *pmin, double *pmax)
 {
-    size_t v;
+    double den = pr * pr + pi * pi, inv = 1.0 / den, m = l1(pr, pi);
+    *rr = pr * inv;
+    *ri = -pi * inv;
+    *q = den >= DBL_MIN && den <= DBL_MAX ? *q : -1.0;
+    *pmin = m < *pmin ? m : *pmin;
+    *pmax = m > *pmax ? m : *pmax;
+    return m;
+}
+
+/* Threshold test (frf.h) of l_ik = x / u_kk: q = min(q, |u_kk|·s_i − τ·|x|·s_k),
+ * −1 if that is NaN. pa = |u_kk|₁. */
+static RF_INLINE void k_thresh(double pa, double si, double xr, double xi, double sk,
+                               double *q)
+{
+    double m = pa * si - RF_FRF_PIVOT_THRESHOLD * l1(xr, xi) * sk;
+    *q = m == m ? (m < *q ? m : *q) : -1.0;
+}
+
+/* Body rows: their scales s_i = max_j |re a_ij| + |im a_ij| and S = A_BB;
+ * the checks start. */
+static RF_INLINE void k_init(const kplan *restrict kp, const double *restrict om,
+                             double *restrict sb, double *restrict S, double *restrict chk,
+                             size_t NB)
+{
+    size_t v, i, j;
     for (v = 0; v < LANES; v++) {
-        double re = kk - om[v] * om[v] * mm, im = om[v] * cc;
-        double a = fabs(re) + fabs(im);
-        d[v] = re;
-        d[LANES + v] = im;
-        sc[v] = a > sc[v] ? a : sc[v];
+        double w = om[v], w2 = w * w, pmax = 0.0;
+        RF_UNROLL
+        for (i = 0; i < NB; i++) {
+            double sc = 0;
+            RF_UNROLL
+            for (j = 0; j < RF_MAX_DOF; j++) {
+                double a = l1(kp->brow[i][j].k - w2 * kp->brow[i][j].m, w * kp->brow[i][j].c);
+                sc = a > sc ? a : sc;
+            }
+            sb[(size_t)LANES * i + v] = sc;
+            pmax = sc > pmax ? sc : pmax;
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                RE(S, i * NB + j) = kp->bb[i][j].k - w2 * kp->bb[i][j].m;
+                IM(S, i * NB + j) = w * kp->bb[i][j].c;
+            }
+        }
+        chk[LANES * C_Q + v] = INFINITY;
+        chk[LANES * C_FIN + v] = 0.0;
+        chk[LANES * C_PMIN + v] = INFINITY;
+        chk[LANES * C_PMAX + v] = pmax;
     }
 }
 
-/* The helpers below work on CHUNK lanes starting at lane c: x (xr, xi) is
- * the chunk's accumulator, slot pointers are already offset by c, and a0 is
- * the arena offset by c (for the fixed slots S_Q and S_PR). */
-#define CHUNK 8
-
-/* x −= a·b */
-static inline void k_dot(double *restrict xr, double *restrict xi, const double *restrict a,
-                         const double *restrict b)
+/* Eliminate a 1-DOF wheel block: u = a_ww, l_iw = a_iw/u for the body rows
+ * i, S −= l·a_wB, and either (SP = 0) the body right-hand sides yb −= l·yw
+ * or (SP) the multipliers l_iw into mult for k_fwd. piv gets 1/u. */
+static RF_INLINE void k_blk1(const kblock *restrict b, const double *restrict om,
+                             const double *restrict sb, double *restrict S,
+                             double *restrict yb, const double *restrict yw,
+                             double *restrict piv, double *restrict mult,
+                             double *restrict chk, size_t NB, size_t R, int SP)
 {
-    size_t v;
-    for (v = 0; v < CHUNK; v++) {
-        double pre = a[v] * b[v] - a[LANES + v] * b[LANES + v];
-        double pim = a[v] * b[LANES + v] + a[LANES + v] * b[v];
-        xr[v] -= pre;
-        xi[v] -= pim;
-    }
-}
-
-/* threshold test: q = min(q, |p|·s_i − τ·|x|·s_k), −1 if that is NaN */
-static inline void k_check(double *restrict a0, const double *restrict p,
-                           const double *restrict si, const double *restrict sk,
-                           const double *restrict xr, const double *restrict xi)
-{
-    double *q = SLOT(a0, S_Q);
-    size_t v;
-    for (v = 0; v < CHUNK; v++) {
-        double m = (fabs(p[v]) + fabs(p[LANES + v])) * si[v] -
-                   RF_FRF_PIVOT_THRESHOLD * (fabs(xr[v]) + fabs(xi[v])) * sk[v];
-        double qq = m < q[v] ? m : q[v];
-        q[v] = m == m ? qq : -1.0;
-    }
-}
-
-/* x ·= r */
-static inline void k_scale(double *restrict xr, double *restrict xi, const double *restrict r)
-{
-    size_t v;
-    for (v = 0; v < CHUNK; v++) {
-        double re = xr[v] * r[v] - xi[v] * r[LANES + v];
-        double im = xr[v] * r[LANES + v] + xi[v] * r[v];
-        xr[v] = re;
-        xi[v] = im;
-    }
-}
-
-/* r = 1/x; a pivot whose |x|² is not a normal double fails the check; the
- * pivot range (S_PR) gets |x| */
-static inline void k_recip(double *restrict r, double *restrict a0,
-                           const double *restrict xr, const double *restrict xi)
-{
-    double *q = SLOT(a0, S_Q), *pr = SLOT(a0, S_PR);
-    size_t v;
-    for (v = 0; v < CHUNK; v++) {
-        double den = xr[v] * xr[v] + xi[v] * xi[v];
-        double inv = 1.0 / den, m = fabs(xr[v]) + fabs(xi[v]);
-        int fine = den >= DBL_MIN && den <= DBL_MAX;
-        r[v] = xr[v] * inv;
-        r[LANES + v] = -xi[v] * inv;
-        q[v] = fine ? q[v] : -1.0;
-        pr[v] = m < pr[v] ? m : pr[v];
-        pr[LANES + v] = m > pr[LANES + v] ? m : pr[LANES + v];
-    }
-}
-
-/* fin (the imaginary half of S_Q) += (x − x): stays 0 while x is finite */
-static inline void k_fin(double *restrict a0, const double *restrict xr,
-                         const double *restrict xi)
-{
-    double *fin = SLOT(a0, S_Q) + LANES;
-    size_t v;
-    for (v = 0; v < CHUNK; v++) fin[v] += (xr[v] - xr[v]) + (xi[v] - xi[v]);
-}
-
-/* ω per lane, A's entries, row scales s_i = max_j |re a_ij| + |im a_ij|, and
- * the check accumulators. */
-RF_HOT static void blk_assemble(const rf_system *s, const bplan *pl, double *restrict ar)
-{
-    double *q = SLOT(ar, S_Q), *pr = SLOT(ar, S_PR);
-    size_t e, v, i;
-    for (i = 0; i < s->n; i++) {
-        double *sc = SLOT(ar, S_SCALE + i);
-        for (v = 0; v < LANES; v++) sc[v] = 0.0;
-    }
-    for (e = 0; e < pl->nent; e++)
-        k_entry(SLOT(ar, pl->ent_slot[e]), SLOT(ar, S_SCALE + pl->ent_row[e]), SLOT(ar, S_OM),
-                s->k[pl->ent_src[e]], s->m[pl->ent_src[e]], s->c[pl->ent_src[e]]);
+    size_t v, i, j, t;
     for (v = 0; v < LANES; v++) {
-        q[v] = INFINITY;        /* smallest threshold margin */
-        q[LANES + v] = 0.0;     /* sum of (x − x): 0 while all results are finite */
-        pr[v] = INFINITY;       /* smallest pivot */
-        pr[LANES + v] = 0.0;    /* largest pivot */
+        double w = om[v], w2 = w * w, ur[NBMAX], ui[NBMAX];
+        double ar = b->a[0][0].k - w2 * b->a[0][0].m, ai = w * b->a[0][0].c, sw = l1(ar, ai);
+        double q = chk[LANES * C_Q + v], pmin = chk[LANES * C_PMIN + v],
+               pmax = chk[LANES * C_PMAX + v], rr, ri, pa;
+        RF_UNROLL
+        for (j = 0; j < NB; j++) {
+            double a;
+            ur[j] = b->wb[0][j].k - w2 * b->wb[0][j].m;
+            ui[j] = w * b->wb[0][j].c;
+            a = l1(ur[j], ui[j]);
+            sw = a > sw ? a : sw;
+        }
+        pmax = sw > pmax ? sw : pmax;
+        pa = k_pivot(ar, ai, &rr, &ri, &q, &pmin, &pmax);
+        RF_UNROLL
+        for (i = 0; i < NB; i++) {
+            double xr = b->bw[i][0].k - w2 * b->bw[i][0].m, xi = w * b->bw[i][0].c, lr, li;
+            k_thresh(pa, sb[(size_t)LANES * i + v], xr, xi, sw, &q);
+            lr = xr * rr - xi * ri;
+            li = xr * ri + xi * rr;
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                RE(S, i * NB + j) -= lr * ur[j] - li * ui[j];
+                IM(S, i * NB + j) -= lr * ui[j] + li * ur[j];
+            }
+            if (SP) {
+                RE(mult, i) = lr;
+                IM(mult, i) = li;
+                continue;
+            }
+            RF_UNROLL
+            for (t = 0; t < R; t++) {
+                double yr = RE(yw, t), yi = IM(yw, t);
+                RE(yb, i * R + t) -= lr * yr - li * yi;
+                IM(yb, i * R + t) -= lr * yi + li * yr;
+            }
+        }
+        RE(piv, 0) = rr;
+        IM(piv, 0) = ri;
+        chk[LANES * C_Q + v] = q;
+        chk[LANES * C_PMIN + v] = pmin;
+        chk[LANES * C_PMAX + v] = pmax;
     }
 }
 
-/* Run a program: for each operation d = (d or 0) − Σ a_t·b_t, then the
- * threshold test, the scaling by a reciprocal pivot, the reciprocal of a
- * pivot (with the pivot range) and the finiteness test its flags ask for. */
-RF_HOT static void blk_run(double *restrict ar, const bprog *g)
+/* Eliminate a 2-DOF wheel block (rows yw and yw + R): LU of the block,
+ * u22 = a22 − l21·a12, then the body rows as k_blk1 with y2 = b2 − l21·b1;
+ * the multipliers of b1 and b2 are l_i1 − l_i2·l21 and l_i2. piv gets
+ * 1/u11, 1/u22, l21. */
+static RF_INLINE void k_blk2(const kblock *restrict b, const double *restrict om,
+                             const double *restrict sb, double *restrict S,
+                             double *restrict yb, const double *restrict yw,
+                             double *restrict piv, double *restrict mult,
+                             double *restrict chk, size_t NB, size_t R, int SP)
 {
-    size_t o, t, v, c;
-    for (o = 0; o < g->nops; o++) {
-        const bop *op = &g->ops[o];
-        const unsigned char *tm = g->terms + 2 * op->t0;
-        unsigned flags = op->flags;
-        double *d = SLOT(ar, op->d), *r = SLOT(ar, op->r);
-        const double *piv = SLOT(ar, op->piv), *si = SLOT(ar, op->si), *sk = SLOT(ar, op->sk);
-        /* CHUNK lanes at a time, so the sums stay in registers */
-        for (c = 0; c < LANES; c += CHUNK) {
-            double xr[CHUNK], xi[CHUNK];
-            if (flags & F_INIT)
-                for (v = 0; v < CHUNK; v++) { xr[v] = d[c + v]; xi[v] = d[LANES + c + v]; }
-            else
-                for (v = 0; v < CHUNK; v++) xr[v] = xi[v] = 0.0;
-            for (t = 0; t < op->nt; t++)
-                k_dot(xr, xi, SLOT(ar, tm[2 * t]) + c, SLOT(ar, tm[2 * t + 1]) + c);
-            if (flags & F_CHECK) k_check(ar + c, piv + c, si + c, sk + c, xr, xi);
-            if (flags & F_SCALE) k_scale(xr, xi, r + c);
-            for (v = 0; v < CHUNK; v++) { d[c + v] = xr[v]; d[LANES + c + v] = xi[v]; }
-            if (flags & F_RECIP) k_recip(r + c, ar + c, xr, xi);
-            if (flags & F_FIN) k_fin(ar + c, xr, xi);
+    size_t v, i, j, t;
+    for (v = 0; v < LANES; v++) {
+        double w = om[v], w2 = w * w;
+        double u1r[NBMAX], u1i[NBMAX], u2r[NBMAX], u2i[NBMAX], y1r[RF_MAX_WHEEL],
+            y1i[RF_MAX_WHEEL], y2r[RF_MAX_WHEEL], y2i[RF_MAX_WHEEL];
+        double a11r = b->a[0][0].k - w2 * b->a[0][0].m, a11i = w * b->a[0][0].c;
+        double a12r = b->a[0][1].k - w2 * b->a[0][1].m, a12i = w * b->a[0][1].c;
+        double a21r = b->a[1][0].k - w2 * b->a[1][0].m, a21i = w * b->a[1][0].c;
+        double a22r = b->a[1][1].k - w2 * b->a[1][1].m, a22i = w * b->a[1][1].c;
+        double s1 = l1(a11r, a11i), s2 = l1(a22r, a22i), a12 = l1(a12r, a12i),
+               a21 = l1(a21r, a21i);
+        double q = chk[LANES * C_Q + v], pmin = chk[LANES * C_PMIN + v],
+               pmax = chk[LANES * C_PMAX + v];
+        double r1r, r1i, r2r, r2i, lr, li, pa1, pa2, u22r, u22i;
+        s1 = a12 > s1 ? a12 : s1;
+        s2 = a21 > s2 ? a21 : s2;
+        RF_UNROLL
+        for (j = 0; j < NB; j++) {
+            double a;
+            u1r[j] = b->wb[0][j].k - w2 * b->wb[0][j].m;
+            u1i[j] = w * b->wb[0][j].c;
+            u2r[j] = b->wb[1][j].k - w2 * b->wb[1][j].m;
+            u2i[j] = w * b->wb[1][j].c;
+            a = l1(u1r[j], u1i[j]);
+            s1 = a > s1 ? a : s1;
+            a = l1(u2r[j], u2i[j]);
+            s2 = a > s2 ? a : s2;
+        }
+        pmax = s1 > pmax ? s1 : pmax;
+        pmax = s2 > pmax ? s2 : pmax;
+        pa1 = k_pivot(a11r, a11i, &r1r, &r1i, &q, &pmin, &pmax);
+        k_thresh(pa1, s2, a21r, a21i, s1, &q);
+        lr = a21r * r1r - a21i * r1i;                       /* l21 */
+        li = a21r * r1i + a21i * r1r;
+        u22r = a22r - (lr * a12r - li * a12i);
+        u22i = a22i - (lr * a12i + li * a12r);
+        pa2 = k_pivot(u22r, u22i, &r2r, &r2i, &q, &pmin, &pmax);
+        RF_UNROLL
+        for (j = 0; j < NB; j++) {                          /* u_2B = a_2B − l21·a_1B */
+            double tr = u2r[j] - (lr * u1r[j] - li * u1i[j]);
+            u2i[j] -= lr * u1i[j] + li * u1r[j];
+            u2r[j] = tr;
+        }
+        RF_UNROLL
+        for (t = 0; t < R && !SP; t++) {                    /* y2 = b2 − l21·b1 */
+            y1r[t] = RE(yw, t);
+            y1i[t] = IM(yw, t);
+            y2r[t] = RE(yw, R + t) - (lr * y1r[t] - li * y1i[t]);
+            y2i[t] = IM(yw, R + t) - (lr * y1i[t] + li * y1r[t]);
+        }
+        RE(piv, 0) = r1r;
+        IM(piv, 0) = r1i;
+        RE(piv, 1) = r2r;
+        IM(piv, 1) = r2i;
+        RE(piv, 2) = lr;
+        IM(piv, 2) = li;
+        RF_UNROLL
+        for (i = 0; i < NB; i++) {
+            double si = sb[(size_t)LANES * i + v];
+            double x1r = b->bw[i][0].k - w2 * b->bw[i][0].m, x1i = w * b->bw[i][0].c;
+            double x2r = b->bw[i][1].k - w2 * b->bw[i][1].m, x2i = w * b->bw[i][1].c;
+            double l1r, l1i, l2r, l2i;
+            k_thresh(pa1, si, x1r, x1i, s1, &q);
+            l1r = x1r * r1r - x1i * r1i;
+            l1i = x1r * r1i + x1i * r1r;
+            x2r -= l1r * a12r - l1i * a12i;
+            x2i -= l1r * a12i + l1i * a12r;
+            k_thresh(pa2, si, x2r, x2i, s2, &q);
+            l2r = x2r * r2r - x2i * r2i;
+            l2i = x2r * r2i + x2i * r2r;
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                RE(S, i * NB + j) -= (l1r * u1r[j] - l1i * u1i[j]) + (l2r * u2r[j] - l2i * u2i[j]);
+                IM(S, i * NB + j) -= (l1r * u1i[j] + l1i * u1r[j]) + (l2r * u2i[j] + l2i * u2r[j]);
+            }
+            if (SP) {
+                RE(mult, i) = l1r - (l2r * lr - l2i * li);
+                IM(mult, i) = l1i - (l2r * li + l2i * lr);
+                RE(mult, NBMAX + i) = l2r;
+                IM(mult, NBMAX + i) = l2i;
+                continue;
+            }
+            RF_UNROLL
+            for (t = 0; t < R; t++) {
+                RE(yb, i * R + t) -= (l1r * y1r[t] - l1i * y1i[t]) + (l2r * y2r[t] - l2i * y2i[t]);
+                IM(yb, i * R + t) -= (l1r * y1i[t] + l1i * y1r[t]) + (l2r * y2i[t] + l2i * y2r[t]);
+            }
+        }
+        chk[LANES * C_Q + v] = q;
+        chk[LANES * C_PMIN + v] = pmin;
+        chk[LANES * C_PMAX + v] = pmax;
+    }
+}
+
+/* LU of the Schur complement S (Doolittle order, no pivoting, checked) and
+ * the solve of the body rows yb, in place. */
+static RF_INLINE void k_body(const double *restrict sb, const double *restrict S,
+                             double *restrict yb, double *restrict chk, size_t NB, size_t R)
+{
+    size_t v, i, j, k, t, kk;
+    for (v = 0; v < LANES; v++) {
+        double sr[NBMAX][NBMAX], si[NBMAX][NBMAX], yr[NBMAX][RF_MAX_WHEEL],
+            yi[NBMAX][RF_MAX_WHEEL], rr[NBMAX], ri[NBMAX];
+        double q = chk[LANES * C_Q + v], pmin = chk[LANES * C_PMIN + v],
+               pmax = chk[LANES * C_PMAX + v], fin = chk[LANES * C_FIN + v];
+        RF_UNROLL
+        for (i = 0; i < NB; i++) {
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                sr[i][j] = RE(S, i * NB + j);
+                si[i][j] = IM(S, i * NB + j);
+            }
+            RF_UNROLL
+            for (t = 0; t < R; t++) {
+                yr[i][t] = RE(yb, i * R + t);
+                yi[i][t] = IM(yb, i * R + t);
+            }
+        }
+        RF_UNROLL
+        for (k = 0; k < NB; k++) {
+            double pa = k_pivot(sr[k][k], si[k][k], &rr[k], &ri[k], &q, &pmin, &pmax);
+            RF_UNROLL
+            for (i = 0; i < NB; i++) {   /* i > k: bounds kept constant for unrolling */
+                double lr, li;
+                if (i <= k) continue;
+                k_thresh(pa, sb[(size_t)LANES * i + v], sr[i][k], si[i][k],
+                         sb[(size_t)LANES * k + v], &q);
+                lr = sr[i][k] * rr[k] - si[i][k] * ri[k];
+                li = sr[i][k] * ri[k] + si[i][k] * rr[k];
+                RF_UNROLL
+                for (j = 0; j < NB; j++) {
+                    double tr = sr[i][j] - (lr * sr[k][j] - li * si[k][j]);
+                    if (j <= k) continue;
+                    si[i][j] -= lr * si[k][j] + li * sr[k][j];
+                    sr[i][j] = tr;
+                }
+                RF_UNROLL
+                for (t = 0; t < R; t++) {
+                    double tr = yr[i][t] - (lr * yr[k][t] - li * yi[k][t]);
+                    yi[i][t] -= lr * yi[k][t] + li * yr[k][t];
+                    yr[i][t] = tr;
+                }
+            }
+        }
+        RF_UNROLL
+        for (kk = 0; kk < NB; kk++) {
+            k = NB - 1 - kk;
+            RF_UNROLL
+            for (t = 0; t < R; t++) {
+                double tr = yr[k][t], ti = yi[k][t];
+                RF_UNROLL
+                for (j = 0; j < NB; j++) {
+                    if (j <= k) continue;
+                    tr -= sr[k][j] * yr[j][t] - si[k][j] * yi[j][t];
+                    ti -= sr[k][j] * yi[j][t] + si[k][j] * yr[j][t];
+                }
+                yr[k][t] = tr * rr[k] - ti * ri[k];
+                yi[k][t] = tr * ri[k] + ti * rr[k];
+                fin += (yr[k][t] - yr[k][t]) + (yi[k][t] - yi[k][t]);
+                RE(yb, k * R + t) = yr[k][t];
+                IM(yb, k * R + t) = yi[k][t];
+            }
+        }
+        chk[LANES * C_Q + v] = q;
+        chk[LANES * C_PMIN + v] = pmin;
+        chk[LANES * C_PMAX + v] = pmax;
+        chk[LANES * C_FIN + v] = fin;
+    }
+}
+
+/* Back substitution into a 1-DOF wheel block: x = (y − a_wB·x_B)/u. */
+static RF_INLINE void k_back1(const kblock *restrict b, const double *restrict om,
+                              const double *restrict xb, double *restrict yw,
+                              const double *restrict piv, double *restrict chk, size_t NB,
+                              size_t R)
+{
+    size_t v, j, t;
+    for (v = 0; v < LANES; v++) {
+        double w = om[v], w2 = w * w, rr = RE(piv, 0), ri = IM(piv, 0),
+               fin = chk[LANES * C_FIN + v];
+        RF_UNROLL
+        for (t = 0; t < R; t++) {
+            double tr = RE(yw, t), ti = IM(yw, t), xr, xi;
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                double ur = b->wb[0][j].k - w2 * b->wb[0][j].m, ui = w * b->wb[0][j].c;
+                tr -= ur * RE(xb, j * R + t) - ui * IM(xb, j * R + t);
+                ti -= ur * IM(xb, j * R + t) + ui * RE(xb, j * R + t);
+            }
+            xr = tr * rr - ti * ri;
+            xi = tr * ri + ti * rr;
+            fin += (xr - xr) + (xi - xi);
+            RE(yw, t) = xr;
+            IM(yw, t) = xi;
+        }
+        chk[LANES * C_FIN + v] = fin;
+    }
+}
+
+/* Back substitution into a 2-DOF wheel block: with y2 = b2 − l21·b1,
+ * x2 = (y2 − u_2B·x_B)/u22, x1 = (b1 − a12·x2 − a_1B·x_B)/u11. */
+static RF_INLINE void k_back2(const kblock *restrict b, const double *restrict om,
+                              const double *restrict xb, double *restrict yw,
+                              const double *restrict piv, double *restrict chk, size_t NB,
+                              size_t R)
+{
+    size_t v, j, t;
+    for (v = 0; v < LANES; v++) {
+        double w = om[v], w2 = w * w, u1r[NBMAX], u1i[NBMAX], u2r[NBMAX], u2i[NBMAX];
+        double r1r = RE(piv, 0), r1i = IM(piv, 0), r2r = RE(piv, 1), r2i = IM(piv, 1),
+               lr = RE(piv, 2), li = IM(piv, 2), fin = chk[LANES * C_FIN + v];
+        double a12r = b->a[0][1].k - w2 * b->a[0][1].m, a12i = w * b->a[0][1].c;
+        RF_UNROLL
+        for (j = 0; j < NB; j++) {
+            u1r[j] = b->wb[0][j].k - w2 * b->wb[0][j].m;
+            u1i[j] = w * b->wb[0][j].c;
+            u2r[j] = b->wb[1][j].k - w2 * b->wb[1][j].m - (lr * u1r[j] - li * u1i[j]);
+            u2i[j] = w * b->wb[1][j].c - (lr * u1i[j] + li * u1r[j]);
+        }
+        RF_UNROLL
+        for (t = 0; t < R; t++) {
+            double t1r = RE(yw, t), t1i = IM(yw, t);
+            double t2r = RE(yw, R + t) - (lr * t1r - li * t1i);
+            double t2i = IM(yw, R + t) - (lr * t1i + li * t1r);
+            double x1r, x1i, x2r, x2i;
+            RF_UNROLL
+            for (j = 0; j < NB; j++) {
+                double xr = RE(xb, j * R + t), xi = IM(xb, j * R + t);
+                t2r -= u2r[j] * xr - u2i[j] * xi;
+                t2i -= u2r[j] * xi + u2i[j] * xr;
+                t1r -= u1r[j] * xr - u1i[j] * xi;
+                t1i -= u1r[j] * xi + u1i[j] * xr;
+            }
+            x2r = t2r * r2r - t2i * r2i;
+            x2i = t2r * r2i + t2i * r2r;
+            t1r -= a12r * x2r - a12i * x2i;
+            t1i -= a12r * x2i + a12i * x2r;
+            x1r = t1r * r1r - t1i * r1i;
+            x1i = t1r * r1i + t1i * r1r;
+            fin += (x1r - x1r) + (x1i - x1i) + (x2r - x2r) + (x2i - x2i);
+            RE(yw, t) = x1r;
+            IM(yw, t) = x1i;
+            RE(yw, R + t) = x2r;
+            IM(yw, R + t) = x2i;
+        }
+        chk[LANES * C_FIN + v] = fin;
+    }
+}
+
+/* Forward substitution of one wheel-row right-hand side b (column q) into
+ * the body rows (column q, yq): yq_i −= m_i·b with the row's multipliers
+ * m from k_blk1/k_blk2 (SP). For rf_frf_batch, whose wheel rows carry one
+ * or two of the nw inputs each, this is a few times cheaper than the dense
+ * update over all columns. */
+static RF_INLINE void k_fwd(const double *restrict m, const double *restrict bq,
+                            double *restrict yq, size_t NB, size_t R)
+{
+    size_t v, i;
+    for (v = 0; v < LANES; v++) {
+        double br = bq[v], bi = bq[LANES + v];
+        RF_UNROLL
+        for (i = 0; i < NB; i++) {
+            RE(yq, i * R) -= RE(m, i) * br - IM(m, i) * bi;
+            IM(yq, i * R) -= RE(m, i) * bi + IM(m, i) * br;
         }
     }
 }
 
+/* The steps of the solve as separate functions per (NB, R), so that each
+ * lane loop is vectorised on its own. */
+typedef void blk_fn(const kblock *restrict b, const double *restrict om,
+                    const double *restrict sb, double *restrict S, double *restrict yb,
+                    const double *restrict yw, double *restrict piv, double *restrict mult,
+                    double *restrict chk);
+typedef void fwd_fn(const double *restrict m, const double *restrict bq, double *restrict yq);
+typedef void back_fn(const kblock *restrict b, const double *restrict om,
+                     const double *restrict xb, double *restrict yw,
+                     const double *restrict piv, double *restrict chk);
+typedef void body_fn(const double *restrict sb, const double *restrict S,
+                     double *restrict yb, double *restrict chk);
+
+/* The whole solve for one block of lanes: right-hand sides in the solution
+ * rows on entry, solutions on return (wheel blocks with need[i] == 0 are
+ * left as they were; need NULL: all). fwd NULL: the wheel blocks update
+ * the body right-hand sides densely, else through k_fwd. */
+static RF_INLINE void k_solve(const kplan *kp, double *ar, const unsigned char *need,
+                              size_t NB, size_t R, blk_fn *blk1, blk_fn *blk2, fwd_fn *fwd,
+                              body_fn *body, back_fn *back1, back_fn *back2)
+{
+    double *x = VEC(ar, V_X), *xb = x + (size_t)LANES * 2 * R * (kp->row[kp->body[0]]);
+    size_t i;
+    k_init(kp, VEC(ar, V_OM), VEC(ar, V_SB), VEC(ar, V_S), VEC(ar, V_CHK), NB);
+    for (i = 0; i < kp->nblk; i++) {
+        const kblock *b = &kp->blk[i];
+        (b->size == 1 ? blk1 : blk2)(b, VEC(ar, V_OM), VEC(ar, V_SB), VEC(ar, V_S), xb,
+                                     x + (size_t)LANES * 2 * R * b->row,
+                                     VEC(ar, V_PIV + 6 * i), VEC(ar, V_M + 2 * NBMAX * b->row),
+                                     VEC(ar, V_CHK));
+    }
+    for (i = 0; fwd && i < kp->nfwd; i++)
+        fwd(VEC(ar, V_M + 2 * NBMAX * kp->fwd_row[i]),
+            x + (size_t)LANES * 2 * (R * kp->fwd_row[i] + kp->fwd_q[i]),
+            xb + (size_t)LANES * 2 * kp->fwd_q[i]);
+    body(VEC(ar, V_SB), VEC(ar, V_S), xb, VEC(ar, V_CHK));
+    for (i = 0; i < kp->nblk; i++) {
+        const kblock *b = &kp->blk[i];
+        if (need && !need[i]) continue;
+        (b->size == 1 ? back1 : back2)(b, VEC(ar, V_OM), xb, x + (size_t)LANES * 2 * R * b->row,
+                                       VEC(ar, V_PIV + 6 * i), VEC(ar, V_CHK));
+    }
+}
+
+/* The steps that depend on NB and R only. */
+#define RF_STEPS(NB, R)                                                                     \
+    RF_HOT static void fwd_##NB##_##R(const double *restrict m, const double *restrict bq, \
+                                      double *restrict yq)                                 \
+    {                                                                                       \
+        k_fwd(m, bq, yq, NB, R);                                                            \
+    }                                                                                       \
+    RF_HOT static void body_##NB##_##R(const double *restrict sb, const double *restrict S, \
+                                       double *restrict yb, double *restrict chk)          \
+    {                                                                                       \
+        k_body(sb, S, yb, chk, NB, R);                                                      \
+    }                                                                                       \
+    RF_HOT static void back1_##NB##_##R(const kblock *restrict b, const double *restrict om, \
+                                        const double *restrict xb, double *restrict yw,     \
+                                        const double *restrict piv, double *restrict chk)  \
+    {                                                                                       \
+        k_back1(b, om, xb, yw, piv, chk, NB, R);                                            \
+    }                                                                                       \
+    RF_HOT static void back2_##NB##_##R(const kblock *restrict b, const double *restrict om, \
+                                        const double *restrict xb, double *restrict yw,     \
+                                        const double *restrict piv, double *restrict chk)  \
+    {                                                                                       \
+        k_back2(b, om, xb, yw, piv, chk, NB, R);                                            \
+    }
+/* A kernel: kern_NB_R_s (SP = 1, forward substitution by k_fwd: rf_frf_batch)
+ * or kern_NB_R_d (SP = 0, dense: rf_frf_batch_eval, R = 1). */
+typedef void kern_fn(const kplan *kp, double *ar, const unsigned char *need);
+#define RF_KERNEL(NB, R, SP, X)                                                             \
+    RF_HOT static void blk1_##NB##_##R##_##X(                                               \
+        const kblock *restrict b, const double *restrict om, const double *restrict sb,    \
+        double *restrict S, double *restrict yb, const double *restrict yw,                \
+        double *restrict piv, double *restrict mult, double *restrict chk)                 \
+    {                                                                                       \
+        k_blk1(b, om, sb, S, yb, yw, piv, mult, chk, NB, R, SP);                            \
+    }                                                                                       \
+    RF_HOT static void blk2_##NB##_##R##_##X(                                               \
+        const kblock *restrict b, const double *restrict om, const double *restrict sb,    \
+        double *restrict S, double *restrict yb, const double *restrict yw,                \
+        double *restrict piv, double *restrict mult, double *restrict chk)                 \
+    {                                                                                       \
+        k_blk2(b, om, sb, S, yb, yw, piv, mult, chk, NB, R, SP);                            \
+    }                                                                                       \
+    RF_HOT static void kern_##NB##_##R##_##X(const kplan *kp, double *ar,                  \
+                                             const unsigned char *need)                    \
+    {                                                                                       \
+        k_solve(kp, ar, need, NB, R, blk1_##NB##_##R##_##X, blk2_##NB##_##R##_##X,          \
+                SP ? fwd_##NB##_##R : NULL, body_##NB##_##R, back1_##NB##_##R,              \
+                back2_##NB##_##R);                                                          \
+    }
+RF_STEPS(1, 1)
+RF_STEPS(1, 2)
+RF_STEPS(1, 3)
+RF_STEPS(1, 4)
+RF_STEPS(2, 1)
+RF_STEPS(2, 2)
+RF_STEPS(2, 3)
+RF_STEPS(2, 4)
+RF_STEPS(3, 1)
+RF_STEPS(3, 2)
+RF_STEPS(3, 3)
+RF_STEPS(3, 4)
+RF_KERNEL(1, 1, 1, s)
+RF_KERNEL(1, 2, 1, s)
+RF_KERNEL(1, 3, 1, s)
+RF_KERNEL(1, 4, 1, s)
+RF_KERNEL(2, 1, 1, s)
+RF_KERNEL(2, 2, 1, s)
+RF_KERNEL(2, 3, 1, s)
+RF_KERNEL(2, 4, 1, s)
+RF_KERNEL(3, 1, 1, s)
+RF_KERNEL(3, 2, 1, s)
+RF_KERNEL(3, 3, 1, s)
+RF_KERNEL(3, 4, 1, s)
+RF_KERNEL(1, 1, 0, d)
+RF_KERNEL(2, 1, 0, d)
+RF_KERNEL(3, 1, 0, d)
+/* rf_frf_batch's kernels by body order and number of wheels, and
+ * rf_frf_batch_eval's by body order */
+static kern_fn *const kernels[NBMAX][RF_MAX_WHEEL] = {
+    {kern_1_1_s, kern_1_2_s, kern_1_3_s, kern_1_4_s},
+    {kern_2_1_s, kern_2_2_s, kern_2_3_s, kern_2_4_s},
+    {kern_3_1_s, kern_3_2_s, kern_3_3_s, kern_3_4_s}};
+static kern_fn *const kernels_eval[NBMAX] = {kern_1_1_d, kern_2_1_d, kern_3_1_d};
+
 /* Did the fast path succeed on lane v? */
 static int lane_ok(const double *ar, size_t v)
 {
-    const double *q = SLOT(ar, S_Q), *pr = SLOT(ar, S_PR);
-    return q[v] >= 0.0 && q[LANES + v] == 0.0 &&
-           pr[v] >= RF_FRF_PIVOT_RATIO_MIN * pr[LANES + v];
+    const double *c = VEC(ar, V_CHK);
+    return c[LANES * C_Q + v] >= 0.0 && c[LANES * C_FIN + v] == 0.0 &&
+           c[LANES * C_PMIN + v] >= RF_FRF_PIVOT_RATIO_MIN * c[LANES * C_PMAX + v];
 }
 
 /* Load ω for frequencies f[0..cnt) into the lanes, repeating the last. */
 static void blk_omega(double *ar, const double *f, size_t cnt)
 {
-    double *om = SLOT(ar, S_OM);
+    double *om = VEC(ar, V_OM);
     size_t v;
     for (v = 0; v < LANES; v++) om[v] = RF_TWO_PI * f[v < cnt ? v : cnt - 1];
 }
@@ -569,33 +1039,54 @@ static int all_finite(const double *f, size_t nf)
     return 1;
 }
 
-/* Column q of Kr + jωCr into the right-hand-side slots. */
-RF_HOT static void blk_rhs_dofs(const rf_system *s, const bplan *pl,
-                                unsigned char bs[RF_MAX_DOF][RF_MAX_WHEEL],
-                                double *restrict ar)
+/* d = kr + jω·cr */
+static RF_INLINE void k_set(double *restrict d, const double *restrict om, double kr, double cr)
 {
-    const double *om = SLOT(ar, S_OM);
-    size_t i, q, v;
-    for (i = 0; i < s->n; i++)
-        for (q = 0; q < s->nw; q++) {
-            double kr = s->kr[i * s->nw + q], cr = s->cr[i * s->nw + q], *d;
-            if (kr == 0 && cr == 0) continue;
-            d = SLOT(ar, bs[pl->pos[i]][q]);
-            for (v = 0; v < LANES; v++) { d[v] = kr; d[LANES + v] = om[v] * cr; }
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        d[v] = kr;
+        d[LANES + v] = om[v] * cr;
+    }
+}
+
+/* d += (kr + jω·cr)·u, u a lane vector (NULL: 1) */
+static RF_INLINE void k_add(double *restrict d, const double *restrict om, double kr, double cr,
+                            const double *restrict u)
+{
+    size_t v;
+    if (!u)
+        for (v = 0; v < LANES; v++) {
+            d[v] += kr;
+            d[LANES + v] += om[v] * cr;
+        }
+    else
+        for (v = 0; v < LANES; v++) {
+            double im = om[v] * cr;
+            d[v] += kr * u[v] - im * u[LANES + v];
+            d[LANES + v] += kr * u[LANES + v] + im * u[v];
         }
 }
 
-/* Lanes to interleaved complex output: out[v·ne + e] = slot sl[e], lane v
- * (0 for slot 0), for the first cnt lanes. */
-RF_HOT static void blk_scatter(const double *restrict ar, const unsigned char *sl, size_t ne,
+/* The solution rows of rf_frf_batch: Kr + jωCr, R = nw. */
+RF_HOT static void blk_rhs_dofs(const rf_system *s, const kplan *kp, double *ar)
+{
+    size_t i, q, nw = s->nw;
+    for (i = 0; i < s->n; i++)
+        for (q = 0; q < nw; q++)
+            k_set(VEC(ar, V_X + 2 * (nw * kp->row[i] + q)), VEC(ar, V_OM), s->kr[i * nw + q],
+                  s->cr[i * nw + q]);
+}
+
+/* Lanes to interleaved complex output: out[v·ne + e] = vector off[e] (re,
+ * then im at +LANES) of lane v, for the first cnt lanes. */
+RF_HOT static void blk_scatter(const double *restrict ar, const size_t *off, size_t ne,
                                size_t cnt, double complex *restrict out)
 {
     size_t v, e;
-    for (v = 0; v < cnt; v++)
-        for (e = 0; e < ne; e++) {
-            const double *src = SLOT(ar, sl[e]);
-            out[v * ne + e] = sl[e] ? CMPLX(src[v], src[LANES + v]) : 0.0;
-        }
+    for (e = 0; e < ne; e++) {   /* this order is 2-4 times faster than lane by lane */
+        const double *src = ar + off[e];
+        for (v = 0; v < cnt; v++) out[v * ne + e] = CMPLX(src[v], src[LANES + v]);
+    }
 }
 
 rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex *x,
@@ -603,13 +1094,14 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
 {
     const rf_system *s;
     rf_status worst = RF_OK;
-    size_t i0, n, nw;
+    size_t i0, n, nw, d, q, off[RF_MAX_DOF * RF_MAX_WHEEL];
+    kern_fn *kern;
     if (nf == 0) return RF_OK;
     if (!w || !f_hz || !x || !all_finite(f_hz, nf)) return RF_EINVAL;
     s = &w->s;
     n = s->n;
     nw = s->nw;
-    if (!w->plan.structured) {
+    if (!w->plan.structured || nw == 0) {
         for (i0 = 0; i0 < nf; i0++) {
             rf_status r = rf_frf_dofs(w, f_hz[i0], x + i0 * n * nw);
             if (st) st[i0] = r;
@@ -617,30 +1109,24 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
         }
         return worst;
     }
-    if (!w->solve_dofs) {
-        unsigned char bpat[RF_MAX_DOF][RF_MAX_WHEEL], need[RF_MAX_DOF];
-        size_t next = w->plan.nslot, d, q;
-        memset(need, 1, sizeof need);
-        dofs_pattern(s, &w->plan, bpat);
-        plan_solve(&w->plan, n, nw, bpat, need, w->dofs_bs, &next, &w->solve);
-        for (d = 0; d < n; d++)
-            for (q = 0; q < nw; q++) w->scat[d * nw + q] = w->dofs_bs[w->plan.pos[d]][q];
-        w->solve_dofs = 1;
-    }
+    kern = kernels[w->plan.nbody - 1][nw - 1];
+    for (d = 0; d < n; d++)
+        for (q = 0; q < nw; q++)
+            off[d * nw + q] = (size_t)LANES * (V_X + 2 * (nw * w->plan.row[d] + q));
     for (i0 = 0; i0 < nf; i0 += LANES) {
         size_t cnt = nf - i0 < LANES ? nf - i0 : LANES, v;
         double *ar = w->arena;
         blk_omega(ar, f_hz + i0, cnt);
-        blk_assemble(s, &w->plan, ar);
-        blk_run(ar, &w->plan.lu);
-        blk_rhs_dofs(s, &w->plan, w->dofs_bs, ar);
-        blk_run(ar, &w->solve);
-        blk_scatter(ar, w->scat, n * nw, cnt, x + i0 * n * nw);
+        blk_rhs_dofs(s, &w->plan, ar);
+        kern(&w->plan, ar, NULL);
+        blk_scatter(ar, off, n * nw, cnt, x + i0 * n * nw);
         for (v = 0; v < cnt; v++) {
             rf_status r = RF_OK;
             if (!lane_ok(ar, v)) {
                 r = rf_frf_dofs(w, f_hz[i0 + v], x + (i0 + v) * n * nw);
                 w->fallbacks++;
+            } else if (lowfreq(w, RF_TWO_PI * f_hz[i0 + v])) {   /* not a failed check */
+                r = rf_frf_dofs(w, f_hz[i0 + v], x + (i0 + v) * n * nw);
             }
             if (st) st[i0 + v] = r;
             worst = worse(worst, r);
@@ -650,78 +1136,60 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
 }
 
 /* The input's right-hand side Σ_q u_q (Kr + jωCr)[:, q] (or e_d for a
- * force), with u_q = exp(−jω delay_q) in the S_U slots (1 when undelayed). */
-RF_HOT static void blk_rhs_input(const rf_system *s, const bplan *pl, const rf_input *in,
-                                 unsigned char bs[RF_MAX_DOF][RF_MAX_WHEEL],
-                                 double *restrict ar)
+ * force), with u_q = exp(−jω delay_q) in the V_U vectors (1 when
+ * undelayed), R = 1. */
+RF_HOT static void blk_rhs_input(const rf_system *s, const kplan *kp, const rf_input *in,
+                                 double *ar)
 {
-    const double *om = SLOT(ar, S_OM);
-    size_t i, q, v;
-    for (i = 0; i < s->n; i++) {
-        double *d;
-        if (!bs[pl->pos[i]][0]) continue;
-        d = SLOT(ar, bs[pl->pos[i]][0]);
-        for (v = 0; v < LANES; v++) d[v] = d[LANES + v] = 0.0;
-    }
+    size_t i, q, nw = s->nw;
+    for (i = 0; i < s->n; i++) k_set(VEC(ar, V_X + 2 * kp->row[i]), VEC(ar, V_OM), 0.0, 0.0);
     if (in->force_dof >= 0) {
-        double *d = SLOT(ar, bs[pl->pos[in->force_dof]][0]);
-        for (v = 0; v < LANES; v++) d[v] = 1.0;
+        k_set(VEC(ar, V_X + 2 * kp->row[in->force_dof]), VEC(ar, V_OM), 1.0, 0.0);
         return;
     }
-    for (q = 0; q < s->nw; q++) {
-        const double *u = SLOT(ar, S_U + q);
+    for (q = 0; q < nw; q++) {
         if (!in->active[q]) continue;
         for (i = 0; i < s->n; i++) {
-            double kr = s->kr[i * s->nw + q], cr = s->cr[i * s->nw + q], *d;
+            double kr = s->kr[i * nw + q], cr = s->cr[i * nw + q];
             if (kr == 0 && cr == 0) continue;
-            d = SLOT(ar, bs[pl->pos[i]][0]);
-            if (in->delay_s[q] == 0)
-                for (v = 0; v < LANES; v++) { d[v] += kr; d[LANES + v] += om[v] * cr; }
-            else
-                for (v = 0; v < LANES; v++) {
-                    double im = om[v] * cr;
-                    d[v] += kr * u[v] - im * u[LANES + v];
-                    d[LANES + v] += kr * u[LANES + v] + im * u[v];
-                }
+            k_add(VEC(ar, V_X + 2 * kp->row[i]), VEC(ar, V_OM), kr, cr,
+                  in->delay_s[q] == 0 ? NULL : VEC(ar, V_U + 2 * q));
         }
     }
 }
 
-/* y = (jω)^deriv [(ck + jω cc)·x + (dk + jω dc)·u] for one output, into the
- * lanes of slot y; its finiteness joins the check. */
-RF_HOT static void blk_output(const rf_system *s, const bplan *pl, const rf_input *in,
-                              const rf_output *o,
-                              unsigned char bs[RF_MAX_DOF][RF_MAX_WHEEL],
-                              double *restrict ar, double *restrict y)
+/* y += (ck + jω cc)·x */
+static RF_INLINE void k_term(double *restrict y, const double *restrict om,
+                             const double *restrict x, double ck, double cc)
 {
-    const double *om = SLOT(ar, S_OM);
-    double *fin = SLOT(ar, S_Q) + LANES;
+    size_t v;
+    for (v = 0; v < LANES; v++) {
+        double ci = om[v] * cc;
+        y[v] += ck * x[v] - ci * x[LANES + v];
+        y[LANES + v] += ck * x[LANES + v] + ci * x[v];
+    }
+}
+
+/* y = (jω)^deriv [(ck + jω cc)·x + (dk + jω dc)·u] for one output, into the
+ * lanes of V_Y; its finiteness joins the check. */
+RF_HOT static void blk_output(const rf_system *s, const kplan *kp, const rf_input *in,
+                              const rf_output *o, double *ar)
+{
+    const double *om = VEC(ar, V_OM);
+    double *y = VEC(ar, V_Y), *fin = VEC(ar, V_CHK + C_FIN);
     size_t i, q, v;
     int k;
     for (v = 0; v < LANES; v++) y[v] = y[LANES + v] = 0.0;
-    for (i = 0; i < s->n; i++) {
-        const double *x;
-        double ck = o->ck[i], cc = o->cc[i];
-        if ((ck == 0 && cc == 0) || !bs[pl->pos[i]][0]) continue;
-        x = SLOT(ar, bs[pl->pos[i]][0]);
-        for (v = 0; v < LANES; v++) {
-            double ci = om[v] * cc;
-            y[v] += ck * x[v] - ci * x[LANES + v];
-            y[LANES + v] += ck * x[LANES + v] + ci * x[v];
-        }
-    }
+    for (i = 0; i < s->n; i++)
+        if (o->ck[i] != 0 || o->cc[i] != 0)
+            k_term(y, om, VEC(ar, V_X + 2 * kp->row[i]), o->ck[i], o->cc[i]);
     for (q = 0; in->force_dof < 0 && q < s->nw; q++) {
-        const double *u = SLOT(ar, S_U + q);
         double dk = o->dk[q], dc = o->dc[q];
         if ((dk == 0 && dc == 0) || !in->active[q]) continue;
         if (in->delay_s[q] == 0)
             for (v = 0; v < LANES; v++) { y[v] += dk; y[LANES + v] += om[v] * dc; }
         else
-            for (v = 0; v < LANES; v++) {
-                double ci = om[v] * dc;
-                y[v] += dk * u[v] - ci * u[LANES + v];
-                y[LANES + v] += dk * u[LANES + v] + ci * u[v];
-            }
+            k_term(y, om, VEC(ar, V_U + 2 * q), dk, dc);
     }
     for (k = 0; k < o->deriv; k++)
         for (v = 0; v < LANES; v++) {
@@ -737,16 +1205,18 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
                             double complex *h, rf_status *st)
 {
     const rf_system *s;
+    const kplan *kp;
     rf_status worst = RF_OK;
-    unsigned char bpat[RF_MAX_DOF][RF_MAX_WHEEL] = {{0}}, need[RF_MAX_DOF] = {0},
-                  bs[RF_MAX_DOF][RF_MAX_WHEEL];
-    size_t i0, i, j, q, next;
+    unsigned char need[NBLK] = {0};
+    size_t i0, i, j, t, q;
+    kern_fn *kern;
     if (nf == 0) return RF_OK;
     if (!w || !in || (nout && (!outs || !h)) || !f_hz || !all_finite(f_hz, nf))
         return RF_EINVAL;
     s = &w->s;
+    kp = &w->plan;
     if (in->force_dof >= (int)s->n) return RF_EINVAL;
-    if (!w->plan.structured) {
+    if (!kp->structured) {
         for (i0 = 0; i0 < nf; i0++) {
             rf_status r = rf_frf_eval(w, in, outs, nout, f_hz[i0], h + i0 * nout);
             if (st) st[i0] = r;
@@ -754,26 +1224,21 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
         }
         return worst;
     }
-    for (i = 0; i < s->n; i++) {
-        for (j = 0; j < nout; j++)
-            if (outs[j].ck[i] != 0 || outs[j].cc[i] != 0) need[w->plan.pos[i]] = 1;
-        if (in->force_dof < 0) {
-            for (q = 0; q < s->nw; q++)
-                if (in->active[q] && (s->kr[i * s->nw + q] != 0 || s->cr[i * s->nw + q] != 0))
-                    bpat[w->plan.pos[i]][0] = 1;
-        }
-    }
-    if (in->force_dof >= 0) bpat[w->plan.pos[in->force_dof]][0] = 1;
-    next = w->plan.nslot;
-    plan_solve(&w->plan, s->n, 1, bpat, need, bs, &next, &w->solve);
-    w->solve_dofs = 0;
+    /* only the wheel blocks some output reads are back-substituted */
+    for (i = 0; i < kp->nblk; i++)
+        for (t = 0; t < kp->blk[i].size; t++)
+            for (j = 0; j < nout; j++)
+                if (outs[j].ck[kp->blk[i].dof[t]] != 0 || outs[j].cc[kp->blk[i].dof[t]] != 0)
+                    need[i] = 1;
+    kern = kernels_eval[kp->nbody - 1];
     for (i0 = 0; i0 < nf; i0 += LANES) {
         size_t cnt = nf - i0 < LANES ? nf - i0 : LANES, v;
-        double *ar = w->arena, y[2 * LANES];
+        double *ar = w->arena;
+        const double *y = VEC(ar, V_Y);
         blk_omega(ar, f_hz + i0, cnt);
         for (q = 0; in->force_dof < 0 && q < s->nw; q++) {
-            double *u = SLOT(ar, S_U + q);
-            const double *om = SLOT(ar, S_OM);
+            double *u = VEC(ar, V_U + 2 * q);
+            const double *om = VEC(ar, V_OM);
             if (!in->active[q] || in->delay_s[q] == 0) continue;
             for (v = 0; v < LANES; v++) {
                 double ph = -om[v] * in->delay_s[q];
@@ -781,13 +1246,11 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
                 u[LANES + v] = sin(ph);
             }
         }
-        blk_assemble(s, &w->plan, ar);
-        blk_run(ar, &w->plan.lu);
-        blk_rhs_input(s, &w->plan, in, bs, ar);
-        blk_run(ar, &w->solve);
+        blk_rhs_input(s, kp, in, ar);
+        kern(kp, ar, need);
         for (j = 0; j < nout; j++) {
             double *out = (double *)(h + i0 * nout + j);
-            blk_output(s, &w->plan, in, &outs[j], bs, ar, y);
+            blk_output(s, kp, in, &outs[j], ar);
             for (v = 0; v < cnt; v++) {
                 out[2 * nout * v] = y[v];
                 out[2 * nout * v + 1] = y[LANES + v];
@@ -798,6 +1261,8 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
             if (!lane_ok(ar, v)) {
                 r = rf_frf_eval(w, in, outs, nout, f_hz[i0 + v], h + (i0 + v) * nout);
                 w->fallbacks++;
+            } else if (in->force_dof < 0 && lowfreq(w, RF_TWO_PI * f_hz[i0 + v])) {
+                r = rf_frf_eval(w, in, outs, nout, f_hz[i0 + v], h + (i0 + v) * nout);
             }
             if (st) st[i0 + v] = r;
             worst = worse(worst, r);

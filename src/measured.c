@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "ridefrf/measured.h"
+#include "ridefrf/rig.h"
 #include "ridefrf/text.h"
 #include "internal.h"
 
@@ -180,6 +181,12 @@ static int field(rf_meas_row *r, int col, const char *w, size_t wl, const rf_sys
                   rf_quote(w, wl, q));
         return 0;
     }
+    if (col == RF_COL_F_HZ && !(v >= RF_RIG_F_MIN_HZ && v <= RF_RIG_F_MAX_HZ)) {
+        rf_errorf(err, errlen, "%s:%zu: column 'f_hz': %s Hz is outside the range the rig "
+                  "simulates (%g to %g Hz)", src, line, rf_quote(w, wl, q), RF_RIG_F_MIN_HZ,
+                  RF_RIG_F_MAX_HZ);
+        return 0;
+    }
     if ((col == RF_COL_H2 || col == RF_COL_H3) && v < 0) {
         rf_errorf(err, errlen, "%s:%zu: column '%s': must be >= 0 (got %s)", src, line, name,
                   rf_quote(w, wl, q));
@@ -194,7 +201,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
     int cols[RF_COL_COUNT] = {RF_COL_F_HZ, RF_COL_ROAD_AMP, RF_COL_OUTPUT, RF_COL_AMP,
                               RF_COL_PHASE};
     size_t ncols = MEAS_DEFAULT_COLS, line = 0, cap = 0, i;
-    const char *p = text, *end = text + len;
+    const char *p = text, *end;
     const char *hdr = NULL, *hdr_end = NULL;
     size_t hdr_line = 0;
     int data_started = 0;
@@ -202,6 +209,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
     rf_status st = RF_EPARSE;
 
     if (!text || !src || !s || !out) return RF_EINVAL;
+    end = text + len;
     memset(out, 0, sizeof *out);
     while (p < end) {
         const char *eol = memchr(p, '\n', (size_t)(end - p)), *q, *hash;

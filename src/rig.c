@@ -918,7 +918,8 @@ static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, double f_
     memset(r, 0, sizeof *r);
     if (!m || !e || m->kind != RF_QUARTER) return RF_EINVAL;
     if (rf_model_validate(m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
-    if (!(isfinite(f_hz) && f_hz > 0 && isfinite(amp) && amp > 0)) return RF_EINVAL;
+    if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ && isfinite(amp) && amp > 0))
+        return RF_EINVAL;
     v = m->v;
     r->ms = v[RF_K_MS];
     r->mu = v[RF_K_MU];

@@ -31,11 +31,12 @@ static void put_name(char *dst, const char *a, const char *b)
 rf_status rf_system_assemble(const rf_model *m, rf_system *s)
 {
     corner cn[RF_MAX_WHEEL];
-    const double *v = m->v;
+    const double *v;
     size_t nb, nc, i, j, r;
     double karb[2] = {0, 0};
 
     if (!m || !s) return RF_EINVAL;
+    v = m->v;
     memset(s, 0, sizeof *s);
     switch (m->kind) {
     case RF_QUARTER:
@@ -133,8 +134,11 @@ size_t rf_system_output_count(const rf_system *s)
 
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
 {
-    size_t n = s->n, nw = s->nw, nb = n - nw, j;
+    size_t n, nw, nb, j;
     if (!s || !o || i >= rf_system_output_count(s)) return RF_EINVAL;
+    n = s->n;
+    nw = s->nw;
+    nb = n - nw;
     memset(o, 0, sizeof *o);
     if (i < 2 * n) {
         size_t d = i % n;

@@ -27,6 +27,21 @@
 /* Slack on "a whole number of cycles" when counting the cycles of a window
  * (crossing times carry rounding). */
 #define TS_CYCLE_SLACK 1e-6
+/* Samples left out at the end of a stepped window (see stepped()); least
+ * squares needs no exact whole number of cycles. */
+#define TS_EDGE_SAMPLES 2
+/* The first sample counts as a rising zero when it is within the
+ * hysteresis or within this fraction of the first step of the road. */
+#define TS_START_ZERO 0.5
+/* Sweep detection (classify): the smallest change of ln f from one cycle to
+ * the next that counts (below: a plateau, numerically), and the fraction of
+ * cycle-to-cycle changes that must be significant and of one sign. */
+#define TS_SWEEP_MIN_STEP 1e-6
+#define TS_SWEEP_FRACTION 0.8
+/* Cap of the crossing hysteresis: a fraction of the median |zr − mean|
+ * (0.7 A for a sine), so that coarse sampling (a large second-difference
+ * "noise") still leaves crossings to find. */
+#define TS_HYST_MAX_FRAC 0.3
 
 rf_timeseries_options rf_timeseries_options_default(void)
 {
@@ -40,7 +55,7 @@ rf_timeseries_options rf_timeseries_options_default(void)
     o.sweep_window_cycles = 4;
     o.sweep_rate_frac = 0.1;
     o.level_tol = 0.02;
-    o.freq_tol = 1e-4;
+    o.freq_tol = 1e-3;
     return o;
 }
 
@@ -687,24 +702,43 @@ typedef struct {
     size_t k;      /* first sample at or after it */
 } crossing;
 
-/* Upward crossings of zr − offset with hysteresis θ. Returns their count. */
+/* Upward crossings of zr − offset with hysteresis θ: armed once at or below
+ * −θ, counted on reaching +θ; the time is the linear interpolation across
+ * the last sign change in between (exact at a step of the road's slope,
+ * where a line through the two threshold samples is not). */
 static size_t find_crossings(const double *t, const double *zr, size_t n, double offset,
                              double theta, crossing *c)
 {
-    size_t k, nc = 0, low = 0;
+    size_t k, nc = 0, neg = 0;
     int armed = 0;
-    for (k = 0; k < n; k++) {
+    double y0 = zr[0] - offset, y1 = zr[1] - offset;
+    /* a record that starts on a rising zero (as the rig's does) starts a cycle */
+    if (fabs(y0) <= fmax(theta, TS_START_ZERO * fabs(y1 - y0)) && y1 > y0) {
+        c[nc].t = t[0] - y0 * (t[1] - t[0]) / (y1 - y0);
+        c[nc].k = 0;
+        nc++;
+        armed = 0;
+    }
+    for (k = nc ? 1 : 0; k < n; k++) {
         double y = zr[k] - offset;
+        if (y < 0 || (y <= -theta)) neg = k;   /* last sample below zero */
         if (y <= -theta) {
             armed = 1;
-            low = k;
-        } else if (armed && y >= theta && (theta > 0 || y > 0 || k > low + 1 || 1)) {
-            double ya = zr[low] - offset;
-            c[nc].t = t[low] + (t[k] - t[low]) * (-ya) / (y - ya);
-            c[nc].k = k;
-            while (c[nc].k > low + 1 && t[c[nc].k - 1] >= c[nc].t) c[nc].k--;
+        } else if (armed && y >= theta) {
+            double ya = zr[neg] - offset, yb = zr[neg + 1] - offset;
+            c[nc].t = t[neg] + (t[neg + 1] - t[neg]) * (-ya) / (yb - ya);
+            c[nc].k = neg + 1;
             nc++;
             armed = 0;
+        }
+    }
+    /* and one that ends just before a rising zero ends one */
+    {
+        double ya = zr[n - 2] - offset, yb = zr[n - 1] - offset, dt = t[n - 1] - t[n - 2];
+        if (armed && yb < 0 && yb > ya && -yb <= (yb - ya) * (1 + TS_CYCLE_SLACK)) {
+            c[nc].t = t[n - 1] + dt * (-yb) / (yb - ya);
+            c[nc].k = n;
+            nc++;
         }
     }
     return nc;
@@ -802,6 +836,7 @@ static double sweep_limit(const rf_system *s, double *fn, double *zeta)
 
 typedef struct {
     const rf_timeseries *ts;
+    const rf_system *s;
     const rf_timeseries_options *o;
     char *err;
     size_t errlen;
@@ -855,13 +890,17 @@ static rf_status analyse(extractor *x, window *wd)
         double amp = hypot(q[1], q[2]), se = amp > 0 ? sqrt(2 * fr[c + 1].resid_ms / (double)n) / amp
                                                      : INFINITY;
         rf_meas_row *r;
-        rf_output o;
         if (!(se <= x->o->max_amp_uncert)) {
-            rf_system_output_count(NULL);
-            o.name[0] = '\0';
-            warnf(&x->wb, TS_WHERE "output column %zu dropped at %.6g Hz: too noisy (relative "
-                  "standard error of its amplitude %.3g, at most %g accepted)",
-                  TS_WHERE_ARGS(x, wd), c + 3, wd->f_hz, se, x->o->max_amp_uncert);
+            rf_output o;
+            if (rf_system_output(x->s, ts->out[c], &o) != RF_OK) snprintf(o.name, sizeof o.name, "?");
+            if (amp > 0)
+                warnf(&x->wb, TS_WHERE "column '%s': row dropped at %.6g Hz: too noisy (relative "
+                      "standard error of its amplitude %.3g, at most %g accepted)",
+                      TS_WHERE_ARGS(x, wd), o.name, wd->f_hz, se, x->o->max_amp_uncert);
+            else
+                warnf(&x->wb, TS_WHERE "column '%s': row dropped at %.6g Hz: no fundamental "
+                      "(the signal does not move at the road's frequency)",
+                      TS_WHERE_ARGS(x, wd), o.name, wd->f_hz);
             continue;
         }
         r = &x->rows[x->nrows++];
@@ -915,9 +954,9 @@ static rf_status stepped(extractor *x, const crossing *cr, size_t ncr, const dou
                 f0 = (nn * stk - st * sk) / (nn * stt - st * st);
             }
             memset(&wd, 0, sizeof wd);
-            wd.t0 = ts0;
+            wd.t0 = i == 0 ? ts->t[0] : ts0;   /* the record's start belongs to the first */
             wd.t1 = te;
-            wd.kseg = cr[i].k;
+            wd.kseg = i == 0 ? 0 : cr[i].k;
             if (nc < RF_TS_MIN_RUN) {
                 warnf(&x->wb, TS_WHERE "skipped: %zu cycle%s at %.6g Hz between steps (a "
                       "transition)", TS_WHERE_ARGS(x, &wd), nc, nc == 1 ? "" : "s", f0);
@@ -935,7 +974,9 @@ static rf_status stepped(extractor *x, const crossing *cr, size_t ncr, const dou
                 return RF_EPARSE;
             }
             wd.f_hz = f0;
-            wd.k1 = lower_bound(ts->t, ts->n, te);
+            /* stop TS_EDGE_SAMPLES short of the next segment: its first sample can
+             * sit before the crossing (of the mean) that ends this one */
+            wd.k1 = lower_bound(ts->t, ts->n, te - TS_EDGE_SAMPLES * dt);
             wd.k0 = lower_bound(ts->t, ts->n, te - use / f0);
             wd.tc = 0.5 * (ts->t[wd.k0] + ts->t[wd.k1 - 1]);
             {
@@ -1009,6 +1050,30 @@ static rf_status sweep(extractor *x, const rf_system *s, const crossing *cr, siz
     return RF_OK;
 }
 
+/* Stepped sine or sweep: in a sweep nearly every cycle's frequency differs
+ * from the previous cycle's beyond its noise, in one direction; a stepped
+ * record has plateaus, where the differences are noise. (A sweep too slow
+ * to show above the noise from cycle to cycle is analysed as steps; its
+ * runs then stay within the step tolerance.) */
+static rf_ts_mode classify(const double *lf, size_t ncyc, double sig_f)
+{
+    size_t i, sig = 0, up = 0;
+    double thr = fmax(4 * sqrt(2.0) * sig_f, TS_SWEEP_MIN_STEP);
+    if (ncyc < 4) return RF_TS_STEPPED;
+    for (i = 0; i + 1 < ncyc; i++) {
+        double d = lf[i + 1] - lf[i];
+        if (fabs(d) > thr) {
+            sig++;
+            up += d > 0;
+        }
+    }
+    if ((double)sig < TS_SWEEP_FRACTION * (double)(ncyc - 1)) return RF_TS_STEPPED;
+    if ((double)up < TS_SWEEP_FRACTION * (double)sig &&
+        (double)(sig - up) < TS_SWEEP_FRACTION * (double)sig)
+        return RF_TS_STEPPED;
+    return RF_TS_SWEEP;
+}
+
 /* Merge values within a relative tolerance into their mean (levels). */
 typedef struct {
     double v;
@@ -1031,6 +1096,20 @@ static void merge_levels(vi *v, size_t n, double tol, double *out)
         for (k = i; k < j; k++) out[v[k].i] = sum / (double)(j - i);
         i = j;
     }
+}
+
+/* A window's test point, for finding repeats by sorting. */
+typedef struct {
+    double f, a;
+    size_t i;
+} point;
+
+static int cmp_point(const void *pa, const void *pb)
+{
+    const point *p = pa, *q = pb;
+    if (p->f != q->f) return p->f < q->f ? -1 : 1;
+    if (p->a != q->a) return p->a < q->a ? -1 : 1;
+    return p->i < q->i ? -1 : (p->i > q->i);
 }
 
 rf_status rf_timeseries_extract(const rf_timeseries *ts, const rf_system *s,
@@ -1063,6 +1142,7 @@ rf_status rf_timeseries_extract(const rf_timeseries *ts, const rf_system *s,
     }
     memset(&x, 0, sizeof x);
     x.ts = ts;
+    x.s = s;
     x.o = &o;
     x.err = err;
     x.errlen = errlen;
@@ -1070,13 +1150,19 @@ rf_status rf_timeseries_extract(const rf_timeseries *ts, const rf_system *s,
     x.wb.cap = warnlen;
     nscr = ts->n < TS_NOISE_SAMPLE ? ts->n : TS_NOISE_SAMPLE;
     scratch = malloc(nscr * sizeof *scratch);
-    cr = malloc((ts->n / 2 + 2) * sizeof *cr);
+    cr = malloc((ts->n / 2 + 3) * sizeof *cr);
     if (!scratch || !cr) goto oom;
 
     for (i = 0; i < ts->n; i++) mean += ts->zr[i];
     mean /= (double)ts->n;
     sig = noise_sigma(ts->zr, 0, ts->n, scratch);
     theta = RF_TS_HYST_SIGMA * sig;
+    {   /* at most TS_HYST_MAX_FRAC of the median |zr − mean| (coarse sampling) */
+        size_t m = 0, step = (ts->n + nscr - 1) / nscr;
+        for (i = 0; i < ts->n && m < nscr; i += step) scratch[m++] = fabs(ts->zr[i] - mean);
+        qsort(scratch, m, sizeof *scratch, cmp_double);
+        theta = fmin(theta, TS_HYST_MAX_FRAC * scratch[m / 2]);
+    }
     dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
     ncr = find_crossings(ts->t, ts->zr, ts->n, mean, theta, cr);
     if (ncr < 3) {
@@ -1109,30 +1195,7 @@ rf_status rf_timeseries_extract(const rf_timeseries *ts, const rf_system *s,
     x.win = malloc(maxw * sizeof *x.win);
     if (!x.win) goto oom;
     mode = o.mode;
-    if (mode == RF_TS_AUTO) {
-        /* stepped unless fewer than half of the cycles lie in runs long enough to use */
-        rf_timeseries_options probe = o;
-        char dummy[8];
-        extractor px = x;
-        size_t inlong = 0, w;
-        px.err = dummy;
-        px.errlen = sizeof dummy;
-        px.wb.w = NULL;
-        px.wb.cap = 0;
-        px.o = &probe;
-        probe.min_cycles = 1;
-        probe.settle_frac = 0;
-        probe.settle_cycles = 0;
-        px.nwin = 0;
-        stepped(&px, cr, ncr, lf, la, sig_f, sig_a, dt);
-        for (w = 0; w < px.nwin; w++) {
-            double nc = (px.win[w].t1 - px.win[w].t0) * px.win[w].f_hz;
-            if (nc * (1 - o.settle_frac) + TS_CYCLE_SLACK >= o.min_cycles &&
-                nc + TS_CYCLE_SLACK >= o.settle_cycles + o.min_cycles)
-                inlong += (size_t)(nc + 0.5);
-        }
-        mode = 2 * inlong >= ncr - 1 ? RF_TS_STEPPED : RF_TS_SWEEP;
-    }
+    if (mode == RF_TS_AUTO) mode = classify(lf, ncr - 1, sig_f);
     x.nwin = 0;
     st = mode == RF_TS_STEPPED ? stepped(&x, cr, ncr, lf, la, sig_f, sig_a, dt)
                                : sweep(&x, s, cr, ncr);
@@ -1175,18 +1238,25 @@ rf_status rf_timeseries_extract(const rf_timeseries *ts, const rf_system *s,
             q->h3_amp *= sc;
         }
     }
-    /* a repeated test point */
-    for (i = 0; i < x.nwin; i++) vv[i] = (vi){fq[i] * 1e3 + lev[i], i};
-    for (i = 0; i < x.nwin; i++)
-        for (size_t j = i + 1; j < x.nwin; j++)
-            if (fq[i] == fq[j] && lev[i] == lev[j]) {
+    /* a repeated test point: sort the windows by (frequency, level) */
+    {
+        point *pt = malloc(x.nwin * sizeof *pt);
+        if (!pt) goto oom;
+        for (i = 0; i < x.nwin; i++) pt[i] = (point){fq[i], lev[i], i};
+        qsort(pt, x.nwin, sizeof *pt, cmp_point);
+        for (i = 1; i < x.nwin; i++)
+            if (pt[i - 1].f == pt[i].f && pt[i - 1].a == pt[i].a) {
+                const window *wa = &x.win[pt[i - 1].i], *wb = &x.win[pt[i].i];
                 rf_errorf(err, errlen, "%s: t = %.6g s (line %zu) and t = %.6g s (line %zu): the "
                           "same test point twice (%.6g Hz, road amplitude %.6g m); cut one of "
-                          "them", ts->source, x.win[i].t0, rf_timeseries_line(ts, x.win[i].kseg),
-                          x.win[j].t0, rf_timeseries_line(ts, x.win[j].kseg), fq[i], lev[i]);
+                          "them", ts->source, wa->t0, rf_timeseries_line(ts, wa->kseg), wb->t0,
+                          rf_timeseries_line(ts, wb->kseg), pt[i].f, pt[i].a);
+                free(pt);
                 st = RF_EPARSE;
                 goto done;
             }
+        free(pt);
+    }
     out->n = x.nrows;
     out->rows = x.rows;
     out->has = (1u << RF_COL_COUNT) - 1;

@@ -42,6 +42,16 @@ paste "$tmp/t" "$tmp/f" | awk '
 head -1 "$tmp/c" | grep -qx 'f_hz,zs_mag,zs_phase_deg,zu_mag,zu_phase_deg' && ok || bad "csv header"
 [ "$(wc -l <"$tmp/c")" -eq 4 ] && ok || bad "csv rows"
 tail -3 "$tmp/c" >"$tmp/c3"; "$bin" frf $q --grid lin:1:2:3 | grep -v '^#' | tr ' ' ',' | cmp -s - "$tmp/c3" && ok || bad "csv != table"
+# binary: header-free float64 records, the table's numbers unrounded; the
+# layout and a gnuplot line on stderr; shards concatenate to the whole
+"$bin" frf $q --format binary --grid lin:1:2:3 >"$tmp/b" 2>"$tmp/be"
+[ "$(wc -c <"$tmp/b")" -eq $((3 * 5 * 8)) ] && ok || bad "binary size"
+grep -qF "binary format='%5double' using 1:2" "$tmp/be" && grep -qF 'f_hz zs_mag zs_phase_deg zu_mag zu_phase_deg' "$tmp/be" && ok || bad "binary note"
+od -A n -v -t f8 "$tmp/b" | tr -s ' \n' '\n\n' | grep . >"$tmp/bv"
+"$bin" frf $q --grid lin:1:2:3 | grep -v '^#' | tr -s ' ' '\n' >"$tmp/tv"
+paste "$tmp/bv" "$tmp/tv" | awk '{ d = $1 - $2; if (d < 0) d = -d; s = $2 < 0 ? -$2 : $2; if (d > 1e-11 * s + 1e-300) e = 1 } END { exit e || NR != 15 }' && ok || bad "binary != table"
+"$bin" frf $f --format binary --grid log:0.1:100:1000 >"$tmp/b0" 2>/dev/null
+for i in 1 2 3; do "$bin" frf $f --format binary --grid log:0.1:100:1000 --shard $i/3 2>/dev/null; done | cmp -s - "$tmp/b0" && ok || bad "binary shards"
 # the last comment line names the columns; phases in (-180, 180]
 "$bin" frf $h --input road --speed 7 --outputs z,pitch_acc,tire_force_r --grid log:0.1:50:200 >"$tmp/h"
 grep '^#' "$tmp/h" | tail -1 | grep -qx '# f_hz z_mag z_phase_deg pitch_acc_mag pitch_acc_phase_deg tire_force_r_mag tire_force_r_phase_deg' && ok || bad "header"

@@ -72,7 +72,9 @@ expect_error "unknown output 'zs_ac' (did you mean 'zs_acc'?)" rig $q --outputs 
 expect_error "--amps: 'x' is not a number > 0" rig $q --amps 0.003,x
 expect_error "--amps: '0' is not a number > 0" rig $q --amps 0
 expect_error "not both" rig $q --grid log:1:2:3 --freqs 1
-expect_error "--timeseries needs exactly one frequency" rig $q --grid log:1:2:3 --timeseries "$tmp/z"
+# several points: consecutive segments (tests/cli_extract.sh checks them); the ts options need it
+"$bin" rig $q --grid log:1:2:3 --amps 0.004 --timeseries "$tmp/z" >/dev/null && grep -c '^# segment' "$tmp/z" | grep -qx 3 && ok || bad "multi-point timeseries"
+expect_error "need --timeseries" rig $q --ts-cycles 5
 expect_error "--seed" rig $q --seed -3
 expect_error "--noise" rig $q --noise 0.01,-1
 expect_error "unknown option '--amp' (did you mean '--amps'?)" rig $q --amp 0.1

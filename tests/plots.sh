@@ -24,6 +24,7 @@ expected="$expected seed000_fig2a_zs.png seed000_fig2b_zu.png seed000_fig3a_ms.p
     seed001_fig11a_ks.png seed001_fig11b_cs.png seed001_fig11b_cs_ct0.png
     seed002_frf_25kmh.png seed002_comfort_iso_C.png seed000_rig_cs950.png
     seed000_rig_cs700.png diagnose_friction_body.png"
+[ -f examples/hegazy2013/measured.tsv ] && expected="$expected diagnose_hegazy2013_measured.png"
 
 # be32 FILE OFFSET: the big-endian 32-bit unsigned integer at OFFSET
 be32() {

@@ -31,7 +31,15 @@ rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
                       size_t nout, double f_hz, double complex *h);
 
 /* Reciprocal condition estimate of the last factorisation (0 = singular)
- * by rf_frf_dofs or rf_frf_eval; the batch functions leave it unspecified. */
+ * by rf_frf_dofs or rf_frf_eval: the LU's pivot ratio min|u_kk|/max|u_kk|,
+ * or, when that is below 1e-6, the exact 1/(‖A‖₁‖A⁻¹‖₁); RF_EILLCOND below
+ * 1e-12 (relative error up to ~eps/rcond). The batch functions leave it
+ * unspecified.
+ *
+ * Low frequencies: for ω² < 1e-6 · max_i K_ii/M_ii road responses are
+ * computed in relative coordinates (x = K⁻¹Kr u + ξ, see frf.c) so that
+ * travel and tire force keep ~1e-10 relative accuracy down to 0 Hz; the
+ * batch functions route those frequencies through the dense path too. */
 double rf_frf_rcond(const rf_frf *w);
 
 /* ---- batch evaluation over many frequencies ------------------------------
@@ -76,10 +84,12 @@ double rf_frf_rcond(const rf_frf *w);
  * pick, the customary choice of sparse direct solvers (UMFPACK's default). */
 #define RF_FRF_PIVOT_THRESHOLD 0.1
 /* Frequencies whose pivot ratio falls below this go to the dense path, so
- * that the dense path's own estimate (RF_EILLCOND below 1e-12) decides the
- * status there; the four decades of margin absorb the difference between
- * the two pivot sequences. */
-#define RF_FRF_PIVOT_RATIO_MIN 1e-8
+ * that the dense path's own estimate (RF_EILLCOND below a 1-norm rcond of
+ * 1e-12, computed exactly when its pivot ratio is below 1e-6) decides the
+ * status there; the six decades of margin absorb the difference between
+ * the two pivot sequences and between a pivot ratio and the true rcond
+ * (which can be 400 times smaller next to an undamped resonance). */
+#define RF_FRF_PIVOT_RATIO_MIN 1e-6
 
 /* DOF responses to every wheel input at nf frequencies f_hz[0..nf):
  * x[(i·n + d)·nw + q] is DOF d's response to wheel q at f_hz[i] (nf blocks

@@ -39,7 +39,8 @@ typedef struct {
 /* Parse text against system s (output names must be outputs of s). On error
  * returns RF_EPARSE (RF_ENOMEM) and writes "SOURCE:LINE: column 'C': problem"
  * to err; *out is then empty. Checks: column count per row, known columns
- * (nearest name suggested), required columns present, f_hz > 0, road_amp_m
+ * (nearest name suggested), required columns present, f_hz within the
+ * rig's range RF_RIG_F_MIN_HZ..RF_RIG_F_MAX_HZ (rig.h), road_amp_m
  * > 0, amp > 0 and finite, harmonics >= 0, duplicated test points. */
 rf_status rf_measured_parse(const char *text, size_t len, const char *source,
                             const rf_system *s, rf_measured *out, char *err,

@@ -27,6 +27,13 @@
 #include "ridefrf/model.h"
 #include "ridefrf/status.h"
 
+/* Excitation frequencies the rig simulates (a stated limit; outside it
+ * rf_rig_point returns RF_EINVAL before any work): a cycle below 0.01 Hz
+ * takes millions of steps, and above 1 kHz the max_time_s budget means
+ * 1e7 steps and more per point (1e7 Hz would run for hours). */
+#define RF_RIG_F_MIN_HZ 0.01
+#define RF_RIG_F_MAX_HZ 1000.0
+
 /* Damper force–velocity table: v [m/s] ascending, F [N], piecewise linear,
  * linear extrapolation beyond the ends; compression (travel rate < 0) has
  * negative v and F. v must be strictly increasing and F non-decreasing

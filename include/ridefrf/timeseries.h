@@ -14,22 +14,28 @@
  * dropped samples and spliced records).
  *
  * Extraction (rf_timeseries_extract):
- *   1. Cycles: upward zero crossings of zr with hysteresis (a crossing counts
- *      once the road has been below −θ and reaches +θ, θ = RF_TS_HYST_SIGMA
- *      times the sample noise of zr estimated from its second differences);
- *      its time is the straight line through the last sample at or below −θ
- *      and the first at or above +θ.
+ *   1. Cycles: upward crossings of zr minus its mean, with hysteresis (a
+ *      crossing counts once the road has been at or below −θ and reaches +θ,
+ *      θ = RF_TS_HYST_SIGMA times the sample noise of zr estimated from its
+ *      second differences, at most 0.3 of its median |value|); its time is
+ *      the linear interpolation across the last sign change in between. A
+ *      record that starts on a rising zero, or ends one sample before one (as
+ *      the rig's do), starts or ends a cycle there.
  *   2. Stepped sine: consecutive cycles whose frequency (1/period) and
  *      amplitude (√2 · RMS over the cycle) stay within a tolerance of the
  *      running mean of the segment form one segment; the frequency tolerance
- *      is max(RF_TS_STEP_FREQ_TOL, one sample per cycle, 4 × the per-cycle
- *      scatter), the amplitude tolerance max(RF_TS_STEP_AMP_TOL, 4 × scatter).
+ *      is max(RF_TS_STEP_FREQ_TOL, 4 × the per-cycle scatter) plus one sample
+ *      per cycle (the crossing at a step, where the road's slope jumps, is
+ *      that uncertain), the amplitude tolerance max(RF_TS_STEP_AMP_TOL,
+ *      4 × scatter); smaller steps are not seen (the road's fit residual
+ *      then flags the mixed segment as too noisy).
  *      A run of fewer than RF_TS_MIN_RUN cycles is a transition (a ramp, the
  *      cycle where the step happens) and is skipped with a warning. Each
  *      segment drops a settle part, max(settle_frac × its cycles,
  *      settle_cycles), and keeps the largest whole number of cycles of the
- *      rest that ends at the segment's end; fewer than min_cycles is an error
- *      ("too short"). Over that window the frequency is refined by
+ *      rest that ends at the segment's end (less 2 samples, which may belong
+ *      to the next segment); fewer than min_cycles is an error ("too
+ *      short"). Over that window the frequency is refined by
  *      Gauss–Newton on zr ≈ c + a sin ωt + b cos ωt, then every column is
  *      fitted by least squares on {1, sin kωt, cos kωt, k = 1..RF_TS_HARMONICS}
  *      (exact for any sample phase: no leakage from a window that is not a
@@ -44,8 +50,9 @@
  *      half-power bandwidth 2ζ fn the shift is (df/dt)/(4π ζ² fn²). The sweep
  *      is refused (RF_EPARSE, "sweep too fast") where |df/dt| exceeds
  *      sweep_rate_frac × min over the model's modes of 4π ζ² fn², so the peak
- *      shifts by at most that fraction of its bandwidth (default 0.1: about
- *      1 % on the peak amplitude). The first settle_cycles cycles of a sweep
+ *      shifts by at most that fraction of its bandwidth (default 0.1: for a
+ *      single resonance about 2 % on the peak amplitude, 1/√(1 + (2·0.1)²);
+ *      an estimate from this argument, not checked against a simulation). The first settle_cycles cycles of a sweep
  *      are dropped; leftover cycles that do not fill a window are unused.
  *   4. Per window: road_amp_m = the fitted road amplitude, f_hz the frequency;
  *      for each output amp and phase_deg of the fundamental relative to the
@@ -97,8 +104,9 @@
 #define RF_TS_MIN_RUN 2
 
 typedef enum {
-    RF_TS_AUTO = 0,   /* stepped sine unless no segment holds RF_TS_MIN_RUN cycles
-                         for at least half of the record: then a sweep */
+    RF_TS_AUTO = 0,   /* a sweep when the frequency of at least 80 % of the cycles
+                         differs from the previous cycle's beyond 4 times its
+                         noise, in one direction (no plateaus); else stepped */
     RF_TS_STEPPED,
     RF_TS_SWEEP
 } rf_ts_mode;
@@ -113,7 +121,8 @@ typedef struct {
     double sweep_window_cycles;/* cycles per sweep window, >= 2 (4) */
     double sweep_rate_frac;    /* sweep rate limit, fraction of 4π ζ² fn² (0.1) */
     double level_tol;          /* road amplitudes merged into one level (0.02) */
-    double freq_tol;           /* frequencies merged across segments (1e-4) */
+    double freq_tol;           /* frequencies merged across segments (1e-3: the
+                                  scatter of f from 5 noisy cycles at 15 Hz is 1e-4) */
 } rf_timeseries_options;
 
 rf_timeseries_options rf_timeseries_options_default(void);

@@ -52,9 +52,19 @@ int cli_load(const char *verb, const cli_common *c, rf_model *m, rf_system *s);
 /* Parse a whole decimal/float number (for --speed and the like). */
 int cli_number(const char *text, double *out);
 
+/* Vehicle speeds accepted by --speed (a stated limit): below 1 mm/s the
+ * rear-axle delay (a+b)/V makes the road phase ω(a+b)/V meaningless in
+ * double, and the ISO 8608 PSD Gd(f/V)/V underflows (comfort prints 0);
+ * above 1000 m/s is no road vehicle. */
+#define CLI_SPEED_MIN_MPS 1e-3
+#define CLI_SPEED_MAX_MPS 1e3
+int cli_speed_ok(double v);
+
 /* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
 void cli_put_num(FILE *f, double x, int csv, int first);
 void cli_put_magphase(FILE *f, double complex h, int csv);
+/* The same magnitude and phase as numbers (inf and nan for an infinite h). */
+void cli_magphase(double complex h, double *mag, double *phase_deg);
 
 /* Unit of an output per unit of input, for header comments. */
 const char *cli_output_unit(const rf_system *s, const rf_output *o,
@@ -81,5 +91,6 @@ int cli_comfort(int argc, char **argv);
 int cli_sweep(int argc, char **argv);
 int cli_compare(int argc, char **argv);
 int cli_rig(int argc, char **argv);
+int cli_extract(int argc, char **argv);
 
 #endif

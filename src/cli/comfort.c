@@ -93,14 +93,16 @@ static size_t parse_speeds(const char *text, double *speeds, int *sweep)
         }
         memcpy(buf, text, la);
         buf[la] = '\0';
-        if (!cli_number(buf, &a) || !(a > 0)) {
-            cli_fail("comfort", "--speed '%s': START must be a number > 0 (m/s)", text);
+        if (!cli_number(buf, &a) || !(a > 0 && cli_speed_ok(a))) {
+            cli_fail("comfort", "--speed '%s': START must be a number > 0 (m/s), from %g to %g",
+                     text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
             return 0;
         }
         memcpy(buf, c1 + 1, lb);
         buf[lb] = '\0';
-        if (!cli_number(buf, &b) || !(b > 0)) {
-            cli_fail("comfort", "--speed '%s': STOP must be a number > 0 (m/s)", text);
+        if (!cli_number(buf, &b) || !(b > 0 && cli_speed_ok(b))) {
+            cli_fail("comfort", "--speed '%s': STOP must be a number > 0 (m/s), from %g to %g",
+                     text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
             return 0;
         }
         if (!cli_number(c2 + 1, &c) || c != floor(c) || c < 2 || c > CLI_COMFORT_MAX_SPEEDS) {
@@ -123,8 +125,9 @@ static size_t parse_speeds(const char *text, double *speeds, int *sweep)
         }
         memcpy(buf, p, len);
         buf[len] = '\0';
-        if (!cli_number(buf, &v) || !(v > 0)) {
-            cli_fail("comfort", "--speed '%s': '%s' must be a number > 0 (m/s)", text, buf);
+        if (!cli_number(buf, &v) || !(v > 0 && cli_speed_ok(v))) {
+            cli_fail("comfort", "--speed '%s': '%s' must be a number > 0 (m/s), from %g to %g", text,
+                     buf, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
             return 0;
         }
         if (n >= CLI_COMFORT_MAX_SPEEDS) {

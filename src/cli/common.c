@@ -128,6 +128,11 @@ int cli_number(const char *text, double *out)
     return end != text && *end == '\0' && isfinite(*out);
 }
 
+int cli_speed_ok(double v)
+{
+    return v >= CLI_SPEED_MIN_MPS && v <= CLI_SPEED_MAX_MPS;
+}
+
 /* 12 significant digits: what the contract asks, and what a double resolves
  * after an LU solve of a well-conditioned system. rf_fmt_g writes exactly
  * what printf("%.12g") would, several times faster (tables of 1e6 rows). */
@@ -141,16 +146,28 @@ void cli_put_num(FILE *f, double x, int csv, int first)
     for (c = buf; c < p; c++) putc_unlocked(*c, f);
 }
 
-void cli_put_magphase(FILE *f, double complex h, int csv)
+void cli_magphase(double complex h, double *mag, double *phase_deg)
 {
     double ph = carg(h) * (180.0 / 3.14159265358979323846);
     if (ph <= -180.0) ph += 360.0;
     if (isinf(creal(h)) || isinf(cimag(h))) {
-        cli_put_num(f, INFINITY, csv, 0);
-        cli_put_num(f, NAN, csv, 0);
+        *mag = INFINITY;
+        *phase_deg = NAN;
         return;
     }
-    cli_put_num(f, cabs(h), csv, 0);
+    {   /* |h|: sqrt(re² + im²) where that cannot overflow or underflow
+         * (within an ulp of cabs, three times faster), else hypot */
+        double ar = fabs(creal(h)), ai = fabs(cimag(h)), mx = ar > ai ? ar : ai;
+        *mag = mx > 0x1p-500 && mx < 0x1p500 ? sqrt(ar * ar + ai * ai) : cabs(h);
+    }
+    *phase_deg = ph == 0 ? 0.0 : ph;   /* no -0 */
+}
+
+void cli_put_magphase(FILE *f, double complex h, int csv)
+{
+    double mag, ph;
+    cli_magphase(h, &mag, &ph);
+    cli_put_num(f, mag, csv, 0);
     cli_put_num(f, ph, csv, 0);
 }
 

@@ -170,8 +170,9 @@ int cli_compare(int argc, char **argv)
     }
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK)
         return cli_fail("compare", "%s", err);
-    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
-        return cli_fail("compare", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
+        return cli_fail("compare", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
+                        speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
     if (c.csv && !table) return cli_fail("compare", "--format csv needs --table");
     if (!paths[0]) return cli_fail("compare", "no MODEL file given (see ridefrf compare --help)");
 

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
+#include "extract.h"
 #include "ridefrf/diagnose.h"
 #include "ridefrf/json.h"
 #include "ridefrf/text.h"
@@ -18,7 +19,8 @@ static void diag_help(void)
            "unmodelled effect explains it, and how far it shrinks once added.\n\n"
            "MEASURED: whitespace table, '#' comments; the last comment line before the\n"
            "data names the columns (default: f_hz road_amp_m output amp phase_deg);\n"
-           "optional columns mean, h2_amp, h3_amp. Several road amplitudes expected.\n\n"
+           "optional columns mean, h2_amp, h3_amp. Several road amplitudes expected.\n"
+           "A time series (header '# t zr OUTPUT...') is read as `ridefrf extract` does.\n\n"
            "Method: the scatter is estimated from the data (second differences across\n"
            "frequency, the harmonic noise floor); the middle road amplitude (or the\n"
            "larger of two, or every third frequency of one) is held out of every fit;\n"
@@ -220,9 +222,16 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     if (second) {
         printf("runner-up: %s", rf_effect_name(second->effect));
         print_params(second, 0);
-        printf(", held-out gap %.4g dB; it lost by %.3g in score (held-out loss in scatter "
-               "units plus 2 per parameter)\n", second->heldout_gap_after_db,
-               second->score - best->score);
+        printf(", held-out gap %.4g dB (the chosen: %.4g dB)\n", second->heldout_gap_after_db,
+               best->heldout_gap_after_db);
+        if (second->score < best->score)
+            printf("  it scored better by %.3g, within the parsimony margin, and is no simpler: "
+                   "the simpler explanation is preferred\n", best->score - second->score);
+        else
+            printf("  it lost by %.3g in score (held-out loss in units of the scatter, plus 2 "
+                   "per parameter): %s\n", second->score - best->score,
+                   second->score - best->score > 100 ? "it fails to predict the rows no fit saw"
+                   : "a small margin; see the ranking");
     }
     printf("\n# rank effect score heldout_gap_after_db gap_after_db params\n");
     for (size_t i = 0; i < d->ncand; i++) {
@@ -331,7 +340,7 @@ int cli_diagnose(int argc, char **argv)
         return cli_fail("diagnose", "%s: diagnosis works on quarter-car models for now (this "
                         "is a %s car)", c.model_path, rf_model_kind_name(m.kind));
     if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
-    if (rf_measured_load(meas_path, &s, &meas, err, sizeof err) != RF_OK) {
+    if (cli_measured_load("diagnose", meas_path, &s, &meas, err, sizeof err) != RF_OK) {
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }

@@ -1,6 +1,7 @@
 /* ridefrf frf — frequency response table (contract §2.1). */
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
@@ -22,7 +23,14 @@ static void frf_help(void)
            "                          or force:DOF (unit force or moment on that DOF)\n"
            "  --speed V               m/s; needed by 'road' on half and full cars\n"
            "                          (rear axle delayed by (a+b)/V)\n"
-           "  --format table|csv      gnuplot table (default) or CSV\n"
+           "  --format table|csv|binary\n"
+           "                          gnuplot table (default), CSV, or gnuplot binary:\n"
+           "                          a header-free stream of float64 records in the\n"
+           "                          machine's byte order, one per frequency, with the\n"
+           "                          table's columns (f_hz, then X_mag X_phase_deg per\n"
+           "                          output); the record layout, column names and a\n"
+           "                          gnuplot line go to stderr, e.g. for 2 outputs\n"
+           "                          plot 'x.bin' binary format='%%5double' using 1:2\n"
            "  -s key=value            override a model key (repeatable)\n"
            "  --shard i/n             only rows of shard i (1..n) of the grid; shards\n"
            "                          concatenated in order equal the whole table\n"
@@ -38,6 +46,7 @@ int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,
 {
     const char *p = list;
     *nout = 0;
+    if (!*p) return cli_fail(verb, "--outputs: empty list");
     while (*p) {
         size_t len = strcspn(p, ",");
         char name[RF_NAME_MAX + 8];
@@ -71,12 +80,24 @@ int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,
     return 0;
 }
 
+/* The layout of --format binary, for the user (stderr). */
+static void frf_binary_note(FILE *out, const rf_output *outs, size_t nout, size_t nrec)
+{
+    const union { unsigned u; unsigned char b[sizeof(unsigned)]; } probe = {1};
+    size_t i;
+    fprintf(out, "ridefrf frf: binary: %zu records of %zu float64 (%s-endian), no header:\n"
+            "ridefrf frf:   f_hz", nrec, 1 + 2 * nout, probe.b[0] ? "little" : "big");
+    for (i = 0; i < nout; i++) fprintf(out, " %s_mag %s_phase_deg", outs[i].name, outs[i].name);
+    fprintf(out, "\nridefrf frf:   gnuplot: plot 'FILE' binary format='%%%zudouble' using 1:2\n",
+            1 + 2 * nout);
+}
+
 int cli_frf(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "frf"};
     cli_common c = {0};
     const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
-               *speed_text = NULL, *shard_text = NULL, *v;
+               *speed_text = NULL, *shard_text = NULL, *format = NULL, *v;
     double speed = 0;
     rf_model m;
     rf_system s;
@@ -85,7 +106,7 @@ int cli_frf(int argc, char **argv)
     rf_output outs[CLI_MAX_OUT];
     size_t nout = 0, i, nsing = 0, shard = 1, nshard = 1, begin, end;
     char err[256];
-    int r;
+    int r, binary = 0;
 
     while (a.i < argc) {
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { frf_help(); return 0; }
@@ -94,15 +115,25 @@ int cli_frf(int argc, char **argv)
             (r = cli_opt(&a, "--input", 1, &input)) ||
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
             (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
+            (r = cli_opt(&a, "--format", 1, &format)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
         return cli_unknown(&a, frf_opts);
     }
+    if (format) {   /* frf adds 'binary' to the common table and csv */
+        if (strcmp(format, "binary") == 0) binary = 1;
+        else if (strcmp(format, "csv") == 0) c.csv = 1;
+        else if (strcmp(format, "table") != 0)
+            return cli_fail("frf", "--format '%s': expected 'table' or 'csv' or 'binary'", format);
+    }
+    if (binary && isatty(STDOUT_FILENO))
+        return cli_fail("frf", "--format binary: stdout is a terminal; redirect it to a file");
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("frf", "%s", err);
-    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
-        return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
+        return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
+                        speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
     if (shard_text && rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK)
         return cli_fail("frf", "%s", err);
     if ((r = cli_load("frf", &c, &m, &s)) != 0) return r;
@@ -118,23 +149,36 @@ int cli_frf(int argc, char **argv)
     if (!w) return cli_fail("frf", "out of memory");
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
-    if (!c.csv && shard == 1) {
-        printf("# ridefrf %s frf\n", RF_VERSION);
-        cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
-    }
-    if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);
     rf_sweep_shard(g.n, shard, nshard, &begin, &end);
+    if (binary) {
+        frf_binary_note(stderr, outs, nout, end - begin);
+    } else {
+        if (!c.csv && shard == 1) {
+            printf("# ridefrf %s frf\n", RF_VERSION);
+            cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
+        }
+        if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);
+    }
     for (i = begin; i < end;) {   /* blocks of frequencies through the batch path */
         enum { BLOCK = 512 };
         static double f[BLOCK];
         static double complex h[BLOCK * CLI_MAX_OUT];
         static rf_status st[BLOCK];
-        size_t k, nb = end - i < BLOCK ? end - i : BLOCK;
+        static double rec[BLOCK * (1 + 2 * CLI_MAX_OUT)];
+        size_t k, j, nb = end - i < BLOCK ? end - i : BLOCK;
         for (k = 0; k < nb; k++) f[k] = rf_grid_at(&g, i + k);
         rf_frf_batch_eval(w, &in, outs, nout, f, nb, h, st);
-        for (k = 0; k < nb; k++) {
+        for (k = 0; k < nb; k++)
             if (st[k] != RF_OK) nsing++;
-            cli_frf_row(stdout, f[k], h + k * nout, nout, c.csv);
+        if (binary) {   /* the table's numbers, unrounded, one fwrite per block */
+            double *p = rec;
+            for (k = 0; k < nb; k++) {
+                *p++ = f[k];
+                for (j = 0; j < nout; j++, p += 2) cli_magphase(h[k * nout + j], p, p + 1);
+            }
+            fwrite(rec, sizeof rec[0], (size_t)(p - rec), stdout);
+        } else {
+            for (k = 0; k < nb; k++) cli_frf_row(stdout, f[k], h + k * nout, nout, c.csv);
         }
         i += nb;
     }

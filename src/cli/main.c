@@ -17,6 +17,7 @@ static const struct {
     {"compare", cli_compare, "two settings (soft/hard): crossovers, envelope, regions"},
     {"diagnose", cli_diagnose, "why the model and the rig disagree, and which effect fixes it"},
     {"rig", cli_rig, "virtual quarter-car test rig: stepped-sine measurements with effects"},
+    {"extract", cli_extract, "fundamentals of a rig time series as a MEASURED table"},
 };
 #define NVERBS (sizeof verbs / sizeof verbs[0])
 

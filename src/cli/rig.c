@@ -13,7 +13,8 @@
 
 static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs", "--outputs",
                                        "--noise", "--seed", "--damper-table", "--timeseries",
-                                       "--format", "--help", NULL};
+                                       "--ts-cycles", "--ts-rate", "--ts-noise", "--format",
+                                       "--help", NULL};
 
 /* Harmonic and mean noise floor with --noise: complex Gaussian of RMS
  * 0.1 % of the fundamental on h2 and h3, N(0, 0.1 %) on the mean, as in the
@@ -21,6 +22,17 @@ static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs"
 #define RIG_NOISE_FLOOR 1e-3
 #define RIG_MAX_LIST 4096
 #define RIG_MAX_EFFECTS 16
+/* --timeseries: settled cycles written per (f, A) point (the rig's measured
+ * block, so the MEASURED rows come from the same cycles) — enough for
+ * `ridefrf extract` to drop half as settling and keep 5 — the default
+ * sample rate of a multi-point record in samples per cycle of its highest
+ * frequency, and the largest record written (a stated limit). */
+#define RIG_TS_CYCLES 10
+#define RIG_TS_SAMPLES_PER_CYCLE 100
+#define RIG_TS_MAX_SAMPLES 10000000.0
+/* Offset of the time-series noise stream from the MEASURED one, so that
+ * --ts-noise leaves the table's noise unchanged. */
+#define RIG_TS_SEED_OFFSET 0x7453ull
 
 static const char *const out_names[RF_RIG_NOUT] = {"zs", "zu", "zs_acc", "zu_acc", "travel",
                                                    "tire_force"};
@@ -58,13 +70,26 @@ static void rig_help(void)
            "                          comments, v ascending, compression negative;\n"
            "                          replaces cs (and damper_asym)\n"
            "  --timeseries FILE       also write the raw signals of the measured cycles\n"
-           "                          (t zr zs zu zs_acc zu_acc travel tire_force);\n"
-           "                          needs exactly one frequency and one amplitude\n"
+           "                          (t zr zs zu zs_acc zu_acc travel tire_force), the\n"
+           "                          input of `ridefrf extract`. One point: the rig's own\n"
+           "                          sample grid, t from the block start. Several points:\n"
+           "                          one settled segment per point in table order, t\n"
+           "                          continuous, road phase 0 at each segment start,\n"
+           "                          resampled to one rate (4-point Lagrange, periodic)\n"
+           "  --ts-cycles N           cycles per point in the time series and in the\n"
+           "                          measured block (default %d)\n"
+           "  --ts-rate HZ            sample rate of the time series (default: the rig's\n"
+           "                          grid for one point, else %d samples per cycle of\n"
+           "                          the highest frequency)\n"
+           "  --ts-noise REL          Gaussian noise on each sample of the time series,\n"
+           "                          RMS REL times that signal's fundamental amplitude\n"
+           "                          at that point (zr: REL times A); seeded by --seed\n"
            "  --format table|csv      gnuplot table (default) or CSV\n"
            "  -s key=value            override a model key (repeatable)\n\n"
            "Integrator: RK4, h = min(T/100, 1/(60 f_max)), stick-slip, lift-off and\n"
            "damper kinks located inside the step; steady state when two blocks of 3\n"
-           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n");
+           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n",
+           RIG_TS_CYCLES, RIG_TS_SAMPLES_PER_CYCLE);
 }
 
 /* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
@@ -238,19 +263,83 @@ static int apply_effect(const effect_arg *ea, rf_model *m, rf_rig_effects *fx)
 
 /* ---- output ------------------------------------------------------------- */
 
+/* The measured block of one point, collected sample by sample. */
 typedef struct {
-    FILE *f;
-    int csv;
-} ts_ctx;
+    double *v;          /* per sample: t, zr, then the RF_RIG_NOUT outputs */
+    size_t n, cap;
+    int oom;
+} ts_block;
+
+#define TS_STRIDE (2 + RF_RIG_NOUT)
 
 static void ts_sample(void *ctx, double t, double zr, const double y[RF_RIG_NOUT])
 {
-    ts_ctx *c = ctx;
+    ts_block *b = ctx;
+    if (b->oom) return;
+    if (b->n == b->cap) {
+        size_t nc = b->cap ? 2 * b->cap : 4096;
+        double *nv = nc < SIZE_MAX / (TS_STRIDE * sizeof *nv) ? realloc(b->v, nc * TS_STRIDE * sizeof *nv)
+                                                             : NULL;
+        if (!nv) { b->oom = 1; return; }
+        b->v = nv;
+        b->cap = nc;
+    }
+    b->v[b->n * TS_STRIDE] = t;
+    b->v[b->n * TS_STRIDE + 1] = zr;
+    memcpy(&b->v[b->n * TS_STRIDE + 2], y, RF_RIG_NOUT * sizeof *y);
+    b->n++;
+}
+
+/* One row of the time series, with noise of RMS rel times each signal's
+ * fundamental amplitude (zr: the road amplitude). */
+static void ts_row(FILE *f, int csv, double t, double zr, const double *y,
+                   const rf_rig_harmonics *h, double road_amp, double rel, rng *g)
+{
     int q;
-    cli_put_num(c->f, t, c->csv, 1);
-    cli_put_num(c->f, zr, c->csv, 0);
-    for (q = 0; q < RF_RIG_NOUT; q++) cli_put_num(c->f, y[q], c->csv, 0);
-    fputc('\n', c->f);
+    cli_put_num(f, t, csv, 1);
+    cli_put_num(f, zr + (rel > 0 ? rel * road_amp * rng_normal(g) : 0), csv, 0);
+    for (q = 0; q < RF_RIG_NOUT; q++)
+        cli_put_num(f, y[q] + (rel > 0 ? rel * h[q].amp * rng_normal(g) : 0), csv, 0);
+    fputc('\n', f);
+}
+
+/* Write the block of one point: on its own grid (rate <= 0, t from the
+ * block start) or resampled at rate over [t_off, t_off + cycles/f), with
+ * the block taken as periodic (it is a steady state over whole cycles). */
+static void ts_write_point(FILE *f, int csv, const ts_block *b, double f_hz, double amp,
+                           double cycles, double t_off, double rate,
+                           const rf_rig_harmonics *h, double rel, rng *g)
+{
+    size_t k, M = b->n;
+    if (rate <= 0) {
+        for (k = 0; k < M; k++)
+            ts_row(f, csv, b->v[k * TS_STRIDE], b->v[k * TS_STRIDE + 1], &b->v[k * TS_STRIDE + 2],
+                   h, amp, rel, g);
+        return;
+    }
+    {
+        double dur = cycles / f_hz, hb = dur / (double)M, y[RF_RIG_NOUT];
+        double k0 = ceil(t_off * rate), tk;
+        for (k = (size_t)k0; (tk = (double)k / rate) < t_off + dur; k++) {
+            double tau = fmax(tk - t_off, 0), u = tau / hb, mu;
+            size_t j = (size_t)u, i0, i1, i2, i3;
+            int q;
+            if (j >= M) j = M - 1;
+            mu = u - (double)j;
+            i0 = (j + M - 1) % M;
+            i1 = j;
+            i2 = (j + 1) % M;
+            i3 = (j + 2) % M;
+            {   /* 4-point Lagrange weights at nodes -1, 0, 1, 2 */
+                double w0 = -mu * (mu - 1) * (mu - 2) / 6, w1 = (mu + 1) * (mu - 1) * (mu - 2) / 2;
+                double w2 = -(mu + 1) * mu * (mu - 2) / 2, w3 = (mu + 1) * mu * (mu - 1) / 6;
+                for (q = 0; q < RF_RIG_NOUT; q++)
+                    y[q] = w0 * b->v[i0 * TS_STRIDE + 2 + (size_t)q] + w1 * b->v[i1 * TS_STRIDE + 2 + (size_t)q] +
+                           w2 * b->v[i2 * TS_STRIDE + 2 + (size_t)q] + w3 * b->v[i3 * TS_STRIDE + 2 + (size_t)q];
+            }
+            ts_row(f, csv, tk, amp * sin(6.28318530717958647692 * f_hz * tau), y, h, amp, rel, g);
+        }
+    }
 }
 
 static void describe_truth(FILE *out, const effect_arg *ea, size_t ne, const rf_rig_effects *fx,
@@ -281,13 +370,19 @@ int cli_rig(int argc, char **argv)
     cli_common c = {0};
     const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = "0.002,0.004,0.007",
                *outputs = "zs_acc,zu_acc,travel,tire_force", *noise_text = NULL,
-               *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *v;
+               *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *ts_cycles_text = NULL,
+               *ts_rate_text = NULL, *ts_noise_text = NULL, *v;
     const char *effects_text[RIG_MAX_EFFECTS];
     effect_arg ea[RIG_MAX_EFFECTS];
     size_t ne = 0, namps = 0, nf = 0, nout = 0, i, j, q;
     static double amps[RIG_MAX_LIST], flist[RIG_MAX_LIST];
     double noise_rel = 0, noise_ph = 0, noise[2];
     unsigned long long seed = 1;
+    double ts_cycles = RIG_TS_CYCLES, ts_rate = 0, ts_noise = 0, t_off = 0;
+    FILE *tsf = NULL;
+    ts_block blk = {NULL, 0, 0, 0};
+    rf_rig_options ropt = rf_rig_options_default();
+    rng tsgen;
     int outsel[RF_RIG_NOUT], r;
     rf_model m;
     rf_system s;
@@ -314,6 +409,9 @@ int cli_rig(int argc, char **argv)
             (r = cli_opt(&a, "--seed", 1, &seed_text)) ||
             (r = cli_opt(&a, "--damper-table", 1, &table_path)) ||
             (r = cli_opt(&a, "--timeseries", 1, &ts_path)) ||
+            (r = cli_opt(&a, "--ts-cycles", 1, &ts_cycles_text)) ||
+            (r = cli_opt(&a, "--ts-rate", 1, &ts_rate_text)) ||
+            (r = cli_opt(&a, "--ts-noise", 1, &ts_noise_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -368,9 +466,31 @@ int cli_rig(int argc, char **argv)
         if (seed_text[0] == '-' || !(seed = strtoull(seed_text, &end, 10), *end == '\0' && end != seed_text))
             return cli_fail("rig", "--seed '%s': must be a non-negative integer", seed_text);
     }
-    if (ts_path && (nf != 1 || namps != 1))
-        return cli_fail("rig", "--timeseries needs exactly one frequency (e.g. --freqs 1.85) "
-                        "and one amplitude (got %zu and %zu)", nf, namps);
+    if (!ts_path && (ts_cycles_text || ts_rate_text || ts_noise_text))
+        return cli_fail("rig", "--ts-cycles, --ts-rate and --ts-noise need --timeseries FILE");
+    if (ts_cycles_text && !(cli_number(ts_cycles_text, &ts_cycles) && ts_cycles >= 1 &&
+                            ts_cycles <= 1000 && ts_cycles == floor(ts_cycles)))
+        return cli_fail("rig", "--ts-cycles '%s': must be a whole number from 1 to 1000", ts_cycles_text);
+    if (ts_rate_text && !(cli_number(ts_rate_text, &ts_rate) && ts_rate > 0 && ts_rate <= 1e7))
+        return cli_fail("rig", "--ts-rate '%s': must be a number > 0 (Hz, at most 1e7)", ts_rate_text);
+    if (ts_noise_text && !(cli_number(ts_noise_text, &ts_noise) && ts_noise >= 0 && ts_noise <= 10))
+        return cli_fail("rig", "--ts-noise '%s': must be a number from 0 to 10", ts_noise_text);
+    if (ts_path) {
+        double fhi = 0, dur = 0;
+        for (i = 0; i < nf; i++) {
+            fhi = fmax(fhi, flist[i]);
+            dur += ts_cycles / flist[i];
+        }
+        dur *= (double)namps;
+        if (!ts_rate_text && (nf > 1 || namps > 1)) ts_rate = RIG_TS_SAMPLES_PER_CYCLE * fhi;
+        if (ts_rate > 0 && ts_rate < 4 * fhi)
+            return cli_fail("rig", "--ts-rate %g Hz: fewer than 4 samples per cycle at %g Hz",
+                            ts_rate, fhi);
+        if (ts_rate > 0 && dur * ts_rate > RIG_TS_MAX_SAMPLES)
+            return cli_fail("rig", "--timeseries: %.3g samples (%.6g s at %g Hz); at most %.0f "
+                            "(fewer points, --ts-cycles or --ts-rate)", dur * ts_rate, dur,
+                            ts_rate, RIG_TS_MAX_SAMPLES);
+    }
     if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
     if (m.kind != RF_QUARTER)
         return cli_fail("rig", "%s: the rig is a quarter car (model = %s)", c.model_path,
@@ -436,31 +556,61 @@ int cli_rig(int argc, char **argv)
     } else {
         printf("f_hz,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
     }
+    tsgen.s = seed + RIG_TS_SEED_OFFSET;
+    tsgen.have = 0;
+    if (ts_path) {
+        ropt.measure_cycles = ts_cycles;
+        tsf = fopen(ts_path, "w");
+        if (!tsf) {
+            free(res);
+            return cli_fail("rig", "--timeseries %s: cannot open for writing", ts_path);
+        }
+        if (!c.csv) {
+            if (ts_rate <= 0) {
+                fprintf(tsf, "# ridefrf %s rig time series: %.12g settled cycles at f = %.12g Hz, "
+                        "road_amp_m = %.12g; t from the block start (s), on the rig's grid\n",
+                        RF_VERSION, ts_cycles, flist[0], amps[0]);
+            } else {
+                double t0 = 0;
+                fprintf(tsf, "# ridefrf %s rig time series: %zu stepped-sine segments, each %.12g "
+                        "settled cycles at steady state, road phase 0 at its start; t continuous;\n"
+                        "# resampled at %.12g Hz (4-point Lagrange on the rig's grid)\n",
+                        RF_VERSION, nf * namps, ts_cycles, ts_rate);
+                for (j = 0; j < namps; j++)
+                    for (i = 0; i < nf; i++) {
+                        fprintf(tsf, "# segment %zu: t = %.12g s, f = %.12g Hz, road_amp_m = %.12g\n",
+                                j * nf + i + 1, t0, flist[i], amps[j]);
+                        t0 += ts_cycles / flist[i];
+                    }
+            }
+            describe_truth(tsf, ea, ne, &fx, table_path);
+            if (ts_noise > 0)
+                fprintf(tsf, "# noise: %.12g times each signal's fundamental amplitude (RMS) on "
+                        "each sample; seed %llu\n", ts_noise, seed);
+            fprintf(tsf, "# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N "
+                    "(dynamic); all from static equilibrium\n"
+                    "# t zr zs zu zs_acc zu_acc travel tire_force\n");
+        } else {
+            fprintf(tsf, "t,zr,zs,zu,zs_acc,zu_acc,travel,tire_force\n");
+        }
+    }
     for (j = 0; j < namps; j++) {
         for (i = 0; i < nf; i++) {
             rf_status st;
-            if (ts_path) {
-                ts_ctx tc;
-                tc.f = fopen(ts_path, "w");
-                tc.csv = c.csv;
-                if (!tc.f) {
+            if (tsf) {
+                blk.n = 0;
+                st = rf_rig_point_ex(&m, &fx, &ropt, flist[i], amps[j], &res[i * RF_RIG_NOUT], NULL,
+                                     ts_sample, &blk);
+                if (blk.oom) {
+                    fclose(tsf);
+                    free(blk.v);
                     free(res);
-                    return cli_fail("rig", "--timeseries %s: cannot open for writing", ts_path);
+                    return cli_fail("rig", "--timeseries: out of memory");
                 }
-                if (!c.csv)
-                    fprintf(tc.f, "# ridefrf %s rig time series: measured cycles at f = %.12g Hz, "
-                            "road_amp_m = %.12g; t from the block start (s)\n"
-                            "# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N "
-                            "(dynamic)\n# t zr zs zu zs_acc zu_acc travel tire_force\n",
-                            RF_VERSION, flist[i], amps[j]);
-                else
-                    fprintf(tc.f, "t,zr,zs,zu,zs_acc,zu_acc,travel,tire_force\n");
-                st = rf_rig_point_ex(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT], NULL,
-                                     ts_sample, &tc);
-                if (fclose(tc.f) != 0) {
-                    free(res);
-                    return cli_fail("rig", "--timeseries %s: write error", ts_path);
-                }
+                if (st == RF_OK)
+                    ts_write_point(tsf, c.csv, &blk, flist[i], amps[j], ts_cycles, t_off, ts_rate,
+                                   &res[i * RF_RIG_NOUT], ts_noise, &tsgen);
+                t_off += ts_cycles / flist[i];
             } else {
                 st = rf_rig_point(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT]);
             }
@@ -468,6 +618,8 @@ int cli_rig(int argc, char **argv)
                 fflush(stdout);
                 fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[i], amps[j],
                         rf_strerror(st));
+                if (tsf) fclose(tsf);
+                free(blk.v);
                 free(res);
                 return CLI_EXIT_USAGE;
             }
@@ -500,6 +652,8 @@ int cli_rig(int argc, char **argv)
             }
     }
     free(res);
+    free(blk.v);
+    if (tsf && fclose(tsf) != 0) return cli_fail("rig", "--timeseries %s: write error", ts_path);
     if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
     return 0;
 }

@@ -172,8 +172,9 @@ int cli_sweep(int argc, char **argv)
         return cli_unknown(&a, sweep_opts);
     }
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("sweep", "%s", err);
-    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0))
-        return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s)", speed_text);
+    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
+        return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
+                        speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
     if (shard_text && rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK)
         return cli_fail("sweep", "%s", err);
     if (road_text) {
