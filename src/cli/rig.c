@@ -379,6 +379,7 @@ int cli_rig(int argc, char **argv)
     double noise_rel = 0, noise_ph = 0, noise[2];
     unsigned long long seed = 1;
     double ts_cycles = RIG_TS_CYCLES, ts_rate = 0, ts_noise = 0, t_off = 0;
+    size_t ndropped = 0, nunsettled = 0;
     FILE *tsf = NULL;
     ts_block blk = {NULL, 0, 0, 0};
     rf_rig_options ropt = rf_rig_options_default();
@@ -614,6 +615,13 @@ int cli_rig(int argc, char **argv)
             } else {
                 st = rf_rig_point(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT]);
             }
+            if (st == RF_ENOCONV) {   /* not periodic: the last cycles are still data */
+                fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m did not settle "
+                        "to a periodic response; its row reports the last cycles\n", flist[i],
+                        amps[j]);
+                nunsettled++;
+                st = RF_OK;
+            }
             if (st != RF_OK) {
                 fflush(stdout);
                 fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[i], amps[j],
@@ -627,6 +635,10 @@ int cli_rig(int argc, char **argv)
         for (q = 0; q < nout; q++)
             for (i = 0; i < nf; i++) {
                 rf_rig_harmonics h = res[i * RF_RIG_NOUT + (size_t)outsel[q]];
+                if (!(h.amp > 0)) {   /* a locked element: no fundamental to measure */
+                    ndropped++;
+                    continue;
+                }
                 if (noise_text) {
                     double fl = RIG_NOISE_FLOOR * h.amp, s2 = sqrt(0.5);
                     double h2r = h.h2_amp + fl * s2 * rng_normal(&gen), h2i = fl * s2 * rng_normal(&gen);
@@ -651,6 +663,11 @@ int cli_rig(int argc, char **argv)
                 putchar('\n');
             }
     }
+    if (ndropped && !c.csv)
+        printf("# dropped %zu rows whose fundamental is exactly zero (an element locked all "
+               "cycle), as a channel floor would\n", ndropped);
+    if (nunsettled)
+        fprintf(stderr, "ridefrf rig: %zu test points did not settle\n", nunsettled);
     free(res);
     free(blk.v);
     if (tsf && fclose(tsf) != 0) return cli_fail("rig", "--timeseries %s: write error", ts_path);
