@@ -87,8 +87,10 @@ clean:
 FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 30
 FUZZ_TARGETS  = model measured table timeseries
-FUZZ_FLAGS    = -std=c11 -g -O1 -fsanitize=address,undefined -fno-sanitize-recover=all \
-                -fno-omit-frame-pointer -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc -Itests/fuzz
+# -O0: with -O1 clang 14 + UBSan spends minutes on frf.c's batch kernels.
+FUZZ_FLAGS    = -std=c11 -g -O0 -fsanitize=address,undefined -fno-sanitize-recover=all \
+                -fno-omit-frame-pointer -DRF_NO_TARGET_CLONES -D_POSIX_C_SOURCE=200809L \
+                -Iinclude -Isrc -Itests/fuzz
 FUZZ_OBJ      = $(LIB_SRC:%.c=$(BUILD)/fuzz/obj/%.o)
 FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
 

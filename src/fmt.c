@@ -209,7 +209,7 @@ static uint64_t scaled(uint64_t m, int e, int s, int *fr)
             if (sh < 64) {
                 q = (lo >> sh) | (sh ? hi << (64 - sh) : 0);
                 rh = 0; rl = lo & ((1ull << sh) - 1);
-                hh = 0; hl = 1ull << (sh - 1);
+                hh = 0; hl = 1ull << (sh - 1);   /* NOLINT: k < 0 here, so sh >= 1 */
             } else {
                 q = sh == 64 ? hi : hi >> (sh - 64);
                 rh = sh == 64 ? 0 : hi & ((1ull << (sh - 64)) - 1);

@@ -155,7 +155,7 @@ static void static_build(rf_frf *w)
 {
     const rf_system *s = &w->s;
     size_t n = s->n, nw = s->nw, i, j, k, p, q;
-    long double a[RF_MAX_DOF * RF_MAX_DOF], *r = w->r0l, pmin = INFINITY, pmax = 0;
+    long double a[RF_MAX_DOF * RF_MAX_DOF] = {0}, *r = w->r0l, pmin = INFINITY, pmax = 0;
     double kmax = 0;
     w->om2_low = 0;
     for (i = 0; i < n * n; i++) a[i] = s->k[i];

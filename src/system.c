@@ -153,7 +153,7 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
     int quarter = nw == 1 && nb == 1;
     if (i < nw) {   /* travel: body point above the wheel minus the wheel */
         double body[3] = {1.0, s->wheel_x[w], s->wheel_y[w]};
-        for (j = 0; j < nb; j++) o->ck[j] = body[j];
+        for (j = 0; j < nb; j++) o->ck[j] = body[j];   /* NOLINT: nb <= 3 */
         o->ck[nb + w] = -1.0;
         put_name(o->name, quarter ? "travel" : "travel_", quarter ? "" : sfx);
     } else {        /* dynamic tire force kt(zr - zu) + ct(zr' - zu') */

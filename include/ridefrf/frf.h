@@ -56,11 +56,14 @@ double rf_frf_rcond(const rf_frf *w);
  * A(ω) = K − ω²M + jωC eliminates each wheel block in a few operations and
  * leaves the Schur complement on the body block
  *     S = A_BB − A_BW A_WW⁻¹ A_WB,
- * which is factored densely (Doolittle form, sparse in the wheel rows).
- * Frequencies are processed in blocks of RF_FRF_LANES, structure of arrays
- * (separate re/im arrays), so the compiler vectorises across frequencies;
- * on x86-64 with GCC or Clang the kernel is also compiled for AVX2 and
- * AVX-512 and chosen at run time (target_clones).
+ * which is factored densely (Doolittle form). The code is straight-line
+ * kernels specialised at compile time for the body order (1 to 3) and the
+ * number of right-hand sides (1 to 4), chosen once per workspace, with the
+ * wheel blocks' (k, m, c) coefficients in a table; each step is one loop
+ * over RF_FRF_LANES frequencies in structure of arrays (separate re/im
+ * arrays), so the compiler vectorises across frequencies; on x86-64 with
+ * GCC or Clang the kernels are also compiled for AVX2 and AVX-512 and
+ * chosen at run time (target_clones).
  *
  * The elimination order is fixed, so every frequency is checked instead of
  * pivoted: at each step the pivot must pass the threshold test of threshold
@@ -68,7 +71,9 @@ double rf_frf_rcond(const rf_frf *w);
  * 2nd ed., 7.8) applied to scaled partial pivoting,
  *     |u_kk| / s_k >= RF_FRF_PIVOT_THRESHOLD · |a_ik| / s_i  for every i > k
  * (s_i the largest |re| + |im| of the original row i), the pivot ratio
- * min|u_kk| / max|u_kk| must be at least RF_FRF_PIVOT_RATIO_MIN, and every
+ * min|u_kk| / max(max|u_kk|, max s_i) must be at least
+ * RF_FRF_PIVOT_RATIO_MIN (the row scales keep it honest when every pivot is
+ * small against the matrix, as next to an undamped wheel hop), and every
  * result must be finite. A frequency that fails any of these (near an
  * undamped resonance, overflow, a non-finite entry) is recomputed by the
  * dense path (rf_frf_dofs / rf_frf_eval), whose values and status it then
@@ -105,8 +110,8 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
 /* Responses of nout outputs to one input at nf frequencies, as rf_frf_eval:
  * h[i·nout + j] is output j at f_hz[i]. Only the DOFs the outputs read are
  * solved for. Statuses and return value as rf_frf_batch; RF_EINVAL also for
- * a force input naming no DOF of the system. The solve program is built per
- * call, so call it with a few hundred frequencies or more at a time. */
+ * a force input naming no DOF of the system. Frequencies are processed
+ * RF_FRF_LANES at a time, so calls with fewer waste some of the work. */
 rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
                             size_t nout, const double *f_hz, size_t nf,
                             double complex *h, rf_status *st);

@@ -60,11 +60,13 @@ static void comfort_help(void)
            "intervals agree to %.0e on every RMS^2 (max %u intervals). Doubling\n"
            "the grid then changes each RMS by < 1e-5 relative (contract: < 0.1%%).\n"
            "A mode too lightly damped to resolve prints the best result with a\n"
-           "warning on stderr.\n",
+           "warning on stderr.\n\n"
+           "Limits: speeds from 0.001 to 1000 m/s (below, the ISO 8608 PSD Gd(f/V)/V\n"
+           "underflows and the rear delay's phase is meaningless), at most %d of them.\n",
            (unsigned)RF_COMFORT_N_MIN,
            (double)RF_COMFORT_N_MIN / log10(RF_COMFORT_F_HI_HZ / RF_COMFORT_F_LO_HZ),
            RF_COMFORT_PTS_PER_PEAK, RF_COMFORT_PTS_PER_RIPPLE, RF_COMFORT_REL_TOL,
-           (unsigned)RF_COMFORT_N_MAX);
+           (unsigned)RF_COMFORT_N_MAX, CLI_COMFORT_MAX_SPEEDS);
 }
 
 /* --speed V | START:STOP:COUNT | V1,V2,... into speeds[]; returns the count,

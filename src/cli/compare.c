@@ -49,7 +49,9 @@ static void compare_help(void)
            "wheel_hop (fw/sqrt2..fw*sqrt2), above (fw*sqrt2..fmax), fb and fw the\n"
            "body and wheel-hop natural frequencies (geometric mean of A and B), with\n"
            "the winner per output: the smaller mean |H|^2 over the band on a\n"
-           "log-frequency axis, and 10 log10(msA/msB) in dB.\n");
+           "log-frequency axis, and 10 log10(msA/msB) in dB.\n\n"
+           "Limits: grid N from 2 to 1e8, at most %d inputs, --speed from 0.001 to\n"
+           "1000 m/s; numerics as ridefrf frf --help.\n", COMPARE_MAX_IN);
 }
 
 typedef struct {

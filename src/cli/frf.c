@@ -37,8 +37,12 @@ static void frf_help(void)
            "                          (only shard 1 prints the header)\n\n"
            "Columns: f_hz, then X_mag X_phase_deg per output; magnitudes per metre\n"
            "of road (or per newton for force inputs), phase in degrees (-180, 180].\n"
-           "Limits: an undamped model exactly at a resonance prints nan, with a\n"
-           "warning on stderr; so does an ill-conditioned solve (rcond < 1e-12).\n");
+           "Limits: N from 2 to 1e8; --speed from 0.001 to 1000 m/s; model values\n"
+           "within 1e15. An undamped model exactly at a resonance prints nan, and an\n"
+           "ill-conditioned solve (1-norm rcond < 1e-12, relative error up to\n"
+           "1e-16/rcond) its best value, each with a warning on stderr. Below\n"
+           "w^2 = 1e-6 max(k/m) road responses are solved in relative coordinates:\n"
+           "travel and tire force keep ~1e-10 relative accuracy down to 0 Hz.\n");
 }
 
 int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,

@@ -14,7 +14,9 @@ static void modes_help(void)
            "  fn_hz = |lambda|/2pi   fd_hz = |Im lambda|/2pi   zeta = -Re lambda/|lambda|\n"
            "An overdamped real pole is its own row with fd_hz = 0 and zeta = 1.\n"
            "  --shapes   add, per DOF, the mode-shape amplitude (largest = 1) and phase\n"
-           "             in degrees, and the dominant DOF (largest kinetic energy)\n");
+           "             in degrees, and the dominant DOF (largest kinetic energy)\n\n"
+           "Limits: model values finite and within 1e15, masses, inertias, lengths\n"
+           "and stiffnesses > 0, damping >= 0 (else exit 2 naming file, line, key).\n");
 }
 
 int cli_modes(int argc, char **argv)

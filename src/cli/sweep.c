@@ -50,7 +50,11 @@ static void sweep_help(void)
            "parameters), then the column line. CSV: one header row, the parameter\n"
            "values as leading columns, no blank lines.\n"
            "Body mode: the lowest oscillatory mode with most of its kinetic energy in\n"
-           "the body DOFs; wheel hop: the lowest with most of it in the wheels.\n");
+           "the body DOFs; wheel hop: the lowest with most of it in the wheels.\n\n"
+           "Limits: grid N and each count from 1e8 down (N >= 2); --speed from 0.001\n"
+           "to 1000 m/s; every point is validated as a model file before output;\n"
+           "singular or ill-conditioned frequencies print nan or their best value\n"
+           "with a warning on stderr (see ridefrf frf --help).\n");
 }
 
 /* Parameter columns: each parameter, and after a derived one the key it set. */

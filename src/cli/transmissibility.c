@@ -13,7 +13,9 @@ static void tr_help(void)
            "  D  = (ms s^2 + cs s + ks)(mu s^2 + (cs+ct) s + ks + kt) - (cs s + ks)^2\n"
            "  Ts = zs/zr = (cs s + ks)(ct s + kt) / D\n"
            "  Tu = zu/zr = (ms s^2 + cs s + ks)(ct s + kt) / D\n"
-           "  --grid   as for frf (default log:0.1:100:500)\n");
+           "  --grid   as for frf (default log:0.1:100:500)\n\n"
+           "Limits: N from 2 to 1e8; where D = 0 (an undamped resonance hit exactly)\n"
+           "the row prints inf with a nan phase, never a finite number.\n");
 }
 
 int cli_transmissibility(int argc, char **argv)
