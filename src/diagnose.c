@@ -301,11 +301,18 @@ typedef struct {
     rf_status st;
 } objective;
 
+/* Parameter count, bounded for the fixed-size arrays below. */
+static size_t nparams(rf_effect e)
+{
+    size_t n = rf_effect_nparams(e);
+    return n < RF_EFFECT_MAX_PARAMS ? n : RF_EFFECT_MAX_PARAMS;
+}
+
 /* Loss at log-parameters u. */
 static double eval_u(objective *o, const double *u)
 {
     double p[RF_EFFECT_MAX_PARAMS];
-    size_t i, np = rf_effect_nparams(o->e);
+    size_t i, np = nparams(o->e);
     rf_status st;
     for (i = 0; i < np; i++) p[i] = exp(u[i]);
     o->nevals++;
@@ -478,11 +485,13 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
 static void uncertainty(diag *d, rf_effect e, const double *p, double L0, double scale,
                         double *sigma)
 {
-    size_t i, np = rf_effect_nparams(e);
+    size_t i, np = nparams(e);
     objective o = {d, e, SET_ALL, 0, 0, RF_OK};
     const double h = 0.02;
+    double u0[2] = {0, 0};
+    for (i = 0; i < np; i++) u0[i] = log(p[i]);
     for (i = 0; i < np; i++) {
-        double u[2] = {log(p[0]), np > 1 ? log(p[1]) : 0}, up, um, c;
+        double u[2] = {u0[0], u0[1]}, up, um, c;
         u[i] += h; up = eval_u(&o, u);
         u[i] -= 2 * h; um = eval_u(&o, u);
         c = (up - 2 * L0 + um) / (h * h);

@@ -1215,7 +1215,7 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
         return RF_EINVAL;
     s = &w->s;
     kp = &w->plan;
-    if (in->force_dof >= (int)s->n) return RF_EINVAL;
+    if (in->force_dof >= (int)s->n || !w->arena) return RF_EINVAL;
     if (!kp->structured) {
         for (i0 = 0; i0 < nf; i0++) {
             rf_status r = rf_frf_eval(w, in, outs, nout, f_hz[i0], h + i0 * nout);

@@ -519,9 +519,11 @@ static int sniff_line(const char *l, size_t n, const char **hdr, size_t *hlen)
 
 int rf_timeseries_sniff(const char *text, size_t len)
 {
-    const char *q = text, *end = text + len, *hdr = NULL;
+    const char *q, *end, *hdr = NULL;
     size_t hlen = 0;
     if (!text) return 0;
+    q = text;
+    end = text + len;
     while (q < end) {
         const char *eol = memchr(q, '\n', (size_t)(end - q));
         int r;
@@ -538,12 +540,12 @@ rf_status rf_timeseries_sniff_file(const char *path, int *yes, char *err, size_t
     line_reader *r;
     char hdr[RF_TS_MAX_LINE + 2];
     size_t n, hlen = 0;
-    int got, res = 0, have = 0;
+    int res = 0, have = 0;
     rf_status st;
     if (!path || !yes) return RF_EINVAL;
     *yes = 0;
     if ((st = open_reader(path, &r, err, errlen)) != RF_OK) return st;
-    while ((got = read_line(r, &n)) > 0) {
+    while (read_line(r, &n) > 0) {
         const char *h = have ? hdr : NULL;
         int d = sniff_line(r->line, n, &h, &hlen);
         if (d >= 0) { res = d; break; }

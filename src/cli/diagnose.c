@@ -21,19 +21,23 @@ static void diag_help(void)
            "data names the columns (default: f_hz road_amp_m output amp phase_deg);\n"
            "optional columns mean, h2_amp, h3_amp. Several road amplitudes expected.\n"
            "A time series (header '# t zr OUTPUT...') is read as `ridefrf extract` does.\n\n"
-           "Method: the scatter is estimated from the data (second differences across\n"
-           "frequency, the harmonic noise floor); the middle road amplitude (or the\n"
-           "larger of two, or every third frequency of one) is held out of every fit;\n"
-           "each effect is fitted on the other rows with a robust loss over the\n"
-           "fundamentals, phases, harmonics and mean drift - linear effects exactly in\n"
-           "the frequency domain, nonlinear ones with the virtual rig - and ranked by\n"
-           "its held-out loss plus a penalty per parameter and for adding an effect.\n"
-           "'none' wins when nothing beats the bare model beyond the scatter.\n\n"
+           "Method (doc/diagnose.md): the scatter is estimated from the data (second\n"
+           "differences across frequency, the harmonic noise floor); the middle road\n"
+           "amplitude (the larger of two) and every third frequency of the others are\n"
+           "held out of every fit; each effect is fitted on the other rows with a robust\n"
+           "loss over the fundamentals, phases, harmonics and mean drift - linear\n"
+           "effects exactly in the frequency domain, nonlinear ones with the virtual rig\n"
+           "after a describing-function coarse search - and ranked by its held-out loss\n"
+           "plus 2 per parameter; among candidates within the scatter of the best the\n"
+           "simplest wins, so 'none' wins when nothing beats the bare model.\n\n"
+           "Limits: quarter-car models; at least %d rows, and fewer than %d are reported\n"
+           "as unsure; test frequencies within the rig's 0.01 to 1000 Hz.\n\n"
            "  --json            one JSON object (contract keys and more)\n"
            "  --table FILE      measured, bare and fitted amplitudes and phases per row,\n"
            "                    one gnuplot index per (output, amplitude): see\n"
            "                    scripts/diagnose.gp\n"
-           "  --candidates L    only these effects (default: all):");
+           "  --candidates L    only these effects (default: all):", RF_DIAG_MIN_ROWS,
+           RF_DIAG_FEW_ROWS);
     for (int e = 0; e < RF_EFFECT_COUNT; e++) printf("%s%s", e % 5 ? " " : "\n                      ", rf_effect_name((rf_effect)e));
     printf("\n");
 }

@@ -88,8 +88,12 @@ static void rig_help(void)
            "  -s key=value            override a model key (repeatable)\n\n"
            "Integrator: RK4, h = min(T/100, 1/(60 f_max)), stick-slip, lift-off and\n"
            "damper kinks located inside the step; steady state when two blocks of 3\n"
-           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n",
-           RIG_TS_CYCLES, RIG_TS_SAMPLES_PER_CYCLE);
+           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n"
+           "Limits: frequencies from %g to %g Hz, at most %d frequencies and amplitudes;\n"
+           "a point that does not settle in 120 s of simulated time (sustained stick-slip,\n"
+           "bouncing) is reported from its last cycles with a warning on stderr; a row\n"
+           "whose fundamental is exactly zero (an element locked all cycle) is dropped.\n",
+           RIG_TS_CYCLES, RIG_TS_SAMPLES_PER_CYCLE, RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ, RIG_MAX_LIST);
 }
 
 /* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
@@ -434,6 +438,10 @@ int cli_rig(int argc, char **argv)
         nf = g.n;
         for (i = 0; i < nf; i++) flist[i] = rf_grid_at(&g, i);
     }
+    for (i = 0; i < nf; i++)   /* checked before any output: nothing partial on stdout */
+        if (!(flist[i] >= RF_RIG_F_MIN_HZ && flist[i] <= RF_RIG_F_MAX_HZ))
+            return cli_fail("rig", "frequency %.12g Hz outside the rig's range %g to %g Hz",
+                            flist[i], RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ);
     if ((r = parse_list("rig", "--amps", amps_text, amps, &namps, RIG_MAX_LIST, 1)) != 0) return r;
     {
         const char *p = outputs;
