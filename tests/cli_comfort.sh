@@ -1,23 +1,8 @@
 #!/bin/sh
 # CLI tests for `ridefrf comfort` (contract §2.4): key:value and JSON forms,
 # speed sweeps, agreement with `frf` for sine roads, every usage error.
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+. tests/lib.sh
 
-# expect_error "message fragment" args...: status 2, stderr has it, stdout empty
-expect_error() {
-    want=$1; shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
-    ok
-}
 # run args...: status 0, something on stdout, nothing on stderr
 run() {
     "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?

@@ -1,21 +1,7 @@
 #!/bin/sh
 # CLI tests of diagnose: the contract's JSON keys, the text report, --table,
 # --candidates, and every usage error (exit 2, message, empty stdout).
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-expect_error() {
-    want=$1; shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
-    ok
-}
+. tests/lib.sh
 c=tests/data/cases/tire_damping
 lin=none,tire_damping,param_cs,param_kt,damper_topmount   # linear only: fast
 

@@ -6,27 +6,9 @@
 #   RIDEFRF_TIMEOUT seconds per case (default 10)
 #   RIDEFRF_VERBS   verbs of the model-file loop (default: all)
 #   RIDEFRF_QUICK=1 grid and input/output cases for frf only (valgrind pass)
-build=${1:-build}
-bin="$build/ridefrf"
-wrap=${RIDEFRF_WRAP:-}
+. tests/lib.sh
 limit=${RIDEFRF_TIMEOUT:-10}
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 
-# expect_error "message fragment" args...
-expect_error() {
-    want=$1; shift
-    # shellcheck disable=SC2086
-    timeout "$limit" $wrap "$bin" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null; rc=$?
-    if [ $rc -eq 124 ]; then bad "timeout (${limit}s): $*"; return; fi
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $* -> $(head -c 300 "$tmp/err")"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(head -c 300 "$tmp/err")"; return; fi
-    ok
-}
 
 q=examples/rmit_quarter.car; h=examples/hatchback_half.car; f=examples/sedan_full.car
 t=$tmp

@@ -3,21 +3,7 @@
 # round trip rig time series -> extract -> the rig's own MEASURED table, with
 # and without noise; diagnose on a time series; every error (exit 2, empty
 # stdout, a message naming the problem).
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-expect_error() {
-    want=$1; shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
-    ok
-}
+. tests/lib.sh
 # compare MEASURED ($1, the rig's) with extracted ($2): every row found (same
 # output, f within 1e-4, road amplitude within 1 %), then the largest
 # relative amplitude error, phase error (deg), |mean| and |h2|, |h3| errors

@@ -1,26 +1,7 @@
 #!/bin/sh
 # CLI tests: verbs, formats, every usage error (exit 2, message, empty stdout).
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+. tests/lib.sh
 
-# expect_error "message fragment" args...: status 2, stderr has it, stdout empty
-expect_error() {
-    want=$1; shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
-    ok
-}
-expect_ok() {
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    [ $rc -eq 0 ] && [ -s "$tmp/out" ] && ok || bad "exit $rc: $* -> $(cat "$tmp/err")"
-}
 
 q=examples/rmit_quarter.car; h=examples/hatchback_half.car; f=examples/sedan_full.car
 for m in examples/*.car; do expect_ok modes "$m"; expect_ok frf "$m" --speed 12.5; done

@@ -1,11 +1,7 @@
 #!/bin/sh
 # examples/slurm: shards written as the job-array script names them, merged by
 # merge.sh, equal the unsharded sweep byte for byte; a missing shard is an error.
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
+. tests/lib.sh
 m=examples/rmit_quarter.car
 "$bin" sweep $m --param cs=500:5000:7 --param ks=15000:30000:2 --grid log:0.5:30:50 >"$tmp/one.dat"
 mkdir "$tmp/shards"

@@ -2,26 +2,8 @@
 # CLI tests for sweep, compare and --shard: sweep blocks against separate frf
 # runs, shards concatenated against the whole output, compare's crossovers
 # against frf magnitudes, and every usage error (exit 2, message, empty stdout).
-build=${1:-build}
-bin="$build/ridefrf"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0; fail=0
-ok()  { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+. tests/lib.sh
 
-expect_error() {
-    want=$1; shift
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    if [ $rc -ne 2 ]; then bad "exit $rc (want 2): $*"; return; fi
-    if [ -s "$tmp/out" ]; then bad "stdout not empty: $*"; return; fi
-    if ! grep -qF -- "$want" "$tmp/err"; then bad "stderr lacks '$want': $* -> $(cat "$tmp/err")"; return; fi
-    ok
-}
-expect_ok() {
-    "$bin" "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
-    [ $rc -eq 0 ] && [ -s "$tmp/out" ] && ok || bad "exit $rc: $* -> $(cat "$tmp/err")"
-}
 # data rows of block k (0-based; blocks separated by two blank lines)
 block() {
     awk -v k="$1" 'BEGIN { b = 0; e = 0 }
