@@ -35,6 +35,12 @@ const char *rf_quote(const char *s, size_t n, char *out);
 int rf_parse_decimal(const char *s, size_t n, double max_abs, double *out,
                      char *why, size_t whylen);
 
+/* Table text: blanks are space, tab and carriage return. rf_words splits
+ * [p, end) into whitespace-separated words (w[i], wl[i] bytes) and returns
+ * their count, max + 1 when there are more than max. */
+int rf_is_blank(char c);
+size_t rf_words(const char *p, const char *end, const char **w, size_t *wl, size_t max);
+
 /* Read a whole file of at most max bytes into a malloc'd, NUL-terminated
  * buffer (*buf, caller frees). RF_EIO ("PATH: cannot open: ..."), RF_ENOMEM. */
 rf_status rf_read_file(const char *path, size_t max, char **buf, size_t *len,

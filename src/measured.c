@@ -28,25 +28,6 @@ void rf_measured_free(rf_measured *m)
     m->has = 0;
 }
 
-static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-/* Split [p, end) into whitespace-separated words; returns their count (up to
- * max; max + 1 means "more"). */
-static size_t words(const char *p, const char *end, const char **w, size_t *wl, size_t max)
-{
-    size_t n = 0;
-    while (p < end) {
-        while (p < end && is_blank(*p)) p++;
-        if (p >= end) break;
-        const char *s = p;
-        while (p < end && !is_blank(*p)) p++;
-        if (n == max) return max + 1;
-        w[n] = s;
-        wl[n] = (size_t)(p - s);
-        n++;
-    }
-    return n;
-}
 
 /* Columns from a header comment; 1 if it is one, 0 if not, -1 on error. */
 static int header_columns(const char *p, const char *end, int *cols, size_t *ncols,
@@ -56,7 +37,7 @@ static int header_columns(const char *p, const char *end, int *cols, size_t *nco
     size_t wl[RF_COL_COUNT + 1], n, i, j;
     char q[RF_QUOTE_MAX + 4];
     unsigned seen = 0;
-    n = words(p, end, w, wl, RF_COL_COUNT);
+    n = rf_words(p, end, w, wl, RF_COL_COUNT);
     if (n == 0) return 0;
     for (j = 0; j < RF_COL_COUNT; j++)
         if (strlen(col_names[j]) == wl[0] && memcmp(col_names[j], w[0], wl[0]) == 0) break;
@@ -224,7 +205,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
             rf_errorf(err, errlen, "%s:%zu: NUL byte in line (binary file?)", src, line);
             goto fail;
         }
-        for (q = p; q < eol && is_blank(*q); q++) {}
+        for (q = p; q < eol && rf_is_blank(*q); q++) {}
         hash = memchr(p, '#', (size_t)(eol - p));
         if (q < eol && *q == '#') {
             if (!data_started) { hdr = q + 1; hdr_end = eol; hdr_line = line; }
@@ -233,7 +214,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
         }
         {
             const char *w[RF_COL_COUNT + 1];
-            size_t wl[RF_COL_COUNT + 1], n = words(p, hash ? hash : eol, w, wl, RF_COL_COUNT);
+            size_t wl[RF_COL_COUNT + 1], n = rf_words(p, hash ? hash : eol, w, wl, RF_COL_COUNT);
             p = eol + (eol < end);
             if (n == 0) continue;
             if (!data_started) {

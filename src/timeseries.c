@@ -86,23 +86,6 @@ size_t rf_timeseries_line(const rf_timeseries *ts, size_t k)
 
 /* ---- reader -------------------------------------------------------------- */
 
-static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-static size_t words(const char *p, const char *end, const char **w, size_t *wl, size_t max)
-{
-    size_t n = 0;
-    while (p < end) {
-        while (p < end && is_blank(*p)) p++;
-        if (p >= end) break;
-        const char *s = p;
-        while (p < end && !is_blank(*p)) p++;
-        if (n == max) return max + 1;
-        w[n] = s;
-        wl[n] = (size_t)(p - s);
-        n++;
-    }
-    return n;
-}
 
 static int word_is(const char *w, size_t wl, const char *s)
 {
@@ -171,7 +154,7 @@ static int header(parser *p)
     char names[RF_TS_MAX_OUT][RF_NAME_MAX];
     if (p->hdr_line == 0)
         return fail(p, RF_EPARSE, "%s:%zu: no column header (%s)", p->src, p->last_line, hint);
-    n = words(p->hdr, p->hdr + p->hdr_len, w, wl, TS_MAX_COLS);
+    n = rf_words(p->hdr, p->hdr + p->hdr_len, w, wl, TS_MAX_COLS);
     if (n > TS_MAX_COLS)
         return fail(p, RF_EPARSE, "%s:%zu: more than %d columns named", p->src, p->hdr_line,
                     TS_MAX_COLS);
@@ -267,7 +250,7 @@ static int feed(parser *p, const char *l, size_t len, size_t line)
                     RF_TS_MAX_LINE);
     if (memchr(l, '\0', len))
         return fail(p, RF_EPARSE, "%s:%zu: NUL byte in line (binary file?)", p->src, line);
-    for (q = l; q < end && is_blank(*q); q++) {}
+    for (q = l; q < end && rf_is_blank(*q); q++) {}
     if (q < end && *q == '#') {
         if (!p->started) {
             p->hdr_len = (size_t)(end - q - 1);
@@ -282,7 +265,7 @@ static int feed(parser *p, const char *l, size_t len, size_t line)
         size_t wl[TS_MAX_COLS + 1], n, i, k = p->ts.n;
         double v[TS_MAX_COLS];
         char why[160], q2[RF_QUOTE_MAX + 4];
-        n = words(l, hash ? hash : end, w, wl, TS_MAX_COLS);
+        n = rf_words(l, hash ? hash : end, w, wl, TS_MAX_COLS);
         if (n == 0) return 1;
         if (!p->started) {
             if (!header(p)) return 0;
@@ -499,7 +482,7 @@ rf_status rf_timeseries_load(const char *path, const rf_system *s, rf_timeseries
 static int header_is_ts(const char *h, size_t n)
 {
     const char *w[3];
-    size_t wl[3], k = words(h, h + n, w, wl, 2);
+    size_t wl[3], k = rf_words(h, h + n, w, wl, 2);
     return k >= 2 && word_is(w[0], wl[0], "t") && word_is(w[1], wl[1], "zr");
 }
 
@@ -507,7 +490,7 @@ static int header_is_ts(const char *h, size_t n)
 static int sniff_line(const char *l, size_t n, const char **hdr, size_t *hlen)
 {
     const char *q = l, *end = l + n;
-    while (q < end && is_blank(*q)) q++;
+    while (q < end && rf_is_blank(*q)) q++;
     if (q == end) return -1;
     if (*q == '#') {
         *hdr = q + 1;

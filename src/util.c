@@ -133,3 +133,21 @@ rf_status rf_read_file(const char *path, size_t max, char **out, size_t *len,
     *len = got;
     return RF_OK;
 }
+
+int rf_is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+size_t rf_words(const char *p, const char *end, const char **w, size_t *wl, size_t max)
+{
+    size_t n = 0;
+    while (p < end) {
+        while (p < end && rf_is_blank(*p)) p++;
+        if (p >= end) break;
+        const char *s = p;
+        while (p < end && !rf_is_blank(*p)) p++;
+        if (n == max) return max + 1;
+        w[n] = s;
+        wl[n] = (size_t)(p - s);
+        n++;
+    }
+    return n;
+}
