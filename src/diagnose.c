@@ -33,7 +33,7 @@
 #define DIAG_GRID_1D 13
 #define DIAG_GRID_2D 7
 #define DIAG_TOL_LOG 2e-3
-#define DIAG_NM_MAX_EVAL 80
+#define DIAG_NM_MAX_ITER 80   /* ~2 evaluations each; ample for 2 parameters */
 /* The coarse grid runs on describing functions; the exact refinement then
  * searches DIAG_DF_REACH grid steps either side of their optimum. */
 #define DIAG_DF_REACH 2.0
@@ -77,7 +77,7 @@ typedef struct {
     unsigned char *pt_held;       /* point is held out */
     rf_rig_harmonics *pred;       /* npt × RF_RIG_NOUT */
     double sa, sp, floor, sm;     /* scatter: amp (ln), phase (deg), floor, mean */
-    size_t nterms_train, nterms_held;
+    size_t nterms_held;
 } diag;
 
 /* Row sets: the fit rows, the held-out rows, all. */
@@ -297,7 +297,6 @@ typedef struct {
     rf_effect e;
     int set;
     int df;          /* describing functions instead of the rig */
-    size_t nevals;
     rf_status st;
 } objective;
 
@@ -315,7 +314,6 @@ static double eval_u(objective *o, const double *u)
     size_t i, np = nparams(o->e);
     rf_status st;
     for (i = 0; i < np; i++) p[i] = exp(u[i]);
-    o->nevals++;
     st = predict_with(o->d, o->e, p, o->set, o->df);
     if (st != RF_OK) {
         o->st = st;
@@ -358,7 +356,7 @@ static double nelder_mead(objective *o, double *u, const double *h, const double
         for (j = 0; j < 2; j++) x[i][j] = fmin(hi[j], fmax(lo[j], x[i][j]));
         f[i] = eval_u(o, x[i]);
     }
-    for (it = 0; o->nevals < DIAG_NM_MAX_EVAL + 20 && it < DIAG_NM_MAX_EVAL; it++) {
+    for (it = 0; it < DIAG_NM_MAX_ITER; it++) {
         size_t b = 0, w = 0, s;
         for (i = 1; i < 3; i++) {
             if (f[i] < f[b]) b = i;
@@ -415,12 +413,12 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
      * where elements stick, so the exact refinement searches two grid steps
      * either side of their optimum */
     int nonlinear = !rf_effect_is_linear(e);
-    objective coarse = {d, e, set, nonlinear, 0, RF_OK};
+    objective coarse = {d, e, set, nonlinear, RF_OK};
     double reach = nonlinear ? DIAG_DF_REACH : 1.0;
     double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS], ulo[2], uhi[2], u[2] = {0, 0}, best[2] = {0, 0};
     double L, Lbest = HUGE_VAL;
     size_t np = rf_effect_nparams(e), i, j;
-    objective o = {d, e, set, 0, 0, RF_OK};
+    objective o = {d, e, set, 0, RF_OK};
     rf_effect_bounds(e, d->m, lo, hi);
     for (i = 0; i < np; i++) {
         ulo[i] = log(lo[i]);
@@ -467,7 +465,6 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
                 }
         }
         double h[2] = {0.5 * reach * step[0], 0.5 * reach * step[1]};
-        o.nevals = 0;
         Lbest = nelder_mead(&o, best, h, ulo, uhi);
         for (i = 0; i < 2; i++) p_out[i] = exp(best[i]);
         *at_bound = 0;
@@ -486,7 +483,7 @@ static void uncertainty(diag *d, rf_effect e, const double *p, double L0, double
                         double *sigma)
 {
     size_t i, np = nparams(e);
-    objective o = {d, e, SET_ALL, 0, 0, RF_OK};
+    objective o = {d, e, SET_ALL, 0, RF_OK};
     const double h = 0.02;
     double u0[2] = {0, 0};
     for (i = 0; i < np; i++) u0[i] = log(p[i]);
