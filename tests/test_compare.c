@@ -2,20 +2,20 @@
 #include <math.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/compare.h"
 
 #define PI 3.14159265358979323846
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
 static rf_model quarter(double cs, double kt)
 {
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_QUARTER;
-    set(&m, RF_K_MS, 240.5); set(&m, RF_K_MU, 43.25); set(&m, RF_K_KS, 12385);
-    set(&m, RF_K_CS, cs); set(&m, RF_K_KT, kt); set(&m, RF_K_CT, 0);
+    set_key(&m, RF_K_MS, 240.5); set_key(&m, RF_K_MU, 43.25); set_key(&m, RF_K_KS, 12385);
+    set_key(&m, RF_K_CS, cs); set_key(&m, RF_K_KT, kt); set_key(&m, RF_K_CT, 0);
     return m;
 }
 

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/model.h"
@@ -15,30 +16,20 @@ static double urand(double lo, double hi)   /* xorshift64*, fixed seed */
     return lo + (hi - lo) * (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
 }
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
-static rf_model quarter(double ms, double mu, double ks, double cs, double kt, double ct)
-{
-    rf_model m;
-    memset(&m, 0, sizeof m);
-    m.kind = RF_QUARTER;
-    set(&m, RF_K_MS, ms); set(&m, RF_K_MU, mu); set(&m, RF_K_KS, ks);
-    set(&m, RF_K_CS, cs); set(&m, RF_K_KT, kt); set(&m, RF_K_CT, ct);
-    return m;
-}
 
 static rf_model full(double a, double b, double tf, double tr, double karbf, double karbr)
 {
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_FULL;
-    set(&m, RF_K_MS, 1385.4); set(&m, RF_K_IX, 462.7); set(&m, RF_K_IY, 2143.9);
-    set(&m, RF_K_A, a); set(&m, RF_K_B, b); set(&m, RF_K_TF, tf); set(&m, RF_K_TR, tr);
-    set(&m, RF_K_MUF, 41.5); set(&m, RF_K_MUR, 38.2);
-    set(&m, RF_K_KSF, 28150); set(&m, RF_K_KSR, 24385); set(&m, RF_K_CSF, 1730);
-    set(&m, RF_K_CSR, 1490); set(&m, RF_K_KTF, 201350); set(&m, RF_K_KTR, 198720);
-    set(&m, RF_K_CTF, 95); set(&m, RF_K_CTR, 80);
-    set(&m, RF_K_KARBF, karbf); set(&m, RF_K_KARBR, karbr);
+    set_key(&m, RF_K_MS, 1385.4); set_key(&m, RF_K_IX, 462.7); set_key(&m, RF_K_IY, 2143.9);
+    set_key(&m, RF_K_A, a); set_key(&m, RF_K_B, b); set_key(&m, RF_K_TF, tf); set_key(&m, RF_K_TR, tr);
+    set_key(&m, RF_K_MUF, 41.5); set_key(&m, RF_K_MUR, 38.2);
+    set_key(&m, RF_K_KSF, 28150); set_key(&m, RF_K_KSR, 24385); set_key(&m, RF_K_CSF, 1730);
+    set_key(&m, RF_K_CSR, 1490); set_key(&m, RF_K_KTF, 201350); set_key(&m, RF_K_KTR, 198720);
+    set_key(&m, RF_K_CTF, 95); set_key(&m, RF_K_CTR, 80);
+    set_key(&m, RF_K_KARBF, karbf); set_key(&m, RF_K_KARBR, karbr);
     return m;
 }
 
@@ -66,7 +57,7 @@ static void test_closed_vs_matrix(void)
     static const char *names[] = {"zs", "zu", "zs_acc", "zu_acc", "travel", "tire_force"};
     int t, worst_ok = 1;
     for (t = 0; t < 200; t++) {
-        rf_model m = quarter(urand(150, 900), urand(20, 120), urand(8e3, 6e4), urand(200, 5e3),
+        rf_model m = quarter_car(urand(150, 900), urand(20, 120), urand(8e3, 6e4), urand(200, 5e3),
                              urand(1e5, 4e5), t % 3 ? urand(0, 800) : 0);
         rf_system s;
         double f = exp(urand(log(0.05), log(200)));
@@ -88,7 +79,7 @@ static void test_closed_vs_matrix(void)
 /* 0 Hz: every DOF follows a unit heave; travel and tire force vanish. */
 static void test_static_gain(void)
 {
-    rf_model q = quarter(329, 31, 23622, 2000, 212108, 207);
+    rf_model q = quarter_car(329, 31, 23622, 2000, 212108, 207);
     rf_model fm = full(1.185, 1.465, 1.52, 1.49, 21000, 9000);
     rf_system s;
     rf_frf *w;
@@ -117,7 +108,7 @@ static void test_static_gain(void)
  * Tu ~ kt / (mu s²) for ct = 0. */
 static void test_high_frequency(void)
 {
-    rf_model m = quarter(240, 43, 12000, 950, 200000, 0);
+    rf_model m = quarter_car(240, 43, 12000, 950, 200000, 0);
     double f = 3e3, om = 2 * 3.14159265358979323846 * f;
     rf_closed c = rf_closed_quarter(&m, f);
     CHECK_CLOSE(cabs(c.ts), 950.0 * 200000 / (240.0 * 43 * om * om * om), 0, 2e-3);
@@ -145,10 +136,10 @@ static void test_symmetry(void)
     rf_model hm;
     memset(&hm, 0, sizeof hm);
     hm.kind = RF_HALF;
-    set(&hm, RF_K_MS, 690); set(&hm, RF_K_IY, 1222); set(&hm, RF_K_A, 1.3); set(&hm, RF_K_B, 1.3);
-    set(&hm, RF_K_MUF, 40); set(&hm, RF_K_MUR, 40); set(&hm, RF_K_KSF, 18000);
-    set(&hm, RF_K_KSR, 18000); set(&hm, RF_K_CSF, 1200); set(&hm, RF_K_CSR, 1200);
-    set(&hm, RF_K_KTF, 180000); set(&hm, RF_K_KTR, 180000);
+    set_key(&hm, RF_K_MS, 690); set_key(&hm, RF_K_IY, 1222); set_key(&hm, RF_K_A, 1.3); set_key(&hm, RF_K_B, 1.3);
+    set_key(&hm, RF_K_MUF, 40); set_key(&hm, RF_K_MUR, 40); set_key(&hm, RF_K_KSF, 18000);
+    set_key(&hm, RF_K_KSR, 18000); set_key(&hm, RF_K_CSF, 1200); set_key(&hm, RF_K_CSR, 1200);
+    set_key(&hm, RF_K_KTF, 180000); set_key(&hm, RF_K_KTR, 180000);
     CHECK(rf_system_assemble(&hm, &s) == RF_OK);
     {
         rf_frf *w = rf_frf_alloc(&s);
@@ -187,10 +178,10 @@ static void test_wheelbase_delay(void)
     double f = 2.385, V = 13.7;
     memset(&hm, 0, sizeof hm);
     hm.kind = RF_HALF;
-    set(&hm, RF_K_MS, 690); set(&hm, RF_K_IY, 1222); set(&hm, RF_K_A, 1.3); set(&hm, RF_K_B, 1.5);
-    set(&hm, RF_K_MUF, 40); set(&hm, RF_K_MUR, 45); set(&hm, RF_K_KSF, 18000);
-    set(&hm, RF_K_KSR, 22000); set(&hm, RF_K_CSF, 1200); set(&hm, RF_K_CSR, 1000);
-    set(&hm, RF_K_KTF, 180000); set(&hm, RF_K_KTR, 190000);
+    set_key(&hm, RF_K_MS, 690); set_key(&hm, RF_K_IY, 1222); set_key(&hm, RF_K_A, 1.3); set_key(&hm, RF_K_B, 1.5);
+    set_key(&hm, RF_K_MUF, 40); set_key(&hm, RF_K_MUR, 45); set_key(&hm, RF_K_KSF, 18000);
+    set_key(&hm, RF_K_KSR, 22000); set_key(&hm, RF_K_CSF, 1200); set_key(&hm, RF_K_CSR, 1000);
+    set_key(&hm, RF_K_KTF, 180000); set_key(&hm, RF_K_KTR, 190000);
     CHECK(rf_system_assemble(&hm, &s) == RF_OK);
     eval_names(&s, "f", 0, out, 3, f, hf);
     eval_names(&s, "r", 0, out, 3, f, hr);
@@ -210,7 +201,7 @@ static void test_antiroll_heave(void)
     rf_system s0, s1;
     static const char *out[] = {"z", "pitch", "travel_fl", "roll"};
     double complex h0[4], h1[4];
-    set(&a1, RF_K_KARBF, 30000); set(&a1, RF_K_KARBR, 12000);
+    set_key(&a1, RF_K_KARBF, 30000); set_key(&a1, RF_K_KARBR, 12000);
     rf_system_assemble(&a0, &s0);
     rf_system_assemble(&a1, &s1);
     eval_names(&s0, "road", 20, out, 3, 1.7, h0);
@@ -225,7 +216,7 @@ static void test_antiroll_heave(void)
 /* Undamped quarter car exactly at a resonance is reported singular (NaN). */
 static void test_singular(void)
 {
-    rf_model m = quarter(1, 1, 1, 0, 1, 0);   /* ω² = (3 ± √5)/2 */
+    rf_model m = quarter_car(1, 1, 1, 0, 1, 0);   /* ω² = (3 ± √5)/2 */
     rf_system s;
     rf_frf *w;
     double complex x[2];
@@ -235,7 +226,7 @@ static void test_singular(void)
     CHECK(rf_frf_dofs(w, 1 / (2 * 3.14159265358979323846), x) == RF_OK);
     CHECK_CLOSE(creal(x[0]), -1.0, 1e-14, 0);
     rf_frf_free(w);
-    m = quarter(1, 1, 2, 0, 2, 0);   /* K − ω²M = [[0,-2],[-2,2]] at ω² = 2 */
+    m = quarter_car(1, 1, 2, 0, 2, 0);   /* K − ω²M = [[0,-2],[-2,2]] at ω² = 2 */
     rf_system_assemble(&m, &s);
     m.v[RF_K_KS] = 1; m.v[RF_K_KT] = 1;
     s.k[0] = 1; s.k[1] = 0; s.k[2] = 0; s.k[3] = 1;  /* two uncoupled unit oscillators */

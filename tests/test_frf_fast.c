@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/model.h"
 #include "ridefrf/system.h"
@@ -23,7 +24,6 @@ static double urand(double lo, double hi)   /* xorshift64*, fixed seed */
     return lo + (hi - lo) * (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
 }
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
 static rf_model random_model(rf_model_kind kind)
 {
@@ -31,22 +31,22 @@ static rf_model random_model(rf_model_kind kind)
     memset(&m, 0, sizeof m);
     m.kind = kind;
     if (kind == RF_QUARTER) {
-        set(&m, RF_K_MS, urand(150, 900)); set(&m, RF_K_MU, urand(20, 120));
-        set(&m, RF_K_KS, urand(8e3, 6e4)); set(&m, RF_K_CS, urand(300, 5e3));
-        set(&m, RF_K_KT, urand(1e5, 4e5)); set(&m, RF_K_CT, urand(0, 800));
+        set_key(&m, RF_K_MS, urand(150, 900)); set_key(&m, RF_K_MU, urand(20, 120));
+        set_key(&m, RF_K_KS, urand(8e3, 6e4)); set_key(&m, RF_K_CS, urand(300, 5e3));
+        set_key(&m, RF_K_KT, urand(1e5, 4e5)); set_key(&m, RF_K_CT, urand(0, 800));
         return m;
     }
-    set(&m, RF_K_MS, urand(500, 2500)); set(&m, RF_K_IY, urand(600, 4000));
-    set(&m, RF_K_A, urand(0.9, 1.6)); set(&m, RF_K_B, urand(1.0, 1.8));
-    set(&m, RF_K_MUF, urand(25, 70)); set(&m, RF_K_MUR, urand(25, 70));
-    set(&m, RF_K_KSF, urand(1.2e4, 5e4)); set(&m, RF_K_KSR, urand(1.2e4, 5e4));
-    set(&m, RF_K_CSF, urand(600, 4e3)); set(&m, RF_K_CSR, urand(600, 4e3));
-    set(&m, RF_K_KTF, urand(1.5e5, 3e5)); set(&m, RF_K_KTR, urand(1.5e5, 3e5));
-    set(&m, RF_K_CTF, urand(20, 600)); set(&m, RF_K_CTR, urand(20, 600));
+    set_key(&m, RF_K_MS, urand(500, 2500)); set_key(&m, RF_K_IY, urand(600, 4000));
+    set_key(&m, RF_K_A, urand(0.9, 1.6)); set_key(&m, RF_K_B, urand(1.0, 1.8));
+    set_key(&m, RF_K_MUF, urand(25, 70)); set_key(&m, RF_K_MUR, urand(25, 70));
+    set_key(&m, RF_K_KSF, urand(1.2e4, 5e4)); set_key(&m, RF_K_KSR, urand(1.2e4, 5e4));
+    set_key(&m, RF_K_CSF, urand(600, 4e3)); set_key(&m, RF_K_CSR, urand(600, 4e3));
+    set_key(&m, RF_K_KTF, urand(1.5e5, 3e5)); set_key(&m, RF_K_KTR, urand(1.5e5, 3e5));
+    set_key(&m, RF_K_CTF, urand(20, 600)); set_key(&m, RF_K_CTR, urand(20, 600));
     if (kind == RF_FULL) {
-        set(&m, RF_K_IX, urand(300, 900)); set(&m, RF_K_TF, urand(1.3, 1.7));
-        set(&m, RF_K_TR, urand(1.3, 1.7));
-        set(&m, RF_K_KARBF, urand(0, 3e4)); set(&m, RF_K_KARBR, urand(0, 2e4));
+        set_key(&m, RF_K_IX, urand(300, 900)); set_key(&m, RF_K_TF, urand(1.3, 1.7));
+        set_key(&m, RF_K_TR, urand(1.3, 1.7));
+        set_key(&m, RF_K_KARBF, urand(0, 3e4)); set_key(&m, RF_K_KARBR, urand(0, 2e4));
     }
     return m;
 }

@@ -2,11 +2,11 @@
 #include <math.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/modal.h"
 
 #define PI 3.14159265358979323846
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
 static size_t modes_of(rf_model *m, rf_mode *md, int shapes)
 {
@@ -22,8 +22,8 @@ static rf_model quarter(double ms, double mu, double ks, double cs, double kt)
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_QUARTER;
-    set(&m, RF_K_MS, ms); set(&m, RF_K_MU, mu); set(&m, RF_K_KS, ks);
-    set(&m, RF_K_CS, cs); set(&m, RF_K_KT, kt); set(&m, RF_K_CT, 0);
+    set_key(&m, RF_K_MS, ms); set_key(&m, RF_K_MU, mu); set_key(&m, RF_K_KS, ks);
+    set_key(&m, RF_K_CS, cs); set_key(&m, RF_K_KT, kt); set_key(&m, RF_K_CT, 0);
     return m;
 }
 
@@ -88,10 +88,10 @@ static void test_half_decoupled(void)
     size_t n, i;
     memset(&m, 0, sizeof m);
     m.kind = RF_HALF;
-    set(&m, RF_K_MS, 690); set(&m, RF_K_IY, 1222); set(&m, RF_K_A, 1.3); set(&m, RF_K_B, 1.3);
-    set(&m, RF_K_MUF, 40); set(&m, RF_K_MUR, 40); set(&m, RF_K_KSF, 18000);
-    set(&m, RF_K_KSR, 18000); set(&m, RF_K_CSF, 1200); set(&m, RF_K_CSR, 1200);
-    set(&m, RF_K_KTF, 180000); set(&m, RF_K_KTR, 180000);
+    set_key(&m, RF_K_MS, 690); set_key(&m, RF_K_IY, 1222); set_key(&m, RF_K_A, 1.3); set_key(&m, RF_K_B, 1.3);
+    set_key(&m, RF_K_MUF, 40); set_key(&m, RF_K_MUR, 40); set_key(&m, RF_K_KSF, 18000);
+    set_key(&m, RF_K_KSR, 18000); set_key(&m, RF_K_CSF, 1200); set_key(&m, RF_K_CSR, 1200);
+    set_key(&m, RF_K_KTF, 180000); set_key(&m, RF_K_KTR, 180000);
     n = modes_of(&m, md, 1);
     CHECK(n == 4);
     for (i = 0; i < n; i++) {
@@ -109,13 +109,13 @@ static void test_antiroll_modes(void)
     size_t na, nb, i, moved = 0, roll_moved = 0;
     memset(&m, 0, sizeof m);
     m.kind = RF_FULL;
-    set(&m, RF_K_MS, 1385.4); set(&m, RF_K_IX, 462.7); set(&m, RF_K_IY, 2143.9);
-    set(&m, RF_K_A, 1.185); set(&m, RF_K_B, 1.465); set(&m, RF_K_TF, 1.52); set(&m, RF_K_TR, 1.52);
-    set(&m, RF_K_MUF, 41.5); set(&m, RF_K_MUR, 38.2);
-    set(&m, RF_K_KSF, 28150); set(&m, RF_K_KSR, 24385); set(&m, RF_K_CSF, 1730);
-    set(&m, RF_K_CSR, 1490); set(&m, RF_K_KTF, 201350); set(&m, RF_K_KTR, 198720);
+    set_key(&m, RF_K_MS, 1385.4); set_key(&m, RF_K_IX, 462.7); set_key(&m, RF_K_IY, 2143.9);
+    set_key(&m, RF_K_A, 1.185); set_key(&m, RF_K_B, 1.465); set_key(&m, RF_K_TF, 1.52); set_key(&m, RF_K_TR, 1.52);
+    set_key(&m, RF_K_MUF, 41.5); set_key(&m, RF_K_MUR, 38.2);
+    set_key(&m, RF_K_KSF, 28150); set_key(&m, RF_K_KSR, 24385); set_key(&m, RF_K_CSF, 1730);
+    set_key(&m, RF_K_CSR, 1490); set_key(&m, RF_K_KTF, 201350); set_key(&m, RF_K_KTR, 198720);
     na = modes_of(&m, a, 1);
-    set(&m, RF_K_KARBF, 30000); set(&m, RF_K_KARBR, 12000);
+    set_key(&m, RF_K_KARBF, 30000); set_key(&m, RF_K_KARBR, 12000);
     nb = modes_of(&m, b, 1);
     CHECK(na == 7 && nb == 7);
     /* match modes by their symmetric/antisymmetric character: in a

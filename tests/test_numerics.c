@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/model.h"
@@ -20,28 +21,18 @@ typedef long double complex ldc;
 
 static FILE *dat;   /* failures, for gnuplot: f_hz got_re got_im want_re want_im */
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
-static rf_model quarter(double ms, double mu, double ks, double cs, double kt, double ct)
-{
-    rf_model m;
-    memset(&m, 0, sizeof m);
-    m.kind = RF_QUARTER;
-    set(&m, RF_K_MS, ms); set(&m, RF_K_MU, mu); set(&m, RF_K_KS, ks);
-    set(&m, RF_K_CS, cs); set(&m, RF_K_KT, kt); set(&m, RF_K_CT, ct);
-    return m;
-}
 
 static rf_model half(void)
 {
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_HALF;
-    set(&m, RF_K_MS, 1162.5); set(&m, RF_K_IY, 1718.3); set(&m, RF_K_A, 1.015);
-    set(&m, RF_K_B, 1.895); set(&m, RF_K_MUF, 36.7); set(&m, RF_K_MUR, 33.1);
-    set(&m, RF_K_KSF, 21385); set(&m, RF_K_KSR, 18740); set(&m, RF_K_CSF, 1385);
-    set(&m, RF_K_CSR, 1215); set(&m, RF_K_KTF, 185350); set(&m, RF_K_KTR, 185350);
-    set(&m, RF_K_CTF, 45); set(&m, RF_K_CTR, 0);
+    set_key(&m, RF_K_MS, 1162.5); set_key(&m, RF_K_IY, 1718.3); set_key(&m, RF_K_A, 1.015);
+    set_key(&m, RF_K_B, 1.895); set_key(&m, RF_K_MUF, 36.7); set_key(&m, RF_K_MUR, 33.1);
+    set_key(&m, RF_K_KSF, 21385); set_key(&m, RF_K_KSR, 18740); set_key(&m, RF_K_CSF, 1385);
+    set_key(&m, RF_K_CSR, 1215); set_key(&m, RF_K_KTF, 185350); set_key(&m, RF_K_KTR, 185350);
+    set_key(&m, RF_K_CTF, 45); set_key(&m, RF_K_CTR, 0);
     return m;
 }
 
@@ -50,13 +41,13 @@ static rf_model full(void)
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_FULL;
-    set(&m, RF_K_MS, 1385.4); set(&m, RF_K_IX, 462.7); set(&m, RF_K_IY, 2143.9);
-    set(&m, RF_K_A, 1.21); set(&m, RF_K_B, 1.49); set(&m, RF_K_TF, 1.55);
-    set(&m, RF_K_TR, 1.53); set(&m, RF_K_MUF, 41.5); set(&m, RF_K_MUR, 38.2);
-    set(&m, RF_K_KSF, 28150); set(&m, RF_K_KSR, 24385); set(&m, RF_K_CSF, 1730);
-    set(&m, RF_K_CSR, 1490); set(&m, RF_K_KTF, 201350); set(&m, RF_K_KTR, 198720);
-    set(&m, RF_K_CTF, 95); set(&m, RF_K_CTR, 80);
-    set(&m, RF_K_KARBF, 15230); set(&m, RF_K_KARBR, 8120);
+    set_key(&m, RF_K_MS, 1385.4); set_key(&m, RF_K_IX, 462.7); set_key(&m, RF_K_IY, 2143.9);
+    set_key(&m, RF_K_A, 1.21); set_key(&m, RF_K_B, 1.49); set_key(&m, RF_K_TF, 1.55);
+    set_key(&m, RF_K_TR, 1.53); set_key(&m, RF_K_MUF, 41.5); set_key(&m, RF_K_MUR, 38.2);
+    set_key(&m, RF_K_KSF, 28150); set_key(&m, RF_K_KSR, 24385); set_key(&m, RF_K_CSF, 1730);
+    set_key(&m, RF_K_CSR, 1490); set_key(&m, RF_K_KTF, 201350); set_key(&m, RF_K_KTR, 198720);
+    set_key(&m, RF_K_CTF, 95); set_key(&m, RF_K_CTR, 80);
+    set_key(&m, RF_K_KARBF, 15230); set_key(&m, RF_K_KARBR, 8120);
     return m;
 }
 
@@ -385,7 +376,7 @@ static void exact_resonance(void)
  * but must be finite and right, or flagged; never a finite wrong number. */
 static void undamped_quarter(void)
 {
-    rf_model m = quarter(329, 31, 23622, 0, 212108, 0);
+    rf_model m = quarter_car(329, 31, 23622, 0, 212108, 0);
     rf_system s;
     rf_input in;
     rf_output o;
@@ -426,9 +417,9 @@ static void undamped_quarter(void)
 int main(void)
 {
     /* the RMIT quarter car and a stiff tire on a 1 kg wheel, 1e-4 to 1e4 Hz */
-    rf_model q = quarter(329, 31, 23622, 2000, 212108, 207);
-    rf_model stiff = quarter(300, 1, 20000, 1500, 1e9, 0);
-    rf_model stiff_ct = quarter(300, 1, 20000, 1500, 1e9, 50);
+    rf_model q = quarter_car(329, 31, 23622, 2000, 212108, 207);
+    rf_model stiff = quarter_car(300, 1, 20000, 1500, 1e9, 0);
+    rf_model stiff_ct = quarter_car(300, 1, 20000, 1500, 1e9, 50);
     quarter_grid(&q, 1e-4, 1e4, 1601, 1e-9, "rmit quarter");
     quarter_grid(&stiff, 1e-4, 1e4, 1601, 1e-9, "kt = 1e9, mu = 1");
     quarter_grid(&stiff_ct, 1e-4, 1e4, 1601, 1e-9, "kt = 1e9, mu = 1, ct = 50");

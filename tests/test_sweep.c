@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "check.h"
+#include "vehicle.h"
 #include "ridefrf/sweep.h"
 
 #define PI 3.14159265358979323846
@@ -11,15 +12,14 @@ static rf_sweep sw;           /* large: static */
 static rf_sweep_param par;
 static char err[512];
 
-static void set(rf_model *m, rf_key k, double v) { m->v[k] = v; m->set[k] = 1; }
 
 static rf_model quarter(void)
 {
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_QUARTER;
-    set(&m, RF_K_MS, 329.5); set(&m, RF_K_MU, 31.25); set(&m, RF_K_KS, 23622);
-    set(&m, RF_K_CS, 2000); set(&m, RF_K_KT, 212108); set(&m, RF_K_CT, 207);
+    set_key(&m, RF_K_MS, 329.5); set_key(&m, RF_K_MU, 31.25); set_key(&m, RF_K_KS, 23622);
+    set_key(&m, RF_K_CS, 2000); set_key(&m, RF_K_KT, 212108); set_key(&m, RF_K_CT, 207);
     return m;
 }
 
@@ -28,10 +28,10 @@ static rf_model half(void)
     rf_model m;
     memset(&m, 0, sizeof m);
     m.kind = RF_HALF;
-    set(&m, RF_K_MS, 635); set(&m, RF_K_IY, 768.35); set(&m, RF_K_A, 1.015);
-    set(&m, RF_K_B, 1.895); set(&m, RF_K_MUF, 35.5); set(&m, RF_K_MUR, 35.5);
-    set(&m, RF_K_KSF, 27000); set(&m, RF_K_KSR, 30000); set(&m, RF_K_CSF, 2570);
-    set(&m, RF_K_CSR, 2570); set(&m, RF_K_KTF, 268000); set(&m, RF_K_KTR, 268000);
+    set_key(&m, RF_K_MS, 635); set_key(&m, RF_K_IY, 768.35); set_key(&m, RF_K_A, 1.015);
+    set_key(&m, RF_K_B, 1.895); set_key(&m, RF_K_MUF, 35.5); set_key(&m, RF_K_MUR, 35.5);
+    set_key(&m, RF_K_KSF, 27000); set_key(&m, RF_K_KSR, 30000); set_key(&m, RF_K_CSF, 2570);
+    set_key(&m, RF_K_CSR, 2570); set_key(&m, RF_K_KTF, 268000); set_key(&m, RF_K_KTR, 268000);
     return m;
 }
 
