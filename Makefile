@@ -17,7 +17,8 @@ FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -D_POSIX_C_SOURCE=200809L -Iinclude -Is
 FINAL_LDFLAGS = $(LDFLAGS) $(SAN)
 LIBS = -lm
 
-LIB_SRC  = $(wildcard src/*.c)
+LAYERS   = core vehicle engine ride rig measure diagnose
+LIB_SRC  = $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
 CLI_SRC  = $(wildcard src/cli/*.c)
 TEST_SRC = $(wildcard tests/test_*.c)
 LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
@@ -26,12 +27,13 @@ TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 LIB      = $(BUILD)/libridefrf.a
 BIN      = $(BUILD)/ridefrf
 
-.PHONY: all test bench plots install uninstall clean
+.PHONY: all test bench plots install uninstall clean check-layers
 all: $(BIN)
 
-$(BUILD)/%.o: %.c $(wildcard include/ridefrf/*.h) $(wildcard src/*.h) $(wildcard src/cli/*.h)
+# -MMD -MP: every object depends on the headers it includes.
+$(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(FINAL_CFLAGS) -c $< -o $@
+	$(CC) $(FINAL_CFLAGS) -MMD -MP -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
@@ -40,12 +42,17 @@ $(LIB): $(LIB_OBJ)
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(FINAL_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
 
-$(BUILD)/tests/%: tests/%.c tests/check.h $(LIB)
+$(BUILD)/tests/%: tests/%.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(FINAL_CFLAGS) -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
+	$(CC) $(FINAL_CFLAGS) -MMD -MP -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
 
 test: $(BIN) $(TESTS)
 	@bash tests/run.sh $(BUILD)
+
+# No layer includes a higher one (src/LAYER/ and include/ridefrf/; see
+# scripts/check-layers.sh for the order).
+check-layers:
+	@sh scripts/check-layers.sh
 
 # The benchmark is built with the library's flags (no -march: the kernels
 # dispatch at run time) and times every engine path against a dense-LU
@@ -53,7 +60,7 @@ test: $(BIN) $(TESTS)
 BENCH = $(BUILD)/bench/bench
 $(BENCH): bench/bench.c $(LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(FINAL_CFLAGS) $(FINAL_LDFLAGS) -o $@ bench/bench.c $(LIB) $(LIBS)
+	$(CC) $(FINAL_CFLAGS) -MMD -MP $(FINAL_LDFLAGS) -o $@ bench/bench.c $(LIB) $(LIBS)
 
 bench: $(BIN) $(BENCH)
 	$(BENCH) $(BIN) examples
@@ -94,12 +101,12 @@ FUZZ_FLAGS    = -std=c11 -g -O0 -fsanitize=address,undefined -fno-sanitize-recov
 FUZZ_OBJ      = $(LIB_SRC:%.c=$(BUILD)/fuzz/obj/%.o)
 FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
 
-$(BUILD)/fuzz/obj/%.o: %.c $(wildcard include/ridefrf/*.h) $(wildcard src/*.h)
+$(BUILD)/fuzz/obj/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+	$(FUZZ_CC) $(FUZZ_FLAGS) -MMD -MP -fsanitize=fuzzer-no-link -c $< -o $@
 
-$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.h $(FUZZ_OBJ)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) -lm
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_OBJ)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -MMD -MP -fsanitize=fuzzer -o $@ $< $(FUZZ_OBJ) -lm
 
 .PHONY: fuzz fuzz-build
 fuzz-build: $(FUZZ_BIN)
@@ -116,3 +123,5 @@ fuzz: $(FUZZ_BIN)
 	    else f=$$((f + 1)); echo "fuzz_$$t: FAILED, see $(BUILD)/fuzz/$$t.log"; \
 	        tail -30 $(BUILD)/fuzz/$$t.log; fi; \
 	done; echo "$$p passed, $$f failed"; [ $$f -eq 0 ]
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TESTS:=.d) $(BENCH).d $(FUZZ_OBJ:.o=.d) $(FUZZ_BIN:=.d)

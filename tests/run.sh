@@ -8,6 +8,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 tests=()
 for t in "$build"/tests/test_diagnose "$build"/tests/test_* tests/cli_*.sh; do
+    case "$t" in *.d) continue;; esac
     [ -e "$t" ] || continue
     case " ${tests[*]} " in *" $t "*) continue;; esac
     tests+=("$t")

@@ -1,4 +1,4 @@
-/* Tests for ride comfort (src/comfort.c).
+/* Tests for ride comfort (src/ride/comfort.c).
  * References: |H|·A/√2 from rf_frf_eval with separate per-wheel inputs and
  * explicit delays, and from the quarter-car closed forms; a 1-DOF damper-only
  * body with an analytic RMS integral; a fine independent trapezoid on a

@@ -1,4 +1,4 @@
-/* Tests for the JSON writer (src/json.c): exact output for nesting, escapes
+/* Tests for the JSON writer (src/core/json.c): exact output for nesting, escapes
  * (RFC 8259 §7), non-finite numbers as null, and every misuse. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Tests for src/linalg.c: LU reconstruction and residuals, singular and
+/* Tests for src/core/linalg.c: LU reconstruction and residuals, singular and
  * invalid inputs, eigenvalues against closed forms, an independent Jacobi
  * solver, trace/determinant identities and det(A - lambda I) ~ 0. */
 #include <complex.h>

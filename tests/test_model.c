@@ -1,4 +1,4 @@
-/* Tests for src/model.c: model files (contract §1), -s overrides, validation,
+/* Tests for src/vehicle/model.c: model files (contract §1), -s overrides, validation,
  * nearest-key suggestions, and every error path on purpose. */
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* Tests for the virtual rig (src/rig.c) against independent references:
+/* Tests for the virtual rig (src/rig/rig.c) against independent references:
  * the closed-form linear FRF, locked-system closed forms, the exact linear
  * FRF of the top-mount system derived here, describing-function limits,
  * step halving, and the practice cases of an independent simulator. */

@@ -1,4 +1,4 @@
-/* Tests for road excitation (src/road.c): ISO 8608 class values and PSD
+/* Tests for road excitation (src/ride/road.c): ISO 8608 class values and PSD
  * scaling (closed forms), spec parsing with every error path, and the
  * log-grid Simpson integrator on closed-form integrals. */
 #include <math.h>

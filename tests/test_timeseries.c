@@ -1,5 +1,5 @@
 /* Tests for the time-series reader and the extraction of fundamentals
- * (src/timeseries.c) on synthetic signals whose amplitudes, phases,
+ * (src/measure/timeseries.c) on synthetic signals whose amplitudes, phases,
  * harmonics and means are known exactly: stepped segments of non-integer
  * length at a sample rate that is not a multiple of any frequency, with a
  * start transient and noise; a linear sine sweep; every error path. */

@@ -1,4 +1,4 @@
-/* Tests for ISO 2631-1 frequency weightings (src/weighting.c).
+/* Tests for ISO 2631-1 frequency weightings (src/ride/weighting.c).
  * References: ISO 8041-1:2017 reference weighting factors (exact 1/3-octave
  * band frequencies, 4 digits), ISO 2631-1:1997 Table 3 (x1000, 3 digits, at
  * the nominal band frequencies), closed-form asymptotes of Annex A. */

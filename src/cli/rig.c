@@ -88,7 +88,7 @@ static void rig_help(void)
            "  -s key=value            override a model key (repeatable)\n\n"
            "Integrator: RK4, h = min(T/100, 1/(60 f_max)), stick-slip, lift-off and\n"
            "damper kinks located inside the step; steady state when two blocks of 3\n"
-           "cycles agree to 1e-5 (see src/rig.c). Tire force is the dynamic force.\n"
+           "cycles agree to 1e-5 (see src/rig/rig.c). Tire force is the dynamic force.\n"
            "Limits: frequencies from %g to %g Hz, at most %d frequencies and amplitudes;\n"
            "a point that does not settle in 120 s of simulated time (sustained stick-slip,\n"
            "bouncing) is reported from its last cycles with a warning on stderr; a row\n"
@@ -556,7 +556,7 @@ int cli_rig(int argc, char **argv)
         else
             printf("# noise: none\n");
         printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
-               "at steady state (src/rig.c)\n");
+               "at steady state (src/rig/rig.c)\n");
         printf("# amp: fundamental amplitude (zs, zu, travel m; *_acc m/s^2; tire_force N, dynamic);"
                " phase_deg: relative to the road displacement, (-180, 180]\n");
         printf("# mean: response mean minus its static value; h2_amp, h3_amp: 2nd/3rd harmonic "
