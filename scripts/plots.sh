@@ -3,7 +3,7 @@
 #     sh scripts/plots.sh [BUILD [OUTDIR]]      (defaults: build, BUILD/plots)
 # Run from the repository root. Needs gnuplot (Debian: gnuplot-nox). Each
 # model in examples/ gets bode_NAME.png (frf) and modes_NAME.png (modes);
-# then the seed reproductions of README.md "Reproducing the papers". The
+# then the reproductions of README.md "Reproducing the papers". The
 # tables the PNGs are drawn from are left in OUTDIR/data/. Exits non-zero
 # if any table or PNG could not be made. tests/plots.sh checks the PNGs.
 build=${1:-build}
@@ -44,48 +44,48 @@ for car in examples/*.car; do
     tab "modes_$name.dat" modes "$car" --shapes && png modes "modes_$name.dat" "modes_$name.png"
 done
 
-echo "seed 000 Fig. 2 (zeta = 0.10, 0.15, 0.30, 0.40):"
-tab seed000_fig2.dat sweep examples/hegazy2013_rig.car --param zeta=0.10,0.15,0.30,0.40 \
+echo "Hegazy and Sharaf (2013) Fig. 2 (zeta = 0.10, 0.15, 0.30, 0.40):"
+tab hegazy2013_fig2.dat sweep examples/hegazy2013_rig.car --param zeta=0.10,0.15,0.30,0.40 \
     --outputs zs,zu --grid log:0.2:20:800 &&
-{ png sweep seed000_fig2.dat seed000_fig2a_zs.png "output='zs'"
-  png sweep seed000_fig2.dat seed000_fig2b_zu.png "output='zu'"; }
+{ png sweep hegazy2013_fig2.dat hegazy2013_fig2a_zs.png "output='zs'"
+  png sweep hegazy2013_fig2.dat hegazy2013_fig2b_zu.png "output='zu'"; }
 
 # Fig. 3: the paper gives only the masses; ks, kt and zeta are our choice
 # (see README.md): ks 40 kN/m, kt 400 kN/m, zeta 0.25 held at every point.
-echo "seed 000 Fig. 3 (ms = 700/800/900, mu = 40/80/120; other values chosen):"
-tab seed000_fig3a.dat sweep examples/hegazy2013_rig.car -s ks=40000 -s kt=400000 -s mu=80 \
+echo "Hegazy and Sharaf (2013) Fig. 3 (ms = 700/800/900, mu = 40/80/120; other values chosen):"
+tab hegazy2013_fig3a.dat sweep examples/hegazy2013_rig.car -s ks=40000 -s kt=400000 -s mu=80 \
     --param ms=700,800,900 --param zeta=0.25 --outputs zs,zu --grid log:0.2:20:800 &&
-    png sweep seed000_fig3a.dat seed000_fig3a_ms.png "output='zs'"
-tab seed000_fig3b.dat sweep examples/hegazy2013_rig.car -s ks=40000 -s kt=400000 -s ms=800 \
+    png sweep hegazy2013_fig3a.dat hegazy2013_fig3a_ms.png "output='zs'"
+tab hegazy2013_fig3b.dat sweep examples/hegazy2013_rig.car -s ks=40000 -s kt=400000 -s ms=800 \
     --param mu=40,80,120 --param zeta=0.25 --outputs zs,zu --grid log:0.2:20:800 &&
-    png sweep seed000_fig3b.dat seed000_fig3b_mu.png "output='zu'"
+    png sweep hegazy2013_fig3b.dat hegazy2013_fig3b_mu.png "output='zu'"
 
-echo "seed 004 Fig. 5 (cs = 1000/2000/3000):"
-tab seed004_fig5.dat sweep examples/rmit_quarter.car --param cs=1000,2000,3000 \
+echo "Faheem et al. (2006) Fig. 5 (cs = 1000/2000/3000):"
+tab faheem2006_fig5.dat sweep examples/rmit_quarter.car --param cs=1000,2000,3000 \
     --outputs zs --grid log:0.1:30:600 &&
-    png sweep seed004_fig5.dat seed004_fig5.png "db=1"
+    png sweep faheem2006_fig5.dat faheem2006_fig5.png "db=1"
 
-echo "seed 001 Fig. 10-11 (ms, mu, ks, cs trends, body acceleration):"
+echo "dual-damping paper (2011) Fig. 10-11 (ms, mu, ks, cs trends, body acceleration):"
 for spec in fig10a_ms:ms=250,329,400 fig10b_mu:mu=20,31,45 fig11a_ks:ks=16000,23622,32000 \
             fig11b_cs:cs=1000,2000,3000; do
     n=${spec%%:*}; p=${spec#*:}
-    tab "seed001_$n.dat" sweep examples/rmit_quarter.car --param "$p" --outputs zs_acc \
-        --grid log:0.3:50:800 && png sweep "seed001_$n.dat" "seed001_$n.png" "logy=1"
+    tab "dualdamping2011_$n.dat" sweep examples/rmit_quarter.car --param "$p" --outputs zs_acc \
+        --grid log:0.3:50:800 && png sweep "dualdamping2011_$n.dat" "dualdamping2011_$n.png" "logy=1"
 done
-tab seed001_fig11b_cs_ct0.dat sweep examples/rmit_quarter.car -s ct=0 --param cs=1000,2000,3000 \
+tab dualdamping2011_fig11b_cs_ct0.dat sweep examples/rmit_quarter.car -s ct=0 --param cs=1000,2000,3000 \
     --outputs zs_acc --grid log:0.3:50:800 &&
-    png sweep seed001_fig11b_cs_ct0.dat seed001_fig11b_cs_ct0.png "logy=1"
+    png sweep dualdamping2011_fig11b_cs_ct0.dat dualdamping2011_fig11b_cs_ct0.png "logy=1"
 
-echo "seed 002 (hatchback half car, 25 km/h = 6.94444 m/s):"
-tab seed002_frf_25kmh.dat frf examples/hatchback_half.car --input road --speed 6.94444444444 \
+echo "Tiwari and Bhavikatti (2020) (hatchback half car, 25 km/h = 6.94444 m/s):"
+tab tiwari2020_frf_25kmh.dat frf examples/hatchback_half.car --input road --speed 6.94444444444 \
     --outputs z_acc,pitch_acc,travel_f,travel_r --grid log:0.3:50:600 &&
-    png bode seed002_frf_25kmh.dat seed002_frf_25kmh.png
-tab seed002_comfort_iso_C.dat comfort examples/hatchback_half.car --road iso8608:C --speed 1:20:39 &&
-    png comfort seed002_comfort_iso_C.dat seed002_comfort_iso_C.png "mark=6.94444444444"
+    png bode tiwari2020_frf_25kmh.dat tiwari2020_frf_25kmh.png
+tab tiwari2020_comfort_iso_C.dat comfort examples/hatchback_half.car --road iso8608:C --speed 1:20:39 &&
+    png comfort tiwari2020_comfort_iso_C.dat tiwari2020_comfort_iso_C.png "mark=6.94444444444"
 
-echo "seed 000 rig (25 mm sine, wavelength 1.85 m; paper's RMS values as points):"
-cat >"$data/seed000_rig_paper.dat" <<'EOF'
-# Hegazy & Sharaf 2013, Figs 12-13 (doc/seed-data.md): speed = f * 1.85 m
+echo "Hegazy and Sharaf (2013) rig (25 mm sine, wavelength 1.85 m; paper's RMS values as points):"
+cat >"$data/hegazy2013_rig_paper.dat" <<'EOF'
+# Hegazy & Sharaf 2013, Figs 12-13 (doc/paper-data.md): speed = f * 1.85 m
 # speed_mps value panel label side   (panel 1 sprung, 2 unsprung acceleration)
 3.4225 1.49 1 "1.49 sim (1.85 Hz)" 1
 5.365  1.50 1 "1.50 sim (2.9 Hz)" 1
@@ -97,9 +97,9 @@ cat >"$data/seed000_rig_paper.dat" <<'EOF'
 3.4225 1.71 2 "1.71 measured" 1
 EOF
 for cs in 950 700; do
-    tab "seed000_rig_cs$cs.dat" comfort examples/hegazy2013_rig.car -s cs=$cs \
+    tab "hegazy2013_rig_cs$cs.dat" comfort examples/hegazy2013_rig.car -s cs=$cs \
         --road sine:amp=0.025,wavelength=1.85 --speed 1.8:6.2:45 &&
-        png comfort "seed000_rig_cs$cs.dat" "seed000_rig_cs$cs.png" "pts='$data/seed000_rig_paper.dat'"
+        png comfort "hegazy2013_rig_cs$cs.dat" "hegazy2013_rig_cs$cs.png" "pts='$data/hegazy2013_rig_paper.dat'"
 done
 
 echo "diagnose (virtual rig with body friction F = 40 N, 1 % noise):"
@@ -115,7 +115,7 @@ if [ -f examples/hegazy2013/measured.tsv ]; then
     tab diagnose_hegazy2013_report.txt diagnose examples/hegazy2013_rig.car examples/hegazy2013/measured.tsv \
         --table "$data/diagnose_hegazy2013.tab" &&
         png diagnose diagnose_hegazy2013.tab diagnose_hegazy2013_measured.png \
-            "ttl='seed 000: the rig paper measured RMS (as fundamentals) against hegazy2013_rig.car'"
+            "ttl='Hegazy and Sharaf (2013): measured RMS (as fundamentals) against hegazy2013_rig.car'"
 fi
 
 echo "plots.sh: $made PNGs in $out"

@@ -19,11 +19,11 @@ for car in examples/*.car; do
     n=$(basename "$car" .car)
     expected="$expected bode_$n.png modes_$n.png"
 done
-expected="$expected seed000_fig2a_zs.png seed000_fig2b_zu.png seed000_fig3a_ms.png
-    seed000_fig3b_mu.png seed004_fig5.png seed001_fig10a_ms.png seed001_fig10b_mu.png
-    seed001_fig11a_ks.png seed001_fig11b_cs.png seed001_fig11b_cs_ct0.png
-    seed002_frf_25kmh.png seed002_comfort_iso_C.png seed000_rig_cs950.png
-    seed000_rig_cs700.png diagnose_friction_body.png"
+expected="$expected hegazy2013_fig2a_zs.png hegazy2013_fig2b_zu.png hegazy2013_fig3a_ms.png
+    hegazy2013_fig3b_mu.png faheem2006_fig5.png dualdamping2011_fig10a_ms.png dualdamping2011_fig10b_mu.png
+    dualdamping2011_fig11a_ks.png dualdamping2011_fig11b_cs.png dualdamping2011_fig11b_cs_ct0.png
+    tiwari2020_frf_25kmh.png tiwari2020_comfort_iso_C.png hegazy2013_rig_cs950.png
+    hegazy2013_rig_cs700.png diagnose_friction_body.png"
 [ -f examples/hegazy2013/measured.tsv ] && expected="$expected diagnose_hegazy2013_measured.png"
 
 # be32 FILE OFFSET: the big-endian 32-bit unsigned integer at OFFSET
