@@ -41,6 +41,9 @@ int rf_parse_decimal(const char *s, size_t n, double max_abs, double *out,
 int rf_is_blank(char c);
 size_t rf_words(const char *p, const char *end, const char **w, size_t *wl, size_t max);
 
+/* qsort comparison of doubles, ascending (NaN-free input). */
+int rf_cmp_double(const void *a, const void *b);
+
 /* Read a whole file of at most max bytes into a malloc'd, NUL-terminated
  * buffer (*buf, caller frees). RF_EIO ("PATH: cannot open: ..."), RF_ENOMEM. */
 rf_status rf_read_file(const char *path, size_t max, char **buf, size_t *len,

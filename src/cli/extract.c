@@ -1,11 +1,12 @@
 /* ridefrf extract — the fundamentals of a rig time series as a MEASURED
- * table (contract §2.5; method in include/ridefrf/timeseries.h). */
+ * table (contract §2.5; method in include/ridefrf/sines.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
 #include "extract.h"
+#include "ridefrf/sines.h"
 #include "ridefrf/timeseries.h"
 
 static const char *const extract_opts[] = {"--mode", "--settle", "--min-cycles",
@@ -17,7 +18,7 @@ static const char *const extract_opts[] = {"--mode", "--settle", "--min-cycles",
 
 static void extract_help(void)
 {
-    rf_timeseries_options o = rf_timeseries_options_default();
+    rf_sines_options o = rf_sines_options_default();
     printf("usage: ridefrf extract MODEL TIMESERIES [options]\n\n"
            "Fundamentals of a rig time series, printed as a MEASURED table (the input of\n"
            "`ridefrf diagnose`, which also reads time series directly with these\n"
@@ -56,7 +57,7 @@ static void extract_help(void)
            "  -s key=value            override a model key (the modes bound the sweep rate)\n\n"
            "Errors (exit 2, nothing on stdout) name the file, the time range and the\n"
            "line: a segment too short or too noisy, a sweep too fast, a bad file.\n",
-           RF_TS_HARMONICS, o.settle_frac, o.settle_cycles, o.min_cycles, o.max_road_noise,
+           RF_SINES_HARMONICS, o.settle_frac, o.settle_cycles, o.min_cycles, o.max_road_noise,
            o.max_amp_uncert, o.sweep_window_cycles);
 }
 
@@ -71,7 +72,7 @@ static void print_warnings(const char *verb, const char *w)
 }
 
 static rf_status extract_rows(const char *verb, const char *path, const rf_system *s,
-                              const rf_timeseries_options *o, rf_measured *out, char *err,
+                              const rf_sines_options *o, rf_measured *out, char *err,
                               size_t errlen)
 {
     rf_timeseries ts;
@@ -83,7 +84,7 @@ static rf_status extract_rows(const char *verb, const char *path, const rf_syste
     }
     st = rf_timeseries_load(path, s, &ts, err, errlen);
     if (st == RF_OK) {
-        st = rf_timeseries_extract(&ts, s, o, out, err, errlen, warn, EXTRACT_WARN_MAX);
+        st = rf_sines_extract(&ts, s, o, out, err, errlen, warn, EXTRACT_WARN_MAX);
         rf_timeseries_free(&ts);
         if (st == RF_OK) print_warnings(verb, warn);
     }
@@ -95,7 +96,7 @@ rf_status cli_measured_load(const char *verb, const char *path, const rf_system 
                             rf_measured *out, char *err, size_t errlen)
 {
     int yes = 0;
-    rf_timeseries_options o = rf_timeseries_options_default();
+    rf_sines_options o = rf_sines_options_default();
     rf_status st = rf_timeseries_sniff_file(path, &yes, err, errlen);
     if (st != RF_OK) return st;
     if (yes) return extract_rows(verb, path, s, &o, out, err, errlen);
@@ -115,7 +116,7 @@ int cli_extract(int argc, char **argv)
     cli_common c = {0};
     const char *ts_path = NULL, *mode = NULL, *settle = NULL, *minc = NULL, *noise = NULL,
                *uncert = NULL, *window = NULL, *v;
-    rf_timeseries_options o = rf_timeseries_options_default();
+    rf_sines_options o = rf_sines_options_default();
     rf_model m;
     rf_system s;
     rf_measured meas;
@@ -144,9 +145,9 @@ int cli_extract(int argc, char **argv)
         return cli_unknown(&a, extract_opts);
     }
     if (mode) {
-        if (strcmp(mode, "auto") == 0) o.mode = RF_TS_AUTO;
-        else if (strcmp(mode, "stepped") == 0) o.mode = RF_TS_STEPPED;
-        else if (strcmp(mode, "sweep") == 0) o.mode = RF_TS_SWEEP;
+        if (strcmp(mode, "auto") == 0) o.mode = RF_SINES_AUTO;
+        else if (strcmp(mode, "stepped") == 0) o.mode = RF_SINES_STEPPED;
+        else if (strcmp(mode, "sweep") == 0) o.mode = RF_SINES_SWEEP;
         else return cli_fail("extract", "--mode '%s': auto, stepped or sweep", mode);
     }
     if (settle) {
@@ -181,7 +182,7 @@ int cli_extract(int argc, char **argv)
                c.model_path, ts_path);
         printf("# settle: %g of each segment, at least %g cycles; then >= %g whole cycles; "
                "least squares with harmonics 0..%d\n", o.settle_frac, o.settle_cycles,
-               o.min_cycles, RF_TS_HARMONICS);
+               o.min_cycles, RF_SINES_HARMONICS);
         printf("# amp: fundamental amplitude (SI units of the output); phase_deg: relative to "
                "the road displacement, (-180, 180]\n");
         printf("# mean: response mean (the series are taken from static equilibrium); h2_amp, "

@@ -134,6 +134,12 @@ rf_status rf_read_file(const char *path, size_t max, char **out, size_t *len,
     return RF_OK;
 }
 
+int rf_cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
 int rf_is_blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
 size_t rf_words(const char *p, const char *end, const char **w, size_t *wl, size_t max)

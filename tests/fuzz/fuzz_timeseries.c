@@ -1,10 +1,11 @@
 /* libFuzzer harness: rf_timeseries_parse against a quarter-car system, then
- * rf_timeseries_extract on what parsed (small inputs only: extraction is
+ * rf_sines_extract on what parsed (small inputs only: extraction is
  * linear in the samples, the fuzzer's inputs are a few kB). */
 #include <stddef.h>
 #include <stdint.h>
 #include "fuzz_common.h"
 #include "ridefrf/measured.h"
+#include "ridefrf/sines.h"
 #include "ridefrf/timeseries.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -14,7 +15,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     char err[512], warn[512];
     rf_timeseries ts;
     rf_measured m;
-    rf_timeseries_options opt = rf_timeseries_options_default();
+    rf_sines_options opt = rf_sines_options_default();
     rf_status st;
     memset(err, 'x', sizeof err);
     (void)rf_timeseries_sniff((const char *)data, size);
@@ -23,7 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_check_err(err, sizeof err, st != RF_OK);
     if (st != RF_OK) return 0;
     memset(err, 'x', sizeof err);
-    st = rf_timeseries_extract(&ts, fuzz_quarter(), &opt, &m, err, sizeof err, warn, sizeof warn);
+    st = rf_sines_extract(&ts, fuzz_quarter(), &opt, &m, err, sizeof err, warn, sizeof warn);
     fuzz_check_err(err, sizeof err, st != RF_OK);
     if (st == RF_OK) rf_measured_free(&m);
     rf_timeseries_free(&ts);
