@@ -1,5 +1,5 @@
 #!/bin/sh
-# CLI tests for `ridefrf comfort` (contract §2.4): key:value and JSON forms,
+# CLI tests for `ridefrf comfort` (doc/interface.md §7): key:value and JSON forms,
 # speed sweeps, agreement with `frf` for sine roads, every usage error.
 . tests/lib.sh
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# CLI tests of diagnose: the contract's JSON keys, the text report, --table,
+# CLI tests of diagnose: the JSON keys of doc/interface.md §12, the text report, --table,
 # --candidates, and every usage error (exit 2, message, empty stdout).
 . tests/lib.sh
 c=tests/data/cases/tire_damping

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Seed 000 rig (Hegazy & Sharaf 2013) on the virtual rig with the paper's
+# The Hegazy & Sharaf (2013) rig on the virtual rig with the paper's
 # equivalent soft damper table: 25 mm sine road, lambda = 1.85 m, at the
 # paper's test frequencies. Prints the sprung/unsprung RMS accelerations two
 # ways: fundamental amp/sqrt(2), and the true RMS of the simulated signal

@@ -1,7 +1,7 @@
-/* ridefrf — ride comfort and road holding on a road at speed (contract §2.4).
+/* ridefrf — ride comfort and road holding on a road at speed (doc/interface.md §7).
  *
  * The vehicle runs at speed V (m/s) over a road (road.h). Half and full cars
- * take the contract input "road": one road under every wheel, the rear axle
+ * take the input "road": one road under every wheel, the rear axle
  * delayed by (a+b)/V; the full car's left and right tracks are identical
  * (fully coherent). With H(f) the response of an output to that road:
  *
@@ -13,7 +13,7 @@
  *   Wk-weighted body acceleration: the same with |Wk(f)|·|H(f)|
  *   (ISO 2631-1:1997 Annex A, rf_weighting_gain).
  *
- * The outputs used (contract §3): body acceleration at the CG (zs_acc for
+ * The outputs used (doc/interface.md §3): body acceleration at the CG (zs_acc for
  * the quarter car, z_acc for half/full), suspension travel and dynamic tire
  * force at the first corner (quarter: travel, tire_force; half: travel_f,
  * tire_force_f; full: travel_fl, tire_force_fl), and, as an extension, the
@@ -39,7 +39,8 @@
  * the required 0.1 %); rel_err_est reports the Richardson estimate.
  *
  * Reference: ISO 8608:2016 clause 6; ISO 2631-1:1997 Annex A and C.2.3
- * (comfort reactions); seeds 000/003 (the 0.04 g / 0.06 g ride bands). */
+ * (comfort reactions); Hegazy and Sharaf (2013) and the ADAMS paper (the
+ * 0.04 g / 0.06 g ride bands; doc/references.md). */
 #ifndef RIDEFRF_COMFORT_H
 #define RIDEFRF_COMFORT_H
 
@@ -51,14 +52,14 @@
 #define RF_COMFORT_F_LO_HZ 0.5   /* ISO-road RMS integration range, Hz */
 #define RF_COMFORT_F_HI_HZ 80.0
 
-/* Ride bands on rms_acc_g (seeds 000, 003): smooth below 0.04 g, medium
+/* Ride bands on rms_acc_g (Hegazy and Sharaf 2013; the ADAMS paper): smooth below 0.04 g, medium
  * from 0.04 g up to and including 0.06 g, rough above. */
 #define RF_COMFORT_BAND_MEDIUM_G 0.04
 #define RF_COMFORT_BAND_ROUGH_G 0.06
 
 /* ISO 2631-1:1997 C.2.3 comfort reactions on the Wk-weighted RMS (m/s²).
  * The standard's ranges overlap (0.5-1, 0.8-1.6, 1.25-2.5, > 2); the
- * contract makes them disjoint at 0.315, 0.63, 1.0, 1.6 and 2.5. Each label
+ * interface makes them disjoint at 0.315, 0.63, 1.0, 1.6 and 2.5. Each label
  * holds from its lower limit (inclusive) to the next limit (exclusive):
  * 0.315 exactly is "a little uncomfortable", 2.5 exactly is "extremely
  * uncomfortable". */
@@ -92,13 +93,13 @@ typedef enum {
     RF_COMFORT_REACTION_UNDEFINED       /* a is NaN */
 } rf_comfort_reaction;
 
-/* Band of an RMS acceleration in g, and its contract name ("smooth",
+/* Band of an RMS acceleration in g, and its interface name ("smooth",
  * "medium", "rough"; "undefined" for RF_COMFORT_BAND_UNDEFINED, "?" out of
  * range). Static strings. */
 rf_comfort_band rf_comfort_band_of(double acc_g);
 const char *rf_comfort_band_name(rf_comfort_band b);
 
-/* Comfort reaction of a Wk-weighted RMS acceleration (m/s²), and its contract
+/* Comfort reaction of a Wk-weighted RMS acceleration (m/s²), and its interface
  * name ("not uncomfortable", ..., "extremely uncomfortable"; "undefined",
  * "?" as above). Static strings. */
 rf_comfort_reaction rf_comfort_reaction_of(double awk_mps2);

@@ -1,5 +1,5 @@
-/* ridefrf — two settings of one vehicle compared output by output (seed 001
- * §4.2-4.3: soft versus hard damping, the ideal switching damper).
+/* ridefrf — two settings of one vehicle compared output by output (the dual-damping
+ * paper, ASAT-14 2011, §4.2-4.3: soft versus hard damping, the ideal switching damper).
  *
  * A side is one setting: an FRF workspace with the input and output built
  * for that setting's own system (outputs such as tire_force depend on its

@@ -1,4 +1,4 @@
-/* ridefrf — sim-to-real diagnosis (contract §2.5): where the gap between a
+/* ridefrf — sim-to-real diagnosis (doc/interface.md §12): where the gap between a
  * quarter-car model and rig measurements lies, which unmodelled effect
  * explains it, and how far the gap shrinks once it is added.
  *

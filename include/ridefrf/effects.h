@@ -1,4 +1,4 @@
-/* ridefrf — the unmodelled effects of contract §2.5: names, parameters,
+/* ridefrf — the unmodelled effects of doc/interface.md §13: names, parameters,
  * bounds, and the prediction of a measured test point with an effect added
  * to a quarter-car model.
  *

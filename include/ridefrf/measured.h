@@ -1,4 +1,4 @@
-/* ridefrf — measured rig data (contract §2.5, the MEASURED format).
+/* ridefrf — measured rig data (the MEASURED format, doc/interface.md §11).
  *
  * A whitespace table, '#' comments, one row per stepped-sine test point. The
  * last comment line before the first data row names the columns when its

@@ -1,10 +1,10 @@
-/* ridefrf — modal analysis of the free, damped system (contract §2.2).
+/* ridefrf — modal analysis of the free, damped system (doc/interface.md §5).
  *
  * Eigenvalues λ of the 2n-by-2n state matrix
  *     A = [ 0  I ; −M⁻¹K  −M⁻¹C ]
  * give, per complex pair, fn = |λ|/2π, fd = |Im λ|/2π, zeta = −Re λ/|λ|;
  * each real (overdamped) pole is its own mode with fd = 0, zeta = 1 (as the
- * contract states; its fn is |λ|/2π). */
+ * interface states; its fn is |λ|/2π). */
 #ifndef RIDEFRF_MODAL_H
 #define RIDEFRF_MODAL_H
 

@@ -1,4 +1,4 @@
-/* ridefrf — vehicle model files (contract §1): parse, override, validate.
+/* ridefrf — vehicle model files (doc/interface.md §2): parse, override, validate.
  *
  * A model is a kind plus a value for each key of that kind. Values live in one
  * array indexed by rf_key so that any key can be set or swept generically. */
@@ -36,7 +36,7 @@ int rf_model_key_find(rf_model_kind kind, const char *name);
 int rf_model_key_valid(rf_model_kind kind, rf_key k);
 int rf_model_key_required(rf_model_kind kind, rf_key k);
 
-/* Parse model text (contract §1). source names the text in messages (a path;
+/* Parse model text (doc/interface.md §2). source names the text in messages (a path;
  * NULL -> "model"). text holds len bytes, need not be NUL-terminated, and may
  * be NULL only when len is 0. Lines end in LF or CRLF; a UTF-8 BOM is skipped.
  * Lines longer than 4096 bytes, NUL or other control bytes are errors.

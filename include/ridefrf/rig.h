@@ -1,5 +1,5 @@
 /* ridefrf — the virtual quarter-car test rig: a time-domain simulator with
- * the unmodelled effects of contract §2.5, used to make measurements whose
+ * the unmodelled effects of doc/interface.md §13, used to make measurements whose
  * cause is known and, inside `diagnose`, as the exact model of a candidate.
  *
  * Body on a vertical guide, wheel, spring, damper, tire on a road actuator

@@ -9,7 +9,7 @@
  * the one-sided temporal PSD is
  *   Gd(f) = Gd(n = f/V) / V = Gd(n0) · n0² · V / f²   (m²/Hz).
  *
- * Reference: ISO 8608:2016, Table 3 and clause 6; doc CONTRACT.md §2.4. */
+ * Reference: ISO 8608:2016, Table 3 and clause 6; doc/interface.md §7. */
 #ifndef RIDEFRF_ROAD_H
 #define RIDEFRF_ROAD_H
 

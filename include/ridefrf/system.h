@@ -4,7 +4,7 @@
  *
  * x: DOF displacements (n <= RF_MAX_DOF), u: road displacement under each
  * wheel (nw <= RF_MAX_WHEEL), F: generalised force on the DOFs.
- * Outputs (contract §3) are linear in x and u:
+ * Outputs (doc/interface.md §3) are linear in x and u:
  *
  *     y = (jω)^deriv · [ (ck + jω·cc)·x + (dk + jω·dc)·u ]
  */
@@ -34,7 +34,7 @@ typedef struct {
     double wheelbase;                      /* a + b (0 for quarter car), m */
 } rf_system;
 
-#define RF_G 9.80665   /* standard gravity, m/s^2 (contract §2.4) */
+#define RF_G 9.80665   /* standard gravity, m/s^2 (doc/interface.md §7) */
 
 typedef struct {
     char name[RF_NAME_MAX];
@@ -55,7 +55,7 @@ typedef struct {
 /* Assemble M, C, K, Kr, Cr from a validated model. */
 rf_status rf_system_assemble(const rf_model *m, rf_system *s);
 
-/* Number of outputs the model offers and the i-th of them (contract §3 order:
+/* Number of outputs the model offers and the i-th of them (doc/interface.md §3 order:
  * DOFs, then _acc of each, then travel..., then tire_force...). */
 size_t rf_system_output_count(const rf_system *s);
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *out);
@@ -64,7 +64,7 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *out);
 rf_status rf_system_output_find(const rf_system *s, const char *name,
                                 rf_output *out);
 
-/* Build an input from its contract name: a wheel name, "road" (rear axle
+/* Build an input from its name (doc/interface.md §3): a wheel name, "road" (rear axle
  * delayed by wheelbase/speed_mps; speed ignored for the quarter car) or
  * "force:X". RF_EINVAL for an unknown name or a missing/invalid speed. */
 rf_status rf_system_input(const rf_system *s, const char *name,

@@ -1,4 +1,4 @@
-/* ridefrf — rig time series: the reader (contract §2.5, issue 4 §3). The
+/* ridefrf — rig time series: the reader (doc/interface.md §11). The
  * stepped-sine and swept-sine fundamentals are extracted from what it reads
  * by the sines module (ridefrf/sines.h).
  *

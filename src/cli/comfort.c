@@ -1,5 +1,5 @@
 /* ridefrf comfort — ride comfort and road holding on a road at speed
- * (contract §2.4). */
+ * (doc/interface.md §7). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,7 +58,7 @@ static void comfort_help(void)
            "every lightly damped mode has %.0f intervals across its half-power\n"
            "width, the wheelbase-delay ripple %.0f per period, and n and n/2\n"
            "intervals agree to %.0e on every RMS^2 (max %u intervals). Doubling\n"
-           "the grid then changes each RMS by < 1e-5 relative (contract: < 0.1%%).\n"
+           "the grid then changes each RMS by < 1e-5 relative (required: < 0.1%%).\n"
            "A mode too lightly damped to resolve prints the best result with a\n"
            "warning on stderr.\n\n"
            "Limits: speeds from 0.001 to 1000 m/s (below, the ISO 8608 PSD Gd(f/V)/V\n"

@@ -133,7 +133,7 @@ int cli_speed_ok(double v)
     return v >= CLI_SPEED_MIN_MPS && v <= CLI_SPEED_MAX_MPS;
 }
 
-/* 12 significant digits: what the contract asks, and what a double resolves
+/* 12 significant digits: what the interface promises, and what a double resolves
  * after an LU solve of a well-conditioned system. rf_fmt_g writes exactly
  * what printf("%.12g") would, several times faster (tables of 1e6 rows). */
 void cli_put_num(FILE *f, double x, int csv, int first)

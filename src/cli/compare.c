@@ -1,5 +1,6 @@
 /* ridefrf compare — two settings (soft/hard) output by output: crossovers,
- * the envelope of the better one, and seed 001's four frequency regions. */
+ * the envelope of the better one, and the four frequency regions of
+ * the dual-damping paper (ASAT-14 2011, sect. 4.3). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,7 +46,8 @@ static void compare_help(void)
            "  --format table|csv  (csv with --table only)\n\n"
            "Report: every crossover f where |H_A| = |H_B| (bracketed on the grid,\n"
            "refined by bisection), with the better setting below and above it; then\n"
-           "seed 001's regions below_body (fmin..fb), between (fb..fw/sqrt2),\n"
+           "the regions of the dual-damping paper (ASAT-14 2011, sect. 4.3):\n"
+           "below_body (fmin..fb), between (fb..fw/sqrt2),\n"
            "wheel_hop (fw/sqrt2..fw*sqrt2), above (fw*sqrt2..fmax), fb and fw the\n"
            "body and wheel-hop natural frequencies (geometric mean of A and B), with\n"
            "the winner per output: the smaller mean |H|^2 over the band on a\n"

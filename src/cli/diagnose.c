@@ -1,4 +1,4 @@
-/* ridefrf diagnose — locate and explain the model/rig gap (contract §2.5). */
+/* ridefrf diagnose — locate and explain the model/rig gap (doc/interface.md §12). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,7 +32,7 @@ static void diag_help(void)
            "simplest wins, so 'none' wins when nothing beats the bare model.\n\n"
            "Limits: quarter-car models; at least %d rows, and fewer than %d are reported\n"
            "as unsure; test frequencies within the rig's 0.01 to 1000 Hz.\n\n"
-           "  --json            one JSON object (contract keys and more)\n"
+           "  --json            one JSON object (doc/interface.md §12)\n"
            "  --table FILE      measured, bare and fitted amplitudes and phases per row,\n"
            "                    one gnuplot index per (output, amplitude): see\n"
            "                    scripts/diagnose.gp\n"

@@ -1,5 +1,5 @@
 /* ridefrf extract — the fundamentals of a rig time series as a MEASURED
- * table (contract §2.5; method in include/ridefrf/sines.h). */
+ * table (doc/interface.md §11; method in include/ridefrf/sines.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

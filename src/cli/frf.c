@@ -1,4 +1,4 @@
-/* ridefrf frf — frequency response table (contract §2.1). */
+/* ridefrf frf — frequency response table (doc/interface.md §4). */
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-/* ridefrf modes — modal analysis table (contract §2.2). */
+/* ridefrf modes — modal analysis table (doc/interface.md §5). */
 #include <math.h>
 #include <string.h>
 #include "cli.h"

@@ -1,5 +1,5 @@
 /* ridefrf rig — the virtual quarter-car rig: stepped-sine measurements in
- * the MEASURED format of contract §2.5, with known effects and noise. */
+ * the MEASURED format of doc/interface.md §11, with known effects and noise. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,7 +18,7 @@ static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs"
 
 /* Harmonic and mean noise floor with --noise: complex Gaussian of RMS
  * 0.1 % of the fundamental on h2 and h3, N(0, 0.1 %) on the mean, as in the
- * practice cases (../shared/cases/README.md). */
+ * practice cases (tests/data/cases/README.md). */
 #define RIG_NOISE_FLOOR 1e-3
 #define RIG_MAX_LIST 4096
 #define RIG_MAX_EFFECTS 16
@@ -43,7 +43,7 @@ static void rig_help(void)
            "Virtual test rig: time-domain simulation of the quarter car on a road\n"
            "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
            "the fundamental (amp, phase_deg), the mean drift and the 2nd/3rd harmonic\n"
-           "amplitudes of each output as a MEASURED table (contract 2.5), rows ordered\n"
+           "amplitudes of each output as a MEASURED table (doc/interface.md), rows ordered\n"
            "by amplitude, then output, then frequency.\n\n"
            "  --effect NAME:P=V[,P=V]  add an effect (repeatable; they combine):\n"
            "      friction_body:F=N        Coulomb friction body-rig frame (stick-slip)\n"

@@ -1,4 +1,4 @@
-/* ridefrf transmissibility — closed-form quarter-car Ts, Tu (contract §2.3). */
+/* ridefrf transmissibility — closed-form quarter-car Ts, Tu (doc/interface.md §6). */
 #include <string.h>
 #include "cli.h"
 #include "ridefrf/closed.h"

@@ -84,7 +84,7 @@ rf_comfort *rf_comfort_alloc(const rf_system *s)
         free(w);
         return NULL;
     }
-    /* contract §3 order: DOFs, DOF accelerations, travels, tire forces;
+    /* doc/interface.md §3 order: DOFs, DOF accelerations, travels, tire forces;
      * DOF 0 is the body bounce, DOF nb the first corner's wheel */
     nb = s->n - s->nw;
     if (rf_system_output(s, s->n, &w->outs[OUT_ACC]) != RF_OK ||

@@ -1,4 +1,4 @@
-/* ridefrf — vehicle model files (contract §1): parse, override, validate. */
+/* ridefrf — vehicle model files (doc/interface.md §2): parse, override, validate. */
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>

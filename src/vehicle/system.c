@@ -11,8 +11,8 @@
  *     K = Σ ks_i g_iᵀg_i + Σ kt_i e_iᵀe_i + Σ karb (g_L − g_R)ᵀ(g_L − g_R)
  *     C = Σ cs_i g_iᵀg_i + Σ ct_i e_iᵀe_i,     Kr[:, i] = kt_i e_iᵀ,  Cr[:, i] = ct_i e_iᵀ
  * and M = diag(body mass, inertias, wheel masses). Nothing is copied from
- * the seeds' printed equations (seed 001's 7-DOF pitch/roll rows carry sign
- * errors). */
+ * the papers' printed equations (the 7-DOF pitch/roll rows of the dual-damping
+ * paper, ASAT-14 2011, carry sign errors). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -126,7 +126,7 @@ rf_status rf_system_assemble(const rf_model *m, rf_system *s)
     return RF_OK;
 }
 
-/* Outputs in contract §3 order: DOFs, DOF accelerations, travels, tire forces. */
+/* Outputs in doc/interface.md §3 order: DOFs, DOF accelerations, travels, tire forces. */
 size_t rf_system_output_count(const rf_system *s)
 {
     return 2 * s->n + 2 * s->nw;
