@@ -1,6 +1,6 @@
 /* ridefrf — stepped-sine and swept-sine fundamentals of a rig time series
- * (read by ridefrf/timeseries.h) as the rows of a MEASURED table (contract
- * §2.5, issue 4 §3).
+ * (read by ridefrf/timeseries.h) as the rows of a MEASURED table
+ * (doc/interface.md §11).
  *
  * Extraction (rf_sines_extract):
  *   1. Cycles: upward crossings of zr minus its mean, with hysteresis (a
