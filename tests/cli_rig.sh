@@ -54,6 +54,13 @@ expect_error "F must be >= 0" rig $q --effect friction_susp:F=-2
 expect_error "kb must be > 0" rig $q --effect damper_topmount:kb=0
 expect_error "expected P=V" rig $q --effect friction_body:40
 expect_error "not a number" rig $q --effect tire_stiffening:k3=abc
+expect_error "--effect param_ms: ms is set twice (also by param_ms)" rig $q --effect param_ms:ms=350 --effect param_ms:ms=360
+expect_error "--effect damper_asym: c_comp is set twice" rig $q --effect damper_asym:c_comp=900 --effect damper_asym:c_comp=800
+# one coefficient per damper_asym: they combine
+"$bin" rig $q --effect damper_asym:c_comp=900 --effect damper_asym:c_reb=2600 --freqs 3 --amps 0.004 >"$tmp/d1" &&
+    "$bin" rig $q --effect damper_asym:c_comp=900,c_reb=2600 --freqs 3 --amps 0.004 >"$tmp/d2" &&
+    grep -v '^# truth' "$tmp/d1" >"$tmp/d1b" && grep -v '^# truth' "$tmp/d2" >"$tmp/d2b" &&
+    cmp -s "$tmp/d1b" "$tmp/d2b" && ok || bad "damper_asym halves combine"
 expect_error "unknown output 'zs_ac' (did you mean 'zs_acc'?)" rig $q --outputs zs_ac
 expect_error "--amps: 'x' is not a number > 0" rig $q --amps 0.003,x
 expect_error "--amps: '0' is not a number > 0" rig $q --amps 0

@@ -39,9 +39,39 @@ int rf_effect_is_linear(rf_effect e);
 void rf_effect_bounds(rf_effect e, const rf_model *m, double lo[RF_EFFECT_MAX_PARAMS],
                       double hi[RF_EFFECT_MAX_PARAMS]);
 
-/* Turn an effect with parameters p into a changed model and rig effects. */
+/* Turn an effect with parameters p into a changed model and rig effects
+ * (*m = base with the key of a linear param_* / tire_damping effect set, *fx
+ * the rig effect; p[i] taken as they are, unchecked). */
 void rf_effect_apply(rf_effect e, const double *p, const rf_model *base, rf_model *m,
                      rf_rig_effects *fx);
+
+/* One effect with its parameters (p[i] for rf_effect_param_name(effect, i);
+ * the rest unused). */
+typedef struct {
+    rf_effect effect;
+    double p[RF_EFFECT_MAX_PARAMS];
+} rf_effect_term;
+
+/* Several effects combined: *m = base and *fx = rf_rig_effects_none(), then
+ * each term in order sets its quantities: a model-changing term
+ * (tire_damping, param_*) the model key of its parameter's name, a rig term
+ * its field of *fx (friction_body -> friction_body_n, damper_asym ->
+ * c_comp, c_reb, ...). A NaN parameter means "not given": damper_asym then
+ * leaves that coefficient to the model cs, tire_liftoff takes the static
+ * load (ms + mu) g of the model as changed by all the terms. Values are
+ * checked: friction F >= 0, damper coefficients >= 0, kb > 0, static load > 0
+ * (N); model keys are not (rf_model_validate the result). Returns RF_OK,
+ * RF_EINVAL for NULL arguments (t may be NULL when n = 0), an unknown effect,
+ * a bad value, or two terms setting the same quantity; *m and *fx are then
+ * unspecified. */
+rf_status rf_effect_apply_terms(const rf_effect_term *t, size_t n, const rf_model *base,
+                                rf_model *m, rf_rig_effects *fx);
+
+/* The checks of rf_effect_apply_terms alone, with the first problem as
+ * "EFFECT: problem" in err (e.g. "friction_body: F must be >= 0 (N)",
+ * "param_ms: ms is set twice (also by param_ms)"). */
+rf_status rf_effect_terms_check(const rf_effect_term *t, size_t n, const rf_model *base,
+                                char *err, size_t errlen);
 
 /* Steady-state harmonics of every quarter-car output at road amplitude
  * road_amp_m and f_hz with the effect added: exact frequency-domain

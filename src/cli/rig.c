@@ -152,21 +152,13 @@ static int parse_list(const char *verb, const char *opt, const char *text, doubl
     }
 }
 
-typedef struct {
-    rf_effect e;
-    double p[RF_EFFECT_MAX_PARAMS];
-    int given[RF_EFFECT_MAX_PARAMS];
-    const char *text;
-} effect_arg;
-
-static int parse_effect(const char *text, effect_arg *ea)
+/* Parse NAME[:P=V[,P=V]] into a term; a parameter not given is NaN. */
+static int parse_effect(const char *text, rf_effect_term *t)
 {
     const char *colon = strchr(text, ':'), *p;
     size_t len = colon ? (size_t)(colon - text) : strlen(text), i, np;
     char name[64];
-    int e;
-    memset(ea, 0, sizeof *ea);
-    ea->text = text;
+    int e, given[RF_EFFECT_MAX_PARAMS] = {0};
     if (len == 0 || len >= sizeof name) return cli_fail("rig", "--effect '%s': no effect name", text);
     memcpy(name, text, len);
     name[len] = '\0';
@@ -179,8 +171,9 @@ static int parse_effect(const char *text, effect_arg *ea)
                         near ? " (did you mean '" : " (see ridefrf rig --help)",
                         near ? near : "", near ? "'?)" : "");
     }
-    ea->e = (rf_effect)e;
-    np = rf_effect_nparams(ea->e);
+    t->effect = (rf_effect)e;
+    for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) t->p[i] = NAN;
+    np = rf_effect_nparams(t->effect);
     for (p = colon ? colon + 1 : NULL; p && *p;) {
         size_t plen = strcspn(p, ","), klen = strcspn(p, "=");
         char key[64], val[64];
@@ -191,78 +184,35 @@ static int parse_effect(const char *text, effect_arg *ea)
         key[klen] = '\0';
         memcpy(val, p + klen + 1, plen - klen - 1);
         val[plen - klen - 1] = '\0';
-        for (k = 0; k < np && strcmp(rf_effect_param_name(ea->e, k), key) != 0; k++) {}
+        for (k = 0; k < np && strcmp(rf_effect_param_name(t->effect, k), key) != 0; k++) {}
         if (k == np) {
             const char *names[RF_EFFECT_MAX_PARAMS], *near;
-            for (i = 0; i < np; i++) names[i] = rf_effect_param_name(ea->e, i);
+            for (i = 0; i < np; i++) names[i] = rf_effect_param_name(t->effect, i);
             near = np ? rf_text_nearest(key, klen, names, np) : NULL;
             if (np == 0)
                 return cli_fail("rig", "--effect %s takes no parameters (got '%s')", name, key);
             return cli_fail("rig", "--effect %s: unknown parameter '%s'%s%s%s", name, key,
                             near ? " (did you mean '" : " (it takes ",
-                            near ? near : rf_effect_param_name(ea->e, 0), near ? "'?)" : ")");
+                            near ? near : rf_effect_param_name(t->effect, 0), near ? "'?)" : ")");
         }
-        if (ea->given[k]) return cli_fail("rig", "--effect %s: %s given twice", name, key);
-        if (!cli_number(val, &ea->p[k]))
+        if (given[k]) return cli_fail("rig", "--effect %s: %s given twice", name, key);
+        if (!cli_number(val, &t->p[k]))   /* finite: NaN stays "not given" */
             return cli_fail("rig", "--effect %s: %s='%s' is not a number", name, key, val);
-        ea->given[k] = 1;
+        given[k] = 1;
         p += plen;
         if (*p == ',') p++;
     }
     /* required parameters */
-    if (ea->e == RF_EFFECT_DAMPER_ASYM) {
-        if (!ea->given[0] && !ea->given[1])
+    if (t->effect == RF_EFFECT_DAMPER_ASYM) {
+        if (!given[0] && !given[1])
             return cli_fail("rig", "--effect damper_asym needs c_comp=... and/or c_reb=...");
-    } else if (ea->e != RF_EFFECT_TIRE_LIFTOFF) {
+    } else if (t->effect != RF_EFFECT_TIRE_LIFTOFF) {
         for (i = 0; i < np; i++)
-            if (!ea->given[i])
+            if (!given[i])
                 return cli_fail("rig", "--effect %s needs %s=VALUE", name,
-                                rf_effect_param_name(ea->e, i));
+                                rf_effect_param_name(t->effect, i));
     }
     return 0;
-}
-
-/* Apply one effect to the model and rig effects; checks values. */
-static int apply_effect(const effect_arg *ea, rf_model *m, rf_rig_effects *fx)
-{
-    const char *name = rf_effect_name(ea->e);
-    const double *p = ea->p;
-    switch (ea->e) {
-    case RF_EFFECT_NONE: return 0;
-    case RF_EFFECT_FRICTION_BODY:
-    case RF_EFFECT_FRICTION_SUSP:
-        if (!(p[0] >= 0)) return cli_fail("rig", "--effect %s: F must be >= 0 (N)", name);
-        if (ea->e == RF_EFFECT_FRICTION_BODY) fx->friction_body_n = p[0];
-        else fx->friction_susp_n = p[0];
-        return 0;
-    case RF_EFFECT_DAMPER_ASYM:
-        if ((ea->given[0] && !(p[0] >= 0)) || (ea->given[1] && !(p[1] >= 0)))
-            return cli_fail("rig", "--effect damper_asym: coefficients must be >= 0 (N s/m)");
-        if (ea->given[0]) fx->c_comp = p[0];
-        if (ea->given[1]) fx->c_reb = p[1];
-        return 0;
-    case RF_EFFECT_DAMPER_TOPMOUNT:
-        if (!(p[0] > 0)) return cli_fail("rig", "--effect damper_topmount: kb must be > 0 (N/m)");
-        fx->kb = p[0];
-        return 0;
-    case RF_EFFECT_TIRE_LIFTOFF:
-        fx->static_load_n = ea->given[0] ? p[0] : (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G;
-        if (!(fx->static_load_n > 0))
-            return cli_fail("rig", "--effect tire_liftoff: static_load must be > 0 (N)");
-        return 0;
-    case RF_EFFECT_TIRE_STIFFENING:
-        fx->k3 = p[0];
-        return 0;
-    default: {
-        /* tire_damping and param_*: the key of the same name */
-        const char *key = rf_effect_param_name(ea->e, 0);
-        int k = rf_model_key_find(RF_QUARTER, key);
-        if (k < 0) return cli_fail("rig", "--effect %s: no model key %s", name, key);
-        m->v[k] = p[0];
-        m->set[k] = 1;
-        return 0;
-    }
-    }
 }
 
 /* ---- output ------------------------------------------------------------- */
@@ -346,21 +296,21 @@ static void ts_write_point(FILE *f, int csv, const ts_block *b, double f_hz, dou
     }
 }
 
-static void describe_truth(FILE *out, const effect_arg *ea, size_t ne, const rf_rig_effects *fx,
-                           const char *table)
+static void describe_truth(FILE *out, const rf_effect_term *t, size_t ne,
+                           const rf_rig_effects *fx, const char *table)
 {
     size_t i, k;
     fprintf(out, "# truth:");
     if (ne == 0 && !table) fprintf(out, " none (the linear model)");
     for (i = 0; i < ne; i++) {
-        size_t np = rf_effect_nparams(ea[i].e);
-        fprintf(out, " %s", rf_effect_name(ea[i].e));
+        size_t np = rf_effect_nparams(t[i].effect);
+        fprintf(out, " %s", rf_effect_name(t[i].effect));
         for (k = 0; k < np; k++) {
-            double v = ea[i].given[k] ? ea[i].p[k]
-                       : ea[i].e == RF_EFFECT_TIRE_LIFTOFF ? fx->static_load_n : NAN;
-            if (!ea[i].given[k] && ea[i].e != RF_EFFECT_TIRE_LIFTOFF) continue;
-            fprintf(out, "%s%s=%.12g%s", k ? "," : ":", rf_effect_param_name(ea[i].e, k), v,
-                    ea[i].given[k] ? "" : " (the model's static load)");
+            int given = !isnan(t[i].p[k]);
+            if (!given && t[i].effect != RF_EFFECT_TIRE_LIFTOFF) continue;
+            fprintf(out, "%s%s=%.12g%s", k ? "," : ":", rf_effect_param_name(t[i].effect, k),
+                    given ? t[i].p[k] : fx->static_load_n,
+                    given ? "" : " (the model's static load)");
         }
         if (i + 1 < ne) fputc(';', out);
     }
@@ -377,7 +327,7 @@ int cli_rig(int argc, char **argv)
                *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *ts_cycles_text = NULL,
                *ts_rate_text = NULL, *ts_noise_text = NULL, *v;
     const char *effects_text[RIG_MAX_EFFECTS];
-    effect_arg ea[RIG_MAX_EFFECTS];
+    rf_effect_term terms[RIG_MAX_EFFECTS];
     size_t ne = 0, namps = 0, nf = 0, nout = 0, i, j, q;
     static double amps[RIG_MAX_LIST], flist[RIG_MAX_LIST];
     double noise_rel = 0, noise_ph = 0, noise[2];
@@ -389,7 +339,7 @@ int cli_rig(int argc, char **argv)
     rf_rig_options ropt = rf_rig_options_default();
     rng tsgen;
     int outsel[RF_RIG_NOUT], r;
-    rf_model m;
+    rf_model m, base;
     rf_system s;
     rf_grid g;
     rf_rig_effects fx = rf_rig_effects_none();
@@ -426,7 +376,7 @@ int cli_rig(int argc, char **argv)
 
     /* everything is checked before the first point is simulated */
     for (i = 0; i < ne; i++)
-        if ((r = parse_effect(effects_text[i], &ea[i])) != 0) return r;
+        if ((r = parse_effect(effects_text[i], &terms[i])) != 0) return r;
     if (grid_spec && freqs_text) return cli_fail("rig", "give --grid or --freqs, not both");
     if (freqs_text) {
         if ((r = parse_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
@@ -504,11 +454,11 @@ int cli_rig(int argc, char **argv)
     if (m.kind != RF_QUARTER)
         return cli_fail("rig", "%s: the rig is a quarter car (model = %s)", c.model_path,
                         rf_model_kind_name(m.kind));
-    for (i = 0; i < ne; i++)
-        if ((r = apply_effect(&ea[i], &m, &fx)) != 0) return r;
-    for (i = 0; i < ne; i++)   /* the static load of the vehicle as simulated */
-        if (ea[i].e == RF_EFFECT_TIRE_LIFTOFF && !ea[i].given[0])
-            fx.static_load_n = (m.v[RF_K_MS] + m.v[RF_K_MU]) * RF_G;
+    if (rf_effect_terms_check(terms, ne, &m, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "--effect %s", err);
+    base = m;
+    if (rf_effect_apply_terms(terms, ne, &base, &m, &fx) != RF_OK)
+        return cli_fail("rig", "--effect: cannot be combined");
     if (rf_model_validate(&m, c.model_path, err, sizeof err) != RF_OK)
         return cli_fail("rig", "%s (after --effect)", err);
     if (table_path) {
@@ -540,7 +490,7 @@ int cli_rig(int argc, char **argv)
         printf("# virtual quarter-car rig, stepped-sine road input zr = road_amp_m * sin(2 pi f t)\n");
         printf("# model: %s (quarter car)\n", c.model_path);
         for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
-        describe_truth(stdout, ea, ne, &fx, table_path);
+        describe_truth(stdout, terms, ne, &fx, table_path);
         printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
                "tire load %.12g N\n", m.v[RF_K_MS], m.v[RF_K_MU], m.v[RF_K_KS], m.v[RF_K_CS],
                m.v[RF_K_KT], m.v[RF_K_CT], (m.v[RF_K_MS] + m.v[RF_K_MU]) * RF_G);
@@ -592,7 +542,7 @@ int cli_rig(int argc, char **argv)
                         t0 += ts_cycles / flist[i];
                     }
             }
-            describe_truth(tsf, ea, ne, &fx, table_path);
+            describe_truth(tsf, terms, ne, &fx, table_path);
             if (ts_noise > 0)
                 fprintf(tsf, "# noise: %.12g times each signal's fundamental amplitude (RMS) on "
                         "each sample; seed %llu\n", ts_noise, seed);

@@ -87,24 +87,118 @@ void rf_effect_bounds(rf_effect e, const rf_model *m, double lo[RF_EFFECT_MAX_PA
     }
 }
 
+/* The quantities the effects set: the rig effects' fields, then the model
+ * keys (FX_KEY + key). */
+enum { FX_FRICTION_BODY, FX_FRICTION_SUSP, FX_C_COMP, FX_C_REB, FX_KB, FX_STATIC_LOAD, FX_K3,
+       FX_KEY, FX_COUNT = FX_KEY + RF_KEY_COUNT };
+
+/* The quantity set by parameter i of effect e (i < its nparams) and its id. */
+static double *field(rf_effect e, size_t i, rf_model *m, rf_rig_effects *fx, size_t *id)
+{
+    switch (e) {
+    case RF_EFFECT_FRICTION_BODY: *id = FX_FRICTION_BODY; return &fx->friction_body_n;
+    case RF_EFFECT_FRICTION_SUSP: *id = FX_FRICTION_SUSP; return &fx->friction_susp_n;
+    case RF_EFFECT_DAMPER_ASYM:
+        *id = i == 0 ? FX_C_COMP : FX_C_REB;
+        return i == 0 ? &fx->c_comp : &fx->c_reb;
+    case RF_EFFECT_DAMPER_TOPMOUNT: *id = FX_KB; return &fx->kb;
+    case RF_EFFECT_TIRE_LIFTOFF: *id = FX_STATIC_LOAD; return &fx->static_load_n;
+    case RF_EFFECT_TIRE_STIFFENING: *id = FX_K3; return &fx->k3;
+    default:   /* tire_damping and param_*: a model key */
+        *id = FX_KEY + (size_t)info[e].key;
+        m->set[info[e].key] = 1;
+        return &m->v[info[e].key];
+    }
+}
+
 void rf_effect_apply(rf_effect e, const double *p, const rf_model *base, rf_model *m,
                      rf_rig_effects *fx)
 {
+    size_t i;
     *m = *base;
     *fx = rf_rig_effects_none();
-    switch (e) {
-    case RF_EFFECT_NONE: break;
-    case RF_EFFECT_FRICTION_BODY: fx->friction_body_n = p[0]; break;
-    case RF_EFFECT_FRICTION_SUSP: fx->friction_susp_n = p[0]; break;
-    case RF_EFFECT_DAMPER_ASYM: fx->c_comp = p[0]; fx->c_reb = p[1]; break;
-    case RF_EFFECT_DAMPER_TOPMOUNT: fx->kb = p[0]; break;
-    case RF_EFFECT_TIRE_LIFTOFF: fx->static_load_n = p[0]; break;
-    case RF_EFFECT_TIRE_STIFFENING: fx->k3 = p[0]; break;
-    default:
-        m->v[info[e].key] = p[0];
-        m->set[info[e].key] = 1;
-        break;
+    for (i = 0; i < info[e].np; i++) {
+        size_t id;
+        *field(e, i, m, fx, &id) = p[i];
     }
+}
+
+/* The static tire load of a model, N. */
+static double static_load(const rf_model *m) { return (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G; }
+
+/* What is wrong with the value p (after the defaults) of a parameter of
+ * effect e, or NULL. */
+static const char *value_problem(rf_effect e, double p)
+{
+    switch (e) {
+    case RF_EFFECT_FRICTION_BODY:
+    case RF_EFFECT_FRICTION_SUSP: return p >= 0 ? NULL : "F must be >= 0 (N)";
+    case RF_EFFECT_DAMPER_ASYM: return p >= 0 ? NULL : "coefficients must be >= 0 (N s/m)";
+    case RF_EFFECT_DAMPER_TOPMOUNT: return p > 0 ? NULL : "kb must be > 0 (N/m)";
+    case RF_EFFECT_TIRE_LIFTOFF: return p > 0 ? NULL : "static_load must be > 0 (N)";
+    default: return NULL;   /* k3 of either sign; model keys: rf_model_validate */
+    }
+}
+
+/* Map the terms in order (see rf_effect_apply_terms); the first problem
+ * in err. */
+static rf_status map_terms(const rf_effect_term *t, size_t n, const rf_model *base,
+                           rf_model *m, rf_rig_effects *fx, char *err, size_t errlen)
+{
+    size_t by[FX_COUNT] = {0};   /* which term set each quantity, + 1 (0: none yet) */
+    size_t i, k;
+    *m = *base;
+    *fx = rf_rig_effects_none();
+    if (n > 0 && !t) return RF_EINVAL;
+    for (i = 0; i < n; i++) {
+        rf_effect e = t[i].effect;
+        if ((unsigned)e >= RF_EFFECT_COUNT) {
+            rf_errorf(err, errlen, "effect %d: unknown", (int)e);
+            return RF_EINVAL;
+        }
+        for (k = 0; k < info[e].np; k++) {
+            double v = t[i].p[k], *f;
+            const char *why;
+            size_t id;
+            if (isnan(v)) {   /* not given: keep the model cs, or take its static load */
+                if (e == RF_EFFECT_DAMPER_ASYM) continue;
+                if (e == RF_EFFECT_TIRE_LIFTOFF) v = static_load(m);
+            }
+            f = field(e, k, m, fx, &id);
+            if (by[id]) {
+                rf_errorf(err, errlen, "%s: %s is set twice (also by %s)", info[e].name,
+                          info[e].param[k], info[t[by[id] - 1].effect].name);
+                return RF_EINVAL;
+            }
+            if ((why = value_problem(e, v)) != NULL) {
+                rf_errorf(err, errlen, "%s: %s", info[e].name, why);
+                return RF_EINVAL;
+            }
+            by[id] = i + 1;
+            *f = v;
+        }
+    }
+    /* a lift-off without a load takes the static load of the vehicle as changed */
+    for (i = 0; i < n; i++)
+        if (t[i].effect == RF_EFFECT_TIRE_LIFTOFF && isnan(t[i].p[0]))
+            fx->static_load_n = static_load(m);
+    return RF_OK;
+}
+
+rf_status rf_effect_apply_terms(const rf_effect_term *t, size_t n, const rf_model *base,
+                                rf_model *m, rf_rig_effects *fx)
+{
+    if (!base || !m || !fx) return RF_EINVAL;
+    return map_terms(t, n, base, m, fx, NULL, 0);
+}
+
+rf_status rf_effect_terms_check(const rf_effect_term *t, size_t n, const rf_model *base,
+                                char *err, size_t errlen)
+{
+    rf_model m;
+    rf_rig_effects fx;
+    if (!base) return RF_EINVAL;
+    return map_terms(t, n, base, &m, &fx, err, errlen);
 }
 
 static void put(rf_rig_harmonics *h, double complex x, double amp)
