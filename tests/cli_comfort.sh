@@ -31,6 +31,7 @@ for m in $q $h $f; do
         keys=$(sed 's/:.*//' "$tmp/out" | tr '\n' ' ' | sed 's/ $//')
         case $road in iso*) want=$iso_keys;; *) want=$sine_keys;; esac
         [ $m = $f ] && want="$want tracks"
+        [ $m != $q ] && want="$want rms_pitch_acc_we rms_roll_acc_we vtv"
         [ "$keys" = "$want" ] && ok || bad "keys for $m $road: '$keys'"
         grep -Eq '^band: (smooth|medium|rough)$' "$tmp/out" && ok || bad "band value $m $road"
         grep -Eq '^iso2631: (not uncomfortable|a little uncomfortable|fairly uncomfortable|uncomfortable|very uncomfortable|extremely uncomfortable)$' \
@@ -65,8 +66,8 @@ grep -qx 'f_excitation_hz: 1.85' "$tmp/kv" && ok || bad "f_excitation_hz = V/L"
 
 # speed sweep: header, one row per speed, every key a column, single tokens
 run comfort $h --road iso8608:B --speed 2.5:10:16
-grep -v '^#' "$tmp/out" | awk 'NF != 9 { e = 1 } END { exit e || NR != 16 }' && ok || bad "sweep rows/columns"
-grep '^#' "$tmp/out" | tail -1 | grep -qx "# $iso_keys" && ok || bad "sweep column names"
+grep -v '^#' "$tmp/out" | awk 'NF != 12 { e = 1 } END { exit e || NR != 16 }' && ok || bad "sweep rows/columns"
+grep '^#' "$tmp/out" | tail -1 | grep -qx "# $iso_keys rms_pitch_acc_we rms_roll_acc_we vtv" && ok || bad "sweep column names"
 grep -v '^#' "$tmp/out" | head -1 | awk '{ exit $1 != 2.5 }' && grep -v '^#' "$tmp/out" | tail -1 | awk '{ exit $1 != 10 }' &&
     ok || bad "sweep ends exact"
 grep -q '^# units: speed_mps m/s' "$tmp/out" && ok || bad "sweep units"
@@ -77,7 +78,7 @@ grep -v '^#' "$tmp/out" | awk '$5 !~ /^(smooth|medium|rough)$/ || $6 !~ /^[a-z_]
 grep -v '^#' "$tmp/out" | awk '$1 == 5' >"$tmp/row"
 [ "$(awk '{ print $2 }' "$tmp/row")" = "$(sed -n 's/^rms_acc: //p' "$tmp/one")" ] && ok || bad "sweep row != single"
 run comfort $f --road sine:amp=0.01,wavelength=4 --speed 5,10,15
-grep -v '^#' "$tmp/out" | awk 'NF != 10 { e = 1 } END { exit e || NR != 3 }' && ok || bad "list sweep rows"
+grep -v '^#' "$tmp/out" | awk 'NF != 13 { e = 1 } END { exit e || NR != 3 }' && ok || bad "list sweep rows"
 grep -q 'left and right tracks identical' "$tmp/out" && ok || bad "full-car header"
 grep -v '^#' "$tmp/out" | awk '{ d = $9 - $1 / 4; exit (d > 1e-12 || d < -1e-12) }' && ok || bad "sweep f_excitation"
 "$bin" comfort $q --road iso8608:D --speed 2.5:10:4 --json >"$tmp/j" && json_ok "sweep" <"$tmp/j"
@@ -122,6 +123,59 @@ expect_error "no MODEL file given" comfort --road iso8608:C --speed 5
 expect_error "cannot open" comfort "$tmp/none.car" --road iso8608:C --speed 5
 expect_error "must be > 0 (got -5) (after -s overrides)" comfort $q --road iso8608:C --speed 5 -s ms=-5
 expect_error "--json and --format csv exclude each other" comfort $q --road iso8608:C --speed 5 --json --format csv
+
+# ---- comfort where people sit (contract 4.5) --------------------------------
+kv() { sed -n "s/^$1: //p" "$tmp/out"; }
+# --at 0,0 is the CG: the point keys equal rms_acc, rms_acc_wk, iso2631
+for m in $h $f; do
+    run comfort $m --road iso8608:C --speed 23.85 --at 0,0
+    [ "$(kv point_rms_acc)" = "$(kv rms_acc)" ] && [ "$(kv point_rms_acc_wk)" = "$(kv rms_acc_wk)" ] &&
+        [ "$(kv point_iso2631)" = "$(kv iso2631)" ] && ok || bad "--at 0,0 != CG on $m"
+    "$bin" comfort $m --road iso8608:C --speed 23.85 >"$tmp/cg"
+    grep -v '^point_' "$tmp/out" | cmp -s - "$tmp/cg" && ok || bad "--at changes the other keys on $m"
+done
+# a seat on a rigid cushion moves with the body point below it (relative
+# (2 pi 80)^2 m/k = 5e-5 at the top of the band)
+run comfort $f --road iso8608:D --speed 20 --at 0.4,0.35 -s seat_m=80 -s seat_k=4e11 -s seat_c=2e5 \
+    -s seat_x=0.4 -s seat_y=0.35
+awk -v s="$(kv seat_rms_acc_wk)" -v p="$(kv point_rms_acc_wk)" -v a="$(kv seat_rms_acc)" -v b="$(kv point_rms_acc)" \
+    'BEGIN { d1 = s - p; d2 = a - b; if (d1 < 0) d1 = -d1; if (d2 < 0) d2 = -d2; exit !(d1 < 5e-5 * p && d2 < 5e-5 * b && p > 0) }' &&
+    ok || bad "rigid seat != body point: $(kv seat_rms_acc_wk) vs $(kv point_rms_acc_wk)"
+[ "$(kv seat_iso2631)" = "$(kv point_iso2631)" ] && ok || bad "seat label != point label"
+# vtv = sqrt(seat_wk^2 + (0.4 P)^2 + (0.63 R)^2)
+awk -v v="$(kv vtv)" -v a="$(kv seat_rms_acc_wk)" -v p="$(kv rms_pitch_acc_we)" -v r="$(kv rms_roll_acc_we)" \
+    'BEGIN { w = sqrt(a * a + 0.16 * p * p + 0.3969 * r * r); d = v - w; if (d < 0) d = -d; exit !(d < 1e-11 * w) }' &&
+    ok || bad "vtv formula"
+# a soft seat isolates above its mode and shows in frf, modes, sweep
+run frf $f -s seat_m=80 -s seat_k=60000 -s seat_c=1200 --input road --speed 20 --outputs seat,seat_acc,seat_travel
+grep -q '^# f_hz seat_mag seat_phase_deg seat_acc_mag seat_acc_phase_deg seat_travel_mag seat_travel_phase_deg$' "$tmp/out" &&
+    ok || bad "frf seat columns"
+run modes $f -s seat_m=80 -s seat_k=60000 -s seat_c=1200
+[ "$(grep -vc '^#' "$tmp/out")" -eq 8 ] && ok || bad "8 modes with a seat"
+run sweep $h -s seat_m=80 -s seat_k=60000 -s seat_c=1200 --param seat_k=40000,80000 --outputs seat_acc --grid log:1:10:3 --speed 20
+[ "$(grep -c '^# seat_k = ' "$tmp/out")" -eq 2 ] && ok || bad "sweep over seat_k"
+# a symmetric car on independent tracks rolls, on identical tracks it does not
+run comfort $f --road iso8608:C --speed 20
+[ "$(kv rms_roll_acc_we)" = "0" ] && ok || bad "identical tracks roll: $(kv rms_roll_acc_we)"
+a1=$(kv rms_acc)
+run comfort $f --road iso8608:C --speed 20 --track-coherence 0
+awk -v r="$(kv rms_roll_acc_we)" 'BEGIN { exit !(r > 0.1) }' && ok || bad "independent tracks do not roll"
+grep -q '^tracks: independent$' "$tmp/out" && grep -q '^track_coherence: 0$' "$tmp/out" && ok || bad "tracks key"
+awk -v a="$(kv rms_acc)" -v b="$a1" 'BEGIN { d = a * a / (b * b) - 0.5; if (d < 0) d = -d; exit !(d < 1e-4) }' &&
+    ok || bad "heave of independent tracks is half the power"
+run comfort $f --road iso8608:C --speed 20 --track-coherence 1
+[ "$(kv rms_acc)" = "$a1" ] && ok || bad "--track-coherence 1 != default"
+# errors
+expect_error "--at needs a half or full car" comfort $q --road iso8608:C --speed 5 --at 0.3,0
+expect_error "a half car has no lateral offset" comfort $h --road iso8608:C --speed 5 --at 0.3,0.2
+expect_error "expected X,Y" comfort $f --road iso8608:C --speed 5 --at 0.3,x
+expect_error "expected X,Y" comfort $f --road iso8608:C --speed 5 --at nan
+expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence 1.5
+expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence -0.1
+expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence nan
+expect_error "tracks need a full car" comfort $h --road iso8608:C --speed 5 --track-coherence 0.5
+expect_error "coherence applies to random roads" comfort $f --road sine:amp=0.01,wavelength=3 --speed 5 --track-coherence 0.5
+expect_error "key 'seat_c': required with seat_m" comfort $f --road iso8608:C --speed 5 -s seat_m=80 -s seat_k=6e4
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

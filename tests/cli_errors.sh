@@ -45,6 +45,12 @@ la=$(grep -n '^a *=' $f | cut -d: -f1); lb=$(grep -n '^b *=' $h | cut -d: -f1)
 ltf=$(grep -n '^tf *=' $f | cut -d: -f1); liy=$(grep -n '^iy *=' $h | cut -d: -f1)
 lix=$(grep -n '^ix *=' $f | cut -d: -f1)
 mkdir "$t/dir.car"
+# seats (contract 4.5): all of seat_m, seat_k, seat_c or none
+{ quarter; echo 'seat_m = 80'; echo 'seat_k = 60000'; } >"$t/seatpart.car"
+{ quarter; echo 'seat_c = 900'; } >"$t/seatc.car"
+{ quarter; echo 'seat_m = 80'; echo 'seat_k = 0'; echo 'seat_c = 900'; } >"$t/seatk0.car"
+{ quarter; echo 'seat_m = 80'; echo 'seat_k = 60000'; echo 'seat_c = 900'; echo 'seat_x = 0.3'; } >"$t/seatx.car"
+{ cat $h; echo 'seat_y = 0.3'; } >"$t/seaty.car"; lsy=$(wc -l <"$t/seaty.car")
 
 # a MEASURED table (f_hz road_amp_m output amp phase_deg), 2 amplitudes x 12 f
 awk 'BEGIN { print "# f_hz road_amp_m output amp phase_deg"
@@ -99,6 +105,11 @@ for v in $verbs; do
     expect_error "$t/iy0.car:$liy: key 'iy': must be > 0 (got 0)" $v "$t/iy0.car" $extra
     expect_error "$t/ix.car:$lix: key 'ix': must be > 0" $v "$t/ix.car" $extra
     expect_error "$t/dir.car: cannot read" $v "$t/dir.car" $extra
+    expect_error "$t/seatpart.car: key 'seat_c': required with seat_m" $v "$t/seatpart.car" $extra
+    expect_error "$t/seatc.car: key 'seat_m': required with seat_c" $v "$t/seatc.car" $extra
+    expect_error "$t/seatk0.car:8: key 'seat_k': must be > 0 (got 0)" $v "$t/seatk0.car" $extra
+    expect_error "$t/seatx.car:10: key 'seat_x': unknown key for a quarter model" $v "$t/seatx.car" $extra
+    expect_error "$t/seaty.car:$lsy: key 'seat_y': unknown key for a half model" $v "$t/seaty.car" $extra
     # command line common to every verb
     expect_error "unknown option '--hlep'" $v $q $extra --hlep
     expect_error "-s kss: unknown key for a quarter model (did you mean 'ks'?)" $v $q $extra -s kss=1

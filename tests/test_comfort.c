@@ -146,7 +146,7 @@ static void test_sine(void)
         w = rf_comfort_alloc(&s);
         if (!CHECK(fw && w)) { rf_frf_free(fw); rf_comfort_free(w); continue; }
         for (speed = 1.385; speed < 40; speed *= 1.7) {
-            rf_road r = {RF_ROAD_SINE, 0.0237, 3.85, 0};
+            rf_road r = {RF_ROAD_SINE, 0.0237, 3.85, 0, NULL, NULL};
             rf_comfort_result res;
             double complex h[4];
             double f = speed / 3.85, k = 0.0237 / sqrt(2.0), load0 = static_load(&m);
@@ -176,7 +176,7 @@ static void test_sine(void)
         }
         /* Wk at exactly 1 Hz: ISO 8041-1 reference factor 0.4825 */
         {
-            rf_road r = {RF_ROAD_SINE, 0.01, 2.385, 0};
+            rf_road r = {RF_ROAD_SINE, 0.01, 2.385, 0, NULL, NULL};
             rf_comfort_result res;
             CHECK(rf_comfort_eval(w, &r, 2.385, 0, &res) == RF_OK);
             CHECK_CLOSE(res.rms_acc_wk / res.rms_acc, 0.4825, 0, 1e-3);
@@ -198,7 +198,7 @@ static void test_seed000(void)
         rf_model m;
         rf_system s;
         char err[128], set[32];
-        rf_road r = {RF_ROAD_SINE, 0.025, 1.85, 0};
+        rf_road r = {RF_ROAD_SINE, 0.025, 1.85, 0, NULL, NULL};
         rf_comfort_result res;
         rf_comfort *w;
         if (!CHECK(load(models[0], &m, &s))) return;
@@ -247,7 +247,7 @@ static int compare_trapezoid(const char *path, const char *set, int cls, double 
     rf_output outs[4];
     rf_comfort *w;
     rf_comfort_result res;
-    rf_road r = {RF_ROAD_ISO8608, 0, 0, cls};
+    rf_road r = {RF_ROAD_ISO8608, 0, 0, cls, NULL, NULL};
     double ref[5];
     char err[128];
     int ok = 1;
@@ -321,7 +321,7 @@ static void test_closed_form(void)
     w = rf_comfort_alloc(&s);
     if (!CHECK(w != NULL)) return;
     for (cls = 0; cls <= 7; cls += 3) {
-        rf_road r = {RF_ROAD_ISO8608, 0, 0, cls};
+        rf_road r = {RF_ROAD_ISO8608, 0, 0, cls, NULL, NULL};
         C = rf_road_iso8608_gd_n0(cls) * 0.01 * speed;
         want = sqrt(pow(2 * PI, 4) * C * a * a *
                     ((80.0 - 0.5) - a * (atan(80.0 / a) - atan(0.5 / a))));
@@ -352,10 +352,10 @@ static void test_scaling(void)
         w = rf_comfort_alloc(&s);
         if (!CHECK(w != NULL)) continue;
         for (v = 2.385; v < 40; v *= 2.9) {
-            rf_road ra = {RF_ROAD_ISO8608, 0, 0, 0};
+            rf_road ra = {RF_ROAD_ISO8608, 0, 0, 0, NULL, NULL};
             CHECK(rf_comfort_eval(w, &ra, v, 0, &r0) == RF_OK);
             for (k = 1; k <= 7; k++) {
-                rf_road rk = {RF_ROAD_ISO8608, 0, 0, k};
+                rf_road rk = {RF_ROAD_ISO8608, 0, 0, k, NULL, NULL};
                 double f = ldexp(1.0, k);
                 CHECK(rf_comfort_eval(w, &rk, v, 0, &r1) == RF_OK);
                 CHECK_CLOSE(r1.rms_acc, f * r0.rms_acc, 0, 1e-12);
@@ -366,7 +366,7 @@ static void test_scaling(void)
                 CHECK(r1.n_intervals == r0.n_intervals);
             }
             if (m.kind == RF_QUARTER) {
-                rf_road rc = {RF_ROAD_ISO8608, 0, 0, 2};
+                rf_road rc = {RF_ROAD_ISO8608, 0, 0, 2, NULL, NULL};
                 double v2 = v * 3.17;
                 CHECK(rf_comfort_eval(w, &rc, v, 0, &r0) == RF_OK);
                 CHECK(rf_comfort_eval(w, &rc, v2, 0, &r1) == RF_OK);
@@ -389,7 +389,7 @@ static void check_doubling(const rf_system *s, int cls, double speed)
 {
     rf_comfort *w = rf_comfort_alloc(s);
     rf_comfort_result r0, r1, r2;
-    rf_road r = {RF_ROAD_ISO8608, 0, 0, cls};
+    rf_road r = {RF_ROAD_ISO8608, 0, 0, cls, NULL, NULL};
     if (!CHECK(w != NULL)) return;
     CHECK(rf_comfort_eval(w, &r, speed, 0, &r0) == RF_OK);
     CHECK(r0.n_intervals >= RF_COMFORT_N_MIN && r0.n_intervals <= RF_COMFORT_N_MAX);
@@ -427,7 +427,7 @@ static void test_doubling(void)
         rf_system s;
         rf_comfort *w;
         rf_comfort_result res;
-        rf_road r = {RF_ROAD_ISO8608, 0, 0, 3};
+        rf_road r = {RF_ROAD_ISO8608, 0, 0, 3, NULL, NULL};
         char err[128], buf[64], *p;
         if (!CHECK(load(models[0], &m, &s))) continue;
         snprintf(buf, sizeof buf, "%s", light[mi]);
@@ -447,7 +447,7 @@ static void test_doubling(void)
         rf_system s;
         rf_comfort *w;
         rf_comfort_result res;
-        rf_road r = {RF_ROAD_ISO8608, 0, 0, 1};
+        rf_road r = {RF_ROAD_ISO8608, 0, 0, 1, NULL, NULL};
         if (CHECK(load(models[2], &m, &s))) {
             check_doubling(&s, 1, 0.37);
             w = rf_comfort_alloc(&s);
@@ -464,7 +464,7 @@ static void test_errors(void)
     rf_system s;
     rf_comfort *w;
     rf_comfort_result res, keep;
-    rf_road iso = {RF_ROAD_ISO8608, 0, 0, 2}, sine = {RF_ROAD_SINE, 0.01, 2.0, 0}, bad;
+    rf_road iso = {RF_ROAD_ISO8608, 0, 0, 2, NULL, NULL}, sine = {RF_ROAD_SINE, 0.01, 2.0, 0, NULL, NULL}, bad;
     char err[128];
     CHECK(rf_comfort_alloc(NULL) == NULL);
     rf_comfort_free(NULL);

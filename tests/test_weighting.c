@@ -77,6 +77,27 @@ static void test_iso2631_table3(void)
         CHECK_CLOSE(rf_weighting_gain(RF_WEIGHT_WD, wd[i].f_hz), wd[i].w, TABLE_ABS, 0);
 }
 
+/* We (rotational, rad/s²): ISO 2631-1:1997 Table 4 (factor x1000, at the
+ * nominal one-third-octave frequencies), and the ISO 8041 reference value
+ * at the reference frequency 100 rad/s (15.915 Hz), 0.06287. */
+static void test_we(void)
+{
+    static const ref_pt we[] = {
+        {0.1, 0.0625}, {0.125, 0.0975}, {0.16, 0.159}, {0.2, 0.245}, {0.25, 0.368},
+        {0.315, 0.536}, {0.4, 0.723}, {0.5, 0.862}, {0.63, 0.939}, {0.8, 0.941},
+        {1.0, 0.880}, {1.25, 0.772}, {1.6, 0.632}, {2.0, 0.512}, {2.5, 0.409},
+        {3.15, 0.323}, {4.0, 0.253}, {5.0, 0.202}, {6.3, 0.160}, {8.0, 0.125},
+        {10.0, 0.100}, {12.5, 0.0801}, {16.0, 0.0625}, {20.0, 0.0500}, {25.0, 0.0399},
+        {31.5, 0.0316}, {40.0, 0.0247}, {50.0, 0.0194}, {63.0, 0.0148}, {80.0, 0.0105},
+    };
+    size_t i;
+    for (i = 0; i < sizeof we / sizeof we[0]; i++)
+        CHECK_CLOSE(rf_weighting_gain(RF_WEIGHT_WE, we[i].f_hz), we[i].w, TABLE_ABS, 0);
+    CHECK_CLOSE(rf_weighting_gain(RF_WEIGHT_WE, 100.0 / (2 * RF_PI)), 0.06287, 0, REF_REL);
+    /* above f4 = 1 Hz We falls as 1/f (velocity-proportional): W·f → f4 */
+    CHECK_CLOSE(rf_weighting_gain(RF_WEIGHT_WE, 20.0) * 20.0, 1.0, 0, 1e-2);
+}
+
 static void test_direct_form(void)
 {
     static const double fs[] = {0.0137, 0.385, 2.385, 7.77, 41.3, 523.0};
@@ -166,6 +187,7 @@ int main(void)
 {
     test_iso8041_reference();
     test_iso2631_table3();
+    test_we();
     test_direct_form();
     test_limits();
     test_peaks();

@@ -105,6 +105,25 @@ const char *rf_comfort_band_name(rf_comfort_band b);
 rf_comfort_reaction rf_comfort_reaction_of(double awk_mps2);
 const char *rf_comfort_reaction_name(rf_comfort_reaction r);
 
+/* ISO 2631-1:1997 Table 1, comfort, seated, seat surface: the multiplying
+ * factors of the rotational axes in the vibration total value, m/rad. */
+#define RF_COMFORT_K_PITCH 0.4    /* ry */
+#define RF_COMFORT_K_ROLL 0.63    /* rx */
+
+/* Where comfort is evaluated besides the CG (contract §4.5). */
+typedef struct {
+    int at;                    /* 1: also the body point (at_x_m, at_y_m) */
+    double at_x_m, at_y_m;     /* m from the CG, x forward, y left */
+    /* full car: magnitude-squared coherence of the left and right tracks of
+     * a random road, 0..1. Both tracks have the road's PSD G and the
+     * real cross-spectrum √C·G (no phase): 1 = identical tracks (the
+     * default, contract §2.4), 0 = independent. */
+    double track_coherence;
+} rf_comfort_options;
+
+/* Defaults: no point, track_coherence 1. */
+void rf_comfort_options_init(rf_comfort_options *o);
+
 typedef struct {
     double rms_acc;            /* body vertical acceleration at the CG, m/s² */
     double rms_acc_wk;         /* the same, ISO 2631-1 Wk weighted, m/s² */
@@ -124,6 +143,18 @@ typedef struct {
     char travel_output[RF_NAME_MAX];   /* "travel", "travel_f", "travel_fl" */
     char tire_output[RF_NAME_MAX];     /* "tire_force", ... */
     char wheel_acc_output[RF_NAME_MAX];/* "zu_acc", "zu_f_acc", "zu_fl_acc" */
+    /* contract §4.5; each 0 (reactions undefined) when absent */
+    int has_point, has_seat, has_rotation;  /* --at; a seat; half/full car */
+    double point_rms_acc, point_rms_acc_wk; /* body point, m/s² */
+    rf_comfort_reaction point_iso2631;
+    double seat_rms_acc, seat_rms_acc_wk;   /* seat, m/s² */
+    rf_comfort_reaction seat_iso2631;
+    double seat_rms_travel;                 /* seat minus body point below it, m */
+    double rms_pitch_acc, rms_roll_acc;     /* rad/s², unweighted */
+    double rms_pitch_acc_we, rms_roll_acc_we; /* rad/s², ISO 2631-1 We weighted */
+    /* sqrt(A² + (0.4·P)² + (0.63·R)²), A = seat, else point, else CG Wk RMS */
+    double vtv;
+    double f_lo_hz, f_hi_hz;   /* random roads: the band integrated */
 } rf_comfort_result;
 
 typedef struct rf_comfort rf_comfort;
@@ -134,7 +165,27 @@ typedef struct rf_comfort rf_comfort;
 rf_comfort *rf_comfort_alloc(const rf_system *s);
 void rf_comfort_free(rf_comfort *w);
 
+/* The same with options (NULL: defaults). NULL also when o asks for a point
+ * on a quarter car, a y offset on a half car, a non-finite point, or a
+ * coherence outside 0..1 or other than 1 on a quarter or half car. */
+rf_comfort *rf_comfort_alloc_opts(const rf_system *s, const rf_comfort_options *o);
+
 /* Comfort keys for the road r at speed_mps (> 0, finite).
+ * Profile roads (r->spectrum set, spectrum.h): the temporal spectra are
+ * G_ab(f) = G_ab(n = f/V)/V of the profile's band-averaged spatial spectra;
+ * a full car drives one track on both sides (identical, or with the
+ * options' coherence) or two tracks with their measured cross-spectrum; a
+ * quarter or half car drives the mean of two tracks, (z_l + z_r)/2, whose
+ * PSD is (G_ll + G_rr + 2 Re G_lr)/4 (the half car is the full car's
+ * symmetric part). The RMS band is 0.5–80 Hz cut to the profile's usable
+ * band times V (f_lo_hz, f_hi_hz report it; RF_EINVAL when empty).
+ * Random roads on two tracks (coherence < 1 or two profile tracks): the PSD
+ * of an output y = H_l u_l + H_r u_r is
+ *     |H_l|² G_ll + |H_r|² G_rr + 2 Re(H_l G_lr conj H_r).
+ * The grid is steered by the contract §2.4 keys exactly as before; when the
+ * other integrals (seat, point, pitch, roll) have not met
+ * RF_COMFORT_REL_TOL on that grid it is refined further for them alone (the
+ * §2.4 keys keep the values of the first grid).
  * n_intervals: 0 chooses the grid automatically (header comment); otherwise
  * exactly that many Simpson intervals, a multiple of 4 from 4 to
  * RF_COMFORT_N_MAX (for refinement studies; rel_err_est still compares with

@@ -15,6 +15,8 @@ typedef enum {
     RF_K_IX, RF_K_IY, RF_K_A, RF_K_B, RF_K_TF, RF_K_TR,          /* geometry */
     RF_K_MUF, RF_K_MUR, RF_K_KSF, RF_K_KSR, RF_K_CSF, RF_K_CSR,  /* per axle */
     RF_K_KTF, RF_K_KTR, RF_K_CTF, RF_K_CTR, RF_K_KARBF, RF_K_KARBR,
+    RF_K_SEAT_M, RF_K_SEAT_K, RF_K_SEAT_C,                      /* seat (§4.5) */
+    RF_K_SEAT_X, RF_K_SEAT_Y,
     RF_KEY_COUNT
 } rf_key;
 
@@ -69,9 +71,17 @@ rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen)
 rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
                        size_t errlen);
 
+/* Whether the model has a seat (contract §4.5: seat_m, seat_k, seat_c all
+ * given; rf_model_validate refuses some of them without the others). */
+int rf_model_has_seat(const rf_model *m);
+
 /* Physical checks: required keys present, masses/inertias/stiffnesses/lengths
  * finite and > 0, damping and anti-roll stiffness finite and >= 0, values
- * within RF_MODEL_MAX_ABS. source may be NULL ("model"). Returns RF_EPARSE
+ * within RF_MODEL_MAX_ABS. The seat keys (seat_m > 0, seat_k > 0,
+ * seat_c >= 0; seat_x for half and full cars, seat_y for full cars, any
+ * finite value, default 0) come all three of seat_m, seat_k, seat_c or none:
+ * "SOURCE: key 'seat_k': required with seat_m (a seat needs seat_m, seat_k
+ * and seat_c) but missing"; seat_x/seat_y without a seat likewise. source may be NULL ("model"). Returns RF_EPARSE
  * with "SOURCE: key 'K': must be > 0 (got -3)" (or "... required for a KIND
  * model but missing") for the first problem; RF_EINVAL for NULL/bad kind. */
 #define RF_MODEL_MAX_ABS 1e15

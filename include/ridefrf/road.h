@@ -21,14 +21,19 @@
 
 typedef enum {
     RF_ROAD_SINE = 1,   /* z(x) = amp · sin(2π x / wavelength) */
-    RF_ROAD_ISO8608     /* random road of one ISO 8608 class */
+    RF_ROAD_ISO8608,    /* random road of one ISO 8608 class */
+    RF_ROAD_PROFILE     /* a measured profile's spectrum (spectrum.h) */
 } rf_road_kind;
+
+struct rf_spectrum;
 
 typedef struct {
     rf_road_kind kind;
     double amp_m;          /* sine: amplitude (not peak-to-peak), m */
     double wavelength_m;   /* sine: wavelength, m */
     int iso_class;         /* iso8608: class index 0 (A) .. 7 (H) */
+    const char *profile_path;            /* profile: the file (points into the spec) */
+    const struct rf_spectrum *spectrum;  /* profile: its spectrum, set by the caller */
 } rf_road;
 
 /* Class index of an ISO 8608 class name "A".."H" (upper case, one letter).
@@ -58,6 +63,8 @@ double rf_road_sine_f_hz(const rf_road *r, double speed_mps);
  *   "sine:amp=A,wavelength=L"   A, L > 0 and finite, metres; keys in any
  *                               order, each exactly once
  *   "iso8608:C"                 C one of A..H
+ *   "profile:FILE"              a measured profile; sets profile_path (the
+ *                               caller reads the file and sets spectrum)
  * On success fills *r (unused fields zero) and returns RF_OK. Otherwise
  * returns RF_EPARSE (RF_EINVAL if spec or r is NULL), leaves *r untouched,
  * and writes a message quoting the spec, e.g.

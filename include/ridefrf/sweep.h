@@ -112,7 +112,7 @@ rf_status rf_sweep_shard_parse(const char *text, size_t *i, size_t *n, char *err
                                size_t errlen);
 
 /* The body and wheel-hop modes of a system, from rf_modal_analyze with
- * shapes. A mode's kinetic-energy share on the body is
+ * shapes. A mode's kinetic-energy share on the body (a seat counts with it) is
  *     Σ_body m_ii |φ_i|² / Σ_all m_ii |φ_i|²
  * (M is diagonal). Only oscillatory modes (fd > 0) count. body receives the
  * lowest-fn mode with body share > 1/2 (bounce for the half and full car),

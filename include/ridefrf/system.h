@@ -15,9 +15,12 @@
 #include "ridefrf/model.h"
 #include "ridefrf/status.h"
 
-#define RF_MAX_DOF 7
+#define RF_MAX_DOF 8      /* full car (7) plus a seat */
 #define RF_MAX_WHEEL 4
 #define RF_NAME_MAX 24
+/* Most outputs a system offers: each DOF and its acceleration, travel and
+ * tire force per wheel, seat_travel. */
+#define RF_MAX_OUTPUT (2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL + 1)
 
 typedef struct {
     size_t n, nw;
@@ -32,6 +35,11 @@ typedef struct {
     double wheel_y[RF_MAX_WHEEL];          /* lateral offset, left +t/2, m */
     double static_load[RF_MAX_WHEEL];      /* static tire load, N (g = RF_G) */
     double wheelbase;                      /* a + b (0 for quarter car), m */
+    /* DOF order: the body (z, pitch, roll as the kind has them; zs for the
+     * quarter car), the wheels, then the seat when nseat = 1 */
+    size_t nbody;                          /* body DOFs: 1, 2 or 3 */
+    size_t nseat;                          /* 0 or 1 */
+    double seat_x, seat_y;                 /* seat position on the body, m */
 } rf_system;
 
 #define RF_G 9.80665   /* standard gravity, m/s^2 (doc/interface.md §7) */
@@ -52,17 +60,33 @@ typedef struct {
     double delay_s[RF_MAX_WHEEL];
 } rf_input;
 
-/* Assemble M, C, K, Kr, Cr from a validated model. */
+/* Assemble M, C, K, Kr, Cr from a validated model. A seat (doc/interface.md, comfort where people sit)
+ * is a mass seat_m on a cushion (seat_k, seat_c) between it and the body
+ * point z + seat_x·pitch + seat_y·roll below it; its weight is carried to
+ * the static tire loads by the lever rule (front share (b + seat_x)/(a+b),
+ * left share 1/2 + seat_y/t on each axle; quarter car: all of it). */
 rf_status rf_system_assemble(const rf_model *m, rf_system *s);
 
+/* Body DOFs: s->nbody, or for a system built by hand with nbody left 0,
+ * n − nw − nseat. */
+size_t rf_system_body_dofs(const rf_system *s);
+
 /* Number of outputs the model offers and the i-th of them (doc/interface.md §3 order:
- * DOFs, then _acc of each, then travel..., then tire_force...). */
+ * DOFs, then _acc of each, then travel..., then tire_force..., then
+ * seat_travel (seat minus the body point below it) with a seat). */
 size_t rf_system_output_count(const rf_system *s);
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *out);
 
 /* Look an output up by name; RF_EINVAL if the model has no such output. */
 rf_status rf_system_output_find(const rf_system *s, const char *name,
                                 rf_output *out);
+
+/* The vertical displacement (deriv 0) or acceleration (deriv 2) of the body
+ * point at x_m (forward) and y_m (left) from the CG: z + x·pitch + y·roll
+ * over the DOFs the model has (quarter car: zs). Named "point" or
+ * "point_acc". RF_EINVAL for NULL pointers or a bad deriv. */
+rf_status rf_system_point_output(const rf_system *s, double x_m, double y_m, int deriv,
+                                 rf_output *out);
 
 /* Build an input from its name (doc/interface.md §3): a wheel name, "road" (rear axle
  * delayed by wheelbase/speed_mps; speed ignored for the quarter car) or

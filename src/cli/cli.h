@@ -72,7 +72,7 @@ const char *cli_output_unit(const rf_system *s, const rf_output *o,
 
 /* Shared by frf-like verbs (frf, sweep): resolve --input (prints the error,
  * returns 2), parse --outputs, and write the table's header and rows. */
-#define CLI_MAX_OUT (2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL)
+#define CLI_MAX_OUT RF_MAX_OUTPUT
 int cli_input(const char *verb, const rf_model *m, const rf_system *s, const char *name,
               double speed_mps, rf_input *in);
 int cli_parse_outputs(const char *verb, const rf_system *s, const char *list,

@@ -10,9 +10,11 @@
 
 /* A speed list or range longer than this is almost surely a typo. */
 #define CLI_COMFORT_MAX_SPEEDS 10000
+/* A body point farther than this from the CG is no point of a road vehicle. */
+#define CLI_COMFORT_MAX_AT_M 100.0
 
 static const char *const comfort_opts[] = {"--road", "--speed", "--json", "--format",
-                                           "--help", NULL};
+                                           "--at", "--track-coherence", "--help", NULL};
 
 static void comfort_help(void)
 {
@@ -28,10 +30,16 @@ static void comfort_help(void)
            "                          both ends included) or a list V1,V2,...\n"
            "  --json                  JSON: one object; an array of objects for a sweep\n"
            "  --format table|csv      sweeps: gnuplot table (default) or CSV\n"
+           "  --at X,Y                also the body point X m ahead of and Y m left of\n"
+           "                          the CG (half car: X or X,0): point_* keys\n"
+           "  --track-coherence C     full car, random roads: left and right tracks\n"
+           "                          with the road's PSD G each and magnitude-squared\n"
+           "                          coherence C (cross-spectrum sqrt(C) G, real);\n"
+           "                          0 = independent, 1 = identical (default)\n"
            "  -s key=value            override a model key (repeatable)\n\n"
            "Half and full cars: one road under every wheel, rear axle delayed by\n"
-           "(a+b)/V; full car: left and right tracks identical (fully coherent).\n\n"
-           "Keys (one speed: 'key: value' lines, numbers to 12 significant digits):\n"
+           "(a+b)/V; full car: left and right tracks identical (fully coherent).\n\n");
+    printf("Keys (one speed: 'key: value' lines, numbers to 12 significant digits):\n"
            "  speed_mps             m/s (extension)\n"
            "  rms_acc               body vertical acceleration at the CG, m/s^2\n"
            "                        (zs_acc quarter, z_acc half/full), unweighted\n"
@@ -48,7 +56,19 @@ static void comfort_help(void)
            "  rms_tire_force_ratio  dynamic tire force RMS / static load, same corner\n"
            "  f_excitation_hz       V/L (sine roads only)\n"
            "  rms_wheel_acc         wheel acceleration at that corner, m/s^2 (extension)\n"
-           "  tracks                'identical' (full car only, extension)\n\n"
+           "  tracks                'identical', 'partly coherent' or 'independent'\n"
+           "                        (full car only, extension)\n"
+           "  point_rms_acc, point_rms_acc_wk, point_iso2631   with --at: the body\n"
+           "                        point's vertical acceleration, m/s^2 (Wk; label)\n"
+           "  seat_rms_acc, seat_rms_acc_wk, seat_iso2631, seat_rms_travel   with a\n"
+           "                        seat in the model (seat_m, seat_k, seat_c, seat_x,\n"
+           "                        seat_y): the seat DOF, m/s^2; seat minus body, m\n"
+           "  rms_pitch_acc_we, rms_roll_acc_we   half/full cars: rad/s^2, ISO 2631-1\n"
+           "                        We weighted (0 for a half car's roll)\n"
+           "  vtv                   half/full: sqrt(A^2 + (0.4 P)^2 + (0.63 R)^2),\n"
+           "                        A the seat's (else the point's, else the CG's)\n"
+           "                        Wk RMS; 0.4, 0.63 m/rad: ISO 2631-1 Table 1\n"
+           "  track_coherence       with --track-coherence\n\n"
            "A sweep prints one row per speed, every key a column, after '#' header\n"
            "lines with units; in that table band and iso2631 are single tokens with\n"
            "underscores (a_little_uncomfortable); key:value, JSON and CSV keep the\n"
@@ -156,7 +176,42 @@ static void put_token(FILE *f, const char *s)
 
 typedef struct {
     int sine, full;
+    int coherence_given;   /* --track-coherence */
+    double coherence;
+    const char *tracks;    /* full car: "identical", "independent", ... */
+    double at_x, at_y;     /* --at */
 } layout;
+
+/* Keys of contract §4.5 after the §2.4 ones: a number, or a label. */
+typedef struct {
+    const char *key;
+    double v;
+    const char *label;   /* non-NULL: a label, not a number */
+} extra_kv;
+#define MAX_EXTRA 16
+
+static size_t extra_keys(const layout *l, const rf_comfort_result *r, extra_kv *kv)
+{
+    size_t n = 0;
+    if (r->has_point) {
+        kv[n++] = (extra_kv){"point_rms_acc", r->point_rms_acc, NULL};
+        kv[n++] = (extra_kv){"point_rms_acc_wk", r->point_rms_acc_wk, NULL};
+        kv[n++] = (extra_kv){"point_iso2631", 0, rf_comfort_reaction_name(r->point_iso2631)};
+    }
+    if (r->has_seat) {
+        kv[n++] = (extra_kv){"seat_rms_acc", r->seat_rms_acc, NULL};
+        kv[n++] = (extra_kv){"seat_rms_acc_wk", r->seat_rms_acc_wk, NULL};
+        kv[n++] = (extra_kv){"seat_iso2631", 0, rf_comfort_reaction_name(r->seat_iso2631)};
+        kv[n++] = (extra_kv){"seat_rms_travel", r->seat_rms_travel, NULL};
+    }
+    if (r->has_rotation) {
+        kv[n++] = (extra_kv){"rms_pitch_acc_we", r->rms_pitch_acc_we, NULL};
+        kv[n++] = (extra_kv){"rms_roll_acc_we", r->rms_roll_acc_we, NULL};
+        kv[n++] = (extra_kv){"vtv", r->vtv, NULL};
+    }
+    if (l->coherence_given) kv[n++] = (extra_kv){"track_coherence", l->coherence, NULL};
+    return n;
+}
 
 static void put_keyvalue(const layout *l, double v, const rf_comfort_result *r)
 {
@@ -180,7 +235,17 @@ static void put_keyvalue(const layout *l, double v, const rf_comfort_result *r)
     printf("\nrms_wheel_acc: ");
     cli_put_num(stdout, r->rms_wheel_acc, 0, 1);
     putchar('\n');
-    if (l->full) printf("tracks: identical\n");
+    if (l->full) printf("tracks: %s\n", l->tracks);
+    {
+        extra_kv kv[MAX_EXTRA];
+        size_t i, n = extra_keys(l, r, kv);
+        for (i = 0; i < n; i++) {
+            printf("%s: ", kv[i].key);
+            if (kv[i].label) fputs(kv[i].label, stdout);
+            else cli_put_num(stdout, kv[i].v, 0, 1);
+            putchar('\n');
+        }
+    }
 }
 
 static void put_json(rf_json *j, const layout *l, double v, const rf_comfort_result *r)
@@ -196,7 +261,16 @@ static void put_json(rf_json *j, const layout *l, double v, const rf_comfort_res
     rf_json_key(j, "rms_tire_force_ratio"); rf_json_number(j, r->rms_tire_force_ratio);
     if (l->sine) { rf_json_key(j, "f_excitation_hz"); rf_json_number(j, r->f_excitation_hz); }
     rf_json_key(j, "rms_wheel_acc"); rf_json_number(j, r->rms_wheel_acc);
-    if (l->full) { rf_json_key(j, "tracks"); rf_json_string(j, "identical"); }
+    if (l->full) { rf_json_key(j, "tracks"); rf_json_string(j, l->tracks); }
+    {
+        extra_kv kv[MAX_EXTRA];
+        size_t i, n = extra_keys(l, r, kv);
+        for (i = 0; i < n; i++) {
+            rf_json_key(j, kv[i].key);
+            if (kv[i].label) rf_json_string(j, kv[i].label);
+            else rf_json_number(j, kv[i].v);
+        }
+    }
     rf_json_end_object(j);
 }
 
@@ -217,6 +291,16 @@ static void put_row(const layout *l, double v, const rf_comfort_result *r, int c
     cli_put_num(stdout, r->rms_tire_force_ratio, csv, 0);
     if (l->sine) cli_put_num(stdout, r->f_excitation_hz, csv, 0);
     cli_put_num(stdout, r->rms_wheel_acc, csv, 0);
+    {
+        extra_kv kv[MAX_EXTRA];
+        size_t i, n = extra_keys(l, r, kv);
+        for (i = 0; i < n; i++) {
+            if (!kv[i].label) { cli_put_num(stdout, kv[i].v, csv, 0); continue; }
+            putchar(sep);
+            if (csv) fputs(kv[i].label, stdout);
+            else put_token(stdout, kv[i].label);
+        }
+    }
     putchar('\n');
 }
 
@@ -242,8 +326,11 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
     if (s->nw > 1)
         printf("# input: one road under every wheel, rear axle delayed by (a+b)/V = "
                "%.12g m / V\n", s->wheelbase);
-    if (l->full)
+    if (l->full && !l->coherence_given)
         printf("# full car: left and right tracks identical (fully coherent)\n");
+    else if (l->full)
+        printf("# full car: left and right tracks with the road's PSD G each and "
+               "magnitude-squared coherence %.12g (cross-spectrum sqrt(C) G)\n", l->coherence);
     printf("# outputs: rms_acc from %s (Wk weighted for rms_acc_wk); rms_travel from %s; "
            "rms_tire_force_ratio = RMS %s / static load %.12g N; rms_wheel_acc from %s\n",
            r->acc_output, r->travel_output, r->tire_output, r->static_load_n,
@@ -253,9 +340,25 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
     printf("# units: speed_mps m/s; rms_acc, rms_acc_wk m/s^2; rms_acc_g g; rms_travel m; "
            "rms_tire_force_ratio 1;%s rms_wheel_acc m/s^2\n",
            l->sine ? " f_excitation_hz Hz;" : "");
+    {
+        extra_kv kv[MAX_EXTRA];
+        size_t n = extra_keys(l, r, kv);
+        if (n == 0) return;
+        printf("# where people sit (contract 4.5):");
+        if (r->has_point)
+            printf(" point_* at the body point x = %.12g m, y = %.12g m from the CG "
+                   "(m/s^2, Wk);", l->at_x, l->at_y);
+        if (r->has_seat) printf(" seat_* on the seat DOF (m/s^2, Wk; seat_rms_travel m);");
+        if (r->has_rotation)
+            printf(" rms_pitch_acc_we, rms_roll_acc_we rad/s^2 (ISO 2631-1 We);"
+                   " vtv m/s^2 = sqrt(A^2 + (0.4 P)^2 + (0.63 R)^2), A = %s Wk RMS;",
+                   r->has_seat ? "seat" : r->has_point ? "point" : "CG");
+        if (l->coherence_given) printf(" track_coherence 1;");
+        putchar('\n');
+    }
 }
 
-static void put_columns(const layout *l, int csv)
+static void put_columns(const layout *l, const rf_comfort_result *r, int csv)
 {
     static const char *const cols[] = {"speed_mps", "rms_acc", "rms_acc_wk", "rms_acc_g",
                                        "band", "iso2631", "rms_travel",
@@ -268,14 +371,55 @@ static void put_columns(const layout *l, int csv)
         if (i) putchar(csv ? ',' : ' ');
         fputs(cols[i], stdout);
     }
+    {
+        extra_kv kv[MAX_EXTRA];
+        size_t n = extra_keys(l, r, kv);
+        for (i = 0; i < n; i++) {
+            putchar(csv ? ',' : ' ');
+            fputs(kv[i].key, stdout);
+        }
+    }
     putchar('\n');
+}
+
+/* --at X[,Y] into *x, *y; 0 after printing an error. */
+static int parse_at(const char *text, const rf_model *m, double *x, double *y)
+{
+    char buf[64];
+    const char *comma = strchr(text, ',');
+    size_t lx = comma ? (size_t)(comma - text) : strlen(text);
+    if (m->kind == RF_QUARTER) {
+        cli_fail("comfort", "--at '%s': a quarter car has one body point (rms_acc is "
+                 "its acceleration); --at needs a half or full car", text);
+        return 0;
+    }
+    if (lx == 0 || lx >= sizeof buf) {
+        cli_fail("comfort", "--at '%s': expected X,Y (m from the CG, x forward, y left)", text);
+        return 0;
+    }
+    memcpy(buf, text, lx);
+    buf[lx] = '\0';
+    *y = 0;
+    if (!cli_number(buf, x) || !isfinite(*x) || fabs(*x) > CLI_COMFORT_MAX_AT_M ||
+        (comma && (!cli_number(comma + 1, y) || !isfinite(*y) ||
+                   fabs(*y) > CLI_COMFORT_MAX_AT_M))) {
+        cli_fail("comfort", "--at '%s': expected X,Y, numbers in m from the CG (x forward, "
+                 "y left), at most %g m", text, CLI_COMFORT_MAX_AT_M);
+        return 0;
+    }
+    if (m->kind == RF_HALF && *y != 0) {
+        cli_fail("comfort", "--at '%s': a half car has no lateral offset (X or X,0)", text);
+        return 0;
+    }
+    return 1;
 }
 
 int cli_comfort(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "comfort"};
     cli_common c = {0};
-    const char *road_spec = NULL, *speed_text = NULL, *v;
+    const char *road_spec = NULL, *speed_text = NULL, *v, *at_text = NULL, *coh_text = NULL;
+    rf_comfort_options opt;
     static double speeds[CLI_COMFORT_MAX_SPEEDS];
     size_t nspeed, i, nwarn = 0;
     int json = 0, sweep = 0, r;
@@ -293,6 +437,8 @@ int cli_comfort(int argc, char **argv)
         if ((r = cli_opt(&a, "--json", 0, &v)) > 0) { json = 1; continue; }
         if ((r = cli_opt(&a, "--road", 1, &road_spec)) ||
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
+            (r = cli_opt(&a, "--at", 1, &at_text)) ||
+            (r = cli_opt(&a, "--track-coherence", 1, &coh_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -310,7 +456,33 @@ int cli_comfort(int argc, char **argv)
         return cli_fail("comfort", "--json and --format csv exclude each other");
     if ((r = cli_load("comfort", &c, &m, &s)) != 0) return r;
 
-    w = rf_comfort_alloc(&s);
+    memset(&l, 0, sizeof l);
+    rf_comfort_options_init(&opt);
+    if (at_text) {
+        if (!parse_at(at_text, &m, &opt.at_x_m, &opt.at_y_m)) return CLI_EXIT_USAGE;
+        opt.at = 1;
+        l.at_x = opt.at_x_m;
+        l.at_y = opt.at_y_m;
+    }
+    l.tracks = "identical";
+    if (coh_text) {
+        double coh;
+        if (m.kind != RF_FULL)
+            return cli_fail("comfort", "--track-coherence: a %s car has one track "
+                            "(left and right tracks need a full car)",
+                            rf_model_kind_name(m.kind));
+        if (!cli_number(coh_text, &coh) || !(coh >= 0 && coh <= 1))
+            return cli_fail("comfort", "--track-coherence '%s': must be a number from 0 "
+                            "(independent tracks) to 1 (identical)", coh_text);
+        if (road.kind == RF_ROAD_SINE)
+            return cli_fail("comfort", "--track-coherence: a sine road is the same "
+                            "sinusoid on both tracks; coherence applies to random roads");
+        opt.track_coherence = coh;
+        l.coherence_given = 1;
+        l.coherence = coh;
+        l.tracks = coh == 1 ? "identical" : coh == 0 ? "independent" : "partly coherent";
+    }
+    w = rf_comfort_alloc_opts(&s, &opt);
     if (!w) return cli_fail("comfort", "out of memory");
     l.sine = road.kind == RF_ROAD_SINE;
     l.full = m.kind == RF_FULL;
@@ -335,7 +507,7 @@ int cli_comfort(int argc, char **argv)
         } else {
             if (i == 0) {
                 if (!c.csv) put_header(&l, &c, &m, &s, &road, road_spec, &res);
-                put_columns(&l, c.csv);
+                put_columns(&l, &res, c.csv);
             }
             put_row(&l, speeds[i], &res, c.csv);
         }

@@ -343,6 +343,9 @@ int cli_diagnose(int argc, char **argv)
     if (m.kind != RF_QUARTER)
         return cli_fail("diagnose", "%s: diagnosis works on quarter-car models for now (this "
                         "is a %s car)", c.model_path, rf_model_kind_name(m.kind));
+    if (rf_model_has_seat(&m))
+        return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
+                        "(remove seat_m, seat_k, seat_c)", c.model_path);
     if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
     if (cli_measured_load("diagnose", meas_path, &s, &meas, err, sizeof err) != RF_OK) {
         fprintf(stderr, "ridefrf diagnose: %s\n", err);

@@ -454,6 +454,9 @@ int cli_rig(int argc, char **argv)
     if (m.kind != RF_QUARTER)
         return cli_fail("rig", "%s: the rig is a quarter car (model = %s)", c.model_path,
                         rf_model_kind_name(m.kind));
+    if (rf_model_has_seat(&m))
+        return cli_fail("rig", "%s: the rig simulates the quarter car without a seat "
+                        "(remove seat_m, seat_k, seat_c)", c.model_path);
     if (rf_effect_terms_check(terms, ne, &m, err, sizeof err) != RF_OK)
         return cli_fail("rig", "--effect %s", err);
     base = m;

@@ -567,8 +567,8 @@ static rf_band band_of(double f, const double *lo)
  * largest share of the squared dB residual, over at least two rows. */
 static void locate(const diag *d, const double *band_lo, rf_diagnosis *out)
 {
-    double ss[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL][RF_BAND_COUNT] = {{0}};
-    size_t cnt[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL][RF_BAND_COUNT] = {{0}};
+    double ss[RF_MAX_OUTPUT][RF_BAND_COUNT] = {{0}};
+    size_t cnt[RF_MAX_OUTPUT][RF_BAND_COUNT] = {{0}};
     double best = -1;
     size_t i, o, b;
     for (i = 0; i < d->meas->n; i++) {

@@ -127,8 +127,8 @@ static int field(rf_meas_row *r, int col, const char *w, size_t wl, const rf_sys
             }
         }
         {
-            static char names[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL][RF_NAME_MAX];
-            const char *cand[2 * RF_MAX_DOF + 2 * RF_MAX_WHEEL], *near;
+            static char names[RF_MAX_OUTPUT][RF_NAME_MAX];
+            const char *cand[RF_MAX_OUTPUT], *near;
             for (i = 0; i < n; i++) {
                 rf_system_output(s, i, &o);
                 memcpy(names[i], o.name, RF_NAME_MAX);

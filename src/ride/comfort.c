@@ -5,23 +5,68 @@
 #include "ridefrf/comfort.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/modal.h"
+#include "ridefrf/spectrum.h"
 #include "ridefrf/weighting.h"
 
 /* Modes whose fn lies within this factor of the integration range can put a
  * resonance peak (or its skirt) inside it, so they steer the grid. */
 #define RF_COMFORT_MODE_MARGIN 2.0
 
-/* Indices into the workspace's outputs. */
-enum { OUT_ACC, OUT_TRAVEL, OUT_TIRE, OUT_WHEEL_ACC, OUT_COUNT };
-/* Integrals: the four outputs plus the Wk-weighted body acceleration. */
-enum { INT_ACC, INT_TRAVEL, INT_TIRE, INT_WHEEL_ACC, INT_WK, INT_COUNT };
+/* An extended integral this small against the CG acceleration's (per m² of
+ * lever arm for rad/s²: RMS below 1e-10 of the CG's) is rounding noise of
+ * an exact zero, e.g. roll of a symmetric car on identical tracks: it does
+ * not steer the grid and is reported as 0. */
+#define RF_COMFORT_NEGLIGIBLE 1e-20
+
+/* The outputs a workspace may evaluate. The first four are always there
+ * and are the compact indices 0..3 (the contract §2.4 keys). */
+enum {
+    OUT_ACC, OUT_TRAVEL, OUT_TIRE, OUT_WHEEL_ACC,
+    OUT_PITCH, OUT_ROLL, OUT_POINT, OUT_SEAT, OUT_SEAT_TRAVEL, OUT_COUNT
+};
+/* Integrals: INT_LEGACY first ones steer the grid (§2.4), then the rest. */
+enum {
+    INT_ACC, INT_TRAVEL, INT_TIRE, INT_WHEEL_ACC, INT_WK, INT_LEGACY,
+    INT_PITCH = INT_LEGACY, INT_PITCH_WE, INT_ROLL, INT_ROLL_WE, INT_POINT, INT_POINT_WK,
+    INT_SEAT, INT_SEAT_WK, INT_SEAT_TRAVEL, INT_COUNT
+};
+/* Each integral: its output and weighting (-1: none). */
+static const struct { int out, weight; } int_def[INT_COUNT] = {
+    [INT_ACC] = {OUT_ACC, -1},           [INT_TRAVEL] = {OUT_TRAVEL, -1},
+    [INT_TIRE] = {OUT_TIRE, -1},         [INT_WHEEL_ACC] = {OUT_WHEEL_ACC, -1},
+    [INT_WK] = {OUT_ACC, RF_WEIGHT_WK},  [INT_PITCH] = {OUT_PITCH, -1},
+    [INT_PITCH_WE] = {OUT_PITCH, RF_WEIGHT_WE}, [INT_ROLL] = {OUT_ROLL, -1},
+    [INT_ROLL_WE] = {OUT_ROLL, RF_WEIGHT_WE},   [INT_POINT] = {OUT_POINT, -1},
+    [INT_POINT_WK] = {OUT_POINT, RF_WEIGHT_WK}, [INT_SEAT] = {OUT_SEAT, -1},
+    [INT_SEAT_WK] = {OUT_SEAT, RF_WEIGHT_WK},   [INT_SEAT_TRAVEL] = {OUT_SEAT_TRAVEL, -1},
+};
 
 struct rf_comfort {
     rf_system s;
     rf_frf *frf;
-    rf_output outs[OUT_COUNT];
+    rf_comfort_options opt;
+    rf_output outs[OUT_COUNT];   /* the present outputs, compact */
+    int idx[OUT_COUNT];          /* output -> compact index, -1 if absent */
+    size_t nout;
     double h_modes;   /* largest ln-f step the modes allow; INFINITY if none, 0 if undamped */
 };
+
+/* The road's spectra at one frequency: one input (g) or two tracks. */
+typedef struct {
+    int two;                     /* two track inputs, spectral matrix */
+    const rf_road *road;
+    double speed;
+    double coh_amp;              /* √C for ISO or one-track profile roads */
+    int mean_tracks;             /* quarter/half on a two-track profile */
+    rf_input in[2];              /* one: in[0] = road; two: left, right */
+} psd_ctx;
+
+void rf_comfort_options_init(rf_comfort_options *o)
+{
+    if (!o) return;
+    memset(o, 0, sizeof *o);
+    o->track_coherence = 1.0;
+}
 
 rf_comfort_band rf_comfort_band_of(double acc_g)
 {
@@ -70,15 +115,34 @@ const char *rf_comfort_reaction_name(rf_comfort_reaction r)
 
 rf_comfort *rf_comfort_alloc(const rf_system *s)
 {
+    return rf_comfort_alloc_opts(s, NULL);
+}
+
+rf_comfort *rf_comfort_alloc_opts(const rf_system *s, const rf_comfort_options *o)
+{
     rf_comfort *w;
+    rf_comfort_options dflt;
     rf_mode modes[RF_MAX_MODE];
     size_t nm = 0, i, nb;
+    int k;
     if (!s || s->n == 0 || s->n > RF_MAX_DOF || s->nw == 0 || s->nw > RF_MAX_WHEEL ||
         s->nw >= s->n)
+        return NULL;
+    if (!o) {
+        rf_comfort_options_init(&dflt);
+        o = &dflt;
+    }
+    if (!(o->track_coherence >= 0 && o->track_coherence <= 1) ||
+        (s->nw < 4 && o->track_coherence != 1))
+        return NULL;
+    nb = rf_system_body_dofs(s);
+    if (o->at && (nb < 2 || !isfinite(o->at_x_m) || !isfinite(o->at_y_m) ||
+                  (nb == 2 && o->at_y_m != 0)))
         return NULL;
     w = calloc(1, sizeof *w);
     if (!w) return NULL;
     w->s = *s;
+    w->opt = *o;
     w->frf = rf_frf_alloc(s);
     if (!w->frf) {
         free(w);
@@ -86,13 +150,27 @@ rf_comfort *rf_comfort_alloc(const rf_system *s)
     }
     /* doc/interface.md §3 order: DOFs, DOF accelerations, travels, tire forces;
      * DOF 0 is the body bounce, DOF nb the first corner's wheel */
-    nb = s->n - s->nw;
+    for (k = 0; k < OUT_COUNT; k++) w->idx[k] = -1;
     if (rf_system_output(s, s->n, &w->outs[OUT_ACC]) != RF_OK ||
         rf_system_output(s, s->n + nb, &w->outs[OUT_WHEEL_ACC]) != RF_OK ||
         rf_system_output(s, 2 * s->n, &w->outs[OUT_TRAVEL]) != RF_OK ||
         rf_system_output(s, 2 * s->n + s->nw, &w->outs[OUT_TIRE]) != RF_OK) {
         rf_comfort_free(w);
         return NULL;
+    }
+    for (k = 0; k <= OUT_WHEEL_ACC; k++) w->idx[k] = k;
+    w->nout = OUT_WHEEL_ACC + 1;
+    if (nb >= 2 && rf_system_output(s, s->n + 1, &w->outs[w->nout]) == RF_OK)
+        w->idx[OUT_PITCH] = (int)w->nout++;
+    if (nb >= 3 && rf_system_output(s, s->n + 2, &w->outs[w->nout]) == RF_OK)
+        w->idx[OUT_ROLL] = (int)w->nout++;
+    if (o->at && rf_system_point_output(s, o->at_x_m, o->at_y_m, 2, &w->outs[w->nout]) == RF_OK)
+        w->idx[OUT_POINT] = (int)w->nout++;
+    if (s->nseat) {
+        if (rf_system_output(s, 2 * s->n - 1, &w->outs[w->nout]) == RF_OK)   /* seat_acc */
+            w->idx[OUT_SEAT] = (int)w->nout++;
+        if (rf_system_output(s, 2 * s->n + 2 * s->nw, &w->outs[w->nout]) == RF_OK)
+            w->idx[OUT_SEAT_TRAVEL] = (int)w->nout++;
     }
     w->h_modes = INFINITY;
     if (rf_modal_analyze(s, 0, modes, &nm) == RF_OK) {
@@ -125,35 +203,96 @@ static rf_status worse(rf_status a, rf_status b)
     return a != RF_OK ? a : b;
 }
 
-/* Simpson on n intervals of u = ln f (s[]) and on the n/2 even points of the
- * same pass (s2[]), of |H_k|²·Gd(f)·f for each integral k. */
-static rf_status integrate(rf_comfort *w, const rf_input *in, int iso_class,
-                           double speed_mps, size_t n, double *s, double *s2)
+static int int_present(const rf_comfort *w, int k)
 {
-    const double u0 = log(RF_COMFORT_F_LO_HZ), u1 = log(RF_COMFORT_F_HI_HZ);
+    return w->idx[int_def[k].out] >= 0;
+}
+
+/* Temporal one-sided PSDs at f (m²/Hz): ISO 8608 or the profile's. */
+static void road_psd(const psd_ctx *c, double f, double *gll, double *grr, double complex *glr)
+{
+    const rf_road *r = c->road;
+    if (r->kind == RF_ROAD_ISO8608) {
+        double g = rf_road_iso8608_psd_hz(r->iso_class, c->speed, f);
+        *gll = *grr = g;
+        *glr = c->coh_amp * g;
+        return;
+    }
+    rf_spectrum_eval(r->spectrum, f / c->speed, gll, grr, glr);
+    *gll /= c->speed;
+    *grr /= c->speed;
+    *glr /= c->speed;
+    if (rf_spectrum_tracks(r->spectrum) == 1) *glr = c->coh_amp * *gll;
+}
+
+/* |H|²·G·f for every present output at f (the ln f integrand), into g. */
+static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g)
+{
+    double complex hv[2][OUT_COUNT];
+    rf_status st;
+    size_t k;
+    if (!c->two) {
+        double gd;
+        if (c->road->kind == RF_ROAD_ISO8608) {
+            gd = rf_road_iso8608_psd_hz(c->road->iso_class, c->speed, f) * f;
+        } else {
+            double gll, grr;
+            double complex glr;
+            road_psd(c, f, &gll, &grr, &glr);
+            gd = (c->mean_tracks ? 0.25 * (gll + grr + 2.0 * creal(glr)) : gll) * f;
+        }
+        st = rf_frf_eval(w->frf, &c->in[0], w->outs, w->nout, f, hv[0]);
+        for (k = 0; k < w->nout; k++) {
+            double a = cabs(hv[0][k]);
+            g[k] = a * a * gd;
+        }
+        return st;
+    }
+    {
+        double gll, grr;
+        double complex glr;
+        road_psd(c, f, &gll, &grr, &glr);
+        st = rf_frf_eval(w->frf, &c->in[0], w->outs, w->nout, f, hv[0]);
+        st = worse(st, rf_frf_eval(w->frf, &c->in[1], w->outs, w->nout, f, hv[1]));
+        for (k = 0; k < w->nout; k++) {
+            double complex hl = hv[0][k], hr = hv[1][k];
+            double al = cabs(hl), ar = cabs(hr);
+            g[k] = (al * al * gll + ar * ar * grr + 2.0 * creal(hl * glr * conj(hr))) * f;
+        }
+    }
+    return st;
+}
+
+/* Simpson on n intervals of u = ln f over [f_lo, f_hi] (s[]) and on the
+ * n/2 even points of the same pass (s2[]), of |H_k|²·Gd(f)·f (weighted
+ * where the integral says) for each present integral k. */
+static rf_status integrate(rf_comfort *w, const psd_ctx *c, double f_lo, double f_hi,
+                           size_t n, double *s, double *s2)
+{
+    const double u0 = log(f_lo), u1 = log(f_hi);
     const double h = (u1 - u0) / (double)n;
     rf_status st = RF_OK;
-    size_t i, k;
+    size_t i;
+    int k;
     for (k = 0; k < INT_COUNT; k++) s[k] = s2[k] = 0;
     for (i = 0; i <= n; i++) {
         /* both ends exact; interior points geometric */
-        double f = i == 0 ? RF_COMFORT_F_LO_HZ
-                 : i == n ? RF_COMFORT_F_HI_HZ : exp(u0 + h * (double)i);
-        double complex hv[OUT_COUNT];
-        double g[INT_COUNT], gd = rf_road_iso8608_psd_hz(iso_class, speed_mps, f) * f;
+        double f = i == 0 ? f_lo : i == n ? f_hi : exp(u0 + h * (double)i);
+        double go[OUT_COUNT], g[INT_COUNT];
         double wt = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0), wt2 = 0;
         if (i % 2 == 0) {
             size_t j = i / 2;
             wt2 = (j == 0 || j == n / 2) ? 1.0 : (j % 2 ? 4.0 : 2.0);
         }
-        st = worse(st, rf_frf_eval(w->frf, in, w->outs, OUT_COUNT, f, hv));
-        for (k = 0; k < OUT_COUNT; k++) {
-            double a = cabs(hv[k]);
-            g[k] = a * a * gd;
-        }
-        {
-            double wk = rf_weighting_gain(RF_WEIGHT_WK, f);
-            g[INT_WK] = wk * wk * g[INT_ACC];
+        st = worse(st, spectra_at(w, c, f, go));
+        for (k = 0; k < INT_COUNT; k++) {
+            int o = w->idx[int_def[k].out];
+            if (o < 0) { g[k] = 0; continue; }
+            g[k] = go[o];
+            if (int_def[k].weight >= 0) {
+                double wg = rf_weighting_gain((rf_weight)int_def[k].weight, f);
+                g[k] = wg * wg * g[k];
+            }
         }
         for (k = 0; k < INT_COUNT; k++) {
             s[k] += wt * g[k];
@@ -167,14 +306,17 @@ static rf_status integrate(rf_comfort *w, const rf_input *in, int iso_class,
     return st;
 }
 
-/* Largest relative difference between the n and n/2 estimates. */
-static double rel_change(const double *s, const double *s2)
+
+/* Largest relative difference between the n and n/2 estimates of the
+ * integrals k0 .. k1-1. */
+static double rel_change(const double *s, const double *s2, int k0, int k1)
 {
     double worst = 0;
-    size_t k;
-    for (k = 0; k < INT_COUNT; k++) {
+    int k;
+    for (k = k0; k < k1; k++) {
         double d;
         if (s[k] == 0 && s2[k] == 0) continue;
+        if (k >= INT_LEGACY && fabs(s[k]) <= RF_COMFORT_NEGLIGIBLE * s[INT_ACC]) continue;
         d = fabs(s[k] - s2[k]) / fabs(s[k]);
         if (isnan(d)) return d;
         if (d > worst) worst = d;
@@ -184,9 +326,9 @@ static double rel_change(const double *s, const double *s2)
 
 /* Smallest power of two >= RF_COMFORT_N_MIN with step <= h_max; 0 if more
  * than RF_COMFORT_N_MAX would be needed. */
-static size_t intervals_for(double h_max)
+static size_t intervals_for(double h_max, double f_lo, double f_hi)
 {
-    double span = log(RF_COMFORT_F_HI_HZ / RF_COMFORT_F_LO_HZ);
+    double span = log(f_hi / f_lo);
     size_t n = RF_COMFORT_N_MIN;
     if (isinf(h_max)) return n;
     if (!(h_max > 0) || span / h_max > (double)RF_COMFORT_N_MAX) return 0;
@@ -205,63 +347,142 @@ static void finish(const rf_comfort *w, rf_comfort_result *res)
     memcpy(res->travel_output, w->outs[OUT_TRAVEL].name, RF_NAME_MAX);
     memcpy(res->tire_output, w->outs[OUT_TIRE].name, RF_NAME_MAX);
     memcpy(res->wheel_acc_output, w->outs[OUT_WHEEL_ACC].name, RF_NAME_MAX);
+    res->has_point = w->idx[OUT_POINT] >= 0;
+    res->has_seat = w->idx[OUT_SEAT] >= 0;
+    res->has_rotation = w->idx[OUT_PITCH] >= 0;
+    res->point_iso2631 = res->has_point ? rf_comfort_reaction_of(res->point_rms_acc_wk)
+                                        : RF_COMFORT_REACTION_UNDEFINED;
+    res->seat_iso2631 = res->has_seat ? rf_comfort_reaction_of(res->seat_rms_acc_wk)
+                                      : RF_COMFORT_REACTION_UNDEFINED;
+    {
+        double a = res->has_seat ? res->seat_rms_acc_wk
+                 : res->has_point ? res->point_rms_acc_wk : res->rms_acc_wk;
+        double p = RF_COMFORT_K_PITCH * res->rms_pitch_acc_we;
+        double r = RF_COMFORT_K_ROLL * res->rms_roll_acc_we;
+        res->vtv = sqrt(a * a + p * p + r * r);
+    }
+}
+
+/* The RMS values of the extended keys from the integrals (or, for a sine
+ * road, from per-integral squared amplitudes). */
+static void extended(const rf_comfort *w, const double *s_in, rf_comfort_result *out)
+{
+    double s[INT_COUNT];
+    int k;
+    for (k = 0; k < INT_COUNT; k++)   /* rounding noise of an exact zero is 0 */
+        s[k] = k >= INT_LEGACY && fabs(s_in[k]) <= RF_COMFORT_NEGLIGIBLE * s_in[INT_ACC]
+                   ? 0.0 : s_in[k];
+    out->rms_pitch_acc = sqrt(s[INT_PITCH]);
+    out->rms_pitch_acc_we = sqrt(s[INT_PITCH_WE]);
+    out->rms_roll_acc = sqrt(s[INT_ROLL]);
+    out->rms_roll_acc_we = sqrt(s[INT_ROLL_WE]);
+    out->point_rms_acc = sqrt(s[INT_POINT]);
+    out->point_rms_acc_wk = sqrt(s[INT_POINT_WK]);
+    out->seat_rms_acc = sqrt(s[INT_SEAT]);
+    out->seat_rms_acc_wk = sqrt(s[INT_SEAT_WK]);
+    out->seat_rms_travel = sqrt(s[INT_SEAT_TRAVEL]);
+    (void)w;
 }
 
 rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
                           size_t n_intervals, rf_comfort_result *res)
 {
-    rf_input in;
     rf_comfort_result out;
     rf_status st;
+    psd_ctx c;
+    double f_lo = RF_COMFORT_F_LO_HZ, f_hi = RF_COMFORT_F_HI_HZ;
+    int full = w ? w->s.nw == 4 : 0;
 
     if (!w || !r || !res || !isfinite(speed_mps) || !(speed_mps > 0)) return RF_EINVAL;
+    memset(&c, 0, sizeof c);
+    c.road = r;
+    c.speed = speed_mps;
+    c.coh_amp = sqrt(w->opt.track_coherence);
     if (r->kind == RF_ROAD_SINE) {
         if (!isfinite(r->amp_m) || !(r->amp_m > 0) || !isfinite(r->wavelength_m) ||
             !(r->wavelength_m > 0))
             return RF_EINVAL;
-    } else if (r->kind == RF_ROAD_ISO8608) {
-        if (r->iso_class < 0 || r->iso_class > RF_ROAD_ISO8608_NCLASS) return RF_EINVAL;
+    } else if (r->kind == RF_ROAD_ISO8608 || r->kind == RF_ROAD_PROFILE) {
+        if (r->kind == RF_ROAD_ISO8608 &&
+            (r->iso_class < 0 || r->iso_class > RF_ROAD_ISO8608_NCLASS))
+            return RF_EINVAL;
         if (n_intervals != 0 &&
             (n_intervals % 4 != 0 || n_intervals > RF_COMFORT_N_MAX))
             return RF_EINVAL;
+        if (r->kind == RF_ROAD_PROFILE) {
+            double n_lo, n_hi;
+            size_t ntr = rf_spectrum_tracks(r->spectrum);
+            if (!r->spectrum || ntr == 0) return RF_EINVAL;
+            if (ntr == 2 && w->opt.track_coherence != 1) return RF_EINVAL;
+            rf_spectrum_band(r->spectrum, &n_lo, &n_hi);
+            if (n_lo * speed_mps > f_lo) f_lo = n_lo * speed_mps;
+            if (n_hi * speed_mps < f_hi) f_hi = n_hi * speed_mps;
+            if (!(f_lo < f_hi)) return RF_EINVAL;
+            c.two = full && (ntr == 2 || w->opt.track_coherence != 1);
+            c.mean_tracks = !full && ntr == 2;
+        } else {
+            c.two = full && w->opt.track_coherence != 1;
+        }
     } else {
         return RF_EINVAL;
     }
-    if (rf_system_input(&w->s, "road", speed_mps, &in) != RF_OK) return RF_EINVAL;
+    if (rf_system_input(&w->s, "road", speed_mps, &c.in[0]) != RF_OK) return RF_EINVAL;
+    if (c.two) {   /* left track: fl, rl; right track: fr, rr */
+        size_t q;
+        c.in[1] = c.in[0];
+        for (q = 0; q < w->s.nw; q++) {
+            if (w->s.wheel_y[q] > 0) c.in[1].active[q] = 0;
+            else c.in[0].active[q] = 0;
+        }
+    }
     memset(&out, 0, sizeof out);
 
     if (r->kind == RF_ROAD_SINE) {
         double complex hv[OUT_COUNT];
         double f = rf_road_sine_f_hz(r, speed_mps), rms_per_h = r->amp_m / sqrt(2.0);
-        st = rf_frf_eval(w->frf, &in, w->outs, OUT_COUNT, f, hv);
+        double sq[INT_COUNT] = {0};
+        int k;
+        st = rf_frf_eval(w->frf, &c.in[0], w->outs, w->nout, f, hv);
         out.f_excitation_hz = f;
         out.rms_acc = cabs(hv[OUT_ACC]) * rms_per_h;
         out.rms_acc_wk = rf_weighting_gain(RF_WEIGHT_WK, f) * out.rms_acc;
         out.rms_travel = cabs(hv[OUT_TRAVEL]) * rms_per_h;
         out.rms_tire_force = cabs(hv[OUT_TIRE]) * rms_per_h;
         out.rms_wheel_acc = cabs(hv[OUT_WHEEL_ACC]) * rms_per_h;
+        for (k = INT_LEGACY; k < INT_COUNT; k++) {
+            int o = w->idx[int_def[k].out];
+            double a;
+            if (o < 0) continue;
+            a = cabs(hv[o]) * rms_per_h;
+            if (int_def[k].weight >= 0) a *= rf_weighting_gain((rf_weight)int_def[k].weight, f);
+            sq[k] = a * a;
+        }
+        sq[INT_ACC] = out.rms_acc * out.rms_acc;
+        extended(w, sq, &out);
+        out.f_lo_hz = out.f_hi_hz = NAN;
     } else {
-        double s[INT_COUNT], s2[INT_COUNT], change;
+        double s[INT_COUNT], s2[INT_COUNT], change, change_x = 0;
         size_t n = n_intervals;
-        int automatic = n == 0, capped = 0;
+        int automatic = n == 0, capped = 0, k, extra = 0;
+        for (k = INT_LEGACY; k < INT_COUNT; k++) extra |= int_present(w, k);
         if (automatic) {
             double h_max = w->h_modes, tau = 0;
             size_t q;
             for (q = 0; q < w->s.nw; q++)
-                if (in.active[q] && in.delay_s[q] > tau) tau = in.delay_s[q];
+                if (c.in[0].active[q] && c.in[0].delay_s[q] > tau) tau = c.in[0].delay_s[q];
             if (tau > 0) {
-                double h_rip = 1.0 / (tau * RF_COMFORT_F_HI_HZ * RF_COMFORT_PTS_PER_RIPPLE);
+                double h_rip = 1.0 / (tau * f_hi * RF_COMFORT_PTS_PER_RIPPLE);
                 if (h_rip < h_max) h_max = h_rip;
             }
-            n = intervals_for(h_max);
+            n = intervals_for(h_max, f_lo, f_hi);
             if (n == 0) {
                 n = RF_COMFORT_N_MAX;
                 capped = 1;
             }
         }
         for (;;) {
-            st = integrate(w, &in, r->iso_class, speed_mps, n, s, s2);
-            change = rel_change(s, s2);
+            st = integrate(w, &c, f_lo, f_hi, n, s, s2);
+            change = rel_change(s, s2, 0, INT_LEGACY);
             /* a singular point poisons every refinement: stop at once */
             if (!automatic || change <= RF_COMFORT_REL_TOL || st == RF_ESINGULAR) break;
             if (n * 2 > RF_COMFORT_N_MAX) {
@@ -270,16 +491,34 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
             }
             n *= 2;
         }
-        if (capped && st == RF_OK) st = RF_ENOCONV;
-        out.f_excitation_hz = NAN;
-        out.n_intervals = n;
-        /* Richardson: S_n − I ≈ (S_n − S_n/2)/15 on RMS², half that on RMS */
-        out.rel_err_est = change / 30.0;
         out.rms_acc = sqrt(s[INT_ACC]);
         out.rms_acc_wk = sqrt(s[INT_WK]);
         out.rms_travel = sqrt(s[INT_TRAVEL]);
         out.rms_tire_force = sqrt(s[INT_TIRE]);
         out.rms_wheel_acc = sqrt(s[INT_WHEEL_ACC]);
+        out.n_intervals = n;
+        if (extra) {
+            /* the other integrals on finer grids until they converge too;
+             * the §2.4 keys keep their values */
+            change_x = rel_change(s, s2, INT_LEGACY, INT_COUNT);
+            while (automatic && change_x > RF_COMFORT_REL_TOL && st != RF_ESINGULAR) {
+                if (n * 2 > RF_COMFORT_N_MAX) {
+                    capped = 1;
+                    break;
+                }
+                n *= 2;
+                st = worse(st, integrate(w, &c, f_lo, f_hi, n, s, s2));
+                change_x = rel_change(s, s2, INT_LEGACY, INT_COUNT);
+            }
+            extended(w, s, &out);
+            if (isnan(change_x) || change_x > change) change = change_x;
+        }
+        if (capped && st == RF_OK) st = RF_ENOCONV;
+        out.f_excitation_hz = NAN;
+        /* Richardson: S_n − I ≈ (S_n − S_n/2)/15 on RMS², half that on RMS */
+        out.rel_err_est = change / 30.0;
+        out.f_lo_hz = f_lo;
+        out.f_hi_hz = f_hi;
     }
     finish(w, &out);
     *res = out;

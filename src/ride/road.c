@@ -170,9 +170,19 @@ rf_status rf_road_parse(const char *spec, rf_road *r, char *err, size_t errlen)
         r->iso_class = k;
         return RF_OK;
     }
+    if (colon && klen == 7 && memcmp(spec, "profile", 7) == 0) {
+        if (colon[1] == '\0') {
+            rf_errorf(err, errlen, "--road '%s': profile:FILE needs a file name", spec);
+            return RF_EPARSE;
+        }
+        memset(r, 0, sizeof *r);
+        r->kind = RF_ROAD_PROFILE;
+        r->profile_path = colon + 1;
+        return RF_OK;
+    }
     rf_errorf(err, errlen,
-              "--road '%s': unknown road kind '%.*s' (expected sine:amp=A,wavelength=L "
-              "or iso8608:A..H)", spec, (int)klen, spec);
+              "--road '%s': unknown road kind '%.*s' (expected sine:amp=A,wavelength=L, "
+              "iso8608:A..H or profile:FILE)", spec, (int)klen, spec);
     return RF_EPARSE;
 }
 

@@ -368,13 +368,13 @@ rf_status rf_sweep_modes(const rf_system *s, rf_mode *body, rf_mode *hop)
     *hop = *body;
     st = rf_modal_analyze(s, 1, md, &nm);
     if (st != RF_OK) return st;
-    nb = s->n - s->nw;
+    nb = rf_system_body_dofs(s);
     for (k = 0; k < nm && !(have_body && have_hop); k++) {
         double eb = 0, ew = 0;
         if (!(md[k].fd_hz > 0)) continue;
         for (i = 0; i < s->n; i++) {
             double e = s->m[i * s->n + i] * creal(md[k].shape[i] * conj(md[k].shape[i]));
-            if (i < nb) eb += e;
+            if (i < nb || i >= nb + s->nw) eb += e;   /* the seat rides on the body */
             else ew += e;
         }
         if (!(eb + ew > 0)) continue;

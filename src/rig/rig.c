@@ -916,7 +916,7 @@ static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, double f_
 {
     const double *v;
     memset(r, 0, sizeof *r);
-    if (!m || !e || m->kind != RF_QUARTER) return RF_EINVAL;
+    if (!m || !e || m->kind != RF_QUARTER || rf_model_has_seat(m)) return RF_EINVAL;
     if (rf_model_validate(m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
     if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ && isfinite(amp) && amp > 0))
         return RF_EINVAL;

@@ -17,13 +17,13 @@
 #define MODEL_MAX_FILE (1024L * 1024L)
 
 enum { KQ = 1u << RF_QUARTER, KH = 1u << RF_HALF, KF = 1u << RF_FULL };
-enum { R_POSITIVE = 0, R_NONNEG = 1 };
+enum { R_POSITIVE = 0, R_NONNEG = 1, R_ANY = 2 };
 
 static const struct {
     const char *name;
     unsigned char valid;    /* kinds (bit mask) the key belongs to */
     unsigned char required; /* kinds in which it is required */
-    unsigned char range;    /* R_POSITIVE: > 0; R_NONNEG: >= 0 */
+    unsigned char range;    /* R_POSITIVE: > 0; R_NONNEG: >= 0; R_ANY: finite */
 } key_info[RF_KEY_COUNT] = {
     [RF_K_MS]    = {"ms",    KQ | KH | KF, KQ | KH | KF, R_POSITIVE},
     [RF_K_MU]    = {"mu",    KQ,           KQ,           R_POSITIVE},
@@ -49,6 +49,11 @@ static const struct {
     [RF_K_CTR]   = {"ctr",   KH | KF,      0,            R_NONNEG},
     [RF_K_KARBF] = {"karbf", KF,           0,            R_NONNEG},
     [RF_K_KARBR] = {"karbr", KF,           0,            R_NONNEG},
+    [RF_K_SEAT_M] = {"seat_m", KQ | KH | KF, 0,          R_POSITIVE},
+    [RF_K_SEAT_K] = {"seat_k", KQ | KH | KF, 0,          R_POSITIVE},
+    [RF_K_SEAT_C] = {"seat_c", KQ | KH | KF, 0,          R_NONNEG},
+    [RF_K_SEAT_X] = {"seat_x", KH | KF,      0,          R_ANY},
+    [RF_K_SEAT_Y] = {"seat_y", KF,           0,          R_ANY},
 };
 
 static const char *const kind_names[] = {"quarter", "half", "full"};
@@ -473,6 +478,31 @@ rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
     return RF_OK;
 }
 
+static int is_seat_key(int k)
+{
+    return k >= RF_K_SEAT_M && k <= RF_K_SEAT_Y;
+}
+
+/* A seat is seat_m, seat_k and seat_c together; seat_x, seat_y place it. */
+static rf_status seat_complete(const rf_model *m, const char *src, char *err,
+                               size_t errlen)
+{
+    static const rf_key need[] = {RF_K_SEAT_M, RF_K_SEAT_K, RF_K_SEAT_C};
+    int k, given = -1;
+    size_t i;
+    for (k = RF_K_SEAT_M; k <= RF_K_SEAT_Y && given < 0; k++)
+        if (m->set[k]) given = k;
+    if (given < 0) return RF_OK;
+    for (i = 0; i < sizeof need / sizeof need[0]; i++)
+        if (!m->set[need[i]]) {
+            rf_errorf(err, errlen, "%s: key '%s': required with %s (a seat needs "
+                      "seat_m, seat_k and seat_c) but missing", src,
+                      key_info[need[i]].name, key_info[given].name);
+            return RF_EPARSE;
+        }
+    return RF_OK;
+}
+
 rf_status rf_model_validate(const rf_model *m, const char *source, char *err,
                             size_t errlen)
 {
@@ -491,10 +521,15 @@ rf_status rf_model_validate(const rf_model *m, const char *source, char *err,
             return RF_EPARSE;
         }
     for (k = 0; k < RF_KEY_COUNT; k++)
-        if (rf_model_key_valid(m->kind, (rf_key)k)
+        if (rf_model_key_valid(m->kind, (rf_key)k) && (m->set[k] || !is_seat_key(k))
             && range_problem((rf_key)k, m->v[k], why, sizeof why)) {
             rf_errorf(err, errlen, "%s: key '%s': %s", src, key_info[k].name, why);
             return RF_EPARSE;
         }
-    return RF_OK;
+    return seat_complete(m, src, err, errlen);
+}
+
+int rf_model_has_seat(const rf_model *m)
+{
+    return m && m->set[RF_K_SEAT_M] && m->set[RF_K_SEAT_K] && m->set[RF_K_SEAT_C];
 }

@@ -45,6 +45,7 @@ rf_status rf_system_assemble(const rf_model *m, rf_system *s)
         strcpy(s->dof[0], "zs");
         s->m[0] = v[RF_K_MS];
         s->static_load[0] = (v[RF_K_MS] + v[RF_K_MU]) * RF_G;
+        if (rf_model_has_seat(m)) s->static_load[0] += v[RF_K_SEAT_M] * RF_G;
         break;
     case RF_HALF:
         nb = 2; nc = 2;
@@ -72,8 +73,10 @@ rf_status rf_system_assemble(const rf_model *m, rf_system *s)
     default:
         return RF_EINVAL;
     }
-    s->n = nb + nc;
+    s->nseat = rf_model_has_seat(m) ? 1u : 0u;
+    s->n = nb + nc + s->nseat;
     s->nw = nc;
+    s->nbody = nb;
     if (m->kind == RF_HALF) {
         s->m[1 * s->n + 1] = v[RF_K_IY];
     } else if (m->kind == RF_FULL) {
@@ -105,15 +108,44 @@ rf_status rf_system_assemble(const rf_model *m, rf_system *s)
                 s->c[j * s->n + r] += cn[i].cs * g[i][j] * g[i][r];
             }
     }
+    if (s->nseat) {
+        /* seat travel row: seat minus the body point below it */
+        double body[3] = {1.0, 0.0, 0.0}, gs[RF_MAX_DOF] = {0};
+        size_t d = nb + nc;
+        s->seat_x = m->kind != RF_QUARTER ? v[RF_K_SEAT_X] : 0.0;
+        s->seat_y = m->kind == RF_FULL ? v[RF_K_SEAT_Y] : 0.0;
+        body[1] = s->seat_x;
+        body[2] = s->seat_y;
+        for (j = 0; j < nb; j++) gs[j] = -body[j];
+        gs[d] = 1.0;
+        strcpy(s->dof[d], "seat");
+        s->m[d * s->n + d] = v[RF_K_SEAT_M];
+        for (j = 0; j < s->n; j++)
+            for (r = 0; r < s->n; r++) {
+                s->k[j * s->n + r] += v[RF_K_SEAT_K] * gs[j] * gs[r];
+                s->c[j * s->n + r] += v[RF_K_SEAT_C] * gs[j] * gs[r];
+            }
+    }
     if (m->kind == RF_HALF) {
         double l = s->wheelbase;
         s->static_load[0] = (v[RF_K_MS] * v[RF_K_B] / l + v[RF_K_MUF]) * RF_G;
         s->static_load[1] = (v[RF_K_MS] * v[RF_K_A] / l + v[RF_K_MUR]) * RF_G;
+        if (s->nseat) {
+            s->static_load[0] += v[RF_K_SEAT_M] * (v[RF_K_B] + s->seat_x) / l * RF_G;
+            s->static_load[1] += v[RF_K_SEAT_M] * (v[RF_K_A] - s->seat_x) / l * RF_G;
+        }
     } else if (m->kind == RF_FULL) {
         double l = s->wheelbase;
         for (i = 0; i < 4; i++)
             s->static_load[i] = (i < 2 ? v[RF_K_MS] * v[RF_K_B] / (2 * l) + v[RF_K_MUF]
                                        : v[RF_K_MS] * v[RF_K_A] / (2 * l) + v[RF_K_MUR]) * RF_G;
+        if (s->nseat)
+            for (i = 0; i < 4; i++) {
+                double ax = i < 2 ? (v[RF_K_B] + s->seat_x) / l : (v[RF_K_A] - s->seat_x) / l;
+                double t = i < 2 ? v[RF_K_TF] : v[RF_K_TR];
+                double side = i % 2 == 0 ? 0.5 + s->seat_y / t : 0.5 - s->seat_y / t;
+                s->static_load[i] += v[RF_K_SEAT_M] * ax * side * RF_G;
+            }
         /* anti-roll bars act on left-minus-right travel of each axle */
         for (i = 0; i < 2; i++) {
             double d[RF_MAX_DOF];
@@ -126,10 +158,16 @@ rf_status rf_system_assemble(const rf_model *m, rf_system *s)
     return RF_OK;
 }
 
+size_t rf_system_body_dofs(const rf_system *s)
+{
+    if (!s) return 0;
+    return s->nbody ? s->nbody : s->n - s->nw - s->nseat;
+}
+
 /* Outputs in doc/interface.md §3 order: DOFs, DOF accelerations, travels, tire forces. */
 size_t rf_system_output_count(const rf_system *s)
 {
-    return 2 * s->n + 2 * s->nw;
+    return 2 * s->n + 2 * s->nw + s->nseat;
 }
 
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
@@ -138,7 +176,7 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
     if (!s || !o || i >= rf_system_output_count(s)) return RF_EINVAL;
     n = s->n;
     nw = s->nw;
-    nb = n - nw;
+    nb = rf_system_body_dofs(s);
     memset(o, 0, sizeof *o);
     if (i < 2 * n) {
         size_t d = i % n;
@@ -148,6 +186,13 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
         return RF_OK;
     }
     i -= 2 * n;
+    if (i == 2 * nw) {   /* seat_travel: seat minus the body point below it */
+        double body[3] = {1.0, s->seat_x, s->seat_y};
+        for (j = 0; j < nb; j++) o->ck[j] = -body[j];   /* NOLINT: nb <= 3 */
+        o->ck[nb + nw] = 1.0;
+        put_name(o->name, "seat_travel", "");
+        return RF_OK;
+    }
     size_t w = i % nw;
     const char *sfx = s->wheel[w];
     int quarter = nw == 1 && nb == 1;
@@ -164,6 +209,24 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
         o->dc[w] = ct;
         put_name(o->name, quarter ? "tire_force" : "tire_force_", quarter ? "" : sfx);
     }
+    return RF_OK;
+}
+
+rf_status rf_system_point_output(const rf_system *s, double x_m, double y_m, int deriv,
+                                 rf_output *o)
+{
+    double body[3];
+    size_t j;
+    size_t nb = rf_system_body_dofs(s);
+    if (!s || !o || (deriv != 0 && deriv != 2) || nb == 0 || nb > 3)
+        return RF_EINVAL;
+    memset(o, 0, sizeof *o);
+    body[0] = 1.0;
+    body[1] = x_m;
+    body[2] = y_m;
+    for (j = 0; j < nb; j++) o->ck[j] = body[j];
+    o->deriv = deriv;
+    put_name(o->name, "point", deriv ? "_acc" : "");
     return RF_OK;
 }
 
