@@ -367,9 +367,11 @@ static void test_names(void)
                 nv[kd] += rf_model_key_valid((rf_model_kind)kd, (rf_key)k);
                 nr[kd] += rf_model_key_required((rf_model_kind)kd, (rf_key)k);
             }
-        CHECK(nv[0] == 6 && nr[0] == 5);
-        CHECK(nv[1] == 14 && nr[1] == 12);
-        CHECK(nv[2] == 19 && nr[2] == 15);
+        /* §1 plus the optional seat keys of §4.5: seat_m, seat_k, seat_c
+         * everywhere, seat_x on half and full cars, seat_y on full cars */
+        CHECK(nv[0] == 6 + 3 && nr[0] == 5);
+        CHECK(nv[1] == 14 + 4 && nr[1] == 12);
+        CHECK(nv[2] == 19 + 5 && nr[2] == 15);
     }
     CHECK(strcmp(rf_model_key_nearest(RF_QUARTER, "ksx"), "ks") == 0);
     CHECK(strcmp(rf_model_key_nearest(RF_QUARTER, "MS"), "ms") == 0);
