@@ -124,7 +124,7 @@ expect_error "cannot open" comfort "$tmp/none.car" --road iso8608:C --speed 5
 expect_error "must be > 0 (got -5) (after -s overrides)" comfort $q --road iso8608:C --speed 5 -s ms=-5
 expect_error "--json and --format csv exclude each other" comfort $q --road iso8608:C --speed 5 --json --format csv
 
-# ---- comfort where people sit (contract 4.5) --------------------------------
+# ---- comfort where people sit (doc/interface.md) --------------------------------
 kv() { sed -n "s/^$1: //p" "$tmp/out"; }
 # --at 0,0 is the CG: the point keys equal rms_acc, rms_acc_wk, iso2631
 for m in $h $f; do

@@ -45,7 +45,7 @@ la=$(grep -n '^a *=' $f | cut -d: -f1); lb=$(grep -n '^b *=' $h | cut -d: -f1)
 ltf=$(grep -n '^tf *=' $f | cut -d: -f1); liy=$(grep -n '^iy *=' $h | cut -d: -f1)
 lix=$(grep -n '^ix *=' $f | cut -d: -f1)
 mkdir "$t/dir.car"
-# seats (contract 4.5): all of seat_m, seat_k, seat_c or none
+# seats (doc/interface.md): all of seat_m, seat_k, seat_c or none
 { quarter; echo 'seat_m = 80'; echo 'seat_k = 60000'; } >"$t/seatpart.car"
 { quarter; echo 'seat_c = 900'; } >"$t/seatc.car"
 { quarter; echo 'seat_m = 80'; echo 'seat_k = 0'; echo 'seat_c = 900'; } >"$t/seatk0.car"

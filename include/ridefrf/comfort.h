@@ -110,14 +110,14 @@ const char *rf_comfort_reaction_name(rf_comfort_reaction r);
 #define RF_COMFORT_K_PITCH 0.4    /* ry */
 #define RF_COMFORT_K_ROLL 0.63    /* rx */
 
-/* Where comfort is evaluated besides the CG (contract §4.5). */
+/* Where comfort is evaluated besides the CG (doc/interface.md, comfort where people sit). */
 typedef struct {
     int at;                    /* 1: also the body point (at_x_m, at_y_m) */
     double at_x_m, at_y_m;     /* m from the CG, x forward, y left */
     /* full car: magnitude-squared coherence of the left and right tracks of
      * a random road, 0..1. Both tracks have the road's PSD G and the
      * real cross-spectrum √C·G (no phase): 1 = identical tracks (the
-     * default, contract §2.4), 0 = independent. */
+     * default, doc/interface.md §7), 0 = independent. */
     double track_coherence;
 } rf_comfort_options;
 
@@ -143,7 +143,7 @@ typedef struct {
     char travel_output[RF_NAME_MAX];   /* "travel", "travel_f", "travel_fl" */
     char tire_output[RF_NAME_MAX];     /* "tire_force", ... */
     char wheel_acc_output[RF_NAME_MAX];/* "zu_acc", "zu_f_acc", "zu_fl_acc" */
-    /* contract §4.5; each 0 (reactions undefined) when absent */
+    /* comfort where people sit; each 0 (reactions undefined) when absent */
     int has_point, has_seat, has_rotation;  /* --at; a seat; half/full car */
     double point_rms_acc, point_rms_acc_wk; /* body point, m/s² */
     rf_comfort_reaction point_iso2631;
@@ -182,10 +182,10 @@ rf_comfort *rf_comfort_alloc_opts(const rf_system *s, const rf_comfort_options *
  * Random roads on two tracks (coherence < 1 or two profile tracks): the PSD
  * of an output y = H_l u_l + H_r u_r is
  *     |H_l|² G_ll + |H_r|² G_rr + 2 Re(H_l G_lr conj H_r).
- * The grid is steered by the contract §2.4 keys exactly as before; when the
+ * The grid is steered by the basic keys (doc/interface.md §7) exactly as before; when the
  * other integrals (seat, point, pitch, roll) have not met
  * RF_COMFORT_REL_TOL on that grid it is refined further for them alone (the
- * §2.4 keys keep the values of the first grid).
+ * basic keys keep the values of the first grid).
  * n_intervals: 0 chooses the grid automatically (header comment); otherwise
  * exactly that many Simpson intervals, a multiple of 4 from 4 to
  * RF_COMFORT_N_MAX (for refinement studies; rel_err_est still compares with

@@ -15,7 +15,7 @@ typedef enum {
     RF_K_IX, RF_K_IY, RF_K_A, RF_K_B, RF_K_TF, RF_K_TR,          /* geometry */
     RF_K_MUF, RF_K_MUR, RF_K_KSF, RF_K_KSR, RF_K_CSF, RF_K_CSR,  /* per axle */
     RF_K_KTF, RF_K_KTR, RF_K_CTF, RF_K_CTR, RF_K_KARBF, RF_K_KARBR,
-    RF_K_SEAT_M, RF_K_SEAT_K, RF_K_SEAT_C,                      /* seat (§4.5) */
+    RF_K_SEAT_M, RF_K_SEAT_K, RF_K_SEAT_C,                      /* seat */
     RF_K_SEAT_X, RF_K_SEAT_Y,
     RF_KEY_COUNT
 } rf_key;
@@ -71,7 +71,7 @@ rf_status rf_model_load(const char *path, rf_model *m, char *err, size_t errlen)
 rf_status rf_model_set(rf_model *m, const char *assignment, char *err,
                        size_t errlen);
 
-/* Whether the model has a seat (contract §4.5: seat_m, seat_k, seat_c all
+/* Whether the model has a seat (doc/interface.md, comfort where people sit: seat_m, seat_k, seat_c all
  * given; rf_model_validate refuses some of them without the others). */
 int rf_model_has_seat(const rf_model *m);
 

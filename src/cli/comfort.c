@@ -182,7 +182,7 @@ typedef struct {
     double at_x, at_y;     /* --at */
 } layout;
 
-/* Keys of contract §4.5 after the §2.4 ones: a number, or a label. */
+/* Keys of comfort where people sit after the basic ones: a number, or a label. */
 typedef struct {
     const char *key;
     double v;
@@ -344,7 +344,7 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
         extra_kv kv[MAX_EXTRA];
         size_t n = extra_keys(l, r, kv);
         if (n == 0) return;
-        printf("# where people sit (contract 4.5):");
+        printf("# where people sit:");
         if (r->has_point)
             printf(" point_* at the body point x = %.12g m, y = %.12g m from the CG "
                    "(m/s^2, Wk);", l->at_x, l->at_y);

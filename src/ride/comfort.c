@@ -19,12 +19,12 @@
 #define RF_COMFORT_NEGLIGIBLE 1e-20
 
 /* The outputs a workspace may evaluate. The first four are always there
- * and are the compact indices 0..3 (the contract §2.4 keys). */
+ * and are the compact indices 0..3 (the basic keys, doc/interface.md §7). */
 enum {
     OUT_ACC, OUT_TRAVEL, OUT_TIRE, OUT_WHEEL_ACC,
     OUT_PITCH, OUT_ROLL, OUT_POINT, OUT_SEAT, OUT_SEAT_TRAVEL, OUT_COUNT
 };
-/* Integrals: INT_LEGACY first ones steer the grid (§2.4), then the rest. */
+/* Integrals: INT_LEGACY first ones steer the grid (the basic keys), then the rest. */
 enum {
     INT_ACC, INT_TRAVEL, INT_TIRE, INT_WHEEL_ACC, INT_WK, INT_LEGACY,
     INT_PITCH = INT_LEGACY, INT_PITCH_WE, INT_ROLL, INT_ROLL_WE, INT_POINT, INT_POINT_WK,
@@ -499,7 +499,7 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
         out.n_intervals = n;
         if (extra) {
             /* the other integrals on finer grids until they converge too;
-             * the §2.4 keys keep their values */
+             * the basic keys keep their values */
             change_x = rel_change(s, s2, INT_LEGACY, INT_COUNT);
             while (automatic && change_x > RF_COMFORT_REL_TOL && st != RF_ESINGULAR) {
                 if (n * 2 > RF_COMFORT_N_MAX) {
