@@ -70,8 +70,60 @@ static void linear_limit(void)
         }
 }
 
+/* The describing functions against the fundamental of the nonlinear force
+ * computed here by a fine quadrature (2·10^5 phases), and closed forms. */
+static void element_functions(void)
+{
+    const double pi = 3.14159265358979323846;
+    const int n = 200000;
+    double F = 41.3, V = 0.237, kt = 212108, k3 = 3.1e9, X = 0.0123, s1 = 0, s2 = 0, s3 = 0;
+    double m, keq, load = 1500, beta, cosb;
+    double complex d = CMPLX(0, 2 * pi * 3.7 * 1850.0);
+    int i;
+    for (i = 0; i < n; i++) {
+        double th = 2 * pi * (i + 0.5) / n, sn = sin(th);
+        s1 += (sn > 0 ? F : -F) * sn;                      /* Coulomb on V sin θ */
+        s2 += (kt * X * sn + k3 * pow(X * sn, 3)) * sn;      /* progressive tire */
+        s3 += (sn > 0 ? 600 : 1800) * V * sn * sn;             /* asymmetric damper */
+    }
+    /* fundamental coefficient: (1/π)∫ f sin θ dθ over the amplitude */
+    CHECK_CLOSE(rf_describing_friction(F, V), s1 * (2 * pi / n) / pi / V, 0, 1e-9);
+    CHECK_CLOSE(rf_describing_progressive(kt, k3, X), s2 * (2 * pi / n) / pi / X, 0, 1e-9);
+    CHECK_CLOSE(rf_describing_damper_asym(600, 1800), s3 * (2 * pi / n) / pi / V, 0, 1e-9);
+    /* a mount in series: 1/(1/d + 1/kb) */
+    {
+        double complex z = rf_describing_mount(d, 81234), want = 1 / (1 / d + 1 / 81234.0);
+        CHECK_CLOSE(creal(z), creal(want), 0, 1e-12);
+        CHECK_CLOSE(cimag(z), cimag(want), 0, 1e-12);
+    }
+    /* tire that never leaves the road: no offset, keq = kt */
+    rf_describing_tire(1e9, kt, 0, X, &m, &keq);
+    CHECK_CLOSE(m, 0, 1e-12, 0);
+    CHECK_CLOSE(keq, kt, 0, 1e-9);
+    rf_describing_tire(load, kt, 0, 0, &m, &keq);
+    CHECK(keq == kt);
+    /* lift-off, k3 = 0: the closed-form describing function (the one
+     * rf_describing_point uses, apart from this quadrature): contact lost for |θ - 3π/2| < β, X cos β = d + m with the mean
+     * condition m = -(X/π)(sin β - β cos β), keq = kt (1 - (β - sin β cos β)/π) */
+    rf_describing_tire(load, kt, 0, X, &m, &keq);
+    {
+        double lo = 0, hi = pi, dst = load / kt;
+        for (i = 0; i < 200; i++) {
+            double b = 0.5 * (lo + hi);
+            if (X * cos(b) + (X / pi) * (sin(b) - b * cos(b)) - dst > 0) lo = b;
+            else hi = b;
+        }
+        beta = 0.5 * (lo + hi);
+        cosb = cos(beta);
+        CHECK(beta > 0.3);   /* a real lift-off case */
+        CHECK_CLOSE(m, -(X / pi) * (sin(beta) - beta * cosb), 1e-3 * X, 0);
+        CHECK_CLOSE(keq, kt * (1 - (beta - sin(beta) * cosb) / pi), 0, 2e-3);
+    }
+}
+
 int main(void)
 {
+    element_functions();
     linear_limit();
     /* asymmetric damper: the fundamental, the jacking-down drift of the
      * travel and its 2nd harmonic, at every amplitude and frequency */

@@ -27,4 +27,20 @@ rf_closed rf_closed_quarter(const rf_model *m, double f_hz);
 rf_closed rf_closed_quarter_impedance(double ms, double mu, double complex zsusp,
                                       double complex ztire, double f_hz);
 
+/* The two-mass system behind every quarter-car solve (this one, the rig's
+ * start state, the describing functions): body ms and wheel mu at s, joined
+ * by the suspension impedance zsusp, the wheel on the tire impedance ztire
+ * to the road displacement u, the body on zbody to the ground (a rig's
+ * friction equivalent; 0 on a vehicle), forces fb on the body and fw on the
+ * wheel (all phasors, SI units):
+ *   [ms s² + zsusp + zbody   −zsusp               ] [xs]   [fb          ]
+ *   [−zsusp                  mu s² + zsusp + ztire] [xu] = [fw + ztire u]
+ * by Cramer's rule. Returns the determinant D; xs, xu are infinite or NaN
+ * where D = 0. */
+double complex rf_closed_quarter_solve(double ms, double mu, double complex s,
+                                       double complex zsusp, double complex ztire,
+                                       double complex zbody, double complex u,
+                                       double complex fb, double complex fw,
+                                       double complex *xs, double complex *xu);
+
 #endif

@@ -23,7 +23,27 @@
 #ifndef RIDEFRF_DESCRIBING_H
 #define RIDEFRF_DESCRIBING_H
 
+#include <complex.h>
 #include "ridefrf/rig.h"
+
+/* The describing functions themselves (SI units), shared by
+ * rf_describing_point and the rig's start state (rig.c):
+ *   friction: equivalent viscous coefficient of a Coulomb force F at
+ *     velocity amplitude V > 0, 4F/(πV) (N s/m);
+ *   asymmetric damper: (c_comp + c_reb)/2;
+ *   progressive tire kt x + k3 x³ at deflection amplitude X: kt + ¾ k3 X²;
+ *   damper impedance d (N/m) in series with a top mount kb: d kb/(kb + d);
+ *   unilateral tire max(0, W + kt x + k3 x³) − W (static load W) under
+ *     deflection m + X sin θ: the offset m that keeps the mean dynamic force
+ *     zero (bisection) and the equivalent stiffness of the fundamental
+ *     (midpoint rule over RF_DESCRIBING_POINTS phases; X = 0 gives kt). */
+#define RF_DESCRIBING_POINTS 64
+double rf_describing_friction(double force_n, double v_amp_mps);
+double rf_describing_damper_asym(double c_comp, double c_reb);
+double rf_describing_progressive(double kt, double k3, double x_amp_m);
+double complex rf_describing_mount(double complex damper, double kb);
+void rf_describing_tire(double load_n, double kt, double k3, double x_amp_m,
+                        double *offset_m, double *keq);
 
 /* Same outputs as rf_rig_point, by harmonic balance. RF_ENOCONV if the fixed
  * point is not reached (out is then the last iterate). */

@@ -3,6 +3,7 @@
  * A sin ωt = Re(−jA e^{jωt}), and phases are reported relative to it. */
 #include <math.h>
 #include <string.h>
+#include "ridefrf/closed.h"
 #include "ridefrf/describing.h"
 #include "internal.h"
 
@@ -20,6 +21,49 @@ typedef struct {
     double ms, mu, ks, kt, ct, kb;
 } quarter;
 
+double rf_describing_friction(double force_n, double v_amp_mps)
+{
+    return 4 * force_n / (RF_PI * v_amp_mps);
+}
+
+double rf_describing_damper_asym(double c_comp, double c_reb) { return 0.5 * (c_comp + c_reb); }
+
+double rf_describing_progressive(double kt, double k3, double x_amp_m)
+{
+    return kt + 0.75 * k3 * x_amp_m * x_amp_m;
+}
+
+double complex rf_describing_mount(double complex damper, double kb)
+{
+    return damper * kb / (kb + damper);
+}
+
+void rf_describing_tire(double load_n, double kt, double k3, double x_amp_m, double *offset_m,
+                        double *keq)
+{
+    double X = x_amp_m, lo = -X - 1.0, hi = X + 1.0, s = 0;
+    int it, i;
+    for (it = 0; it < 60; it++) {
+        double mid = 0.5 * (lo + hi), mean = 0;
+        for (i = 0; i < RF_DESCRIBING_POINTS; i++) {
+            double x = mid + X * sin(RF_TWO_PI * (i + 0.5) / RF_DESCRIBING_POINTS);
+            mean += fmax(0.0, load_n + kt * x + k3 * x * x * x) - load_n;
+        }
+        if (mean > 0) hi = mid;
+        else lo = mid;
+    }
+    *offset_m = 0.5 * (lo + hi);
+    if (!(X > 0)) {
+        *keq = kt;
+        return;
+    }
+    for (i = 0; i < RF_DESCRIBING_POINTS; i++) {
+        double sn = sin(RF_TWO_PI * (i + 0.5) / RF_DESCRIBING_POINTS), x = *offset_m + X * sn;
+        s += (fmax(0.0, load_n + kt * x + k3 * x * x * x) - load_n) * sn;
+    }
+    *keq = s * 2.0 / (RF_DESCRIBING_POINTS * X);
+}
+
 /* The linearised 2-DOF system at s = jw: suspension impedance zsus (spring,
  * damper and friction equivalents), body-to-ground damping cb, tire
  * stiffness kt. Responses to road phasor u, body force fb, wheel force fw. */
@@ -28,15 +72,10 @@ static void solve(const quarter *q, double w, double c_damper, double cb, double
                   double complex *zs, double complex *zu)
 {
     double complex s = CMPLX(0.0, w), d = c_damper * s;
-    if (isfinite(q->kb)) d = d * q->kb / (q->kb + d);   /* elastic mount in series */
+    if (isfinite(q->kb)) d = rf_describing_mount(d, q->kb);   /* elastic mount in series */
     double complex zsus = q->ks + d + c_fric * s;
     double complex zt = kt + q->ct * s;
-    double complex a11 = q->ms * s * s + zsus + cb * s, a12 = -zsus;
-    double complex a22 = q->mu * s * s + zsus + zt;
-    double complex b1 = fb, b2 = fw + zt * u;
-    double complex det = a11 * a22 - a12 * a12;
-    *zs = (b1 * a22 - a12 * b2) / det;
-    *zu = (a11 * b2 - a12 * b1) / det;
+    (void)rf_closed_quarter_solve(q->ms, q->mu, s, zsus, zt, cb * s, u, fb, fw, zs, zu);
 }
 
 /* Unilateral tire with dynamic deflection x0 + X cos θ and static deflection
@@ -93,16 +132,17 @@ rf_status rf_describing_point(const rf_model *m, const rf_rig_effects *e, double
     size_t k;
 
     if (m->kind != RF_QUARTER || !(f_hz > 0) || !(road_amp_m > 0) || e->damper) return RF_EINVAL;
-    c_damper = isfinite(e->c_comp) && isfinite(e->c_reb) ? 0.5 * (e->c_comp + e->c_reb) : cs;
+    c_damper = isfinite(e->c_comp) && isfinite(e->c_reb)
+                   ? rf_describing_damper_asym(e->c_comp, e->c_reb) : cs;
     for (it = 0; it < DF_MAX_ITER; it++) {
-        double cb_new = 0, cf_new = 0, kt_new = q.kt, change = 0;
+        double cb_new = 0, cf_new = 0, kt_new, change = 0;
         solve(&q, w, c_damper, cb, cf, kt, u, 0, 0, &zs, &zu);
         X = cabs(u - zu);
         if (e->friction_body_n > 0)
-            cb_new = 4 * e->friction_body_n / (RF_PI * fmax(w * cabs(zs), vfloor));
+            cb_new = rf_describing_friction(e->friction_body_n, fmax(w * cabs(zs), vfloor));
         if (e->friction_susp_n > 0)
-            cf_new = 4 * e->friction_susp_n / (RF_PI * fmax(w * cabs(zs - zu), vfloor));
-        kt_new += 0.75 * e->k3 * X * X;
+            cf_new = rf_describing_friction(e->friction_susp_n, fmax(w * cabs(zs - zu), vfloor));
+        kt_new = rf_describing_progressive(q.kt, e->k3, X);
         if (liftoff) {
             beta = liftoff_beta(X, e->static_load_n / q.kt, &x0);
             kt_new *= 1 - (beta - sin(beta) * cos(beta)) / RF_PI;

@@ -48,6 +48,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "ridefrf/closed.h"
+#include "ridefrf/describing.h"
 #include "ridefrf/linalg.h"
 #include "ridefrf/rig.h"
 #include "internal.h"
@@ -184,13 +186,13 @@ static void damper_slopes(const rig *r, double *lo, double *hi)
 
 /* Describing function of the damper at velocity amplitude V:
  * c_eq = (1/(πV)) ∫ F(V sin θ) sin θ dθ over one period (midpoint rule). */
-#define RIG_DF_POINTS 64
+#define RIG_DF_POINTS RF_DESCRIBING_POINTS
 static double damper_ceq(const rig *r, double V)
 {
     double s = 0;
     int i;
     if (r->damp == DAMP_LIN) return r->cs;
-    if (r->damp == DAMP_ASYM) return 0.5 * (r->c_comp + r->c_reb);
+    if (r->damp == DAMP_ASYM) return rf_describing_damper_asym(r->c_comp, r->c_reb);
     if (!(V > 0)) {
         size_t k = seg_of(r->tab->v, r->tab->n, 0);
         return (r->tab->f[k + 1] - r->tab->f[k]) / (r->tab->v[k + 1] - r->tab->v[k]);
@@ -722,15 +724,12 @@ typedef struct {
 static void lin_solve(const rig *r, double w, double cd, double cfb, double cfs, double kt,
                       lin_state *ls)
 {
-    double complex jw = CMPLX(0, w), zd, zs, zt, a11, a22, det;
-    zd = r->mount ? jw * cd * r->kb / (r->kb + jw * cd) : jw * cd;
+    double complex jw = CMPLX(0, w), zd, zs, zt;
+    zd = r->mount ? rf_describing_mount(jw * cd, r->kb) : jw * cd;
     zs = r->ks + zd + jw * cfs;
     zt = kt + jw * r->ct;
-    a11 = -w * w * r->ms + zs + jw * cfb;
-    a22 = -w * w * r->mu + zs + zt;
-    det = a11 * a22 - zs * zs;
-    ls->xs = zs * zt * r->amp / det;
-    ls->xu = a11 * zt * r->amp / det;
+    (void)rf_closed_quarter_solve(r->ms, r->mu, jw, zs, zt, jw * cfb, r->amp, 0, 0, &ls->xs,
+                                  &ls->xu);
     ls->p = r->mount ? (r->kb * ls->xs + jw * cd * ls->xu) / (r->kb + jw * cd) : ls->xs;
     ls->cd = cd;
     ls->cfb = cfb;
@@ -749,34 +748,6 @@ static double damper_bias(const rig *r, double V)
     for (i = 0; i < RIG_DF_POINTS; i++)
         s += damper_force(r, V * sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS));
     return s / RIG_DF_POINTS;
-}
-
-/* Lift-off tire under deflection m + X sin θ: the offset m that keeps the
- * mean dynamic force zero (the rig's weight is carried on average), and the
- * equivalent stiffness of the fundamental. */
-static void tire_describe(const rig *r, double X, double *m, double *keq)
-{
-    double lo = -X - 1.0, hi = X + 1.0, s = 0;
-    int it, i;
-    for (it = 0; it < 60; it++) {
-        double mid = 0.5 * (lo + hi), mean = 0;
-        for (i = 0; i < RIG_DF_POINTS; i++) {
-            double x = mid + X * sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS);
-            mean += fmax(0.0, r->load + r->kt * x + r->k3 * x * x * x) - r->load;
-        }
-        if (mean > 0) hi = mid;
-        else lo = mid;
-    }
-    *m = 0.5 * (lo + hi);
-    if (!(X > 0)) {
-        *keq = r->kt;
-        return;
-    }
-    for (i = 0; i < RIG_DF_POINTS; i++) {
-        double sn = sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS), x = *m + X * sn;
-        s += (fmax(0.0, r->load + r->kt * x + r->k3 * x * x * x) - r->load) * sn;
-    }
-    *keq = s * 2.0 / (RIG_DF_POINTS * X);
 }
 
 /* Exactly locked starts: a friction element that can hold through the whole
@@ -800,7 +771,7 @@ static int lin_locked(const rig *r, lin_state *ls)
     }
     if (r->fr[0] > 0 && r->fr[1] == 0) {
         double cd = r->cs;
-        double complex zd = r->mount ? jw * cd * r->kb / (r->kb + jw * cd) : jw * cd;
+        double complex zd = r->mount ? rf_describing_mount(jw * cd, r->kb) : jw * cd;
         double complex xu = zt * r->amp / (-w * w * r->mu + r->ks + zd + zt);
         double complex hold = (r->ks + zd) * xu;
         if (cabs(hold) <= r->fr[0] * (1 - 1e-9)) {
@@ -831,17 +802,17 @@ static void lin_describe(const rig *r, lin_state *ls)
         cd = damper_ceq(r, vd);
         bias = damper_bias(r, vd);
         if (r->liftoff) {
-            tire_describe(r, x, &m, &kt);
+            rf_describing_tire(r->load, r->kt, r->k3, x, &m, &kt);
         } else {
-            kt = r->kt + 0.75 * r->k3 * x * x;
+            kt = rf_describing_progressive(r->kt, r->k3, x);
         }
         if (kt < 0.05 * r->kt) kt = 0.05 * r->kt;
         if (r->fr[0] > 0) {
-            t = vb > 0 ? fmin(4.0 * r->fr[0] / (3.14159265358979323846 * vb), cap) : cap;
+            t = vb > 0 ? fmin(rf_describing_friction(r->fr[0], vb), cap) : cap;
             cfb = cfb > 0 ? sqrt(cfb * t) : t;
         }
         if (r->fr[1] > 0) {
-            t = vs > 0 ? fmin(4.0 * r->fr[1] / (3.14159265358979323846 * vs), cap) : cap;
+            t = vs > 0 ? fmin(rf_describing_friction(r->fr[1], vs), cap) : cap;
             cfs = cfs > 0 ? sqrt(cfs * t) : t;
         }
         lin_solve(r, w, cd, cfb, cfs, kt, ls);
