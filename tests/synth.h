@@ -9,8 +9,25 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include "ridefrf/model.h"
+#include "ridefrf/system.h"
 
 #define PI 3.14159265358979323846
+
+/* The quarter car the synthetic records are measured on (exits on error). */
+static void synth_quarter(rf_system *sys)
+{
+    static const char text[] = "model = quarter\nms = 329\nmu = 31\nks = 23622\ncs = 2000\n"
+                               "kt = 212108\nct = 207\n";
+    rf_model m;
+    char err[256];
+    if (rf_model_parse(text, strlen(text), "test", &m, err, sizeof err) != RF_OK ||
+        rf_system_assemble(&m, sys) != RF_OK) {
+        fprintf(stderr, "model: %s\n", err);
+        exit(2);
+    }
+}
 
 /* ---- a growing text buffer ---------------------------------------------- */
 typedef struct {

@@ -12,18 +12,7 @@
 
 static rf_system sys;
 
-static void setup(void)
-{
-    static const char text[] = "model = quarter\nms = 329\nmu = 31\nks = 23622\ncs = 2000\n"
-                               "kt = 212108\nct = 207\n";
-    rf_model m;
-    char err[256];
-    if (rf_model_parse(text, strlen(text), "test", &m, err, sizeof err) != RF_OK ||
-        rf_system_assemble(&m, &sys) != RF_OK) {
-        fprintf(stderr, "model: %s\n", err);
-        exit(2);
-    }
-}
+static void setup(void) { synth_quarter(&sys); }
 
 /* A synthetic stepped record: sniffed, parsed, line numbers right. */
 static void test_stepped_record(void)
