@@ -111,14 +111,40 @@ static void test_closed_form_crossings(void)
         }
         CHECK_CLOSE(rf_compare_band_ms(&z.side, lo, hi, 400), sum / log(hi / lo), 0, 1e-6);
         CHECK(isnan(rf_compare_band_ms(&z.side, 5, 1, 400)));
+        /* A against itself ties; against |H|^2 of the trapezoid above */
+        CHECK_CLOSE(rf_compare_band_db(&z.side, &z.side, lo, hi), 0, 1e-12, 0);
+        CHECK_CLOSE(rf_compare_band_db(&z.side, &a.side, lo, hi),
+                    10 * log10(sum / log(hi / lo) / rf_compare_band_ms(&a.side, lo, hi, 400)),
+                    1e-5, 0);   /* 4.34 dB x the 1e-6 of the trapezoid */
+        CHECK(isnan(rf_compare_band_db(&z.side, &a.side, hi, lo)));
         rf_frf_free(z.w);
     }
     rf_frf_free(a.w);
     rf_frf_free(b.w);
 }
 
+/* Region edges: fmin, fb, fw/√2, fw·√2, fmax. */
+static void test_regions(void)
+{
+    rf_grid g;
+    double e[RF_COMPARE_NREGION + 1];
+    char err[128];
+    if (!CHECK(rf_grid_parse("log:0.1:100:50", &g, err, sizeof err) == RF_OK)) return;
+    CHECK(rf_compare_regions(&g, 1.13, 10.7, e) == 1);
+    CHECK_CLOSE(e[0], 0.1, 0, 1e-15);
+    CHECK(e[1] == 1.13);
+    CHECK_CLOSE(e[2] * e[3], 10.7 * 10.7, 0, 1e-15);
+    CHECK_CLOSE(e[3] / e[2], 2, 0, 1e-15);
+    CHECK_CLOSE(e[4], 100, 0, 1e-15);
+    CHECK(rf_compare_regions(&g, 9, 10.7, e) == 0);     /* not half an octave apart */
+    CHECK(rf_compare_regions(&g, NAN, 10.7, e) == 0);
+    CHECK(strcmp(rf_compare_region_name(2), "wheel_hop") == 0);
+    CHECK(rf_compare_region_name(RF_COMPARE_NREGION) == NULL);
+}
+
 int main(void)
 {
+    test_regions();
     test_invariant_point();
     test_closed_form_crossings();
     return check_summary();

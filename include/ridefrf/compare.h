@@ -63,4 +63,27 @@ rf_status rf_compare_crossings(const rf_compare_side *a, const rf_compare_side *
 double rf_compare_band_ms(const rf_compare_side *x, double f_lo_hz, double f_hi_hz,
                           size_t n);
 
+/* The four regions of the dual-damping paper (ASAT-14 2011, sect. 4.3,
+ * doc/references.md): below_body (fmin..fb), between
+ * (fb..fw/√2), wheel_hop (fw/√2..fw·√2), above (fw·√2..fmax), from the body
+ * and wheel-hop natural frequencies fb, fw (Hz) and the grid's range
+ * (fmin: its first frequency > 0). Fills edge[0..RF_COMPARE_NREGION] and
+ * returns 1; returns 0 (edges filled all the same) when fb or fw is not
+ * finite or the two are not half an octave apart. */
+#define RF_COMPARE_NREGION 4
+#define RF_COMPARE_HOP_HALF_WIDTH 1.41421356237309504880   /* √2: half an octave */
+/* Simpson intervals per region for rf_compare_band_db: the regions span at
+ * most a few decades, and 400 intervals resolve a peak of damping ratio
+ * 0.02 (half-power width 4 % of f) with about 10 points. */
+#define RF_COMPARE_BAND_N 400
+int rf_compare_regions(const rf_grid *g, double fb_hz, double fw_hz,
+                       double edge[RF_COMPARE_NREGION + 1]);
+/* Name of region i (below_body, between, wheel_hop, above), NULL beyond. */
+const char *rf_compare_region_name(size_t i);
+/* 10 log10(ms_A / ms_B) of the mean-square gains over [f_lo_hz, f_hi_hz]
+ * (rf_compare_band_ms, RF_COMPARE_BAND_N intervals): negative when A is
+ * smaller; NaN when the band is empty or a gain is not finite. */
+double rf_compare_band_db(const rf_compare_side *a, const rf_compare_side *b, double f_lo_hz,
+                          double f_hi_hz);
+
 #endif

@@ -14,12 +14,6 @@
 #define COMPARE_MAX_IN 8
 /* Crossovers kept per output and input; more are counted and reported. */
 #define COMPARE_MAX_CROSS 64
-/* Simpson intervals per region for the mean-square gain (log axis): the
- * regions span at most a few decades, and 400 intervals resolve a peak of
- * damping ratio 0.02 (half-power width 4% of f) with about 10 points. */
-#define COMPARE_BAND_N 400
-/* Half-width of the wheel-hop region: half an octave either side of fn. */
-#define COMPARE_HOP_HALF_WIDTH 1.41421356237309504880
 
 static const char *const compare_opts[] = {"--a", "--b", "--outputs", "--inputs", "--speed",
                                            "--grid", "--table", "--format", "--help", NULL};
@@ -313,8 +307,8 @@ int cli_compare(int argc, char **argv)
     } else {
         double fb = sqrt(sd[0].body.fn_hz * sd[1].body.fn_hz);
         double fw = sqrt(sd[0].hop.fn_hz * sd[1].hop.fn_hz);
-        double e[5];
-        static const char *const region[4] = {"below_body", "between", "wheel_hop", "above"};
+        double e[RF_COMPARE_NREGION + 1];
+        int regions_ok;
         printf("#\n# Crossovers: |H_A| = |H_B| at f_hz; below/above = the setting with the "
                "smaller |H| just below and just above f_hz\n# input output f_hz below above\n");
         for (k = 0; k < nin; k++)
@@ -343,14 +337,10 @@ int cli_compare(int argc, char **argv)
                 }
             }
 
-        e[0] = g.fmin_hz > 0 ? g.fmin_hz : rf_grid_at(&g, 1);
-        e[1] = fb;
-        e[2] = fw / COMPARE_HOP_HALF_WIDTH;
-        e[3] = fw * COMPARE_HOP_HALF_WIDTH;
-        e[4] = g.fmax_hz;
+        regions_ok = rf_compare_regions(&g, fb, fw, e);
         printf("\n\n# Regions (seed 001 sect. 4.3), edges from the modes: fb = %.6g Hz, "
                "fw = %.6g Hz (geometric means of A and B)\n", fb, fw);
-        if (!(isfinite(fb) && isfinite(fw) && e[1] < e[2])) {
+        if (!regions_ok) {
             printf("# regions not available: no oscillatory body and wheel-hop modes "
                    "half an octave apart\n");
         } else {
@@ -360,18 +350,16 @@ int cli_compare(int argc, char **argv)
             for (q = 0; q < nout; q++) printf(" %s %s_db", role[q], role[q]);
             fputc('\n', stdout);
             for (k = 0; k < nin; k++)
-                for (int rg = 0; rg < 4; rg++) {
+                for (size_t rg = 0; rg < RF_COMPARE_NREGION; rg++) {
                     double lo = e[rg] > e[0] ? e[rg] : e[0];
                     double hi = e[rg + 1] < e[4] ? e[rg + 1] : e[4];
-                    printf("%s %s ", in_names[k], region[rg]);
+                    printf("%s %s ", in_names[k], rf_compare_region_name(rg));
                     cli_put_num(stdout, lo, 0, 1);
                     cli_put_num(stdout, hi, 0, 0);
                     for (q = 0; q < nout; q++) {
                         rf_compare_side xa = {sd[0].w, &sd[0].in[k], &sd[0].out[q]};
                         rf_compare_side xb = {sd[1].w, &sd[1].in[k], &sd[1].out[q]};
-                        double ma = hi > lo ? rf_compare_band_ms(&xa, lo, hi, COMPARE_BAND_N) : NAN;
-                        double mb = hi > lo ? rf_compare_band_ms(&xb, lo, hi, COMPARE_BAND_N) : NAN;
-                        double db = 10.0 * log10(ma / mb);
+                        double db = rf_compare_band_db(&xa, &xb, lo, hi);
                         if (!isfinite(db)) printf(" -");
                         else printf(" %s", fabs(db) <= 1e-9 ? "tie" : ab(db > 0));
                         cli_put_num(stdout, db, 0, 0);

@@ -90,3 +90,31 @@ double rf_compare_band_ms(const rf_compare_side *x, double f_lo_hz, double f_hi_
     return rf_road_integrate_log(band_integrand, &c, f_lo_hz, f_hi_hz, n) /
            log(f_hi_hz / f_lo_hz);
 }
+
+int rf_compare_regions(const rf_grid *g, double fb_hz, double fw_hz,
+                       double edge[RF_COMPARE_NREGION + 1])
+{
+    edge[0] = g->fmin_hz > 0 ? g->fmin_hz : rf_grid_at(g, 1);
+    edge[1] = fb_hz;
+    edge[2] = fw_hz / RF_COMPARE_HOP_HALF_WIDTH;
+    edge[3] = fw_hz * RF_COMPARE_HOP_HALF_WIDTH;
+    edge[4] = g->fmax_hz;
+    return isfinite(fb_hz) && isfinite(fw_hz) && edge[1] < edge[2];
+}
+
+const char *rf_compare_region_name(size_t i)
+{
+    static const char *const name[RF_COMPARE_NREGION] = {"below_body", "between", "wheel_hop",
+                                                         "above"};
+    return i < RF_COMPARE_NREGION ? name[i] : NULL;
+}
+
+double rf_compare_band_db(const rf_compare_side *a, const rf_compare_side *b, double f_lo_hz,
+                          double f_hi_hz)
+{
+    double ma = f_hi_hz > f_lo_hz ? rf_compare_band_ms(a, f_lo_hz, f_hi_hz, RF_COMPARE_BAND_N)
+                                  : NAN;
+    double mb = f_hi_hz > f_lo_hz ? rf_compare_band_ms(b, f_lo_hz, f_hi_hz, RF_COMPARE_BAND_N)
+                                  : NAN;
+    return 10.0 * log10(ma / mb);
+}
