@@ -232,31 +232,87 @@ static long table_run(const char *bin, const char *model, const char *format, si
     return ru.ru_maxrss;
 }
 
-/* rf_fmt_g against snprintf on table-like numbers; byte-identical too. */
-static double fmt_speed(double *ratio)
+/* rf_fmt_g against snprintf on table-like numbers; byte-identical too.
+ * Timed in chunks of 1e4 numbers, the fastest of REPS per chunk as for the
+ * engine. *row_rate: the same numbers through rf_fmt_g_row, 15 a row (a
+ * 7-DOF table row: f_hz, then magnitude and phase per output). */
+static double fmt_speed(double *ratio, double *row_rate)
 {
-    enum { NV = 1000000 };
+    enum { NV = 1000000, FCHUNK = 10000, ROW = 15 };
     static double v[NV];
+    static char out[ROW * (RF_FMT_G_MAX + 1)];
     char a[64], b[64];
-    size_t i, len = 0;
-    double t0, t1, t2;
+    size_t i, i0, len = 0;
+    double t_fmt = 0, t_row = 0, t_printf = 0, t0;
     unsigned long long r = 88172645463325252ull;
+    int rep;
     for (i = 0; i < NV; i++) {
         r ^= r << 13; r ^= r >> 7; r ^= r << 17;
         v[i] = exp(-20 + 32 * (double)(r >> 11) / 9007199254740992.0) * (r & 1 ? 1 : -1);
     }
-    t0 = now();
-    for (i = 0; i < NV; i++) len += rf_fmt_g(a, v[i], 12);
-    t1 = now();
-    for (i = 0; i < NV; i++) len += (size_t)snprintf(b, sizeof b, "%.12g", v[i]);
-    t2 = now();
+    for (i0 = 0; i0 < NV; i0 += FCHUNK) {
+        double best = INFINITY, best_row = INFINITY, best_printf = INFINITY;
+        for (rep = 0; rep < REPS; rep++) {
+            t0 = now();
+            for (i = i0; i < i0 + FCHUNK; i++) len += rf_fmt_g(a, v[i], 12);
+            t0 = now() - t0;
+            if (t0 < best) best = t0;
+            t0 = now();
+            for (i = i0; i + ROW <= i0 + FCHUNK; i += ROW)
+                len += (size_t)(rf_fmt_g_row(out, v + i, ROW, 12, ' ') - out);
+            t0 = now() - t0;
+            if (t0 < best_row) best_row = t0;
+        }
+        t0 = now();
+        for (i = i0; i < i0 + FCHUNK; i++) len += (size_t)snprintf(b, sizeof b, "%.12g", v[i]);
+        t0 = now() - t0;
+        if (t0 < best_printf) best_printf = t0;
+        t_fmt += best;
+        t_row += best_row * FCHUNK / (FCHUNK / ROW * ROW);
+        t_printf += best_printf;
+    }
     for (i = 0; i < NV; i += 7) {
         rf_fmt_g(a, v[i], 12);
         snprintf(b, sizeof b, "%.12g", v[i]);
         if (strcmp(a, b)) failed = 1;
     }
-    *ratio = (t2 - t1) / (t1 - t0);
-    return len ? NV / (t1 - t0) : 0;
+    *ratio = t_printf / t_fmt;
+    *row_rate = len ? NV / t_row : 0;
+    return len ? NV / t_fmt : 0;
+}
+
+/* Best of REPS: CPU seconds (user + system of the child) of
+ * `ridefrf frf MODEL --input fl --grid log:0.1:100:ROWS --format FORMAT`
+ * writing to /dev/null. */
+static double table_cpu(const char *bin, const char *model, const char *format, size_t rows)
+{
+    double best = INFINITY;
+    int rep;
+    for (rep = 0; rep < REPS; rep++) {
+        char grid[64];
+        struct rusage ru;
+        int status;
+        pid_t pid;
+        double t;
+        snprintf(grid, sizeof grid, "log:0.1:100:%zu", rows);
+        pid = fork();
+        if (pid == 0) {
+            if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+            execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, "--format", format,
+                  (char *)NULL);
+            _exit(127);
+        }
+        if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) ||
+            WEXITSTATUS(status) != 0) {
+            fprintf(stderr, "bench: %s frf %s --format %s failed\n", bin, model, format);
+            failed = 1;
+            return -1;
+        }
+        t = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+            (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+        if (t < best) best = t;
+    }
+    return best;
 }
 
 int main(int argc, char **argv)
@@ -286,8 +342,16 @@ int main(int argc, char **argv)
     for (k = 0; k < 3; k++) run_case("full_siso", SISO, &fm, &fs, ns[k]);
     sweep_zeta(&q);
     {
-        double ratio, rate = fmt_speed(&ratio);
+        double ratio, row_rate, rate = fmt_speed(&ratio, &row_rate);
         report("fmt_g12", 1000000, rate, "numbers/s", ratio, -1);
+        report("fmt_g12_row", 1000000, row_rate, "numbers/s", ratio * row_rate / rate, -1);
+    }
+    {   /* the 7-DOF table of 1e6 rows against the same rows in binary */
+        double tt, tb;
+        snprintf(model, sizeof model, "%s/sedan_full.car", argv[2]);
+        tt = table_cpu(argv[1], model, "table", 1000000);
+        tb = table_cpu(argv[1], model, "binary", 1000000);
+        report("table_vs_binary", 1000000, tt / tb, "x_cpu_time", tb / tt, -1);
     }
     {
         double s6 = 0, s7 = 0, b6 = 0, b7 = 0, tc;

@@ -60,9 +60,15 @@ int cli_number(const char *text, double *out);
 #define CLI_SPEED_MAX_MPS 1e3
 int cli_speed_ok(double v);
 
-/* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
+/* A table number (%.12g, 0 for -0): cli_put_num writes it to f, preceded
+ * by the column separator unless first; cli_fmt_num writes the same into p
+ * (room for RF_FMT_G_MAX + 1 bytes, some past the end used as scratch) and
+ * returns the end, so that a row goes out in one fwrite. */
 void cli_put_num(FILE *f, double x, int csv, int first);
+char *cli_fmt_num(char *p, double x, int csv, int first);
+/* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
 void cli_put_magphase(FILE *f, double complex h, int csv);
+char *cli_fmt_magphase(char *p, double complex h, int csv);
 /* The same magnitude and phase as numbers (inf and nan for an infinite h). */
 void cli_magphase(double complex h, double *mag, double *phase_deg);
 

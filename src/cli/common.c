@@ -136,14 +136,17 @@ int cli_speed_ok(double v)
 /* 12 significant digits: what the interface promises, and what a double resolves
  * after an LU solve of a well-conditioned system. rf_fmt_g writes exactly
  * what printf("%.12g") would, several times faster (tables of 1e6 rows). */
+char *cli_fmt_num(char *p, double x, int csv, int first)
+{
+    *p = csv ? ',' : ' ';
+    p += !first;
+    return p + rf_fmt_g(p, x == 0 ? 0.0 : x, 12);  /* no "-0"; nan, inf, -inf */
+}
+
 void cli_put_num(FILE *f, double x, int csv, int first)
 {
-    char buf[RF_FMT_G_MAX + 1], *p = buf;
-    if (!first) *p++ = csv ? ',' : ' ';
-    const char *c;
-    p += rf_fmt_g(p, x == 0 ? 0.0 : x, 12);  /* no "-0"; nan, inf, -inf */
-    /* the CLI is single-threaded: no stream locking per character */
-    for (c = buf; c < p; c++) putc_unlocked(*c, f);
+    char buf[RF_FMT_G_MAX + 1];
+    fwrite(buf, 1, (size_t)(cli_fmt_num(buf, x, csv, first) - buf), f);
 }
 
 void cli_magphase(double complex h, double *mag, double *phase_deg)
@@ -163,12 +166,18 @@ void cli_magphase(double complex h, double *mag, double *phase_deg)
     *phase_deg = ph == 0 ? 0.0 : ph;   /* no -0 */
 }
 
-void cli_put_magphase(FILE *f, double complex h, int csv)
+char *cli_fmt_magphase(char *p, double complex h, int csv)
 {
     double mag, ph;
     cli_magphase(h, &mag, &ph);
-    cli_put_num(f, mag, csv, 0);
-    cli_put_num(f, ph, csv, 0);
+    p = cli_fmt_num(p, mag, csv, 0);
+    return cli_fmt_num(p, ph, csv, 0);
+}
+
+void cli_put_magphase(FILE *f, double complex h, int csv)
+{
+    char buf[2 * RF_FMT_G_MAX + 2];
+    fwrite(buf, 1, (size_t)(cli_fmt_magphase(buf, h, csv) - buf), f);
 }
 
 const char *cli_output_unit(const rf_system *s, const rf_output *o,

@@ -3,6 +3,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
+#include "ridefrf/fmt.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
 #include "ridefrf/sweep.h"
@@ -248,8 +249,15 @@ void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv)
 
 void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv)
 {
-    size_t i;
-    cli_put_num(out, f_hz, csv, 1);
-    for (i = 0; i < nout; i++) cli_put_magphase(out, h[i], csv);
-    fputc('\n', out);
+    /* the whole row in one buffer, one fwrite: nothing allocated */
+    double v[1 + 2 * CLI_MAX_OUT];
+    char row[(1 + 2 * CLI_MAX_OUT) * (RF_FMT_G_MAX + 1) + 1], *p;
+    size_t i, n = 1;
+    if (nout > CLI_MAX_OUT) nout = CLI_MAX_OUT;
+    v[0] = f_hz;
+    for (i = 0; i < nout; i++, n += 2) cli_magphase(h[i], &v[n], &v[n + 1]);
+    for (i = 0; i < n; i++) v[i] = v[i] == 0 ? 0.0 : v[i];   /* no "-0" */
+    p = rf_fmt_g_row(row, v, n, 12, csv ? ',' : ' ');
+    *p++ = '\n';
+    fwrite(row, 1, (size_t)(p - row), out);
 }

@@ -1,6 +1,7 @@
 /* ridefrf — streaming JSON writer (include/ridefrf/json.h). */
 #include <math.h>
 #include <string.h>
+#include "ridefrf/fmt.h"
 #include "ridefrf/json.h"
 
 void rf_json_init(rf_json *j, FILE *f)
@@ -118,7 +119,10 @@ void rf_json_number(rf_json *j, double x)
 {
     if (!before_value(j)) return;
     if (!isfinite(x)) fputs("null", j->f);
-    else fprintf(j->f, "%.12g", x == 0 ? 0.0 : x);   /* no "-0" */
+    else {
+        char buf[RF_FMT_G_MAX];   /* what "%.12g" writes (fmt.h), no "-0" */
+        fwrite(buf, 1, rf_fmt_g(buf, x == 0 ? 0.0 : x, 12), j->f);
+    }
 }
 
 void rf_json_null(rf_json *j)
