@@ -13,8 +13,9 @@ endif
 ifeq ($(SANITIZE),1)
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 endif
-FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
-FINAL_LDFLAGS = $(LDFLAGS) $(SAN)
+# -pthread: the work pool (src/core/parallel.c) runs on POSIX threads
+FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -pthread -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
+FINAL_LDFLAGS = $(LDFLAGS) $(SAN) -pthread
 LIBS = -lm
 
 LAYERS   = core vehicle engine ride rig measure diagnose
@@ -96,7 +97,7 @@ FUZZ_SECONDS ?= 30
 FUZZ_TARGETS  = model measured table timeseries
 # -O0: with -O1 clang 14 + UBSan spends minutes on frf.c's batch kernels.
 FUZZ_FLAGS    = -std=c11 -g -O0 -fsanitize=address,undefined -fno-sanitize-recover=all \
-                -fno-omit-frame-pointer -DRF_NO_TARGET_CLONES -D_POSIX_C_SOURCE=200809L \
+                -fno-omit-frame-pointer -DRF_NO_TARGET_CLONES -pthread -D_POSIX_C_SOURCE=200809L \
                 -Iinclude -Isrc -Itests/fuzz
 FUZZ_OBJ      = $(LIB_SRC:%.c=$(BUILD)/fuzz/obj/%.o)
 FUZZ_BIN      = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)

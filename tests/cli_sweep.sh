@@ -110,6 +110,40 @@ for n in 2 3; do shards_equal $n frf $h --grid lin:1:3:11 --input road --speed 8
 "$bin" sweep $q --param cs=1,2 --shard 2/2 --grid lin:1:2:2 | head -1 | grep -qx '' && ok || bad "shard 2 starts with the separator"
 # quiet in pipes even for a long sweep (progress only on a terminal)
 "$bin" sweep $q --param cs=1000:3000:40 --grid log:0.1:100:50000 >/dev/null 2>"$tmp/err" && [ ! -s "$tmp/err" ] && ok || bad "sweep writes to stderr in a pipe"
+# ... and shown on one (util-linux script gives stderr a terminal)
+if command -v script >/dev/null 2>&1; then
+    timeout 120 script -qefc "$bin sweep $q --param cs=1000:3000:40 --grid log:0.1:100:50000 -j 2 >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    grep -q 'ridefrf sweep: 40/40 points' "$tmp/tty" && ok || bad "no progress on a terminal"
+else
+    bad "script (util-linux) missing: progress on a terminal not checked"
+fi
+
+# --- -j N: curves on N threads, output byte-identical to one thread --------
+same_threads() {
+    "$bin" "$@" -j 1 >"$tmp/j1" 2>"$tmp/j1e" || { bad "-j 1 failed: $*"; return; }
+    for j in 2 3 8; do
+        "$bin" "$@" -j $j >"$tmp/jn" 2>"$tmp/jne" || { bad "-j $j failed: $*"; return; }
+        cmp -s "$tmp/j1" "$tmp/jn" && cmp -s "$tmp/j1e" "$tmp/jne" && ok || bad "-j $j != -j 1: $*"
+    done
+    RIDEFRF_THREADS=3 "$bin" "$@" >"$tmp/jn" 2>"$tmp/jne" && cmp -s "$tmp/j1" "$tmp/jn" && ok ||
+        bad "RIDEFRF_THREADS=3 != -j 1: $*"
+    "$bin" "$@" >"$tmp/jn" 2>"$tmp/jne" && cmp -s "$tmp/j1" "$tmp/jn" && ok || bad "default threads != -j 1: $*"
+}
+same_threads sweep $q --param cs=500:5000:37 --param ks=15000:30000:3 --grid log:0.5:30:50
+same_threads sweep $f --param csf=1500:4000:13 --input fl --grid log:0.5:30:40
+same_threads sweep $q --param zeta=0.1:0.5:11 --format csv --grid log:1:10:20
+same_threads sweep $q --param cs=500:5000:9 --param ks=15000:30000:2 --summary --road iso8608:C --speed 20
+same_threads sweep $h --param csr=0,1000 --input road --speed 8 --grid lin:0.5:20:23   # singular warning
+same_threads sweep $q --param cs=500:5000:23 --shard 2/3 --grid log:1:10:7
+expect_error "-j '0': must be a whole number from 1 to 256" sweep $q --param cs=1 -j 0
+expect_error "-j 'x': must be a whole number" sweep $q --param cs=1 -j x
+expect_error "-j '2.5': must be a whole number" sweep $q --param cs=1 -j 2.5
+expect_error "option -j needs a value" sweep $q --param cs=1 -j
+RIDEFRF_THREADS=-1; export RIDEFRF_THREADS
+expect_error "RIDEFRF_THREADS '-1': must be a whole number" sweep $q --param cs=1
+unset RIDEFRF_THREADS
+RIDEFRF_THREADS=junk "$bin" sweep $q --param cs=1 -j 2 >/dev/null 2>&1 && ok || bad "-j overrides RIDEFRF_THREADS"
 
 # --- compare -------------------------------------------------------------
 "$bin" compare $q -s cs=1000 -s cs=3000 >"$tmp/cmp"

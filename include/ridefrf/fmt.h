@@ -2,8 +2,8 @@
  *
  * rf_fmt_g writes what printf("%.*g", prec, x) writes in the C locale with
  * round-to-nearest (glibc: correctly rounded from the exact binary value,
- * ties to even), byte for byte, for every finite double, about ten times
- * faster. tests/test_fmt.c and tests/test_fmt_bulk.c compare it with
+ * ties to even), byte for byte, for every finite double, 15 to 20 times
+ * faster than glibc's snprintf (make bench: fmt_g12). tests/test_fmt.c and tests/test_fmt_bulk.c compare it with
  * snprintf on over 10^8 doubles (every binade, subnormals, integers,
  * powers of ten and their neighbours, values that round to 10^k, signed
  * zeros, exact ties). */

@@ -89,6 +89,11 @@ void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const r
 void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv);
 void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv);
 
+/* Threads for a verb's parallel work: -j N when given (jobs_text), else
+ * $RIDEFRF_THREADS, else the number of cores; 1..RF_PARALLEL_MAX_THREADS.
+ * Prints the error and returns CLI_EXIT_USAGE for anything else. */
+int cli_threads(const char *verb, const char *jobs_text, unsigned *nthreads);
+
 int cli_frf(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
 int cli_modes(int argc, char **argv);

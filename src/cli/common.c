@@ -5,6 +5,7 @@
 #include <string.h>
 #include "cli.h"
 #include "ridefrf/fmt.h"
+#include "ridefrf/parallel.h"
 #include "ridefrf/text.h"
 
 int cli_fail(const char *verb, const char *fmt, ...)
@@ -146,7 +147,8 @@ char *cli_fmt_num(char *p, double x, int csv, int first)
 void cli_put_num(FILE *f, double x, int csv, int first)
 {
     char buf[RF_FMT_G_MAX + 1];
-    fwrite(buf, 1, (size_t)(cli_fmt_num(buf, x, csv, first) - buf), f);
+    const char *end = cli_fmt_num(buf, x, csv, first);
+    fwrite(buf, 1, (size_t)(end - buf), f);
 }
 
 void cli_magphase(double complex h, double *mag, double *phase_deg)
@@ -177,7 +179,8 @@ char *cli_fmt_magphase(char *p, double complex h, int csv)
 void cli_put_magphase(FILE *f, double complex h, int csv)
 {
     char buf[2 * RF_FMT_G_MAX + 2];
-    fwrite(buf, 1, (size_t)(cli_fmt_magphase(buf, h, csv) - buf), f);
+    const char *end = cli_fmt_magphase(buf, h, csv);
+    fwrite(buf, 1, (size_t)(end - buf), f);
 }
 
 const char *cli_output_unit(const rf_system *s, const rf_output *o,
@@ -196,4 +199,21 @@ const char *cli_output_unit(const rf_system *s, const rf_output *o,
     const char *d = s->dof[in->force_dof];
     if (strcmp(d, "pitch") == 0 || strcmp(d, "roll") == 0) return moment[rot][kind];
     return force[rot][kind];
+}
+
+int cli_threads(const char *verb, const char *jobs_text, unsigned *nthreads)
+{
+    const char *env = getenv("RIDEFRF_THREADS"), *text = jobs_text ? jobs_text : env;
+    char *end;
+    unsigned long n;
+    if (!text || !*text) {
+        *nthreads = rf_parallel_ncores();
+        return 0;
+    }
+    n = strtoul(text, &end, 10);
+    if (*end != '\0' || text[0] < '0' || text[0] > '9' || n < 1 || n > RF_PARALLEL_MAX_THREADS)
+        return cli_fail(verb, "%s '%s': must be a whole number from 1 to %d (threads)",
+                        jobs_text ? "-j" : "RIDEFRF_THREADS", text, RF_PARALLEL_MAX_THREADS);
+    *nthreads = (unsigned)n;
+    return 0;
 }

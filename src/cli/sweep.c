@@ -9,6 +9,7 @@
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
 #include "ridefrf/modal.h"
+#include "ridefrf/parallel.h"
 #include "ridefrf/road.h"
 #include "ridefrf/sweep.h"
 
@@ -18,7 +19,7 @@
 
 static const char *const sweep_opts[] = {"--param", "--log", "--grid", "--outputs",
                                          "--input", "--speed", "--format", "--summary",
-                                         "--shard", "--road", "--help", NULL};
+                                         "--shard", "--road", "-j", "--help", NULL};
 
 static void sweep_help(void)
 {
@@ -45,7 +46,10 @@ static void sweep_help(void)
            "  --shard i/n             compute only shard i (1..n) of the values; the\n"
            "                          shards' outputs concatenated in order equal the\n"
            "                          unsharded output byte for byte (only shard 1\n"
-           "                          prints the header)\n\n"
+           "                          prints the header)\n"
+           "  -j N                    compute N curves at a time on N threads (default:\n"
+           "                          $RIDEFRF_THREADS, else the number of cores); the\n"
+           "                          output is the same byte for byte for every N\n\n"
            "Each block starts '# KEY = value' (and '(SETKEY = value)' for derived\n"
            "parameters), then the column line. CSV: one header row, the parameter\n"
            "values as leading columns, no blank lines.\n"
@@ -97,15 +101,16 @@ static void describe_sweep(FILE *out, const rf_sweep *sw)
 }
 
 /* A label as one whitespace-free token for the table (as ridefrf comfort). */
-static void put_label(const char *label, int csv)
+static void put_label(FILE *out, const char *label, int csv)
 {
-    fputc(csv ? ',' : ' ', stdout);
-    for (; *label; label++) fputc(!csv && *label == ' ' ? '_' : *label, stdout);
+    fputc(csv ? ',' : ' ', out);
+    for (; *label; label++) fputc(!csv && *label == ' ' ? '_' : *label, out);
 }
 
 /* The comfort keys of one point as columns; returns rf_comfort_eval's status
  * (NaN columns when it could not run). */
-static rf_status put_comfort(const rf_system *s, const rf_road *road, double speed, int csv)
+static rf_status put_comfort(FILE *out, const rf_system *s, const rf_road *road, double speed,
+                             int csv)
 {
     rf_comfort_result res;
     rf_comfort *w = rf_comfort_alloc(s);
@@ -119,30 +124,155 @@ static rf_status put_comfort(const rf_system *s, const rf_road *road, double spe
         res.band = RF_COMFORT_BAND_UNDEFINED;
         res.iso2631 = RF_COMFORT_REACTION_UNDEFINED;
     }
-    cli_put_num(stdout, res.rms_acc, csv, 0);
-    cli_put_num(stdout, res.rms_acc_wk, csv, 0);
-    cli_put_num(stdout, res.rms_acc_g, csv, 0);
-    put_label(rf_comfort_band_name(res.band), csv);
-    put_label(rf_comfort_reaction_name(res.iso2631), csv);
-    cli_put_num(stdout, res.rms_travel, csv, 0);
-    cli_put_num(stdout, res.rms_tire_force_ratio, csv, 0);
-    if (road->kind == RF_ROAD_SINE) cli_put_num(stdout, res.f_excitation_hz, csv, 0);
+    cli_put_num(out, res.rms_acc, csv, 0);
+    cli_put_num(out, res.rms_acc_wk, csv, 0);
+    cli_put_num(out, res.rms_acc_g, csv, 0);
+    put_label(out, rf_comfort_band_name(res.band), csv);
+    put_label(out, rf_comfort_reaction_name(res.iso2631), csv);
+    cli_put_num(out, res.rms_travel, csv, 0);
+    cli_put_num(out, res.rms_tire_force_ratio, csv, 0);
+    if (road->kind == RF_ROAD_SINE) cli_put_num(out, res.f_excitation_hz, csv, 0);
     return st;
 }
+
+/* What one point of the study needs; shared read-only by the threads. */
+typedef struct {
+    const rf_sweep *sw;
+    const rf_model *m;
+    const cli_common *c;
+    const rf_grid *g;
+    const char *input;
+    double speed;                         /* 0: no --speed */
+    const rf_output *outs;                /* as parsed; re-found per point */
+    size_t nout;
+    const char (*names)[RF_NAME_MAX];
+    int summary;
+    const rf_road *road;                  /* NULL: no --road */
+} sweep_ctx;
+
+enum { POINT_OK = 0, POINT_ASSEMBLE, POINT_NOMEM };
+
+/* Point i's block (or summary row) to out; *nsing counts singular
+ * frequencies, *comfort_warn is set when the comfort integral failed. */
+static int sweep_point_write(const sweep_ctx *x, size_t i, FILE *out, size_t *nsing,
+                             int *comfort_warn)
+{
+    const rf_sweep *sw = x->sw;
+    double pv[RF_SWEEP_MAX_PARAM], peak[CLI_MAX_OUT], peak_f[CLI_MAX_OUT];
+    rf_output outs[CLI_MAX_OUT];
+    rf_model pm;
+    rf_system ps;
+    rf_input in;
+    rf_frf *w;
+    size_t j, k, nout = x->nout;
+    int csv = x->c->csv;
+    char err[768];
+    memcpy(outs, x->outs, nout * sizeof outs[0]);
+    rf_sweep_point(sw, x->m, x->c->model_path, i, &pm, pv, err, sizeof err);
+    if (rf_system_assemble(&pm, &ps) != RF_OK || rf_system_input(&ps, x->input, x->speed, &in) != RF_OK)
+        return POINT_ASSEMBLE;
+    for (k = 0; k < nout; k++) {
+        rf_system_output_find(&ps, x->names[k], &outs[k]);
+        peak[k] = NAN;
+        peak_f[k] = NAN;
+    }
+    if (!(w = rf_frf_alloc(&ps))) return POINT_NOMEM;
+    if (!x->summary && !csv) {
+        if (i > 0) fputs("\n\n", out);
+        fputs("# ", out);
+        for (j = 0; j < sw->np; j++) {
+            fprintf(out, "%s%s = %.12g", j ? "; " : "", sw->p[j].name, pv[j]);
+            if (sw->p[j].kind != RF_SWEEP_KEY)
+                fprintf(out, " (%s = %.12g)", rf_model_key_name(sw->p[j].key), pm.v[sw->p[j].key]);
+        }
+        fputc('\n', out);
+        cli_frf_columns(out, outs, nout, 0);
+    }
+    for (j = 0; j < x->g->n; j++) {
+        double f = rf_grid_at(x->g, j);
+        double complex h[CLI_MAX_OUT];
+        if (rf_frf_eval(w, &in, outs, nout, f, h) != RF_OK) ++*nsing;
+        if (x->summary) {
+            for (k = 0; k < nout; k++) {
+                double mag = cabs(h[k]);
+                if (mag > peak[k] || (isnan(peak[k]) && !isnan(mag))) {
+                    peak[k] = mag;
+                    peak_f[k] = f;
+                }
+            }
+        } else {
+            if (csv) {
+                param_values(out, sw, pv, &pm, 1);
+                fputc(',', out);
+            }
+            cli_frf_row(out, f, h, nout, csv);
+        }
+    }
+    rf_frf_free(w);
+    if (x->summary) {
+        rf_mode body, hop;
+        rf_sweep_modes(&ps, &body, &hop);
+        param_values(out, sw, pv, &pm, csv);
+        for (k = 0; k < nout; k++) {
+            cli_put_num(out, peak[k], csv, 0);
+            cli_put_num(out, peak_f[k], csv, 0);
+        }
+        cli_put_num(out, body.fn_hz, csv, 0);
+        cli_put_num(out, body.zeta, csv, 0);
+        cli_put_num(out, hop.fn_hz, csv, 0);
+        cli_put_num(out, hop.zeta, csv, 0);
+        if (x->road && put_comfort(out, &ps, x->road, x->speed, csv) != RF_OK) *comfort_warn = 1;
+        fputc('\n', out);
+    }
+    return POINT_OK;
+}
+
+/* A batch of points [first, first + n) for the pool: each job writes its
+ * point into its own memory stream, the caller writes them out in order. */
+typedef struct {
+    const sweep_ctx *x;
+    size_t first;
+    char **text;
+    size_t *len, *nsing;
+    int *rc, *comfort_warn;
+} sweep_batch;
+
+static int sweep_job(void *ctx, size_t index, unsigned thread)
+{
+    sweep_batch *b = ctx;
+    FILE *f = open_memstream(&b->text[index], &b->len[index]);
+    (void)thread;
+    b->nsing[index] = 0;
+    b->comfort_warn[index] = 0;
+    if (!f) {
+        b->text[index] = NULL;
+        return b->rc[index] = POINT_NOMEM;
+    }
+    b->rc[index] = sweep_point_write(b->x, b->first + index, f, &b->nsing[index],
+                                     &b->comfort_warn[index]);
+    if (fclose(f) != 0 && b->rc[index] == POINT_OK) b->rc[index] = POINT_NOMEM;
+    return b->rc[index];
+}
+
+/* Points per thread in one batch: enough to keep the threads busy, few
+ * enough that the batch's text (held in memory until written) stays small. */
+#define SWEEP_BATCH_PER_THREAD 4
 
 int cli_sweep(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "sweep"};
     cli_common c = {0};
     const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
-               *speed_text = NULL, *shard_text = NULL, *road_text = NULL, *v, *specs[RF_SWEEP_MAX_PARAM];
+               *speed_text = NULL, *shard_text = NULL, *road_text = NULL, *v, *specs[RF_SWEEP_MAX_PARAM],
+               *jobs_text = NULL;
+    unsigned nthreads = 1;
     char names[CLI_MAX_OUT][RF_NAME_MAX];
     double speed = 0;
     size_t nspec = 0, nout = 0, i, k, shard = 1, nshard = 1, begin, end, nsing = 0;
     int log_spacing = 0, summary = 0, r, progress;
     static rf_sweep sw;   /* 64 kB of listed values: not on the stack */
     rf_model m, pm;
-    rf_system s, ps;
+    rf_system s;
     rf_grid g;
     rf_input in;
     rf_output outs[CLI_MAX_OUT];
@@ -162,6 +292,10 @@ int cli_sweep(int argc, char **argv)
             continue;
         }
         if ((r = cli_opt(&a, "--log", 0, &v)) > 0) { log_spacing = 1; continue; }
+        if ((r = cli_opt(&a, "-j", 1, &jobs_text)) != 0) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
         if ((r = cli_opt(&a, "--summary", 0, &v)) > 0) { summary = 1; continue; }
         if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
             (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
@@ -176,6 +310,7 @@ int cli_sweep(int argc, char **argv)
         return cli_unknown(&a, sweep_opts);
     }
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("sweep", "%s", err);
+    if ((r = cli_threads("sweep", jobs_text, &nthreads)) != 0) return r;
     if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
         return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
                         speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
@@ -249,71 +384,55 @@ int cli_sweep(int argc, char **argv)
 
     progress = isatty(fileno(stderr)) &&
                (double)(end - begin) * (double)g.n >= (double)SWEEP_PROGRESS_MIN_EVALS;
-    for (i = begin; i < end; i++) {
-        double pv[RF_SWEEP_MAX_PARAM], peak[CLI_MAX_OUT], peak_f[CLI_MAX_OUT];
-        rf_frf *w;
-        size_t j;
-        rf_sweep_point(&sw, &m, c.model_path, i, &pm, pv, err, sizeof err);
-        if (rf_system_assemble(&pm, &ps) != RF_OK ||
-            rf_system_input(&ps, input, speed_text ? speed : 0, &in) != RF_OK)
-            return cli_fail("sweep", "cannot assemble the model at point %zu", i + 1);
-        for (k = 0; k < nout; k++) {
-            rf_system_output_find(&ps, names[k], &outs[k]);
-            peak[k] = NAN;
-            peak_f[k] = NAN;
+    {
+        sweep_ctx x = {&sw, &m, &c, &g, input, speed_text ? speed : 0, outs, nout,
+                       (const char (*)[RF_NAME_MAX])names, summary, road_text ? &road : NULL};
+        rf_parallel *pool = NULL;
+        size_t nbatch = 1, npts = end - begin;
+        enum { MAXB = SWEEP_BATCH_PER_THREAD * RF_PARALLEL_MAX_THREADS };
+        static char *text[MAXB];
+        static size_t len[MAXB], bsing[MAXB];
+        static int rc[MAXB], bwarn[MAXB];
+        if (nthreads > 1 && npts > 1) {
+            if (!(pool = rf_parallel_alloc(nthreads)))
+                return cli_fail("sweep", "cannot start %u threads", nthreads);
+            nbatch = SWEEP_BATCH_PER_THREAD * rf_parallel_threads(pool);
         }
-        if (!(w = rf_frf_alloc(&ps))) return cli_fail("sweep", "out of memory");
-        if (!summary && !c.csv) {
-            if (i > 0) fputs("\n\n", stdout);
-            fputs("# ", stdout);
-            for (j = 0; j < sw.np; j++) {
-                printf("%s%s = %.12g", j ? "; " : "", sw.p[j].name, pv[j]);
-                if (sw.p[j].kind != RF_SWEEP_KEY)
-                    printf(" (%s = %.12g)", rf_model_key_name(sw.p[j].key), pm.v[sw.p[j].key]);
-            }
-            fputc('\n', stdout);
-            cli_frf_columns(stdout, outs, nout, 0);
-        }
-        for (j = 0; j < g.n; j++) {
-            double f = rf_grid_at(&g, j);
-            double complex h[CLI_MAX_OUT];
-            if (rf_frf_eval(w, &in, outs, nout, f, h) != RF_OK) nsing++;
-            if (summary) {
-                for (k = 0; k < nout; k++) {
-                    double mag = cabs(h[k]);
-                    if (mag > peak[k] || (isnan(peak[k]) && !isnan(mag))) {
-                        peak[k] = mag;
-                        peak_f[k] = f;
-                    }
-                }
+        for (i = begin; i < end;) {
+            size_t nb = end - i < nbatch ? end - i : nbatch, q;
+            int bad_rc = POINT_OK;
+            if (!pool) {   /* one thread: straight to stdout */
+                int cw = 0;
+                bad_rc = sweep_point_write(&x, i, stdout, &nsing, &cw);
+                ncomfort_warn += (size_t)cw;
+                if (bad_rc == POINT_OK) i++;
             } else {
-                if (c.csv) {
-                    param_values(stdout, &sw, pv, &pm, 1);
-                    fputc(',', stdout);
+                sweep_batch bt = {&x, i, text, len, bsing, rc, bwarn};
+                rf_parallel_run(pool, nb, sweep_job, &bt);
+                for (q = 0; q < nb; q++) {   /* in order, up to the first failure */
+                    if (bad_rc == POINT_OK && rc[q] == POINT_OK) {
+                        fwrite(text[q], 1, len[q], stdout);
+                        nsing += bsing[q];
+                        ncomfort_warn += (size_t)bwarn[q];
+                        i++;
+                    } else if (bad_rc == POINT_OK) {
+                        bad_rc = rc[q];
+                    }
+                    free(text[q]);
+                    text[q] = NULL;
                 }
-                cli_frf_row(stdout, f, h, nout, c.csv);
+            }
+            if (bad_rc != POINT_OK) {
+                rf_parallel_free(pool);
+                if (bad_rc == POINT_NOMEM) return cli_fail("sweep", "out of memory");
+                return cli_fail("sweep", "cannot assemble the model at point %zu", i + 1);
+            }
+            if (progress && time(NULL) != shown) {
+                shown = time(NULL);
+                fprintf(stderr, "\rridefrf sweep: %zu/%zu points", i - begin, npts);
             }
         }
-        rf_frf_free(w);
-        if (summary) {
-            rf_mode body, hop;
-            rf_sweep_modes(&ps, &body, &hop);
-            param_values(stdout, &sw, pv, &pm, c.csv);
-            for (k = 0; k < nout; k++) {
-                cli_put_num(stdout, peak[k], c.csv, 0);
-                cli_put_num(stdout, peak_f[k], c.csv, 0);
-            }
-            cli_put_num(stdout, body.fn_hz, c.csv, 0);
-            cli_put_num(stdout, body.zeta, c.csv, 0);
-            cli_put_num(stdout, hop.fn_hz, c.csv, 0);
-            cli_put_num(stdout, hop.zeta, c.csv, 0);
-            if (road_text && put_comfort(&ps, &road, speed, c.csv) != RF_OK) ncomfort_warn++;
-            fputc('\n', stdout);
-        }
-        if (progress && time(NULL) != shown) {
-            shown = time(NULL);
-            fprintf(stderr, "\rridefrf sweep: %zu/%zu points", i + 1 - begin, end - begin);
-        }
+        rf_parallel_free(pool);
     }
     if (progress) fprintf(stderr, "\rridefrf sweep: %zu/%zu points\n", end - begin, end - begin);
     if (fflush(stdout) != 0) return cli_fail("sweep", "write error on stdout");

@@ -121,7 +121,8 @@ void rf_json_number(rf_json *j, double x)
     if (!isfinite(x)) fputs("null", j->f);
     else {
         char buf[RF_FMT_G_MAX];   /* what "%.12g" writes (fmt.h), no "-0" */
-        fwrite(buf, 1, rf_fmt_g(buf, x == 0 ? 0.0 : x, 12), j->f);
+        size_t n = rf_fmt_g(buf, x == 0 ? 0.0 : x, 12);
+        fwrite(buf, 1, n, j->f);
     }
 }
 
