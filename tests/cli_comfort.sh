@@ -177,5 +177,39 @@ expect_error "tracks need a full car" comfort $h --road iso8608:C --speed 5 --tr
 expect_error "coherence applies to random roads" comfort $f --road sine:amp=0.01,wavelength=3 --speed 5 --track-coherence 0.5
 expect_error "key 'seat_c': required with seat_m" comfort $f --road iso8608:C --speed 5 -s seat_m=80 -s seat_k=6e4
 
+# ---- measured profiles --------------------------------------------------------
+awk 'BEGIN { pi = 3.14159265358979; print "# a test profile"; print "# x z"
+             for (j = 0; j < 4096; j++) { x = j * 0.1
+                 printf "%.1f %.8g\n", x, 0.005 * sin(2 * pi * x / 8) + 0.002 * sin(2 * pi * x / 1.7) } }' >"$tmp/p1.txt"
+awk 'NR <= 1 { next } NR == 2 { print "# x z_left z_right"; next }
+     { r = $2; if (substr(r, 1, 1) == "-") r = substr(r, 2); else r = "-" r; print $1, $2, r }' "$tmp/p1.txt" >"$tmp/p2.txt"
+"$bin" comfort $f --road profile:"$tmp/p1.txt" --speed 20 >"$tmp/out" 2>"$tmp/err"
+[ $? -eq 0 ] && grep -Eq '^iso8608_class: [A-H]$' "$tmp/out" && grep -q '^iso8608_gd_n0: ' "$tmp/out" &&
+    grep -q '^f_lo_hz: ' "$tmp/out" && grep -q '^tracks: identical$' "$tmp/out" && ok || bad "profile keys"
+grep -q 'the RMS covers' "$tmp/err" && ok || bad "profile band warning"
+"$bin" comfort $f --road profile:"$tmp/p2.txt" --speed 20 >"$tmp/out" 2>/dev/null
+grep -q '^tracks: measured$' "$tmp/out" && awk -F': ' '$1 == "rms_roll_acc_we" { exit !($2 > 0) }' "$tmp/out" &&
+    ok || bad "two opposite tracks roll the car"
+# the half car drives the mean of two tracks: opposite tracks cancel
+"$bin" comfort $h --road profile:"$tmp/p2.txt" --speed 20 >"$tmp/out" 2>/dev/null
+awk -F': ' '$1 == "rms_acc" { exit !($2 < 1e-12) }' "$tmp/out" && ok || bad "half car on opposite tracks"
+"$bin" comfort $h --road profile:"$tmp/p1.txt" --speed 10:30:3 --format csv >"$tmp/out" 2>/dev/null
+[ "$(wc -l <"$tmp/out")" -eq 4 ] && head -1 "$tmp/out" | grep -q ',iso8608_class,iso8608_gd_n0,' && ok || bad "profile csv"
+# malformed profiles: exit 2, file and line, nothing on stdout
+printf '# x z\n0 0\n0.1 nan\n' >"$tmp/nan.txt"
+printf '# x z\n0 0\n0.2 0\n0.1 0\n' >"$tmp/dec.txt"
+printf '# x z\n0 0.001\n' >"$tmp/one.txt"
+printf '# x z_left_mm z_right_m\n0 1 0.001\n' >"$tmp/mixed.txt"
+printf '# x zz\n0 1\n' >"$tmp/hdr.txt"
+expect_error "$tmp/nan.txt:3: column 'z': " comfort $f --road profile:"$tmp/nan.txt" --speed 20
+expect_error "$tmp/dec.txt:4: distance 0.1 m is not greater than 0.2 m on line 3" comfort $f --road profile:"$tmp/dec.txt" --speed 20
+expect_error "$tmp/one.txt: one point" comfort $f --road profile:"$tmp/one.txt" --speed 20
+expect_error "$tmp/mixed.txt:1: columns 'z_left_mm' and 'z_right_m': mixed units" comfort $f --road profile:"$tmp/mixed.txt" --speed 20
+expect_error "$tmp/hdr.txt:1: column 'zz': unknown column (did you mean 'z'?)" comfort $f --road profile:"$tmp/hdr.txt" --speed 20
+expect_error "$tmp/none.txt: cannot open" comfort $f --road profile:"$tmp/none.txt" --speed 20
+expect_error "profile:FILE needs a file name" comfort $f --road profile: --speed 20
+expect_error "outside 0.5-80 Hz" comfort $f --road profile:"$tmp/p1.txt" --speed 0.01
+expect_error "the profile's two tracks give their own coherence" comfort $f --road profile:"$tmp/p2.txt" --speed 20 --track-coherence 0.5
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

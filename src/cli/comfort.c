@@ -6,12 +6,17 @@
 #include "cli.h"
 #include "ridefrf/comfort.h"
 #include "ridefrf/json.h"
+#include "ridefrf/profile.h"
 #include "ridefrf/road.h"
+#include "ridefrf/spectrum.h"
 
 /* A speed list or range longer than this is almost surely a typo. */
 #define CLI_COMFORT_MAX_SPEEDS 10000
 /* A body point farther than this from the CG is no point of a road vehicle. */
 #define CLI_COMFORT_MAX_AT_M 100.0
+/* An ISO 8608 fit whose bands scatter by more than a factor e^0.7 = 2 RMS
+ * around the waviness-2 line describes the profile poorly: say so. */
+#define CLI_COMFORT_FIT_POOR 0.7
 
 static const char *const comfort_opts[] = {"--road", "--speed", "--json", "--format",
                                            "--at", "--track-coherence", "--help", NULL};
@@ -23,6 +28,11 @@ static void comfort_help(void)
            "  --road sine:amp=A,wavelength=L   one sinusoid, A and L in metres;\n"
            "                          excitation f = V/L; RMS = |H(f)| A/sqrt(2)\n"
            "                          (steady state, no band limit)\n"
+           "  --road profile:FILE     a measured profile: '# x z' (distance, elevation,\n"
+           "                          m; z_mm for mm) or '# x z_left z_right'; uniform\n"
+           "                          spacing (uneven: resampled, with a warning); its\n"
+           "                          Welch spectrum at each speed, and the ISO 8608\n"
+           "                          class it fits (iso8608_class, iso8608_gd_n0)\n"
            "  --road iso8608:C        ISO 8608 class A..H random road,\n"
            "                          Gd(n0) = 16*4^k e-6 m^3, n0 = 0.1 cycle/m, w = 2;\n"
            "                          RMS^2 = integral of |H(f)|^2 Gd(f) df, 0.5-80 Hz\n"
@@ -180,6 +190,7 @@ typedef struct {
     double coherence;
     const char *tracks;    /* full car: "identical", "independent", ... */
     double at_x, at_y;     /* --at */
+    const rf_spectrum_iso_fit *fit;   /* profile roads: the ISO 8608 fit */
 } layout;
 
 /* Keys of comfort where people sit after the basic ones: a number, or a label. */
@@ -210,6 +221,14 @@ static size_t extra_keys(const layout *l, const rf_comfort_result *r, extra_kv *
         kv[n++] = (extra_kv){"vtv", r->vtv, NULL};
     }
     if (l->coherence_given) kv[n++] = (extra_kv){"track_coherence", l->coherence, NULL};
+    if (l->fit) {
+        kv[n++] = (extra_kv){"iso8608_class", 0, rf_road_iso8608_name(l->fit->iso_class)};
+        kv[n++] = (extra_kv){"iso8608_gd_n0", l->fit->gd_n0, NULL};
+        kv[n++] = (extra_kv){"iso8608_fit_n_lo_cpm", l->fit->n_lo_cpm, NULL};
+        kv[n++] = (extra_kv){"iso8608_fit_n_hi_cpm", l->fit->n_hi_cpm, NULL};
+        kv[n++] = (extra_kv){"f_lo_hz", r->f_lo_hz, NULL};
+        kv[n++] = (extra_kv){"f_hi_hz", r->f_hi_hz, NULL};
+    }
     return n;
 }
 
@@ -316,6 +335,15 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
         printf("# road: %s (sine, amplitude %.12g m, wavelength %.12g m; f = V/L; "
                "RMS = |H(f)| A/sqrt(2), steady state)\n", road_spec, road->amp_m,
                road->wavelength_m);
+    else if (road->kind == RF_ROAD_PROFILE)
+        printf("# road: %s (measured profile, %zu track%s; Welch spectrum, %zu segments of "
+               "%.12g m; RMS over 0.5-80 Hz within the profile's band, per speed: f_lo_hz, "
+               "f_hi_hz; fits ISO 8608 class %s, Gd(n0) = %.6g m^3 over %.6g-%.6g cycle/m)\n",
+               road_spec, rf_spectrum_tracks(road->spectrum),
+               rf_spectrum_tracks(road->spectrum) == 1 ? "" : "s",
+               rf_spectrum_segments(road->spectrum), 1.0 / rf_spectrum_dn(road->spectrum),
+               rf_road_iso8608_name(l->fit->iso_class), l->fit->gd_n0, l->fit->n_lo_cpm,
+               l->fit->n_hi_cpm);
     else
         printf("# road: %s (ISO 8608 class %s, Gd(n0) = %.12g m^3, n0 = 0.1 cycle/m, "
                "w = 2; RMS over %.12g-%.12g Hz, Simpson in ln f, grid refined to "
@@ -344,7 +372,7 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
         extra_kv kv[MAX_EXTRA];
         size_t n = extra_keys(l, r, kv);
         if (n == 0) return;
-        printf("# where people sit:");
+        printf("# more keys:");
         if (r->has_point)
             printf(" point_* at the body point x = %.12g m, y = %.12g m from the CG "
                    "(m/s^2, Wk);", l->at_x, l->at_y);
@@ -354,6 +382,7 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
                    " vtv m/s^2 = sqrt(A^2 + (0.4 P)^2 + (0.63 R)^2), A = %s Wk RMS;",
                    r->has_seat ? "seat" : r->has_point ? "point" : "CG");
         if (l->coherence_given) printf(" track_coherence 1;");
+        if (l->fit) printf(" iso8608_gd_n0 m^3; iso8608_fit_n_*_cpm cycle/m; f_*_hz Hz;");
         putchar('\n');
     }
 }
@@ -420,6 +449,9 @@ int cli_comfort(int argc, char **argv)
     cli_common c = {0};
     const char *road_spec = NULL, *speed_text = NULL, *v, *at_text = NULL, *coh_text = NULL;
     rf_comfort_options opt;
+    rf_spectrum *spec = NULL;
+    rf_spectrum_iso_fit fit;
+    int band_warned = 0;
     static double speeds[CLI_COMFORT_MAX_SPEEDS];
     size_t nspeed, i, nwarn = 0;
     int json = 0, sweep = 0, r;
@@ -482,8 +514,60 @@ int cli_comfort(int argc, char **argv)
         l.coherence = coh;
         l.tracks = coh == 1 ? "identical" : coh == 0 ? "independent" : "partly coherent";
     }
+    if (road.kind == RF_ROAD_PROFILE) {
+        rf_profile_info info;
+        rf_status st;
+        double n_lo, n_hi;
+        if ((st = rf_profile_scan(road.profile_path, &info, err, sizeof err)) != RF_OK ||
+            (st = rf_profile_spectrum(road.profile_path, &info, &spec, err, sizeof err)) != RF_OK)
+            return cli_fail("comfort", "%s", st == RF_ENOMEM ? "out of memory" : err);
+        if (info.resampled)
+            fprintf(stderr, "ridefrf comfort: warning: %s: uneven spacing (steps %.6g to "
+                    "%.6g m): resampled every %.6g m by linear interpolation\n",
+                    road.profile_path, info.step_min_m, info.step_max_m, info.dx_m);
+        road.spectrum = spec;
+        if (rf_spectrum_iso8608_fit(spec, &fit) != RF_OK) {
+            rf_spectrum_free(spec);
+            return cli_fail("comfort", "%s: no one-third-octave band of 0.011-2.83 cycle/m "
+                            "lies in the profile's band: too short or too coarse for an "
+                            "ISO 8608 class", road.profile_path);
+        }
+        l.fit = &fit;
+        if (fit.rms_log_dev > CLI_COMFORT_FIT_POOR)
+            fprintf(stderr, "ridefrf comfort: warning: %s: the spectrum departs from an ISO "
+                    "8608 slope (waviness 2) by a factor %.3g RMS over the fitted bands; "
+                    "class %s is nominal\n", road.profile_path, exp(fit.rms_log_dev),
+                    rf_road_iso8608_name(fit.iso_class));
+        if (rf_spectrum_tracks(spec) == 2 && coh_text) {
+            rf_spectrum_free(spec);
+            return cli_fail("comfort", "--track-coherence: the profile's two tracks give "
+                            "their own coherence");
+        }
+        if (rf_spectrum_tracks(spec) == 2 && m.kind == RF_FULL) l.tracks = "measured";
+        rf_spectrum_band(spec, &n_lo, &n_hi);
+        for (i = 0; i < nspeed; i++) {
+            double lo = fmax(RF_COMFORT_F_LO_HZ, n_lo * speeds[i]);
+            double hi = fmin(RF_COMFORT_F_HI_HZ, n_hi * speeds[i]);
+            if (!(lo < hi)) {
+                rf_spectrum_free(spec);
+                return cli_fail("comfort", "%s: at %.12g m/s the profile's band %.6g-%.6g "
+                                "cycle/m is %.6g-%.6g Hz, outside 0.5-80 Hz", road.profile_path,
+                                speeds[i], n_lo, n_hi, n_lo * speeds[i], n_hi * speeds[i]);
+            }
+            if ((lo > RF_COMFORT_F_LO_HZ || hi < RF_COMFORT_F_HI_HZ) && !band_warned) {
+                fprintf(stderr, "ridefrf comfort: warning: %s: the profile resolves "
+                        "%.6g-%.6g cycle/m, so at %.12g m/s the RMS covers %.6g-%.6g Hz "
+                        "of 0.5-80 Hz (f_lo_hz, f_hi_hz)\n", road.profile_path, n_lo, n_hi,
+                        speeds[i], lo, hi);
+                band_warned = 1;
+            }
+        }
+    }
     w = rf_comfort_alloc_opts(&s, &opt);
-    if (!w) return cli_fail("comfort", "out of memory");
+    if (!w) {
+        rf_spectrum_free(spec);
+        return cli_fail("comfort", "out of memory");
+    }
     l.sine = road.kind == RF_ROAD_SINE;
     l.full = m.kind == RF_FULL;
     if (c.csv) sweep = 1;   /* CSV is always the table form */
@@ -494,6 +578,7 @@ int cli_comfort(int argc, char **argv)
         rf_status st = rf_comfort_eval(w, &road, speeds[i], 0, &res);
         if (st == RF_EINVAL) {   /* cannot happen after the checks above */
             rf_comfort_free(w);
+            rf_spectrum_free(spec);
             return cli_fail("comfort", "invalid road or speed");
         }
         if (st != RF_OK) {
@@ -513,6 +598,7 @@ int cli_comfort(int argc, char **argv)
         }
     }
     rf_comfort_free(w);
+    rf_spectrum_free(spec);
     if (json) {
         if (sweep) rf_json_end_array(&j);
         if (rf_json_finish(&j) != RF_OK) return cli_fail("comfort", "write error on stdout");
