@@ -223,5 +223,27 @@ expect_error "must be > 0 (got -1)" compare $q -s ms=-1 -s ms=300
 expect_error "not an input of this quarter model" compare $q -s cs=1 -s cs=2 --inputs road,force:zz
 expect_error "trailing comma" compare $q -s cs=1 -s cs=2 --inputs road,
 
+# linked keys move together: csf takes the values, csr keeps its ratio (1500/1800)
+f=examples/sedan_full.car
+"$bin" sweep $f --param csf,csr=900,3600 --outputs z_acc,pitch_acc --speed 20 --grid log:0.5:20:7 >"$tmp/lk"
+awk '/^# csf,csr = 3600 \(csr = 3000\)$/ { on = 1; next } on && !/^#/ && NF' "$tmp/lk" >"$tmp/b"
+"$bin" frf $f -s csf=3600 -s csr=3000 --outputs z_acc,pitch_acc --input road --speed 20 --grid log:0.5:20:7 | grep -v '^#' >"$tmp/f"
+[ -s "$tmp/b" ] && cmp -s "$tmp/b" "$tmp/f" && ok || bad "linked block != frf -s csf -s csr"
+"$bin" sweep $f --param csf,csr=900,3600 --outputs z_acc --speed 20 --grid log:1:2:2 --format csv | head -1 | grep -q '^csf,csr,f_hz,' &&
+    ok || bad "linked csv columns"
+# --summary with a seat and a body point gives their comfort, as ridefrf comfort does
+seat="-s seat_m=80 -s seat_k=60000 -s seat_c=1200 -s seat_x=0.4 -s seat_y=0.35"
+"$bin" sweep $f $seat --param csf,csr=1800 --summary --outputs z_acc --speed 20 --road iso8608:C --at 0.4,0.35 >"$tmp/sm"
+"$bin" comfort $f $seat --road iso8608:C --speed 20 --at 0.4,0.35 >"$tmp/cm"
+hdr=$(grep '^# csf csr' "$tmp/sm" | sed 's/^# //'); row=$(grep -v '^#' "$tmp/sm")
+for key in seat_rms_acc_wk point_rms_acc_wk vtv rms_acc; do
+    col=$(echo "$hdr" | tr ' ' '\n' | grep -nx "$key" | cut -d: -f1)
+    [ -n "$col" ] && [ "$(echo "$row" | cut -d' ' -f"$col")" = "$(sed -n "s/^$key: //p" "$tmp/cm")" ] &&
+        ok || bad "summary $key != comfort"
+done
+expect_error "--at needs a half or full car" sweep examples/rmit_quarter.car --param cs=1000 --summary --speed 20 --road iso8608:C --at 0.3
+expect_error "csr is swept by both" sweep $f --param csf,csr=1,2 --param csr=3 --speed 20
+expect_error "linked twice" sweep $f --param csf,csf=1,2 --speed 20
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

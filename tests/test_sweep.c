@@ -287,8 +287,47 @@ static void test_modes(void)
     CHECK(rf_sweep_modes(NULL, &body, &hop) == RF_EINVAL);
 }
 
+/* Linked keys: the first takes the values, the others keep their ratio. */
+static void test_linked(void)
+{
+    rf_model m = half(), pm;
+    const char *spec[2] = {"ksf,ksr=13500,27000,54000", "csr=1000,2000"};
+    double v[2];
+    set_key(&m, RF_K_CSR, 2385);
+    CHECK(parse(RF_HALF, "csf,csr=1000:3000:5", 0));
+    CHECK(par.key == RF_K_CSF && par.nlinked == 1 && par.linked[0] == RF_K_CSR);
+    CHECK(strcmp(par.name, "csf,csr") == 0);
+    CHECK(rf_sweep_init(&sw, RF_HALF, spec, 2, 0, err, sizeof err) == RF_OK);
+    CHECK(sw.npoints == 6);
+    /* point 2: ksf = 27000 (its base value: factor 1), csr = 1000 */
+    CHECK(rf_sweep_point(&sw, &m, "h.car", 2, &pm, v, err, sizeof err) == RF_OK);
+    CHECK(v[0] == 27000 && v[1] == 1000);
+    CHECK(pm.v[RF_K_KSF] == 27000 && pm.v[RF_K_KSR] == 30000 && pm.v[RF_K_CSR] == 1000);
+    /* point 4: ksf doubled, so ksr too */
+    CHECK(rf_sweep_point(&sw, &m, "h.car", 4, &pm, v, err, sizeof err) == RF_OK);
+    CHECK_CLOSE(pm.v[RF_K_KSR], 60000, 0, 1e-15);
+    CHECK(pm.v[RF_K_CSF] == 2570);
+    /* ctf,ctr from a base of 0: both take the value */
+    CHECK(parse(RF_HALF, "ctf,ctr=150", 0));
+    spec[0] = "ctf,ctr=150";
+    CHECK(rf_sweep_init(&sw, RF_HALF, spec, 1, 0, err, sizeof err) == RF_OK);
+    CHECK(rf_sweep_point(&sw, &m, "h.car", 0, &pm, v, err, sizeof err) == RF_OK);
+    CHECK(pm.v[RF_K_CTF] == 150 && pm.v[RF_K_CTR] == 150 && pm.set[RF_K_CTR]);
+    /* errors */
+    CHECK(!parse(RF_HALF, "csf,csf=1,2", 0) && strstr(err, "linked twice"));
+    CHECK(!parse(RF_HALF, "csf,=1,2", 0) && strstr(err, "empty key"));
+    CHECK(!parse(RF_HALF, "csf,csx=1,2", 0) && strstr(err, "unknown parameter 'csx'"));
+    CHECK(!parse(RF_QUARTER, "cs,zeta=1,2", 0) && strstr(err, "zeta is derived"));
+    CHECK(!parse(RF_HALF, "csf,csr,ksf,ksr,ctf=1", 0) && strstr(err, "at most 4"));
+    spec[0] = "csf,csr=1000:3000:5";
+    spec[1] = "csr=1,2";
+    CHECK(rf_sweep_init(&sw, RF_HALF, spec, 2, 0, err, sizeof err) == RF_EPARSE);
+    CHECK(strstr(err, "csr is swept by both"));
+}
+
 int main(void)
 {
+    test_linked();
     test_lists_and_ranges();
     test_spec_errors();
     test_derived();

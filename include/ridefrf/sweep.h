@@ -16,6 +16,14 @@
  * Specs (the CLI's --param):
  *     KEY=v1,v2,...          listed values, used as given (at most
  *                            RF_SWEEP_MAX_LIST)
+ *     KEY1,KEY2,...=VALUES   linked model keys (at most RF_SWEEP_MAX_LINKED,
+ *                            no derived parameters): KEY1 takes the values
+ *                            and every other key is scaled by the same
+ *                            factor, value / KEY1's base value, so their
+ *                            ratios stay those of the base model
+ *                            (csf,csr=1000:3000:5 keeps the front/rear
+ *                            damping balance); when KEY1's base value is 0
+ *                            they all take the value
  *     KEY=start:stop:count   count values, both ends included, linear, or
  *                            geometric when log is set (start, stop > 0);
  *                            count 1 gives start alone
@@ -35,6 +43,7 @@
 #include "ridefrf/system.h"
 
 #define RF_SWEEP_MAX_PARAM 2          /* one parameter, or a grid of two */
+#define RF_SWEEP_MAX_LINKED 4         /* keys moved together by one parameter */
 #define RF_SWEEP_MAX_LIST 4096        /* listed values per parameter */
 #define RF_SWEEP_MAX_COUNT 100000000u /* values per parameter, and grid points */
 
@@ -49,6 +58,8 @@ typedef struct {
     char name[RF_NAME_MAX];   /* as written: "cs", "zeta", ... */
     rf_sweep_kind kind;
     rf_key key;               /* the model key the parameter sets */
+    size_t nlinked;           /* linked keys after the first (KEY1,KEY2,...=) */
+    rf_key linked[RF_SWEEP_MAX_LINKED - 1];
     int range;                /* 1: start:stop:count; 0: a list */
     int log;                  /* range spaced geometrically */
     double start, stop;       /* range ends */

@@ -19,7 +19,7 @@
 #define CLI_COMFORT_FIT_POOR 0.7
 
 static const char *const comfort_opts[] = {"--road", "--speed", "--json", "--format",
-                                           "--at", "--track-coherence", "--help", NULL};
+                                           "--help", "--at", "--track-coherence", NULL};
 
 static void comfort_help(void)
 {

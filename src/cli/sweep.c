@@ -19,7 +19,7 @@
 
 static const char *const sweep_opts[] = {"--param", "--log", "--grid", "--outputs",
                                          "--input", "--speed", "--format", "--summary",
-                                         "--shard", "--road", "-j", "--help", NULL};
+                                         "--shard", "--road", "-j", "--help", "--at", NULL};
 
 static void sweep_help(void)
 {
@@ -33,6 +33,9 @@ static void sweep_help(void)
            "        zeta             cs/(2 sqrt(ks ms)), sets cs\n"
            "        mass_ratio       ms/mu, sets mu\n"
            "        stiffness_ratio  kt/ks, sets kt\n"
+           "      KEY1,KEY2,...=VALUES moves linked keys together: KEY1 takes the\n"
+           "      values, the others are scaled by the same factor (csf,csr=1000:3000:5\n"
+           "      keeps the front/rear balance); a column per key.\n"
            "      Two --param options make a grid: the first is the outer loop.\n"
            "      Model keys are applied before derived ones at each point.\n"
            "  --log                   geometric spacing of start:stop:count ranges\n"
@@ -43,6 +46,10 @@ static void sweep_help(void)
            "                          --speed the comfort keys (as ridefrf comfort;\n"
            "                          labels with '_' for ' ' in the table)\n"
            "  --road ROAD             sine:amp=A,wavelength=L or iso8608:C (--summary)\n"
+           "  --at X,Y                with --road: also the comfort at that body point\n"
+           "                          (point_*; as ridefrf comfort --at); a model with a\n"
+           "                          seat adds seat_*; either adds rms_pitch_acc_we,\n"
+           "                          rms_roll_acc_we and vtv on half and full cars\n"
            "  --shard i/n             compute only shard i (1..n) of the values; the\n"
            "                          shards' outputs concatenated in order equal the\n"
            "                          unsharded output byte for byte (only shard 1\n"
@@ -66,9 +73,13 @@ static void param_columns(FILE *out, const rf_sweep *sw, int csv)
 {
     size_t j;
     for (j = 0; j < sw->np; j++) {
-        fprintf(out, "%s%s", j == 0 ? "" : (csv ? "," : " "), sw->p[j].name);
+        size_t i;
+        fprintf(out, "%s%s", j == 0 ? "" : (csv ? "," : " "),
+                sw->p[j].nlinked ? rf_model_key_name(sw->p[j].key) : sw->p[j].name);
         if (sw->p[j].kind != RF_SWEEP_KEY)
             fprintf(out, "%s%s", csv ? "," : " ", rf_model_key_name(sw->p[j].key));
+        for (i = 0; i < sw->p[j].nlinked; i++)
+            fprintf(out, "%s%s", csv ? "," : " ", rf_model_key_name(sw->p[j].linked[i]));
     }
 }
 
@@ -77,8 +88,10 @@ static void param_values(FILE *out, const rf_sweep *sw, const double *v, const r
 {
     size_t j;
     for (j = 0; j < sw->np; j++) {
+        size_t i;
         cli_put_num(out, v[j], csv, j == 0);
         if (sw->p[j].kind != RF_SWEEP_KEY) cli_put_num(out, m->v[sw->p[j].key], csv, 0);
+        for (i = 0; i < sw->p[j].nlinked; i++) cli_put_num(out, m->v[sw->p[j].linked[i]], csv, 0);
     }
 }
 
@@ -96,6 +109,9 @@ static void describe_sweep(FILE *out, const rf_sweep *sw)
         if (p->kind == RF_SWEEP_MASS_RATIO) fprintf(out, "; sets mu = ms/mass_ratio");
         if (p->kind == RF_SWEEP_STIFFNESS_RATIO)
             fprintf(out, "; sets kt = stiffness_ratio ks");
+        if (p->nlinked)
+            fprintf(out, "; the values are %s's, the other linked keys scaled by the same "
+                    "factor", rf_model_key_name(p->key));
         fputc('\n', out);
     }
 }
@@ -110,10 +126,10 @@ static void put_label(FILE *out, const char *label, int csv)
 /* The comfort keys of one point as columns; returns rf_comfort_eval's status
  * (NaN columns when it could not run). */
 static rf_status put_comfort(FILE *out, const rf_system *s, const rf_road *road, double speed,
-                             int csv)
+                             int csv, const rf_comfort_options *o, int seat_cols)
 {
     rf_comfort_result res;
-    rf_comfort *w = rf_comfort_alloc(s);
+    rf_comfort *w = rf_comfort_alloc_opts(s, o);
     rf_status st = RF_ENOMEM;
     if (w) st = rf_comfort_eval(w, road, speed, 0, &res);
     rf_comfort_free(w);
@@ -132,6 +148,27 @@ static rf_status put_comfort(FILE *out, const rf_system *s, const rf_road *road,
     cli_put_num(out, res.rms_travel, csv, 0);
     cli_put_num(out, res.rms_tire_force_ratio, csv, 0);
     if (road->kind == RF_ROAD_SINE) cli_put_num(out, res.f_excitation_hz, csv, 0);
+    if (!w || st == RF_EINVAL) {
+        res.point_rms_acc = res.point_rms_acc_wk = res.seat_rms_acc = res.seat_rms_acc_wk = NAN;
+        res.rms_pitch_acc_we = res.rms_roll_acc_we = res.vtv = NAN;
+        res.point_iso2631 = res.seat_iso2631 = RF_COMFORT_REACTION_UNDEFINED;
+        res.has_rotation = s->nw > 1;
+    }
+    if (o->at) {
+        cli_put_num(out, res.point_rms_acc, csv, 0);
+        cli_put_num(out, res.point_rms_acc_wk, csv, 0);
+        put_label(out, rf_comfort_reaction_name(res.point_iso2631), csv);
+    }
+    if (seat_cols) {
+        cli_put_num(out, res.seat_rms_acc, csv, 0);
+        cli_put_num(out, res.seat_rms_acc_wk, csv, 0);
+        put_label(out, rf_comfort_reaction_name(res.seat_iso2631), csv);
+    }
+    if ((o->at || seat_cols) && res.has_rotation) {
+        cli_put_num(out, res.rms_pitch_acc_we, csv, 0);
+        cli_put_num(out, res.rms_roll_acc_we, csv, 0);
+        cli_put_num(out, res.vtv, csv, 0);
+    }
     return st;
 }
 
@@ -148,6 +185,8 @@ typedef struct {
     const char (*names)[RF_NAME_MAX];
     int summary;
     const rf_road *road;                  /* NULL: no --road */
+    const rf_comfort_options *copt;       /* --at */
+    int seat_cols;                        /* the model has a seat */
 } sweep_ctx;
 
 enum { POINT_OK = 0, POINT_ASSEMBLE, POINT_NOMEM };
@@ -184,6 +223,9 @@ static int sweep_point_write(const sweep_ctx *x, size_t i, FILE *out, size_t *ns
             fprintf(out, "%s%s = %.12g", j ? "; " : "", sw->p[j].name, pv[j]);
             if (sw->p[j].kind != RF_SWEEP_KEY)
                 fprintf(out, " (%s = %.12g)", rf_model_key_name(sw->p[j].key), pm.v[sw->p[j].key]);
+            for (k = 0; k < sw->p[j].nlinked; k++)
+                fprintf(out, " (%s = %.12g)", rf_model_key_name(sw->p[j].linked[k]),
+                        pm.v[sw->p[j].linked[k]]);
         }
         fputc('\n', out);
         cli_frf_columns(out, outs, nout, 0);
@@ -221,7 +263,8 @@ static int sweep_point_write(const sweep_ctx *x, size_t i, FILE *out, size_t *ns
         cli_put_num(out, body.zeta, csv, 0);
         cli_put_num(out, hop.fn_hz, csv, 0);
         cli_put_num(out, hop.zeta, csv, 0);
-        if (x->road && put_comfort(out, &ps, x->road, x->speed, csv) != RF_OK) *comfort_warn = 1;
+        if (x->road && put_comfort(out, &ps, x->road, x->speed, csv, x->copt, x->seat_cols) != RF_OK)
+            *comfort_warn = 1;
         fputc('\n', out);
     }
     return POINT_OK;
@@ -279,6 +322,9 @@ int cli_sweep(int argc, char **argv)
     char err[768];
     time_t shown = 0;
     rf_road road;
+    const char *at_text = NULL;
+    rf_comfort_options copt;
+    int seat_cols = 0;
     size_t ncomfort_warn = 0;
 
     while (a.i < argc) {
@@ -303,6 +349,7 @@ int cli_sweep(int argc, char **argv)
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
             (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
             (r = cli_opt(&a, "--road", 1, &road_text)) ||
+            (r = cli_opt(&a, "--at", 1, &at_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -323,6 +370,33 @@ int cli_sweep(int argc, char **argv)
             return cli_fail("sweep", "%s", err);
     }
     if ((r = cli_load("sweep", &c, &m, &s)) != 0) return r;
+    rf_comfort_options_init(&copt);
+    if (road_text && road.kind == RF_ROAD_PROFILE)
+        return cli_fail("sweep", "--road profile:FILE is for ridefrf comfort; sweep takes "
+                        "sine or iso8608 roads");
+    if (at_text) {
+        const char *comma = strchr(at_text, ',');
+        char xb[64];
+        size_t lx = comma ? (size_t)(comma - at_text) : strlen(at_text);
+        if (!road_text) return cli_fail("sweep", "--at goes with --summary --road (comfort "
+                                        "at a body point)");
+        if (m.kind == RF_QUARTER)
+            return cli_fail("sweep", "--at '%s': a quarter car has one body point; --at "
+                            "needs a half or full car", at_text);
+        if (lx == 0 || lx >= sizeof xb)
+            return cli_fail("sweep", "--at '%s': expected X,Y (m from the CG)", at_text);
+        memcpy(xb, at_text, lx);
+        xb[lx] = '\0';
+        if (!cli_number(xb, &copt.at_x_m) || !isfinite(copt.at_x_m) ||
+            (comma && (!cli_number(comma + 1, &copt.at_y_m) || !isfinite(copt.at_y_m))))
+            return cli_fail("sweep", "--at '%s': expected X,Y, numbers in m from the CG",
+                            at_text);
+        if (m.kind == RF_HALF && copt.at_y_m != 0)
+            return cli_fail("sweep", "--at '%s': a half car has no lateral offset (X or X,0)",
+                            at_text);
+        copt.at = 1;
+    }
+    seat_cols = road_text && rf_model_has_seat(&m);
     if (nspec == 0)
         return cli_fail("sweep", "no --param KEY=SPEC given (see ridefrf sweep --help)");
     if (rf_sweep_init(&sw, m.kind, specs, nspec, log_spacing, err, sizeof err) != RF_OK)
@@ -373,6 +447,15 @@ int cli_sweep(int argc, char **argv)
                                                  "rms_tire_force_ratio", "f_excitation_hz"};
                 size_t nck = road.kind == RF_ROAD_SINE ? 8 : 7;
                 for (k = 0; k < nck; k++) printf("%s%s", c.csv ? "," : " ", ck[k]);
+                if (copt.at)
+                    printf(c.csv ? ",point_rms_acc,point_rms_acc_wk,point_iso2631"
+                                 : " point_rms_acc point_rms_acc_wk point_iso2631");
+                if (seat_cols)
+                    printf(c.csv ? ",seat_rms_acc,seat_rms_acc_wk,seat_iso2631"
+                                 : " seat_rms_acc seat_rms_acc_wk seat_iso2631");
+                if ((copt.at || seat_cols) && m.kind != RF_QUARTER)
+                    printf(c.csv ? ",rms_pitch_acc_we,rms_roll_acc_we,vtv"
+                                 : " rms_pitch_acc_we rms_roll_acc_we vtv");
             }
             fputc('\n', stdout);
         } else if (c.csv) {
@@ -386,7 +469,8 @@ int cli_sweep(int argc, char **argv)
                (double)(end - begin) * (double)g.n >= (double)SWEEP_PROGRESS_MIN_EVALS;
     {
         sweep_ctx x = {&sw, &m, &c, &g, input, speed_text ? speed : 0, outs, nout,
-                       (const char (*)[RF_NAME_MAX])names, summary, road_text ? &road : NULL};
+                       (const char (*)[RF_NAME_MAX])names, summary, road_text ? &road : NULL,
+                       &copt, seat_cols};
         rf_parallel *pool = NULL;
         size_t nbatch = 1, npts = end - begin;
         enum { MAXB = SWEEP_BATCH_PER_THREAD * RF_PARALLEL_MAX_THREADS };

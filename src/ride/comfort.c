@@ -18,6 +18,15 @@
  * not steer the grid and is reported as 0. */
 #define RF_COMFORT_NEGLIGIBLE 1e-20
 
+/* Two tracks: an output whose RMS² is below this fraction of sc, the RMS²
+ * its terms would have without the cancellation between the tracks
+ * (∫ |H_l|² G_ll + |H_r|² G_rr), is converged to RF_COMFORT_REL_TOL of
+ * that floor, not of itself: heave of a nearly symmetric car on opposite
+ * tracks is the difference of two FRFs equal to ~1e-10, which no grid
+ * resolves to 1e-4 relative, and is negligible (RMS below 1e-4 of the
+ * tracks' own). One road (sc = RMS²): no effect. */
+#define RF_COMFORT_TRACK_FLOOR 1e-8
+
 /* The outputs a workspace may evaluate. The first four are always there
  * and are the compact indices 0..3 (the basic keys, doc/interface.md §7). */
 enum {
@@ -226,7 +235,7 @@ static void road_psd(const psd_ctx *c, double f, double *gll, double *grr, doubl
 }
 
 /* |H|²·G·f for every present output at f (the ln f integrand), into g. */
-static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g)
+static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g, double *gs)
 {
     double complex hv[2][OUT_COUNT];
     rf_status st;
@@ -244,7 +253,7 @@ static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g
         st = rf_frf_eval(w->frf, &c->in[0], w->outs, w->nout, f, hv[0]);
         for (k = 0; k < w->nout; k++) {
             double a = cabs(hv[0][k]);
-            g[k] = a * a * gd;
+            g[k] = gs[k] = a * a * gd;
         }
         return st;
     }
@@ -254,10 +263,18 @@ static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g
         road_psd(c, f, &gll, &grr, &glr);
         st = rf_frf_eval(w->frf, &c->in[0], w->outs, w->nout, f, hv[0]);
         st = worse(st, rf_frf_eval(w->frf, &c->in[1], w->outs, w->nout, f, hv[1]));
+        /* G = L Lᴴ (Cholesky, L lower): |H_l L11 + H_r L21|² + |H_r L22|², never
+         * negative; gs = |H_l|² G_ll + |H_r|² G_rr is the size of the terms
+         * before the tracks' cancellation (the rounding floor) */
+        double l11 = sqrt(gll > 0 ? gll : 0), l22sq;
+        double complex l21 = l11 > 0 ? conj(glr) / l11 : 0;
+        l22sq = grr - creal(l21 * conj(l21));
+        if (!(l22sq > 0)) l22sq = 0;
         for (k = 0; k < w->nout; k++) {
-            double complex hl = hv[0][k], hr = hv[1][k];
-            double al = cabs(hl), ar = cabs(hr);
-            g[k] = (al * al * gll + ar * ar * grr + 2.0 * creal(hl * glr * conj(hr))) * f;
+            double complex hl = hv[0][k], hr = hv[1][k], a = hl * l11 + hr * l21;
+            double al = cabs(hl), ar = cabs(hr), b = cabs(a);
+            g[k] = (b * b + ar * ar * l22sq) * f;
+            gs[k] = (al * al * gll + ar * ar * grr) * f;
         }
     }
     return st;
@@ -267,41 +284,45 @@ static rf_status spectra_at(rf_comfort *w, const psd_ctx *c, double f, double *g
  * n/2 even points of the same pass (s2[]), of |H_k|²·Gd(f)·f (weighted
  * where the integral says) for each present integral k. */
 static rf_status integrate(rf_comfort *w, const psd_ctx *c, double f_lo, double f_hi,
-                           size_t n, double *s, double *s2)
+                           size_t n, double *s, double *s2, double *sc)
 {
     const double u0 = log(f_lo), u1 = log(f_hi);
     const double h = (u1 - u0) / (double)n;
     rf_status st = RF_OK;
     size_t i;
     int k;
-    for (k = 0; k < INT_COUNT; k++) s[k] = s2[k] = 0;
+    for (k = 0; k < INT_COUNT; k++) s[k] = s2[k] = sc[k] = 0;
     for (i = 0; i <= n; i++) {
         /* both ends exact; interior points geometric */
         double f = i == 0 ? f_lo : i == n ? f_hi : exp(u0 + h * (double)i);
-        double go[OUT_COUNT], g[INT_COUNT];
+        double go[OUT_COUNT], gso[OUT_COUNT], g[INT_COUNT], gsc[INT_COUNT];
         double wt = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0), wt2 = 0;
         if (i % 2 == 0) {
             size_t j = i / 2;
             wt2 = (j == 0 || j == n / 2) ? 1.0 : (j % 2 ? 4.0 : 2.0);
         }
-        st = worse(st, spectra_at(w, c, f, go));
+        st = worse(st, spectra_at(w, c, f, go, gso));
         for (k = 0; k < INT_COUNT; k++) {
             int o = w->idx[int_def[k].out];
-            if (o < 0) { g[k] = 0; continue; }
+            if (o < 0) { g[k] = gsc[k] = 0; continue; }
             g[k] = go[o];
+            gsc[k] = gso[o];
             if (int_def[k].weight >= 0) {
                 double wg = rf_weighting_gain((rf_weight)int_def[k].weight, f);
                 g[k] = wg * wg * g[k];
+                gsc[k] = wg * wg * gsc[k];
             }
         }
         for (k = 0; k < INT_COUNT; k++) {
             s[k] += wt * g[k];
             s2[k] += wt2 * g[k];
+            sc[k] += wt * gsc[k];
         }
     }
     for (k = 0; k < INT_COUNT; k++) {
         s[k] *= h / 3.0;
         s2[k] *= 2.0 * h / 3.0;
+        sc[k] *= h / 3.0;
     }
     return st;
 }
@@ -309,15 +330,16 @@ static rf_status integrate(rf_comfort *w, const psd_ctx *c, double f_lo, double 
 
 /* Largest relative difference between the n and n/2 estimates of the
  * integrals k0 .. k1-1. */
-static double rel_change(const double *s, const double *s2, int k0, int k1)
+static double rel_change(const double *s, const double *s2, const double *sc, int k0, int k1)
 {
     double worst = 0;
     int k;
     for (k = k0; k < k1; k++) {
         double d;
         if (s[k] == 0 && s2[k] == 0) continue;
+        if (fabs(s[k]) <= RF_COMFORT_NEGLIGIBLE * sc[k]) continue;   /* cancelled tracks */
         if (k >= INT_LEGACY && fabs(s[k]) <= RF_COMFORT_NEGLIGIBLE * s[INT_ACC]) continue;
-        d = fabs(s[k] - s2[k]) / fabs(s[k]);
+        d = fabs(s[k] - s2[k]) / fmax(fabs(s[k]), RF_COMFORT_TRACK_FLOOR * sc[k]);
         if (isnan(d)) return d;
         if (d > worst) worst = d;
     }
@@ -461,7 +483,7 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
         extended(w, sq, &out);
         out.f_lo_hz = out.f_hi_hz = NAN;
     } else {
-        double s[INT_COUNT], s2[INT_COUNT], change, change_x = 0;
+        double s[INT_COUNT], s2[INT_COUNT], sc[INT_COUNT], change, change_x = 0;
         size_t n = n_intervals;
         int automatic = n == 0, capped = 0, k, extra = 0;
         for (k = INT_LEGACY; k < INT_COUNT; k++) extra |= int_present(w, k);
@@ -481,8 +503,8 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
             }
         }
         for (;;) {
-            st = integrate(w, &c, f_lo, f_hi, n, s, s2);
-            change = rel_change(s, s2, 0, INT_LEGACY);
+            st = integrate(w, &c, f_lo, f_hi, n, s, s2, sc);
+            change = rel_change(s, s2, sc, 0, INT_LEGACY);
             /* a singular point poisons every refinement: stop at once */
             if (!automatic || change <= RF_COMFORT_REL_TOL || st == RF_ESINGULAR) break;
             if (n * 2 > RF_COMFORT_N_MAX) {
@@ -491,6 +513,9 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
             }
             n *= 2;
         }
+        if (c.two)   /* rounding noise of tracks that cancel exactly is 0 */
+            for (k = 0; k < INT_COUNT; k++)
+                if (fabs(s[k]) <= RF_COMFORT_NEGLIGIBLE * sc[k]) s[k] = 0;
         out.rms_acc = sqrt(s[INT_ACC]);
         out.rms_acc_wk = sqrt(s[INT_WK]);
         out.rms_travel = sqrt(s[INT_TRAVEL]);
@@ -500,16 +525,19 @@ rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
         if (extra) {
             /* the other integrals on finer grids until they converge too;
              * the basic keys keep their values */
-            change_x = rel_change(s, s2, INT_LEGACY, INT_COUNT);
+            change_x = rel_change(s, s2, sc, INT_LEGACY, INT_COUNT);
             while (automatic && change_x > RF_COMFORT_REL_TOL && st != RF_ESINGULAR) {
                 if (n * 2 > RF_COMFORT_N_MAX) {
                     capped = 1;
                     break;
                 }
                 n *= 2;
-                st = worse(st, integrate(w, &c, f_lo, f_hi, n, s, s2));
-                change_x = rel_change(s, s2, INT_LEGACY, INT_COUNT);
+                st = worse(st, integrate(w, &c, f_lo, f_hi, n, s, s2, sc));
+                change_x = rel_change(s, s2, sc, INT_LEGACY, INT_COUNT);
             }
+            if (c.two)
+                for (k = INT_LEGACY; k < INT_COUNT; k++)
+                    if (fabs(s[k]) <= RF_COMFORT_NEGLIGIBLE * sc[k]) s[k] = 0;
             extended(w, s, &out);
             if (isnan(change_x) || change_x > change) change = change_x;
         }

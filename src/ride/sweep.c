@@ -104,8 +104,48 @@ rf_status rf_sweep_param_parse(rf_model_kind kind, const char *spec, int log,
         rf_errorf(err, errlen, "--param '%s': the model kind cannot be swept", q);
         return RF_EPARSE;
     }
-    key = rf_model_key_find(kind, p->name);
-    if (key >= 0) {
+    if (strchr(p->name, ',')) {   /* linked keys */
+        const char *n0 = p->name;
+        size_t cnt = 0;
+        while (1) {
+            size_t len = strcspn(n0, ","), j;
+            char one[RF_NAME_MAX];
+            memcpy(one, n0, len);
+            one[len] = '\0';
+            key = len ? rf_model_key_find(kind, one) : -1;
+            if (key < 0) {
+                if (len == 0) {
+                    rf_errorf(err, errlen, "--param '%s': empty key in a linked list", q);
+                    return RF_EPARSE;
+                }
+                for (k = 0; k < NDERIVED; k++)
+                    if (strcmp(one, derived[k].name) == 0) {
+                        rf_errorf(err, errlen, "--param '%s': linked keys are model keys "
+                                  "(%s is derived)", q, one);
+                        return RF_EPARSE;
+                    }
+                return unknown_name(kind, one, len, spec, err, errlen);
+            }
+            if (cnt >= RF_SWEEP_MAX_LINKED) {
+                rf_errorf(err, errlen, "--param '%s': at most %d linked keys", q,
+                          RF_SWEEP_MAX_LINKED);
+                return RF_EPARSE;
+            }
+            for (j = 0; j < cnt; j++)
+                if ((j == 0 ? p->key : p->linked[j - 1]) == (rf_key)key) {
+                    rf_errorf(err, errlen, "--param '%s': %s is linked twice", q, one);
+                    return RF_EPARSE;
+                }
+            if (cnt == 0) p->key = (rf_key)key;
+            else p->linked[cnt - 1] = (rf_key)key;
+            cnt++;
+            n0 += len;
+            if (*n0 == '\0') break;
+            n0++;
+        }
+        p->kind = RF_SWEEP_KEY;
+        p->nlinked = cnt - 1;
+    } else if ((key = rf_model_key_find(kind, p->name)) >= 0) {
         p->kind = RF_SWEEP_KEY;
         p->key = (rf_key)key;
     } else {
@@ -203,6 +243,16 @@ rf_status rf_sweep_init(rf_sweep *s, rf_model_kind kind, const char *const *spec
     }
     if (nspec == 2) {
         const rf_sweep_param *a = &s->p[0], *b = &s->p[1];
+        size_t ia, ib;
+        for (ia = 0; ia <= a->nlinked; ia++)
+            for (ib = 0; ib <= b->nlinked; ib++) {
+                rf_key ka = ia ? a->linked[ia - 1] : a->key, kb = ib ? b->linked[ib - 1] : b->key;
+                if ((ia || ib) && ka == kb) {
+                    rf_errorf(err, errlen, "--param: %s is swept by both %s and %s",
+                              rf_model_key_name(ka), a->name, b->name);
+                    return RF_EPARSE;
+                }
+            }
         if (a->key == b->key) {
             if (strcmp(a->name, b->name) == 0)
                 rf_errorf(err, errlen, "--param: %s is swept twice", a->name);
@@ -227,8 +277,14 @@ rf_status rf_sweep_init(rf_sweep *s, rf_model_kind kind, const char *const *spec
 static int apply(rf_model *m, const rf_sweep_param *p, double v, char *why, size_t len)
 {
     double *x = m->v;
+    size_t i;
     switch (p->kind) {
     case RF_SWEEP_KEY:
+        for (i = 0; i < p->nlinked; i++) {
+            rf_key k = p->linked[i];
+            x[k] = x[p->key] != 0 ? x[k] * (v / x[p->key]) : v;
+            m->set[k] = 1;
+        }
         x[p->key] = v;
         break;
     case RF_SWEEP_ZETA:
