@@ -40,6 +40,12 @@ grep -v '^#' "$tmp/h" | awk '{for (i = 3; i <= NF; i += 2) if ($i <= -180 || $i 
 # force input per newton, 0 Hz limit 1/k for a body force on the quarter car: 1/ks + 1/kt
 "$bin" frf $q --input force:zs --outputs zs --grid lin:0:1:2 | grep -v '^#' | head -1 |
     awk '{w = 1/23622 + 1/212108; d = $2 - w; exit (d < 0 ? -d : d) > 1e-12 * w}' && ok || bad "force static"
+# actuator input (a force pair body/wheel): 0 Hz travel 1/ks, wheel still; units per N
+"$bin" frf $q --input actuator --outputs travel,zu --grid lin:0:1:2 | grep -v '^#' | head -1 |
+    awk '{w = 1/23622; d = $2 - w; exit (d < 0 ? -d : d) > 1e-12 * w || $4 > 1e-15}' && ok || bad "actuator static"
+"$bin" frf $f --input actuator_rl --outputs travel_rl --grid lin:1:2:2 | grep -q '^# units: f_hz Hz; travel_rl_mag m/N' && ok || bad "actuator units"
+expect_error "--input 'actuator_fl': not an input of this half model" frf $h --input actuator_fl
+expect_error "--input 'actuator': not an input of this full model" frf $f --input actuator
 # overrides are applied and echoed
 "$bin" frf $q -s cs=1000 --grid lin:1:1.5:2 | grep -q '^# override: cs=1000' && ok || bad "override echo"
 [ "$("$bin" frf $q -s cs=1000 --grid lin:1:1.5:2 | tail -1)" != "$("$bin" frf $q --grid lin:1:1.5:2 | tail -1)" ] && ok || bad "override has effect"

@@ -222,6 +222,10 @@ expect_error "unknown key for a quarter model" compare $q --a csx=1 --b cs=2
 expect_error "must be > 0 (got -1)" compare $q -s ms=-1 -s ms=300
 expect_error "not an input of this quarter model" compare $q -s cs=1 -s cs=2 --inputs road,force:zz
 expect_error "trailing comma" compare $q -s cs=1 -s cs=2 --inputs road,
+# the actuator input: static travel 1/ks for each swept ks
+"$bin" sweep $q --param ks=20000:30000:2 --input actuator --outputs travel --grid lin:0:1:2 |
+    awk '/^# ks = /{k = $4} !/^#/ && NF && $1 == 0 {n++; d = $2 - 1 / k; if (d < 0) d = -d; if (d > 1e-12 / k) e = 1}
+         END {exit e || n != 2}' && ok || bad "sweep actuator static"
 
 # linked keys move together: csf takes the values, csr keeps its ratio (1500/1800)
 f=examples/sedan_full.car

@@ -235,6 +235,85 @@ static void test_singular(void)
     rf_frf_free(w);
 }
 
+/* The actuator input (a unit force between the body point above a wheel and
+ * the wheel): the quarter car against its 2x2 dynamic stiffness solved by
+ * hand, static limits, superposition of force:DOF inputs, reciprocity
+ * (travel_i per actuator_j equals travel_j per actuator_i: M, C, K are
+ * symmetric and the actuator's force vector is the travel row), and the
+ * batch engine equal to the per-frequency one. */
+static void test_actuator(void)
+{
+    int t;
+    for (t = 0; t < 50; t++) {
+        double ms = urand(150, 900), mu = urand(20, 120), ks = urand(8e3, 6e4);
+        double cs = urand(200, 5e3), kt = urand(1e5, 4e5), ct = urand(0, 300);
+        double f = exp(urand(log(0.05), log(80))), w = 2 * 3.14159265358979323846 * f;
+        rf_model m = quarter_car(ms, mu, ks, cs, kt, ct);
+        rf_system s;
+        static const char *names[] = {"zs", "zu", "travel", "tire_force"};
+        double complex h[4], zsp = ks + I * w * cs, d11, d22, det, xs, xu;
+        rf_system_assemble(&m, &s);
+        eval_names(&s, "actuator", 0, names, 4, f, h);
+        d11 = zsp - w * w * ms;
+        d22 = zsp + kt + I * w * ct - w * w * mu;
+        det = d11 * d22 - zsp * zsp;
+        xs = (d22 * 1.0 + zsp * -1.0) / det;   /* RHS (+1 body, -1 wheel) */
+        xu = (zsp * 1.0 + d11 * -1.0) / det;
+        CHECK(crel(h[0], xs) < 1e-11);
+        CHECK(crel(h[1], xu) < 1e-11);
+        CHECK(crel(h[2], xs - xu) < 1e-11);
+        CHECK(crel(h[3], -(kt + I * w * ct) * xu) < 1e-11);
+        eval_names(&s, "actuator", 0, names, 4, 1e-7, h);   /* static: zs = 1/ks, zu = 0 */
+        CHECK_CLOSE(cabs(h[0]), 1 / ks, 0, 1e-9);
+        CHECK(cabs(h[1]) < 1e-9 / ks);
+    }
+    {
+        rf_model m = full(1.21, 1.53, 1.52, 1.49, 1.2e4, 6e3);
+        rf_system s;
+        static const char *trav[] = {"travel_fl", "travel_fr", "travel_rl", "travel_rr"};
+        static const char *act[] = {"actuator_fl", "actuator_fr", "actuator_rl", "actuator_rr"};
+        static const char *all[] = {"z", "pitch", "roll", "zu_fl", "zu_rr", "z_acc", "travel_rl",
+                                    "tire_force_fr"};
+        double complex h[4][4], a[8], sup[8], tmp[8];
+        rf_output o[8];
+        rf_input in;
+        double fs[37];
+        double complex hb[37 * 8];
+        size_t i, j, k, nb = 3;
+        rf_frf *w;
+        rf_system_assemble(&m, &s);
+        for (i = 0; i < 4; i++) eval_names(&s, act[i], 0, trav, 4, 3.7, h[i]);
+        for (i = 0; i < 4; i++)
+            for (j = 0; j < 4; j++) CHECK(crel(h[i][j], h[j][i]) < 1e-11);
+        CHECK(rf_system_input(&s, "actuator", 0, &in) == RF_EINVAL);
+        CHECK(rf_system_input(&s, "actuator_f", 0, &in) == RF_EINVAL);
+        for (k = 0; k < 4; k++) {   /* superposition: g_k = (1, x, y) on the body, -1 on zu_k */
+            const char *body[] = {"force:z", "force:pitch", "force:roll"};
+            char zu[32];
+            double g[3] = {1, s.wheel_x[k], s.wheel_y[k]};
+            eval_names(&s, act[k], 0, all, 8, 2.9, a);
+            for (j = 0; j < 8; j++) sup[j] = 0;
+            for (i = 0; i < nb; i++) {
+                eval_names(&s, body[i], 0, all, 8, 2.9, tmp);
+                for (j = 0; j < 8; j++) sup[j] += g[i] * tmp[j];
+            }
+            snprintf(zu, sizeof zu, "force:zu_%s", s.wheel[k]);
+            eval_names(&s, zu, 0, all, 8, 2.9, tmp);
+            for (j = 0; j < 8; j++) CHECK(crel(a[j], sup[j] - tmp[j]) < 1e-10);
+        }
+        for (i = 0; i < 37; i++) fs[i] = 0.05 * pow(1.25, (double)i);
+        CHECK(rf_system_input(&s, "actuator_rr", 0, &in) == RF_OK);
+        for (j = 0; j < 8; j++) CHECK(rf_system_output_find(&s, all[j], &o[j]) == RF_OK);
+        w = rf_frf_alloc(&s);
+        CHECK(rf_frf_batch_eval(w, &in, o, 8, fs, 37, hb, NULL) == RF_OK);
+        for (i = 0; i < 37; i++) {
+            rf_frf_eval(w, &in, o, 8, fs[i], a);
+            for (j = 0; j < 8; j++) CHECK(crel(hb[i * 8 + j], a[j]) < 1e-11);
+        }
+        rf_frf_free(w);
+    }
+}
+
 int main(void)
 {
     test_closed_vs_matrix();
@@ -244,5 +323,6 @@ int main(void)
     test_wheelbase_delay();
     test_antiroll_heave();
     test_singular();
+    test_actuator();
     return check_summary();
 }

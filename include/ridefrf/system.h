@@ -51,14 +51,26 @@ typedef struct {
     int deriv;  /* 0 displacement-like, 2 acceleration */
 } rf_output;
 
-/* An excitation: either road inputs u_w = gain_w · exp(-jω·delay_w) on the
- * wheels with active[w], or (force_dof >= 0) a unit force on that DOF. */
+/* An excitation: road inputs u_w = exp(-jω·delay_w) on the wheels with
+ * active[w] (force_dof = RF_INPUT_ROAD), a unit force on one DOF
+ * (force_dof >= 0, "force:X"), or a unit force with the generalised force
+ * vector force[] (force_dof = RF_INPUT_FORCES: an actuator between the body
+ * point above wheel w and that wheel, force[] = its travel row g_w, so that
+ * the force does work on the travel; contract §4.1). */
+#define RF_INPUT_ROAD (-1)
+#define RF_INPUT_FORCES (-2)
 typedef struct {
     char name[RF_NAME_MAX];
     int force_dof;
     unsigned char active[RF_MAX_WHEEL];
     double delay_s[RF_MAX_WHEEL];
+    double force[RF_MAX_DOF];   /* RF_INPUT_FORCES only */
 } rf_input;
+
+/* 1 when the input is a force (road held still), 0 for road inputs. */
+int rf_input_is_force(const rf_input *in);
+/* The input's generalised force vector (n entries; zero for road inputs). */
+void rf_input_force_vector(const rf_system *s, const rf_input *in, double *f);
 
 /* Assemble M, C, K, Kr, Cr from a validated model. A seat (doc/interface.md, comfort where people sit)
  * is a mass seat_m on a cushion (seat_k, seat_c) between it and the body
@@ -88,9 +100,11 @@ rf_status rf_system_output_find(const rf_system *s, const char *name,
 rf_status rf_system_point_output(const rf_system *s, double x_m, double y_m, int deriv,
                                  rf_output *out);
 
-/* Build an input from its name (doc/interface.md §3): a wheel name, "road" (rear axle
- * delayed by wheelbase/speed_mps; speed ignored for the quarter car) or
- * "force:X". RF_EINVAL for an unknown name or a missing/invalid speed. */
+/* Build an input from its name (doc/interface.md §3): a wheel name, "road"
+ * (rear axle delayed by wheelbase/speed_mps; speed ignored for the quarter
+ * car), "force:X", or an actuator: "actuator" (quarter car), "actuator_W"
+ * for a wheel W of a half or full car. RF_EINVAL for an unknown name or a
+ * missing/invalid speed. */
 rf_status rf_system_input(const rf_system *s, const char *name,
                           double speed_mps, rf_input *in);
 

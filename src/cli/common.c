@@ -195,7 +195,8 @@ const char *cli_output_unit(const rf_system *s, const rf_output *o,
     int rot = strncmp(o->name, "pitch", 5) == 0 || strncmp(o->name, "roll", 4) == 0;
     int kind = strncmp(o->name, "tire_force", 10) == 0 ? 2 : (o->deriv ? 1 : 0);
     if (kind == 2) rot = 0;
-    if (in->force_dof < 0) return road[rot][kind];
+    if (in->force_dof == RF_INPUT_ROAD) return road[rot][kind];
+    if (in->force_dof == RF_INPUT_FORCES) return force[rot][kind];
     const char *d = s->dof[in->force_dof];
     if (strcmp(d, "pitch") == 0 || strcmp(d, "roll") == 0) return moment[rot][kind];
     return force[rot][kind];

@@ -21,7 +21,10 @@ static void frf_help(void)
            "                          (default log:0.1:100:500; N from 2 to 1e8)\n"
            "  --outputs a,b,...       output names (default: every DOF); see README\n"
            "  --input NAME            road (default), a wheel (f r | fl fr rl rr),\n"
-           "                          or force:DOF (unit force or moment on that DOF)\n"
+           "                          force:DOF (unit force or moment on that DOF), or\n"
+           "                          actuator (quarter car) | actuator_WHEEL: a unit\n"
+           "                          force between the body point above the wheel and\n"
+           "                          the wheel, pushing them apart, road still\n"
            "  --speed V               m/s; needed by 'road' on half and full cars\n"
            "                          (rear axle delayed by (a+b)/V)\n"
            "  --format table|csv|binary\n"
@@ -209,7 +212,8 @@ int cli_input(const char *verb, const rf_model *m, const rf_system *s, const cha
         strcat(names, ", ");
     }
     return cli_fail(verb, "--input '%s': not an input of this %s model "
-                    "(use road, %sor force:DOF)", name, rf_model_kind_name(m->kind), names);
+                    "(use road, %sforce:DOF or %s)", name, rf_model_kind_name(m->kind), names,
+                    s->nw > 1 ? "actuator_WHEEL" : "actuator");
 }
 
 void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const rf_system *s,
@@ -219,7 +223,10 @@ void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const r
     size_t i;
     fprintf(out, "# model: %s (%s car)\n", c->model_path, rf_model_kind_name(m->kind));
     for (i = 0; i < (size_t)c->nsets; i++) fprintf(out, "# override: %s\n", c->sets[i]);
-    if (in->force_dof >= 0) {
+    if (in->force_dof == RF_INPUT_FORCES) {
+        fprintf(out, "# input: %s (unit harmonic force 1 N between the body and the wheel, "
+                "pushing them apart, road still)\n", in->name);
+    } else if (in->force_dof >= 0) {
         const char *d = s->dof[in->force_dof];
         fprintf(out, "# input: %s (unit harmonic %s on %s, road still)\n", in->name,
                 strcmp(d, "pitch") == 0 || strcmp(d, "roll") == 0 ? "moment 1 N m" : "force 1 N", d);

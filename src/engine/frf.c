@@ -240,10 +240,12 @@ rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
     size_t i, j, q, n = s->n, nw = s->nw;
     rf_status st;
 
-    if (in->force_dof >= 0) {
+    if (rf_input_is_force(in)) {
         st = factor(w, om);
         if (st != RF_ESINGULAR) {
-            xd[in->force_dof] = 1.0;
+            double fv[RF_MAX_DOF];
+            rf_input_force_vector(s, in, fv);
+            for (i = 0; i < n; i++) xd[i] = fv[i];
             rf_linalg_lu_solve(n, w->a, w->perm, 1, xd);
         }
     } else if (rf_frf_lowfreq(w, om)) {

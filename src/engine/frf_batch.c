@@ -826,8 +826,11 @@ RF_HOT static void blk_rhs_input(const rf_system *s, const kplan *kp, const rf_i
 {
     size_t i, q, nw = s->nw;
     for (i = 0; i < s->n; i++) k_set(VEC(ar, V_X + 2 * kp->row[i]), VEC(ar, V_OM), 0.0, 0.0);
-    if (in->force_dof >= 0) {
-        k_set(VEC(ar, V_X + 2 * kp->row[in->force_dof]), VEC(ar, V_OM), 1.0, 0.0);
+    if (rf_input_is_force(in)) {
+        double fv[RF_MAX_DOF];
+        rf_input_force_vector(s, in, fv);
+        for (i = 0; i < s->n; i++)
+            if (fv[i] != 0) k_set(VEC(ar, V_X + 2 * kp->row[i]), VEC(ar, V_OM), fv[i], 0.0);
         return;
     }
     for (q = 0; q < nw; q++) {
@@ -866,7 +869,7 @@ RF_HOT static void blk_output(const rf_system *s, const kplan *kp, const rf_inpu
     for (i = 0; i < s->n; i++)
         if (o->ck[i] != 0 || o->cc[i] != 0)
             k_term(y, om, VEC(ar, V_X + 2 * kp->row[i]), o->ck[i], o->cc[i]);
-    for (q = 0; in->force_dof < 0 && q < s->nw; q++) {
+    for (q = 0; !rf_input_is_force(in) && q < s->nw; q++) {
         double dk = o->dk[q], dc = o->dc[q];
         if ((dk == 0 && dc == 0) || !in->active[q]) continue;
         if (in->delay_s[q] == 0)
@@ -898,7 +901,8 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
         return RF_EINVAL;
     s = &w->s;
     kp = &w->plan;
-    if (in->force_dof >= (int)s->n || !w->arena) return RF_EINVAL;
+    if (in->force_dof >= (int)s->n || in->force_dof < RF_INPUT_FORCES || !w->arena)
+        return RF_EINVAL;
     if (!kp->structured) {
         for (i0 = 0; i0 < nf; i0++) {
             rf_status r = rf_frf_eval(w, in, outs, nout, f_hz[i0], h + i0 * nout);
@@ -919,7 +923,7 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
         double *ar = w->arena;
         const double *y = VEC(ar, V_Y);
         blk_omega(ar, f_hz + i0, cnt);
-        for (q = 0; in->force_dof < 0 && q < s->nw; q++) {
+        for (q = 0; !rf_input_is_force(in) && q < s->nw; q++) {
             double *u = VEC(ar, V_U + 2 * q);
             const double *om = VEC(ar, V_OM);
             if (!in->active[q] || in->delay_s[q] == 0) continue;
@@ -944,7 +948,7 @@ rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs
             if (!lane_ok(ar, v)) {
                 r = rf_frf_eval(w, in, outs, nout, f_hz[i0 + v], h + (i0 + v) * nout);
                 w->fallbacks++;
-            } else if (in->force_dof < 0 && rf_frf_lowfreq(w, RF_TWO_PI * f_hz[i0 + v])) {
+            } else if (!rf_input_is_force(in) && rf_frf_lowfreq(w, RF_TWO_PI * f_hz[i0 + v])) {
                 r = rf_frf_eval(w, in, outs, nout, f_hz[i0 + v], h + (i0 + v) * nout);
             }
             if (st) st[i0 + v] = r;

@@ -28,6 +28,16 @@ static void put_name(char *dst, const char *a, const char *b)
     snprintf(dst, RF_NAME_MAX, "%s%s", a, b);
 }
 
+/* The travel row of wheel w: body point above it minus the wheel. */
+static void travel_row(const rf_system *s, size_t w, double *g)
+{
+    size_t j, nb = s->n - s->nw;
+    double body[3] = {1.0, s->wheel_x[w], s->wheel_y[w]};
+    for (j = 0; j < s->n; j++) g[j] = 0.0;
+    for (j = 0; j < nb; j++) g[j] = body[j];   /* NOLINT: nb <= 3 */
+    g[nb + w] = -1.0;
+}
+
 rf_status rf_system_assemble(const rf_model *m, rf_system *s)
 {
     corner cn[RF_MAX_WHEEL];
@@ -172,7 +182,7 @@ size_t rf_system_output_count(const rf_system *s)
 
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
 {
-    size_t n, nw, nb, j;
+    size_t n, nw, nb;
     if (!s || !o || i >= rf_system_output_count(s)) return RF_EINVAL;
     n = s->n;
     nw = s->nw;
@@ -197,9 +207,7 @@ rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
     const char *sfx = s->wheel[w];
     int quarter = nw == 1 && nb == 1;
     if (i < nw) {   /* travel: body point above the wheel minus the wheel */
-        double body[3] = {1.0, s->wheel_x[w], s->wheel_y[w]};
-        for (j = 0; j < nb; j++) o->ck[j] = body[j];   /* NOLINT: nb <= 3 */
-        o->ck[nb + w] = -1.0;
+        travel_row(s, w, o->ck);
         put_name(o->name, quarter ? "travel" : "travel_", quarter ? "" : sfx);
     } else {        /* dynamic tire force kt(zr - zu) + ct(zr' - zu') */
         double kt = s->kr[(nb + w) * nw + w], ct = s->cr[(nb + w) * nw + w];
@@ -245,14 +253,37 @@ rf_status rf_system_output_find(const rf_system *s, const char *name,
     return RF_EINVAL;
 }
 
+int rf_input_is_force(const rf_input *in)
+{
+    return in->force_dof != RF_INPUT_ROAD;
+}
+
+void rf_input_force_vector(const rf_system *s, const rf_input *in, double *f)
+{
+    size_t i;
+    for (i = 0; i < s->n; i++)
+        f[i] = in->force_dof == RF_INPUT_FORCES ? in->force[i]
+             : in->force_dof == (int)i ? 1.0 : 0.0;
+}
+
 rf_status rf_system_input(const rf_system *s, const char *name,
                           double speed_mps, rf_input *in)
 {
     size_t w, d;
     if (!s || !name || !in) return RF_EINVAL;
     memset(in, 0, sizeof *in);
-    in->force_dof = -1;
+    in->force_dof = RF_INPUT_ROAD;
     snprintf(in->name, RF_NAME_MAX, "%s", name);
+    if (strncmp(name, "actuator", 8) == 0) {
+        for (w = 0; w < s->nw; w++)
+            if (s->nw == 1 ? name[8] == '\0'
+                           : name[8] == '_' && strcmp(name + 9, s->wheel[w]) == 0) {
+                in->force_dof = RF_INPUT_FORCES;
+                travel_row(s, w, in->force);
+                return RF_OK;
+            }
+        return RF_EINVAL;
+    }
     if (strncmp(name, "force:", 6) == 0) {
         for (d = 0; d < s->n; d++)
             if (strcmp(name + 6, s->dof[d]) == 0) {
