@@ -29,6 +29,15 @@ typedef enum {
 
 const char *rf_band_name(rf_band b);
 
+/* The bands of model m from its modes: body_hz the lowest natural
+ * frequency, wheel_hop_hz the highest; band b starts at band_lo[b] (body
+ * from body/√2 to body·√2, wheel hop from hop/√2 to hop·√2), band_lo[0] =
+ * −inf, band_lo[RF_BAND_COUNT] = +inf. */
+rf_status rf_diag_bands(const rf_model *m, double *body_hz, double *wheel_hop_hz,
+                        double band_lo[RF_BAND_COUNT + 1]);
+/* The band holding f_hz. */
+rf_band rf_band_of(double f_hz, const double *band_lo);
+
 typedef struct {
     rf_effect effect;
     double params[RF_EFFECT_MAX_PARAMS];   /* the chosen effect (rank 1): fitted

@@ -5,7 +5,9 @@
  * File format. A whitespace table, '#' comments, one sample per line. The
  * last comment line before the first data row names the columns: `t zr`
  * first (time in s, road displacement in m), then one or more outputs of the
- * model (rf_system_output names: zs_acc, travel, tire_force, ...), each once.
+ * model (rf_system_output names: zs_acc, travel, tire_force, ...), each once,
+ * and optionally, anywhere among them, `actuator`: the recorded force of an
+ * actuator between body and wheel (N, as recorded: sign and gain may be off).
  * `ridefrf rig --timeseries` writes this format. Values are taken as
  * measured from the static equilibrium (the rig writes them so; a real rig's
  * transducers are zeroed at rest): the `mean` column of the extraction is the
@@ -37,6 +39,7 @@ typedef struct {
     size_t n, nout;
     size_t out[RF_TS_MAX_OUT];   /* rf_system output index of each output column */
     double *t, *zr;              /* n each, owned */
+    double *act;                 /* recorded actuator force, N (NULL: no such column) */
     double *y[RF_TS_MAX_OUT];    /* n each, owned */
     size_t *brk_sample, *brk_line, nbrk;  /* sample brk_sample[i] is on line
                                     brk_line[i]; later samples follow line by

@@ -555,12 +555,32 @@ static double hold_out(diag *d)
     return held;
 }
 
-static rf_band band_of(double f, const double *lo)
+rf_band rf_band_of(double f_hz, const double *band_lo)
 {
     int b;
     for (b = RF_BAND_COUNT - 1; b > 0; b--)
-        if (f >= lo[b]) return (rf_band)b;
+        if (f_hz >= band_lo[b]) return (rf_band)b;
     return RF_BAND_BELOW_BODY;
+}
+
+rf_status rf_diag_bands(const rf_model *m, double *body_hz, double *wheel_hop_hz,
+                        double band_lo[RF_BAND_COUNT + 1])
+{
+    rf_system sys;
+    rf_mode modes[RF_MAX_MODE];
+    size_t nmodes;
+    rf_status st;
+    if ((st = rf_system_assemble(m, &sys)) != RF_OK) return st;
+    if ((st = rf_modal_analyze(&sys, 0, modes, &nmodes)) != RF_OK) return st;
+    *body_hz = modes[0].fn_hz;
+    *wheel_hop_hz = modes[nmodes - 1].fn_hz;
+    band_lo[RF_BAND_BELOW_BODY] = -INFINITY;
+    band_lo[RF_BAND_BODY] = *body_hz / sqrt(2.0);
+    band_lo[RF_BAND_BETWEEN] = *body_hz * sqrt(2.0);
+    band_lo[RF_BAND_WHEEL_HOP] = fmax(band_lo[RF_BAND_BETWEEN], *wheel_hop_hz / sqrt(2.0));
+    band_lo[RF_BAND_ABOVE_WHEEL_HOP] = *wheel_hop_hz * sqrt(2.0);
+    band_lo[RF_BAND_COUNT] = INFINITY;
+    return RF_OK;
 }
 
 /* Where the bare residual concentrates: the (output, band) holding the
@@ -574,7 +594,7 @@ static void locate(const diag *d, const double *band_lo, rf_diagnosis *out)
     for (i = 0; i < d->meas->n; i++) {
         const rf_meas_row *r = &d->meas->rows[i];
         double x = res_db(d, i);
-        b = band_of(r->f_hz, band_lo);
+        b = rf_band_of(r->f_hz, band_lo);
         ss[r->output][b] += x * x;
         cnt[r->output][b]++;
     }
@@ -589,7 +609,7 @@ static void locate(const diag *d, const double *band_lo, rf_diagnosis *out)
     out->gap_f_hi_hz = -INFINITY;
     for (i = 0; i < d->meas->n; i++) {
         const rf_meas_row *r = &d->meas->rows[i];
-        if (r->output != out->gap_output || band_of(r->f_hz, band_lo) != out->gap_band) continue;
+        if (r->output != out->gap_output || rf_band_of(r->f_hz, band_lo) != out->gap_band) continue;
         out->gap_f_lo_hz = fmin(out->gap_f_lo_hz, r->f_hz);
         out->gap_f_hi_hz = fmax(out->gap_f_hi_hz, r->f_hz);
     }
@@ -660,9 +680,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     const rf_effect *cands = opt && opt->candidates ? opt->candidates : all;
     size_t ncand = opt && opt->candidates ? opt->ncandidates : sizeof all / sizeof all[0];
     rf_diag_options dflt = rf_diag_options_default();
-    rf_system sys;
-    rf_mode modes[RF_MAX_MODE];
-    size_t nmodes, i, c, n;
+    size_t i, c, n;
     double band_lo[RF_BAND_COUNT + 1], *work = NULL, scale;
     size_t *order = NULL;
     diag d;
@@ -694,16 +712,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     for (i = 0; i < n; i++) out->n_heldout += d.pt_held[d.row_pt[i]];
 
     /* bands from the bare model's modes */
-    if ((st = rf_system_assemble(m, &sys)) != RF_OK) goto done;
-    if ((st = rf_modal_analyze(&sys, 0, modes, &nmodes)) != RF_OK) goto done;
-    out->body_hz = modes[0].fn_hz;
-    out->wheel_hop_hz = modes[nmodes - 1].fn_hz;
-    band_lo[RF_BAND_BELOW_BODY] = -INFINITY;
-    band_lo[RF_BAND_BODY] = out->body_hz / sqrt(2.0);
-    band_lo[RF_BAND_BETWEEN] = out->body_hz * sqrt(2.0);
-    band_lo[RF_BAND_WHEEL_HOP] = fmax(band_lo[RF_BAND_BETWEEN], out->wheel_hop_hz / sqrt(2.0));
-    band_lo[RF_BAND_ABOVE_WHEEL_HOP] = out->wheel_hop_hz * sqrt(2.0);
-    band_lo[RF_BAND_COUNT] = INFINITY;
+    if ((st = rf_diag_bands(m, &out->body_hz, &out->wheel_hop_hz, band_lo)) != RF_OK) goto done;
 
     /* the bare model: gap, scatter, location, amplitude dependence */
     if ((st = predict(&d, RF_EFFECT_NONE, NULL, SET_ALL)) != RF_OK) goto done;

@@ -11,7 +11,7 @@
 #include "ridefrf/timeseries.h"
 #include "internal.h"
 
-#define TS_MAX_COLS (2 + RF_TS_MAX_OUT)
+#define TS_MAX_COLS (3 + RF_TS_MAX_OUT)   /* t, zr, actuator, outputs */
 /* Intervals sampled for the median dt: enough for a stable median, cheap
  * for 10^7. */
 #define TS_MEDIAN_SAMPLE 4097u
@@ -22,6 +22,7 @@ void rf_timeseries_free(rf_timeseries *ts)
     if (!ts) return;
     free(ts->t);
     free(ts->zr);
+    free(ts->act);
     for (i = 0; i < RF_TS_MAX_OUT; i++) free(ts->y[i]);
     free(ts->brk_sample);
     free(ts->brk_line);
@@ -73,6 +74,7 @@ typedef struct {
     size_t hdr_len, hdr_line;
     int started;
     size_t ncols, last_line;
+    size_t act_col;                 /* column of `actuator` (0: none) */
     const char *colname[TS_MAX_COLS];
     char outname[RF_TS_MAX_OUT][RF_NAME_MAX];
     double dts[TS_MEDIAN_SAMPLE];
@@ -106,8 +108,9 @@ static int header(parser *p)
     size_t wl[TS_MAX_COLS + 1], n, i, j, nsys = rf_system_output_count(p->s);
     char q[RF_QUOTE_MAX + 4];
     static const char *const hint = "the last comment line before the data must name the "
-                                    "columns: '# t zr OUTPUT...'";
-    const char *cand[RF_TS_MAX_OUT + 2];
+                                    "columns: '# t zr [actuator] OUTPUT...'";
+    const char *cand[RF_TS_MAX_OUT + 3];
+    size_t no = 0;
     char names[RF_TS_MAX_OUT][RF_NAME_MAX];
     if (p->hdr_line == 0)
         return fail(p, RF_EPARSE, "%s:%zu: no column header (%s)", p->src, p->last_line, hint);
@@ -131,12 +134,21 @@ static int header(parser *p)
     }
     cand[nsys] = "t";
     cand[nsys + 1] = "zr";
+    cand[nsys + 2] = "actuator";
     p->colname[0] = "t";
     p->colname[1] = "zr";
     for (i = 2; i < n; i++) {
+        if (word_is(w[i], wl[i], "actuator")) {
+            if (p->act_col)
+                return fail(p, RF_EPARSE, "%s:%zu: column 'actuator': named twice", p->src,
+                            p->hdr_line);
+            p->act_col = i;
+            p->colname[i] = "actuator";
+            continue;
+        }
         for (j = 0; j < nsys && !word_is(w[i], wl[i], names[j]); j++) {}
         if (j == nsys) {
-            const char *near = rf_text_nearest(w[i], wl[i], cand, nsys + 2);
+            const char *near = rf_text_nearest(w[i], wl[i], cand, nsys + 3);
             if (word_is(w[i], wl[i], "t") || word_is(w[i], wl[i], "zr"))
                 return fail(p, RF_EPARSE, "%s:%zu: column '%s': named twice", p->src,
                             p->hdr_line, rf_quote(w[i], wl[i], q));
@@ -144,16 +156,20 @@ static int header(parser *p)
                         p->src, p->hdr_line, rf_quote(w[i], wl[i], q),
                         near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
         }
-        for (size_t k = 0; k < i - 2; k++)
+        for (size_t k = 0; k < no; k++)
             if (p->ts.out[k] == j)
                 return fail(p, RF_EPARSE, "%s:%zu: column '%s': named twice", p->src,
                             p->hdr_line, names[j]);
-        p->ts.out[i - 2] = j;
-        memcpy(p->outname[i - 2], names[j], RF_NAME_MAX);
-        p->colname[i] = p->outname[i - 2];
+        p->ts.out[no] = j;
+        memcpy(p->outname[no], names[j], RF_NAME_MAX);
+        p->colname[i] = p->outname[no];
+        no++;
     }
+    if (no == 0)
+        return fail(p, RF_EPARSE, "%s:%zu: the header names no output, only the inputs (%s)",
+                    p->src, p->hdr_line, hint);
     p->ncols = n;
-    p->ts.nout = n - 2;
+    p->ts.nout = no;
     return 1;
 }
 
@@ -167,6 +183,10 @@ static int grow(parser *p)
     p->ts.t = b;
     if (!(b = realloc(p->ts.zr, nc * sizeof *b))) goto oom;
     p->ts.zr = b;
+    if (p->act_col) {
+        if (!(b = realloc(p->ts.act, nc * sizeof *b))) goto oom;
+        p->ts.act = b;
+    }
     for (i = 0; i < p->ts.nout; i++) {
         if (!(b = realloc(p->ts.y[i], nc * sizeof *b))) goto oom;
         p->ts.y[i] = b;
@@ -253,7 +273,13 @@ static int feed(parser *p, const char *l, size_t len, size_t line)
             return 0;
         p->ts.t[k] = v[0];
         p->ts.zr[k] = v[1];
-        for (i = 2; i < n; i++) p->ts.y[i - 2][k] = v[i];
+        {
+            size_t o = 0;
+            for (i = 2; i < n; i++) {
+                if (i == p->act_col) p->ts.act[k] = v[i];
+                else p->ts.y[o++][k] = v[i];
+            }
+        }
         if (k > 0 && p->ndts < TS_MEDIAN_SAMPLE) p->dts[p->ndts++] = v[0] - p->ts.t[k - 1];
         p->ts.n = k + 1;
     }

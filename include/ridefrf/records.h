@@ -1,0 +1,78 @@
+/* ridefrf — diagnosis from records of any excitation (several experiments,
+ * an actuator force, a held-out record): model updating (update.h), where
+ * the gap lies, how far it shrinks, and whether the data can decide.
+ *
+ * Gaps in dB compare the frequency response of each output to the road
+ * with a non-parametric estimate from the record (estimate.h: the road
+ * path with the actuator's part separated), RMS of 20·log10(model/measured)
+ * over the bins of the excited band whose estimate is reliable (standard
+ * error below RF_REC_BIN_ERR of the estimate). The "held-out" gaps are
+ * cross-validated: each fit record predicted by the model refitted without
+ * it (one record: by the model fitted on alternate time blocks). With
+ * --holdout, that record takes part in nothing and is predicted by the
+ * final model. */
+#ifndef RIDEFRF_RECORDS_H
+#define RIDEFRF_RECORDS_H
+
+#include <stddef.h>
+#include "ridefrf/diagnose.h"
+#include "ridefrf/update.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Largest relative standard error of an estimated bin that counts in a gap
+ * (0.02: 0.17 dB). */
+#define RF_REC_BIN_ERR 0.02
+/* Input condition number above which road and actuator paths are not told
+ * apart by the non-parametric estimate (the median over the band). */
+#define RF_REC_COLLINEAR 100.0
+/* Loss above this multiple of the sensor-noise loss after the fit: a gap
+ * remains that no term of the catalogue explains. */
+#define RF_REC_UNEXPLAINED 4.0
+#define RF_REC_MAX_BINS 20000
+
+typedef struct {
+    rf_update_result up;
+    rf_model fitted;
+    double gap_before_db, gap_after_db;
+    double heldout_gap_before_db, heldout_gap_after_db;
+    size_t gap_output;           /* rf_system output index */
+    double gap_f_lo_hz, gap_f_hi_hz;
+    rf_band gap_band;
+    double body_hz, wheel_hop_hz;
+    double band_lo_hz, band_hi_hz;   /* excited band (union over the records) */
+    double input_cond;               /* median road/actuator condition number (1: one input) */
+    double nrmse_before, nrmse_after;    /* RMS over the fit records' outputs */
+    int has_holdout;
+    double holdout_gap_before_db, holdout_gap_after_db;
+    double holdout_nrmse_before[RF_UPDATE_MAX_OUT], holdout_nrmse_after[RF_UPDATE_MAX_OUT];
+    int unsure;
+    char why[256];
+} rf_records_diagnosis;
+
+/* Diagnose model m (any kind) on nrec records, predicting holdout (may be
+ * NULL). RF_EINVAL for bad arguments or records the model cannot take
+ * (an output it does not have), RF_ENOMEM. */
+rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
+                              const rf_record *holdout, rf_records_diagnosis *out);
+
+/* One row of the held-out table: the estimate and both models' road FRF. */
+typedef struct {
+    double f_hz;
+    size_t output;     /* index into the record's columns */
+    double complex meas, bare, fitted;
+    double coherence;
+} rf_records_row;
+
+/* The rows for record r (every reliable bin of its band, each column):
+ * *rows malloc'd (caller frees), *n set. */
+rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const rf_record *r,
+                           rf_records_row **rows, size_t *n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,303 @@
+/* ridefrf — diagnosis from records of any excitation (records.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/estimate.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/records.h"
+
+/* Records whose fit loss on held-out data exceeds the training loss by
+ * this factor disagree (a repeat that the fitted model does not predict). */
+#define DISAGREE 3.0
+
+/* Non-parametric estimates of one record: per column, the bins. */
+typedef struct {
+    rf_est_bin *bin[RF_UPDATE_MAX_OUT];
+    size_t nbin[RF_UPDATE_MAX_OUT];
+} est;
+
+static void est_free(est *e)
+{
+    size_t j;
+    for (j = 0; j < RF_UPDATE_MAX_OUT; j++) free(e->bin[j]);
+    memset(e, 0, sizeof *e);
+}
+
+static size_t inputs(const rf_record *r, const double **u)
+{
+    u[0] = r->u[0];
+    u[1] = r->act;
+    return r->act ? 2 : 1;
+}
+
+static rf_status estimate(const rf_record *r, double lo, double hi, est *e)
+{
+    const double *u[2];
+    size_t ni = inputs(r, u), j;
+    rf_status st;
+    memset(e, 0, sizeof *e);
+    for (j = 0; j < r->nout; j++) {
+        e->bin[j] = malloc(RF_REC_MAX_BINS * sizeof *e->bin[j]);
+        if (!e->bin[j]) return RF_ENOMEM;
+        st = rf_estimate_lpm(u, ni, r->y[j], r->ns, r->dt_s, lo, hi, e->bin[j],
+                             RF_REC_MAX_BINS, &e->nbin[j]);
+        if (st != RF_OK) return st;
+    }
+    return RF_OK;
+}
+
+/* Accumulate the squared dB residual of model m on the reliable bins of
+ * record r; per (column, band) too when ss/cnt are given. */
+static rf_status gap_sums(const rf_model *m, const rf_record *r, const est *e,
+                          const double *band_lo, double *sum, double *count,
+                          double (*ss)[RF_BAND_COUNT], size_t (*cnt)[RF_BAND_COUNT])
+{
+    rf_system s;
+    rf_input in;
+    rf_frf *w;
+    size_t j, k;
+    if (rf_system_assemble(m, &s) != RF_OK || rf_system_input(&s, "road", 0, &in) != RF_OK)
+        return RF_EINVAL;
+    if (!(w = rf_frf_alloc(&s))) return RF_ENOMEM;
+    for (j = 0; j < r->nout; j++) {
+        rf_output o;
+        rf_system_output(&s, r->out[j], &o);
+        for (k = 0; k < e->nbin[j]; k++) {
+            const rf_est_bin *b = &e->bin[j][k];
+            double complex h;
+            double d;
+            if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
+            rf_frf_eval(w, &in, &o, 1, b->f_hz, &h);
+            d = 20 * log10(cabs(h) / cabs(b->h[0]));
+            if (!isfinite(d)) continue;
+            *sum += d * d;
+            *count += 1;
+            if (ss) {
+                rf_band bd = rf_band_of(b->f_hz, band_lo);
+                ss[r->out[j]][bd] += d * d;
+                cnt[r->out[j]][bd]++;
+            }
+        }
+    }
+    rf_frf_free(w);
+    return RF_OK;
+}
+
+static double rms_db(double sum, double count)
+{
+    return count > 0 ? sqrt(sum / count) : NAN;
+}
+
+static double median_cond(const est *e, size_t n)
+{
+    double *v, med = 1;
+    size_t i, j, m = 0, tot = 0;
+    for (i = 0; i < n; i++) tot += e[i].nbin[0];
+    if (!tot || !(v = malloc(tot * sizeof *v))) return 1;
+    for (i = 0; i < n; i++)
+        for (j = 0; j < e[i].nbin[0]; j++) v[m++] = e[i].bin[0][j].cond;
+    for (i = 1; i < m; i++)   /* insertion sort: a few hundred bins */
+        for (j = i; j > 0 && v[j] < v[j - 1]; j--) { double t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
+    med = v[m / 2];
+    free(v);
+    return med;
+}
+
+static double rms_nrmse(const rf_model *m, double gain, const rf_record *rec, size_t nrec)
+{
+    double s = 0, nr[RF_UPDATE_MAX_OUT];
+    size_t r, j, n = 0;
+    for (r = 0; r < nrec; r++) {
+        if (rf_update_nrmse(m, gain, &rec[r], nr) != RF_OK) return NAN;
+        for (j = 0; j < rec[r].nout; j++) { s += nr[j] * nr[j]; n++; }
+    }
+    return n ? sqrt(s / (double)n) : NAN;
+}
+
+static void because(rf_records_diagnosis *out, const char *why)
+{
+    if (out->unsure) return;   /* the first reason is the one reported */
+    out->unsure = 1;
+    snprintf(out->why, sizeof out->why, "%s", why);
+}
+
+rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
+                              const rf_record *holdout, rf_records_diagnosis *out)
+{
+    est *e = NULL, eh;
+    double band_lo[RF_BAND_COUNT + 1], lo = INFINITY, hi = 0;
+    double ss[RF_UPDATE_MAX_OUT][RF_BAND_COUNT] = {{0}}, s0 = 0, c0 = 0, s1 = 0, c1 = 0;
+    size_t cnt[RF_UPDATE_MAX_OUT][RF_BAND_COUNT] = {{0}}, r, j, b, t;
+    const char *names[RF_UPDATE_MAX_PARAMS];
+    size_t nnames = 0;
+    rf_status st;
+    char why[256];
+    if (!m || !rec || !nrec || !out) return RF_EINVAL;
+    if (m->kind != RF_QUARTER) return RF_EINVAL;   /* one road input: quarter cars for now */
+    memset(out, 0, sizeof *out);
+    memset(&eh, 0, sizeof eh);
+    if ((st = rf_diag_bands(m, &out->body_hz, &out->wheel_hop_hz, band_lo)) != RF_OK) return st;
+    for (r = 0; r < nrec + (holdout ? 1 : 0); r++) {
+        const rf_record *R = r < nrec ? &rec[r] : holdout;
+        const double *u[2];
+        double l, h;
+        if (!R->u[0]) return RF_EINVAL;
+        if ((st = rf_estimate_band(u, inputs(R, u), R->ns, R->dt_s, &l, &h)) != RF_OK) return st;
+        lo = fmin(lo, l);
+        hi = fmax(hi, h);
+    }
+    out->band_lo_hz = lo;
+    out->band_hi_hz = hi;
+    if (!(e = calloc(nrec, sizeof *e))) return RF_ENOMEM;
+    for (r = 0; r < nrec; r++)
+        if ((st = estimate(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
+    out->input_cond = rec[0].act ? median_cond(e, nrec) : 1.0;
+
+    /* the bare model: gap and where it lies */
+    for (r = 0; r < nrec; r++)
+        if ((st = gap_sums(m, &rec[r], &e[r], band_lo, &s0, &c0, ss, cnt)) != RF_OK) goto done;
+    out->gap_before_db = out->heldout_gap_before_db = rms_db(s0, c0);
+    {
+        double best = -1;
+        for (j = 0; j < RF_UPDATE_MAX_OUT; j++)
+            for (b = 0; b < RF_BAND_COUNT; b++)
+                if (cnt[j][b] >= 2 && ss[j][b] > best) {
+                    best = ss[j][b];
+                    out->gap_output = j;
+                    out->gap_band = (rf_band)b;
+                }
+        out->gap_f_lo_hz = fmax(lo, band_lo[out->gap_band]);
+        out->gap_f_hi_hz = fmin(hi, band_lo[out->gap_band + 1]);
+    }
+    out->nrmse_before = rms_nrmse(m, 1.0, rec, nrec);
+
+    /* model updating, then the gaps of the final model */
+    if ((st = rf_update_fit(m, rec, nrec, NULL, &out->up, &out->fitted)) != RF_OK) goto done;
+    for (r = 0; r < nrec; r++)
+        if ((st = gap_sums(&out->fitted, &rec[r], &e[r], band_lo, &s1, &c1, NULL, NULL)) != RF_OK)
+            goto done;
+    out->gap_after_db = rms_db(s1, c1);
+    out->nrmse_after = rms_nrmse(&out->fitted, out->up.gain, rec, nrec);
+    for (t = 0; t < out->up.nparam; t++)
+        if (out->up.p[t].state == RF_UP_FOUND || out->up.p[t].state == RF_UP_AGREES ||
+            out->up.p[t].state == RF_UP_AT_BOUND)
+            names[nnames++] = out->up.p[t].name;
+    if (nrec > 1) {   /* each record predicted by the model fitted without it */
+        rf_record *others = malloc((nrec - 1) * sizeof *others);
+        double sh = 0, ch = 0;
+        if (!others) { st = RF_ENOMEM; goto done; }
+        for (r = 0; r < nrec && st == RF_OK; r++) {
+            rf_model mr;
+            double g;
+            size_t q, n = 0;
+            for (q = 0; q < nrec; q++)
+                if (q != r) others[n++] = rec[q];
+            if ((st = rf_update_refit(m, others, n, names, nnames, &mr, &g)) == RF_OK)
+                st = gap_sums(&mr, &rec[r], &e[r], band_lo, &sh, &ch, NULL, NULL);
+        }
+        free(others);
+        if (st != RF_OK) goto done;
+        out->heldout_gap_after_db = rms_db(sh, ch);
+    } else {
+        out->heldout_gap_after_db = out->gap_after_db;
+    }
+    if (holdout) {
+        double hb = 0, hc = 0, ha = 0, hd = 0;
+        out->has_holdout = 1;
+        if ((st = estimate(holdout, lo, hi, &eh)) != RF_OK) goto done;
+        if ((st = gap_sums(m, holdout, &eh, band_lo, &hb, &hc, NULL, NULL)) != RF_OK ||
+            (st = gap_sums(&out->fitted, holdout, &eh, band_lo, &ha, &hd, NULL, NULL)) != RF_OK ||
+            (st = rf_update_nrmse(m, 1.0, holdout, out->holdout_nrmse_before)) != RF_OK ||
+            (st = rf_update_nrmse(&out->fitted, out->up.gain, holdout, out->holdout_nrmse_after)) != RF_OK)
+            goto done;
+        out->holdout_gap_before_db = rms_db(hb, hc);
+        out->holdout_gap_after_db = rms_db(ha, hd);
+    }
+
+    /* honesty: what the data cannot decide */
+    for (t = 0; t < out->up.nparam; t++)
+        if (out->up.p[t].state == RF_UP_AT_BOUND) {
+            snprintf(why, sizeof why, "%s ended at its search limit (%.6g, %g times the file "
+                     "value): not a finding", out->up.p[t].name, out->up.p[t].value,
+                     RF_UPDATE_RANGE);
+            because(out, why);
+        }
+    if (!out->up.converged) because(out, "the fit did not converge");
+    if (out->input_cond > RF_REC_COLLINEAR) {
+        snprintf(why, sizeof why, "the road and actuator inputs are nearly collinear (condition "
+                 "%.3g of their cross-spectral matrix): their paths cannot be told apart",
+                 out->input_cond);
+        because(out, why);
+    }
+    if (nrec > 1 && out->up.val_loss_after > DISAGREE * out->up.loss_after &&
+        out->up.val_loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
+        snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
+                 "the model fitted to the others than the fit itself", out->up.val_loss_after /
+                 (out->up.loss_after > 0 ? out->up.loss_after : 1));
+        because(out, why);
+    }
+    if (out->up.loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
+        snprintf(why, sizeof why, "a gap remains that the model's linear parameters do not "
+                 "explain (NRMSE %.3g %%, sensor noise alone %.3g %%): an unmodelled effect",
+                 100 * out->nrmse_after,
+                 100 * sqrt(out->up.noise_loss / (double)(rec[0].nout * nrec)));
+        because(out, why);
+    }
+done:
+    for (r = 0; e && r < nrec; r++) est_free(&e[r]);
+    free(e);
+    est_free(&eh);
+    return st;
+}
+
+rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const rf_record *r,
+                           rf_records_row **rows, size_t *n)
+{
+    est e;
+    double lo, hi;
+    const double *u[2];
+    rf_system sb, sf;
+    rf_input ib, inf;
+    rf_frf *wb = NULL, *wf = NULL;
+    size_t j, k, cap = 0;
+    rf_status st;
+    if (!bare || !fitted || !r || !rows || !n) return RF_EINVAL;
+    *rows = NULL;
+    *n = 0;
+    if ((st = rf_estimate_band(u, inputs(r, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
+    if ((st = estimate(r, lo, hi, &e)) != RF_OK) goto done;
+    if (rf_system_assemble(bare, &sb) != RF_OK || rf_system_assemble(fitted, &sf) != RF_OK ||
+        rf_system_input(&sb, "road", 0, &ib) != RF_OK || rf_system_input(&sf, "road", 0, &inf) != RF_OK) {
+        st = RF_EINVAL;
+        goto done;
+    }
+    wb = rf_frf_alloc(&sb);
+    wf = rf_frf_alloc(&sf);
+    for (j = 0; j < r->nout; j++) cap += e.nbin[j];
+    *rows = malloc((cap ? cap : 1) * sizeof **rows);
+    if (!wb || !wf || !*rows) { st = RF_ENOMEM; goto done; }
+    for (j = 0; j < r->nout; j++) {
+        rf_output ob, of;
+        rf_system_output(&sb, r->out[j], &ob);
+        rf_system_output(&sf, r->out[j], &of);
+        for (k = 0; k < e.nbin[j]; k++) {
+            const rf_est_bin *b = &e.bin[j][k];
+            rf_records_row *q;
+            if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
+            q = &(*rows)[(*n)++];
+            q->f_hz = b->f_hz;
+            q->output = j;
+            q->meas = b->h[0];
+            q->coherence = b->coherence;
+            rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
+            rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
+        }
+    }
+done:
+    rf_frf_free(wb);
+    rf_frf_free(wf);
+    est_free(&e);
+    if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
+    return st;
+}

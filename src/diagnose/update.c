@@ -1,0 +1,772 @@
+/* ridefrf — model updating from time-series records (method in update.h). */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/simulate.h"
+#include "ridefrf/update.h"
+
+/* Records shorter than this cannot hold a transient and a response. */
+#define MIN_SAMPLES 64
+/* Time blocks of a single record for validation (alternate blocks). */
+#define SINGLE_BLOCKS 8
+#define LM_MAX_ITER 60
+#define LM_TOL 1e-10      /* relative loss change that ends the iteration */
+#define FD_STEP 1e-5      /* finite-difference step in the fit variables */
+#define GAIN_ID (-1)
+
+typedef struct {
+    const rf_model *base;
+    const rf_record *rec;
+    size_t nrec;
+    size_t np;                      /* fitted parameters (keys) */
+    int key[RF_UPDATE_MAX_PARAMS];  /* rf_key of each */
+    double ref[RF_UPDATE_MAX_PARAMS];   /* file value (log) or scale (linear) */
+    int lin[RF_UPDATE_MAX_PARAMS];  /* 1: value = ref·θ from 0 */
+    double lo[RF_UPDATE_MAX_PARAMS], hi[RF_UPDATE_MAX_PARAMS];
+    int has_act;
+    double *a, *b;                  /* per record: road part, actuator part */
+    size_t *aoff;                   /* offset of record r in a, b */
+    size_t nres;                    /* length of a training residual vector */
+} fitctx;
+
+/* Which validation set sample k of record r belongs to. */
+static size_t fold_of(const fitctx *c, size_t r, size_t k)
+{
+    if (c->nrec > 1) return r;
+    return (k * SINGLE_BLOCKS / c->rec[r].ns) % 2;
+}
+
+static size_t nfolds(const fitctx *c)
+{
+    return c->nrec > 1 ? c->nrec : 2;
+}
+
+rf_update_options rf_update_options_default(void)
+{
+    rf_update_options o;
+    memset(&o, 0, sizeof o);
+    return o;
+}
+
+static void model_at(const fitctx *c, const double *th, rf_model *m)
+{
+    size_t i;
+    *m = *c->base;
+    for (i = 0; i < c->np; i++) {
+        m->v[c->key[i]] = c->lin[i] ? c->ref[i] * th[i] : c->ref[i] * exp(th[i]);
+        m->set[c->key[i]] = 1;
+    }
+}
+
+static rf_status force_vector(const rf_system *s, size_t wheel, double *f)
+{
+    rf_input in;
+    char name[RF_NAME_MAX + 10];
+    if (s->nw == 1) strcpy(name, "actuator");
+    else snprintf(name, sizeof name, "actuator_%s", s->wheel[wheel]);
+    if (rf_system_input(s, name, 0, &in) != RF_OK) return RF_EINVAL;
+    rf_input_force_vector(s, &in, f);
+    return RF_OK;
+}
+
+/* Road part a and actuator part b (unit gain) of record r's outputs. */
+static rf_status sim_parts(const rf_model *m, const rf_record *r, double *a, double *b)
+{
+    rf_system s;
+    rf_sim_plan p;
+    rf_output o[RF_UPDATE_MAX_OUT];
+    double f[RF_MAX_DOF];
+    size_t j;
+    rf_status st;
+    if (rf_system_assemble(m, &s) != RF_OK) return RF_EINVAL;
+    for (j = 0; j < r->nout; j++)
+        if (rf_system_output(&s, r->out[j], &o[j]) != RF_OK) return RF_EINVAL;
+    if (r->act && (st = force_vector(&s, r->act_wheel, f)) != RF_OK) return st;
+    if ((st = rf_sim_plan_make(&s, r->act ? f : NULL, r->dt_s, &p)) != RF_OK) return st;
+    if ((st = rf_sim_run(&p, &s, r->u, NULL, NULL, NULL, r->ns, o, r->nout, a)) != RF_OK)
+        return st;
+    if (r->act && b)
+        return rf_sim_run(&p, &s, NULL, r->act, NULL, NULL, r->ns, o, r->nout, b);
+    return RF_OK;
+}
+
+static double rms(const double *y, size_t n)
+{
+    double s = 0;
+    size_t k;
+    for (k = 0; k < n; k++) s += y[k] * y[k];
+    return sqrt(s / (double)(n ? n : 1));
+}
+
+/* Sums over the samples of record r, output j, in set `want` of fold f
+ * (f = SIZE_MAX: every sample; train = 1: the samples outside the fold). */
+typedef struct { double n, y, a, b, yy, ya, yb, aa, ab, bb; } sums;
+
+static int in_set(const fitctx *c, size_t r, size_t k, size_t f, int train)
+{
+    if (f == SIZE_MAX) return 1;
+    return (fold_of(c, r, k) == f) != (train != 0);
+}
+
+static sums gather(const fitctx *c, size_t r, size_t j, size_t f, int train)
+{
+    const rf_record *R = &c->rec[r];
+    const double *y = R->y[j], *a = c->a + c->aoff[r] + j * R->ns;
+    const double *b = c->has_act && R->act ? c->b + c->aoff[r] + j * R->ns : NULL;
+    sums s;
+    size_t k;
+    memset(&s, 0, sizeof s);
+    for (k = 0; k < R->ns; k++) {
+        double bk;
+        if (!in_set(c, r, k, f, train)) continue;
+        bk = b ? b[k] : 0.0;
+        s.n += 1; s.y += y[k]; s.a += a[k]; s.b += bk;
+        s.yy += y[k] * y[k]; s.ya += y[k] * a[k]; s.yb += y[k] * bk;
+        s.aa += a[k] * a[k]; s.ab += a[k] * bk; s.bb += bk * bk;
+    }
+    return s;
+}
+
+/* Weight of record r, output j: 1/(samples · RMS²) over the whole record. */
+static double weight(const fitctx *c, size_t r, size_t j, double n)
+{
+    double v = rms(c->rec[r].y[j], c->rec[r].ns);
+    return n > 0 && v > 0 ? 1.0 / (n * v * v) : 0.0;
+}
+
+/* Loss Σ w·|y − a − g b − offset|² over set (f, train), with the offsets
+ * eliminated and the gain eliminated too when *g is NaN on entry (then set). */
+static double loss_of(const fitctx *c, size_t f, int train, double *g)
+{
+    double num = 0, den = 0, loss = 0, gg;
+    size_t r, j;
+    if (isnan(*g)) {
+        for (r = 0; r < c->nrec; r++)
+            for (j = 0; j < c->rec[r].nout; j++) {
+                sums s = gather(c, r, j, f, train);
+                double w = weight(c, r, j, s.n);
+                if (s.n == 0) continue;
+                /* centred: <y−a, b> − n·mean(y−a)·mean(b) */
+                num += w * ((s.yb - s.ab) - (s.y - s.a) * s.b / s.n);
+                den += w * (s.bb - s.b * s.b / s.n);
+            }
+        *g = den > 0 ? num / den : 1.0;
+    }
+    gg = *g;
+    for (r = 0; r < c->nrec; r++)
+        for (j = 0; j < c->rec[r].nout; j++) {
+            sums s = gather(c, r, j, f, train);
+            double w = weight(c, r, j, s.n), e2, em;
+            if (s.n == 0) continue;
+            /* Σ(y − a − g b)² − n·mean² */
+            e2 = s.yy + s.aa + gg * gg * s.bb - 2 * s.ya - 2 * gg * s.yb + 2 * gg * s.ab;
+            em = (s.y - s.a - gg * s.b) / s.n;
+            loss += w * (e2 - s.n * em * em);
+        }
+    return loss;
+}
+
+static rf_status simulate_all(fitctx *c, const double *th)
+{
+    rf_model m;
+    size_t r;
+    rf_status st;
+    model_at(c, th, &m);
+    if (rf_model_validate(&m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
+    for (r = 0; r < c->nrec; r++)
+        if ((st = sim_parts(&m, &c->rec[r], c->a + c->aoff[r],
+                            c->has_act ? c->b + c->aoff[r] : NULL)) != RF_OK)
+            return st;
+    return RF_OK;
+}
+
+/* Weighted residual vector over set (f, train) for gain g, offsets removed. */
+static void residual_vec(const fitctx *c, size_t f, int train, double g, double *res)
+{
+    size_t r, j, k, n = 0;
+    for (r = 0; r < c->nrec; r++)
+        for (j = 0; j < c->rec[r].nout; j++) {
+            const rf_record *R = &c->rec[r];
+            sums s = gather(c, r, j, f, train);
+            const double *y = R->y[j], *a = c->a + c->aoff[r] + j * R->ns;
+            const double *b = c->has_act && R->act ? c->b + c->aoff[r] + j * R->ns : NULL;
+            double sw = sqrt(weight(c, r, j, s.n)), off;
+            if (s.n == 0) continue;
+            off = (s.y - s.a - g * s.b) / s.n;
+            for (k = 0; k < R->ns; k++)
+                if (in_set(c, r, k, f, train))
+                    res[n++] = sw * (y[k] - a[k] - (b ? g * b[k] : 0.0) - off);
+        }
+}
+
+static size_t count_set(const fitctx *c, size_t f, int train)
+{
+    size_t r, k, n = 0;
+    for (r = 0; r < c->nrec; r++)
+        for (k = 0; k < c->rec[r].ns; k++)
+            if (in_set(c, r, k, f, train)) n += c->rec[r].nout;
+    return n;
+}
+
+/* Solve the p-by-p symmetric positive system A x = b (Gaussian elimination
+ * with partial pivoting; A and b destroyed). Returns 0 when singular. */
+static int solve_sym(size_t p, double *A, double *b)
+{
+    size_t i, j, k;
+    for (k = 0; k < p; k++) {
+        size_t piv = k;
+        for (i = k + 1; i < p; i++)
+            if (fabs(A[i * p + k]) > fabs(A[piv * p + k])) piv = i;
+        if (A[piv * p + k] == 0) return 0;
+        if (piv != k) {
+            for (j = 0; j < p; j++) { double t = A[k * p + j]; A[k * p + j] = A[piv * p + j]; A[piv * p + j] = t; }
+            { double t = b[k]; b[k] = b[piv]; b[piv] = t; }
+        }
+        for (i = k + 1; i < p; i++) {
+            double l = A[i * p + k] / A[k * p + k];
+            for (j = k; j < p; j++) A[i * p + j] -= l * A[k * p + j];
+            b[i] -= l * b[k];
+        }
+    }
+    for (k = p; k-- > 0;) {
+        double s = b[k];
+        for (j = k + 1; j < p; j++) s -= A[k * p + j] * b[j];
+        b[k] = s / A[k * p + k];
+    }
+    return 1;
+}
+
+/* Jacobian of the training residual at th (columns of length n): keys by
+ * forward differences with the gain re-eliminated; the gain column last
+ * when with_gain. r0 receives the residual at th. */
+static rf_status jacobian(fitctx *c, const double *th, size_t f, double g, int with_gain,
+                          double *J, double *r0, size_t n)
+{
+    double t2[RF_UPDATE_MAX_PARAMS];
+    size_t i, k;
+    rf_status st;
+    if ((st = simulate_all(c, th)) != RF_OK) return st;
+    residual_vec(c, f, 1, g, r0);
+    if (with_gain) {
+        /* d res / d g = −sw·(b − mean b): the difference of two residuals */
+        residual_vec(c, f, 1, g + 1.0, J + c->np * n);
+        for (k = 0; k < n; k++) J[c->np * n + k] -= r0[k];
+    }
+    for (i = 0; i < c->np; i++) {
+        double h = FD_STEP * (c->lin[i] ? fmax(1.0, fabs(th[i])) : 1.0);
+        memcpy(t2, th, c->np * sizeof *th);
+        if (t2[i] + h > c->hi[i]) h = -h;
+        t2[i] += h;
+        if ((st = simulate_all(c, t2)) != RF_OK) return st;
+        residual_vec(c, f, 1, g, J + i * n);
+        for (k = 0; k < n; k++) J[i * n + k] = (J[i * n + k] - r0[k]) / h;
+    }
+    return simulate_all(c, th);
+}
+
+/* Levenberg–Marquardt on the training set of fold f (SIZE_MAX: all data).
+ * th in/out; returns the training loss; *g the gain (1 without actuator). */
+static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, int *conv,
+                     rf_status *status)
+{
+    size_t n = count_set(c, f, 1), p = c->np, i, j, k, it;
+    int ng = c->has_act ? 1 : 0;
+    size_t q = p + (size_t)ng;
+    double lambda = 1e-3, loss, gnan;
+    double *J = NULL, *r0 = NULL;
+    *status = RF_OK;
+    *conv = 1;
+    if (simulate_all(c, th) != RF_OK) { *status = RF_EINVAL; return INFINITY; }
+    if (c->has_act) { gnan = NAN; loss = loss_of(c, f, 1, &gnan); *g = gnan; }
+    else { *g = 0; loss = loss_of(c, f, 1, g); *g = 1.0; }
+    if (p == 0) return loss;
+    J = malloc(n * (q ? q : 1) * sizeof *J);
+    r0 = malloc(n * sizeof *r0);
+    if (!J || !r0) { free(J); free(r0); *status = RF_ENOMEM; return INFINITY; }
+    *conv = 0;
+    for (it = 0; it < LM_MAX_ITER; it++) {
+        double A[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], rhs[RF_UPDATE_MAX_PARAMS];
+        double gi = c->has_act ? *g : 0.0;
+        int improved = 0;
+        if ((*status = jacobian(c, th, f, gi, ng, J, r0, n)) != RF_OK) break;
+        if (iters) (*iters)++;
+        for (i = 0; i < q; i++) {
+            double s = 0;
+            for (k = 0; k < n; k++) s += J[i * n + k] * r0[k];
+            rhs[i] = -s;
+            for (j = 0; j <= i; j++) {
+                double t = 0;
+                for (k = 0; k < n; k++) t += J[i * n + k] * J[j * n + k];
+                A[i * q + j] = A[j * q + i] = t;
+            }
+        }
+        while (lambda < 1e12) {
+            double A2[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], d[RF_UPDATE_MAX_PARAMS];
+            double t2[RF_UPDATE_MAX_PARAMS], l2, g2 = NAN;
+            memcpy(A2, A, q * q * sizeof *A);
+            memcpy(d, rhs, q * sizeof *d);
+            for (i = 0; i < q; i++) A2[i * q + i] *= 1 + lambda;
+            for (i = 0; i < q; i++) A2[i * q + i] += 1e-300;
+            if (!solve_sym(q, A2, d)) { lambda *= 10; continue; }
+            for (i = 0; i < p; i++) {
+                t2[i] = th[i] + d[i];
+                if (t2[i] < c->lo[i]) t2[i] = c->lo[i];
+                if (t2[i] > c->hi[i]) t2[i] = c->hi[i];
+            }
+            if (simulate_all(c, t2) != RF_OK) { lambda *= 10; continue; }
+            g2 = c->has_act ? NAN : 0.0;
+            l2 = loss_of(c, f, 1, &g2);
+            if (!c->has_act) g2 = 1.0;
+            if (l2 < loss) {
+                double rel = (loss - l2) / (loss > 0 ? loss : 1);
+                memcpy(th, t2, p * sizeof *th);
+                *g = g2;
+                loss = l2;
+                lambda = fmax(lambda / 3, 1e-9);
+                improved = 1;
+                if (rel < LM_TOL) *conv = 1;
+                break;
+            }
+            lambda *= 10;
+        }
+        if (!improved) { *conv = 1; break; }
+        if (*conv) break;
+    }
+    free(J);
+    free(r0);
+    simulate_all(c, th);
+    return loss;
+}
+
+static int key_candidate(const rf_model *m, rf_key k, double *ref, int *lin)
+{
+    static const struct { rf_key k, scale; } zero_ok[] = {
+        {RF_K_CT, RF_K_CS}, {RF_K_CTF, RF_K_CSF}, {RF_K_CTR, RF_K_CSR},
+        {RF_K_KARBF, RF_K_KSF}, {RF_K_KARBR, RF_K_KSR}};
+    size_t i;
+    if (!rf_model_key_valid(m->kind, k)) return 0;
+    if (m->v[k] > 0) { *ref = m->v[k]; *lin = 0; return 1; }
+    for (i = 0; i < sizeof zero_ok / sizeof *zero_ok; i++)
+        if (zero_ok[i].k == k && m->v[zero_ok[i].scale] > 0) {
+            /* from 0, in steps of a tenth of the axle's damper (or spring) */
+            *ref = 0.1 * m->v[zero_ok[i].scale];
+            *lin = 1;
+            return 1;
+        }
+    return 0;
+}
+
+static void set_params(fitctx *c, const rf_update_param *all, const size_t *idx, size_t np)
+{
+    size_t i;
+    c->np = 0;
+    for (i = 0; i < np; i++) {
+        const rf_update_param *q = &all[idx[i]];
+        int lin = 0;
+        double ref = 0;
+        if (q->key < 0) continue;
+        key_candidate(c->base, (rf_key)q->key, &ref, &lin);
+        c->key[c->np] = q->key;
+        c->ref[c->np] = ref;
+        c->lin[c->np] = lin;
+        c->lo[c->np] = lin ? 0.0 : -log(RF_UPDATE_RANGE);
+        c->hi[c->np] = lin ? 10.0 * RF_UPDATE_RANGE : log(RF_UPDATE_RANGE);
+        c->np++;
+    }
+}
+
+/* Validation loss of the parameter set idx: fit on each fold's training
+ * part, evaluate on its validation part. */
+static double cv_loss(fitctx *c, const rf_update_param *all, const size_t *idx, size_t np,
+                      size_t *iters, rf_status *st)
+{
+    size_t f, nf = nfolds(c);
+    double total = 0;
+    for (f = 0; f < nf; f++) {
+        double th[RF_UPDATE_MAX_PARAMS] = {0}, g;
+        int conv;
+        set_params(c, all, idx, np);
+        lm_fit(c, th, f, &g, iters, &conv, st);
+        if (*st != RF_OK) return INFINITY;
+        total += loss_of(c, f, 0, &g);   /* gain from the training part */
+    }
+    return total;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Sensor noise of a record column: the MAD of its third differences
+ * (a band-limited response contributes (ω dt)³ of itself, white noise
+ * √20 σ), as a loss contribution σ²/RMS². */
+static double noise_share(const double *y, size_t n)
+{
+    double *d, med, v = rms(y, n);
+    size_t k, m = n > 3 ? n - 3 : 0;
+    if (m < 8 || v == 0) return 0;
+    d = malloc(m * sizeof *d);
+    if (!d) return 0;
+    for (k = 0; k < m; k++) d[k] = fabs(y[k + 3] - 3 * y[k + 2] + 3 * y[k + 1] - y[k]);
+    qsort(d, m, sizeof *d, cmp_double);
+    med = d[m / 2];
+    free(d);
+    {
+        double sigma = med / 0.6744897501960817 / sqrt(20.0);
+        return sigma * sigma / (v * v);
+    }
+}
+
+/* QR with column pivoting of the keys' Jacobian (gain first, forced):
+ * marks the keys that the data cannot determine. */
+static rf_status identifiable(fitctx *c, rf_update_param *all, size_t nall)
+{
+    size_t idx[RF_UPDATE_MAX_PARAMS], i, j, k, n, q, used[RF_UPDATE_MAX_PARAMS] = {0};
+    double th[RF_UPDATE_MAX_PARAMS] = {0}, *J, *r0, g = NAN, norm0[RF_UPDATE_MAX_PARAMS];
+    rf_status st;
+    for (i = 0; i < nall; i++) idx[i] = i;
+    set_params(c, all, idx, nall);
+    n = count_set(c, SIZE_MAX, 1);
+    q = c->np + (c->has_act ? 1 : 0);
+    J = malloc(n * (q ? q : 1) * sizeof *J);
+    r0 = malloc(n * sizeof *r0);
+    if (!J || !r0) { free(J); free(r0); return RF_ENOMEM; }
+    if ((st = simulate_all(c, th)) != RF_OK) goto done;
+    if (c->has_act) loss_of(c, SIZE_MAX, 1, &g);
+    else g = 1.0;
+    if ((st = jacobian(c, th, SIZE_MAX, c->has_act ? g : 0.0, c->has_act, J, r0, n)) != RF_OK)
+        goto done;
+    for (i = 0; i < q; i++) {
+        double s = 0;
+        for (k = 0; k < n; k++) s += J[i * n + k] * J[i * n + k];
+        norm0[i] = sqrt(s);
+    }
+    for (j = 0; j < q; j++) {
+        size_t best = q;
+        double bn = -1;
+        if (j == 0 && c->has_act) best = c->np;   /* the gain goes first */
+        else
+            for (i = 0; i < c->np; i++) {
+                double s = 0;
+                if (used[i]) continue;
+                for (k = 0; k < n; k++) s += J[i * n + k] * J[i * n + k];
+                s = norm0[i] > 0 ? sqrt(s) / norm0[i] : 0;
+                if (s > bn) { bn = s; best = i; }
+            }
+        if (best == q) break;
+        if (best < c->np && bn < RF_UPDATE_COLLINEAR) break;   /* the rest: not determined */
+        used[best] = 1;
+        {   /* orthogonalise the remaining columns against this one */
+            double nb = 0;
+            for (k = 0; k < n; k++) nb += J[best * n + k] * J[best * n + k];
+            if (nb > 0)
+                for (i = 0; i < q; i++) {
+                    double d = 0;
+                    if (used[i]) continue;
+                    for (k = 0; k < n; k++) d += J[i * n + k] * J[best * n + k];
+                    for (k = 0; k < n; k++) J[i * n + k] -= d / nb * J[best * n + k];
+                }
+        }
+    }
+    {
+        size_t pi = 0;
+        for (i = 0; i < nall; i++) {
+            if (all[i].key < 0) continue;
+            all[i].state = used[pi] ? RF_UP_UNCHANGED : RF_UP_FIXED;
+            pi++;
+        }
+    }
+done:
+    free(J);
+    free(r0);
+    return st;
+}
+
+static void ctx_free(fitctx *c)
+{
+    free(c->a);
+    free(c->b);
+    free(c->aoff);
+}
+
+static rf_status ctx_init(fitctx *c, const rf_model *m, const rf_record *rec, size_t nrec)
+{
+    size_t r, total = 0;
+    memset(c, 0, sizeof *c);
+    c->base = m;
+    c->rec = rec;
+    c->nrec = nrec;
+    for (r = 0; r < nrec; r++) {
+        if (rec[r].nout == 0 || rec[r].ns < MIN_SAMPLES || !(rec[r].dt_s > 0)) return RF_EINVAL;
+        if (rec[r].act) c->has_act = 1;
+        total += rec[r].nout * rec[r].ns;
+    }
+    c->a = malloc(total * sizeof *c->a);
+    c->b = calloc(total, sizeof *c->b);
+    c->aoff = malloc(nrec * sizeof *c->aoff);
+    if (!c->a || !c->b || !c->aoff) return RF_ENOMEM;
+    for (r = 0, total = 0; r < nrec; r++) {
+        c->aoff[r] = total;
+        total += rec[r].nout * rec[r].ns;
+    }
+    return RF_OK;
+}
+
+rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
+                        const rf_update_options *opt, rf_update_result *res,
+                        rf_model *fitted)
+{
+    fitctx c;
+    rf_update_options o = opt ? *opt : rf_update_options_default();
+    rf_update_param *all;
+    size_t r, j, nall = 0, sel[RF_UPDATE_MAX_PARAMS] = {0}, nsel = 0, k;
+    rf_status st = RF_OK;
+    double cur;
+    int kk;
+    if (!m || !rec || nrec == 0 || !res || !fitted) return RF_EINVAL;
+    memset(res, 0, sizeof *res);
+    if ((st = ctx_init(&c, m, rec, nrec)) != RF_OK) goto out;
+    /* candidates: the keys of the model (or the requested ones), then the gain */
+    all = res->p;
+    for (kk = 0; kk < RF_KEY_COUNT; kk++) {
+        double ref;
+        int lin;
+        const char *nm = rf_model_key_name((rf_key)kk);
+        if (!key_candidate(m, (rf_key)kk, &ref, &lin)) continue;
+        if (o.candidates) {
+            size_t i, found = 0;
+            for (i = 0; i < o.ncandidates; i++) found |= strcmp(o.candidates[i], nm) == 0;
+            if (!found) continue;
+        }
+        snprintf(all[nall].name, RF_NAME_MAX, "%s", nm);
+        all[nall].key = kk;
+        all[nall].file_value = all[nall].value = m->v[kk];
+        all[nall].sigma = NAN;
+        nall++;
+    }
+    if (c.has_act) {
+        snprintf(all[nall].name, RF_NAME_MAX, "actuator_gain");
+        all[nall].key = GAIN_ID;
+        all[nall].file_value = 1.0;
+        all[nall].sigma = NAN;
+        nall++;
+    }
+    res->nparam = nall;
+    if ((st = identifiable(&c, all, nall)) != RF_OK) goto out;
+    /* noise floor and the bare model */
+    for (r = 0; r < nrec; r++)
+        for (j = 0; j < rec[r].nout; j++) res->noise_loss += noise_share(rec[r].y[j], rec[r].ns);
+    {
+        double g = c.has_act ? NAN : 1.0;
+        set_params(&c, all, sel, 0);
+        if ((st = simulate_all(&c, NULL)) != RF_OK) goto out;
+        if (!c.has_act) g = 0.0;
+        res->loss_before = loss_of(&c, SIZE_MAX, 1, &g);
+    }
+    cur = cv_loss(&c, all, sel, 0, &res->iterations, &st);
+    res->val_loss_before = cur;
+    if (st != RF_OK) goto out;
+    /* forward selection, one term at a time */
+    for (;;) {
+        size_t best = nall, i;
+        double bl = INFINITY;
+        if (o.max_terms && nsel >= o.max_terms) break;
+        for (i = 0; i < nall; i++) {
+            double l;
+            size_t t;
+            int dup = 0;
+            if (all[i].key < 0 || all[i].state == RF_UP_FIXED) continue;
+            for (t = 0; t < nsel; t++) dup |= sel[t] == i;
+            if (dup) continue;
+            sel[nsel] = i;
+            l = cv_loss(&c, all, sel, nsel + 1, &res->iterations, &st);
+            if (st != RF_OK) goto out;
+            if (l < bl) { bl = l; best = i; }
+        }
+        if (best == nall || !(bl < (1 - RF_UPDATE_MIN_GAIN) * cur)) break;
+        sel[nsel++] = best;
+        cur = bl;
+    }
+    res->val_loss_after = cur;
+    /* final fit on every record */
+    {
+        double th[RF_UPDATE_MAX_PARAMS] = {0}, g, *J, *r0, A[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS];
+        double cov[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS];
+        size_t n, q, i, t;
+        int conv;
+        set_params(&c, all, sel, nsel);
+        res->loss_after = lm_fit(&c, th, SIZE_MAX, &g, &res->iterations, &conv, &st);
+        if (st != RF_OK) goto out;
+        res->converged = conv;
+        res->gain = g;
+        model_at(&c, th, fitted);
+        /* standard errors: (JᵀJ)⁻¹ s², s² from the residual, inflated by its
+         * lag-one correlation ρ as (1 + ρ)/(1 − ρ) */
+        n = count_set(&c, SIZE_MAX, 1);
+        q = c.np + (c.has_act ? 1 : 0);
+        J = malloc(n * (q ? q : 1) * sizeof *J);
+        r0 = malloc(n * sizeof *r0);
+        if (!J || !r0) { free(J); free(r0); st = RF_ENOMEM; goto out; }
+        if (q && (st = jacobian(&c, th, SIZE_MAX, c.has_act ? g : 0.0, c.has_act, J, r0, n)) == RF_OK) {
+            double s2 = 0, r1 = 0, rho, infl;
+            for (k = 0; k < n; k++) {
+                s2 += r0[k] * r0[k];
+                if (k) r1 += r0[k] * r0[k - 1];
+            }
+            rho = s2 > 0 ? r1 / s2 : 0;
+            if (rho > 0.999) rho = 0.999;
+            infl = rho > 0 ? (1 + rho) / (1 - rho) : 1.0;
+            s2 = s2 / (double)(n > q ? n - q : 1) * infl;
+            for (i = 0; i < q; i++)
+                for (t = 0; t < q; t++) {
+                    double v = 0;
+                    for (k = 0; k < n; k++) v += J[i * n + k] * J[t * n + k];
+                    A[i * q + t] = v;
+                }
+            for (i = 0; i < q; i++) {   /* column i of the inverse */
+                double Ac[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], e[RF_UPDATE_MAX_PARAMS] = {0};
+                memcpy(Ac, A, q * q * sizeof *A);
+                e[i] = 1;
+                if (solve_sym(q, Ac, e))
+                    for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
+                else
+                    for (t = 0; t < q; t++) cov[t * q + i] = NAN;
+            }
+            for (i = 0; i < c.np; i++) {
+                size_t pi;
+                for (pi = 0; pi < nall; pi++)
+                    if (all[pi].key == c.key[i]) break;
+                all[pi].value = fitted->v[c.key[i]];
+                all[pi].sigma = sqrt(cov[i * q + i]) * (c.lin[i] ? c.ref[i] : all[pi].value);
+                if (th[i] <= c.lo[i] + 1e-6 || th[i] >= c.hi[i] - 1e-6) all[pi].state = RF_UP_AT_BOUND;
+                else if (fabs(all[pi].value - all[pi].file_value) >
+                             RF_UPDATE_SIGNIFICANT * all[pi].sigma &&
+                         fabs(all[pi].value - all[pi].file_value) >
+                             RF_UPDATE_MIN_CHANGE * fmax(fabs(all[pi].file_value), c.lin[i] ? c.ref[i] : 0))
+                    all[pi].state = RF_UP_FOUND;
+                else
+                    all[pi].state = RF_UP_AGREES;
+            }
+            if (c.has_act) {
+                rf_update_param *gp = &all[nall - 1];
+                gp->value = g;
+                gp->sigma = sqrt(cov[c.np * q + c.np]);
+                gp->state = fabs(g - 1) > RF_UPDATE_SIGNIFICANT * gp->sigma &&
+                                    fabs(g - 1) > RF_UPDATE_MIN_CHANGE
+                                ? RF_UP_FOUND : RF_UP_AGREES;
+            }
+        }
+        free(J);
+        free(r0);
+        if (st != RF_OK) goto out;
+        /* importance: the loss with the term back at its file value */
+        for (i = 0; i < nall; i++) {
+            double t2[RF_UPDATE_MAX_PARAMS], gg = all[i].key < 0 ? 1.0 : g, l;
+            size_t pi = c.np;
+            if (all[i].state != RF_UP_FOUND && all[i].state != RF_UP_AT_BOUND) continue;
+            memcpy(t2, th, c.np * sizeof *th);
+            for (t = 0; t < c.np; t++)
+                if (c.key[t] == all[i].key) pi = t;
+            if (pi < c.np) t2[pi] = 0;
+            if ((st = simulate_all(&c, t2)) != RF_OK) goto out;
+            l = loss_of(&c, SIZE_MAX, 1, &gg);
+            all[i].importance = l - res->loss_after;
+        }
+        simulate_all(&c, th);
+        /* terms: found (and at-bound) entries, most important first */
+        for (i = 0; i < nall; i++)
+            if (all[i].state == RF_UP_FOUND || all[i].state == RF_UP_AT_BOUND)
+                res->term[res->nterm++] = i;
+        for (i = 1; i < res->nterm; i++)
+            for (t = i; t > 0 && all[res->term[t]].importance > all[res->term[t - 1]].importance; t--) {
+                size_t x = res->term[t]; res->term[t] = res->term[t - 1]; res->term[t - 1] = x;
+            }
+    }
+out:
+    ctx_free(&c);
+    return st;
+}
+
+rf_status rf_update_refit(const rf_model *m, const rf_record *rec, size_t nrec,
+                          const char *const *names, size_t nnames, rf_model *fitted,
+                          double *gain)
+{
+    fitctx c;
+    rf_update_param all[RF_UPDATE_MAX_PARAMS];
+    size_t idx[RF_UPDATE_MAX_PARAMS], i, n = 0, it = 0;
+    double th[RF_UPDATE_MAX_PARAMS] = {0}, g;
+    int conv;
+    rf_status st;
+    if (!m || !rec || !nrec || (nnames && !names) || !fitted || !gain ||
+        nnames > RF_UPDATE_MAX_PARAMS)
+        return RF_EINVAL;
+    for (i = 0; i < nnames; i++) {
+        int k = rf_model_key_find(m->kind, names[i]);
+        double ref;
+        int lin;
+        if (strcmp(names[i], "actuator_gain") == 0) continue;   /* always eliminated */
+        if (k < 0 || !key_candidate(m, (rf_key)k, &ref, &lin)) return RF_EINVAL;
+        memset(&all[n], 0, sizeof all[n]);
+        all[n].key = k;
+        idx[n] = n;
+        n++;
+    }
+    if ((st = ctx_init(&c, m, rec, nrec)) != RF_OK) goto out;
+    set_params(&c, all, idx, n);
+    lm_fit(&c, th, SIZE_MAX, &g, &it, &conv, &st);
+    if (st == RF_OK) {
+        model_at(&c, th, fitted);
+        *gain = g;
+    }
+out:
+    ctx_free(&c);
+    return st;
+}
+
+rf_status rf_update_predict(const rf_model *m, double gain, const rf_record *r,
+                            int remove_offsets, double *y)
+{
+    double *b;
+    size_t j, k, n;
+    rf_status st;
+    if (!m || !r || !y) return RF_EINVAL;
+    n = r->nout * r->ns;
+    b = calloc(n ? n : 1, sizeof *b);
+    if (!b) return RF_ENOMEM;
+    if ((st = sim_parts(m, r, y, r->act ? b : NULL)) == RF_OK) {
+        for (k = 0; r->act && k < n; k++) y[k] += gain * b[k];
+        for (j = 0; remove_offsets && j < r->nout; j++) {
+            double d = 0;
+            for (k = 0; k < r->ns; k++) d += r->y[j][k] - y[j * r->ns + k];
+            d /= (double)r->ns;
+            for (k = 0; k < r->ns; k++) y[j * r->ns + k] += d;
+        }
+    }
+    free(b);
+    return st;
+}
+
+rf_status rf_update_nrmse(const rf_model *m, double gain, const rf_record *r, double *nrmse)
+{
+    double *y;
+    size_t j, k;
+    rf_status st;
+    if (!m || !r || !nrmse) return RF_EINVAL;
+    y = malloc((r->nout * r->ns > 0 ? r->nout * r->ns : 1) * sizeof *y);
+    if (!y) return RF_ENOMEM;
+    if ((st = rf_update_predict(m, gain, r, 1, y)) == RF_OK)
+        for (j = 0; j < r->nout; j++) {
+            double e = 0, v = rms(r->y[j], r->ns);
+            for (k = 0; k < r->ns; k++) {
+                double d = r->y[j][k] - y[j * r->ns + k];
+                e += d * d;
+            }
+            nrmse[j] = v > 0 ? sqrt(e / (double)r->ns) / v : NAN;
+        }
+    free(y);
+    return st;
+}

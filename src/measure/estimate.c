@@ -1,0 +1,172 @@
+/* ridefrf — local polynomial FRF estimates (method in estimate.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/estimate.h"
+#include "ridefrf/linalg.h"
+#include "internal.h"
+
+/* Segment length of the band search's averaged spectra. */
+#define BAND_SEGMENT 256
+#define NPOLY (RF_EST_DEGREE + 1)
+#define NWIN (2 * RF_EST_HALF_WIDTH + 1)
+
+/* X(k) = Σ x[n] e^{−j2πkn/N} for bins k0 .. k0 + nk − 1 (rotating phasors,
+ * renormalised every 1024 samples so that the rounding does not grow). */
+static void dft_bins(const double *x, size_t ns, size_t k0, size_t nk, double complex *out)
+{
+    size_t k, n;
+    for (k = 0; k < nk; k++) {
+        double w = -RF_TWO_PI * (double)(k0 + k) / (double)ns;
+        double complex step = CMPLX(cos(w), sin(w)), ph = 1.0, acc = 0;
+        for (n = 0; n < ns; n++) {
+            acc += x[n] * ph;
+            ph *= step;
+            if ((n & 1023) == 1023) {
+                double a = w * (double)(n + 1);
+                ph = CMPLX(cos(a), sin(a));
+            }
+        }
+        out[k] = acc;
+    }
+}
+
+rf_status rf_estimate_band(const double *const *u, size_t ni, size_t ns, double dt_s,
+                           double *f_lo_hz, double *f_hi_hz)
+{
+    double p[BAND_SEGMENT / 2 + 1] = {0}, pmax = 0;
+    size_t seg = BAND_SEGMENT, i, s, k, lo = 0, hi = 0;
+    double complex X[BAND_SEGMENT / 2 + 1];
+    if (!u || ni == 0 || ni > 2 || !(dt_s > 0) || ns < seg || !f_lo_hz || !f_hi_hz)
+        return RF_EINVAL;
+    for (i = 0; i < ni; i++) {
+        double q[BAND_SEGMENT / 2 + 1] = {0}, qmax = 0;
+        if (!u[i]) return RF_EINVAL;
+        for (s = 0; s + seg <= ns; s += seg / 2) {
+            double buf[BAND_SEGMENT], mean = 0;
+            for (k = 0; k < seg; k++) mean += u[i][s + k];
+            mean /= (double)seg;
+            for (k = 0; k < seg; k++)   /* Hann window against leakage */
+                buf[k] = (u[i][s + k] - mean) * (0.5 - 0.5 * cos(RF_TWO_PI * (double)k / (double)seg));
+            dft_bins(buf, seg, 0, seg / 2 + 1, X);
+            for (k = 1; k <= seg / 2; k++) q[k] += creal(X[k] * conj(X[k]));
+        }
+        for (k = 1; k <= seg / 2; k++) qmax = fmax(qmax, q[k]);
+        if (!(qmax > 0)) return RF_EINVAL;
+        for (k = 1; k <= seg / 2; k++) p[k] = fmax(p[k], q[k] / qmax);   /* each input counts */
+    }
+    for (k = 1; k <= seg / 2; k++) pmax = fmax(pmax, p[k]);
+    for (k = 1; k <= seg / 2; k++)
+        if (p[k] >= RF_EST_BAND_FLOOR * pmax) {
+            if (!lo) lo = k;
+            hi = k;
+        }
+    /* a segment bin spans ±1 bin of the Hann window's main lobe */
+    *f_lo_hz = (double)(lo > 1 ? lo - 1 : lo) / ((double)seg * dt_s);
+    *f_hi_hz = (double)(hi + 1) / ((double)seg * dt_s);
+    if (*f_lo_hz <= 0) *f_lo_hz = 1.0 / ((double)ns * dt_s);
+    return RF_OK;
+}
+
+rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, size_t ns,
+                          double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
+                          size_t max, size_t *nbins)
+{
+    double df;
+    size_t k_lo, k_hi, k0, nk, k, i, r, c;
+    double complex *U[2] = {NULL, NULL}, *Y = NULL;
+    size_t q = (ni + 1) * NPOLY;
+    rf_status st = RF_OK;
+    if (!u || ni == 0 || ni > 2 || !y || !out || !nbins || !(dt_s > 0) || ns < 4 * NWIN ||
+        !(f_lo_hz > 0) || !(f_hi_hz >= f_lo_hz))
+        return RF_EINVAL;
+    for (i = 0; i < ni; i++)
+        if (!u[i]) return RF_EINVAL;
+    df = 1.0 / ((double)ns * dt_s);
+    k_lo = (size_t)ceil(f_lo_hz / df);
+    k_hi = (size_t)floor(f_hi_hz / df);
+    if (k_hi >= ns / 2 - RF_EST_HALF_WIDTH) k_hi = ns / 2 - RF_EST_HALF_WIDTH - 1;
+    if (k_lo < RF_EST_HALF_WIDTH + 1) k_lo = RF_EST_HALF_WIDTH + 1;
+    if (k_hi < k_lo) return RF_EINVAL;
+    if (k_hi - k_lo + 1 > max) return RF_ERANGE;
+    k0 = k_lo - RF_EST_HALF_WIDTH;
+    nk = k_hi - k_lo + 1 + 2 * RF_EST_HALF_WIDTH;
+    Y = malloc(nk * sizeof *Y);
+    for (i = 0; i < ni; i++) U[i] = malloc(nk * sizeof *U[i]);
+    if (!Y || !U[0] || (ni > 1 && !U[1])) { st = RF_ENOMEM; goto out; }
+    dft_bins(y, ns, k0, nk, Y);
+    for (i = 0; i < ni; i++) dft_bins(u[i], ns, k0, nk, U[i]);
+    *nbins = 0;
+    for (k = k_lo; k <= k_hi; k++) {
+        double complex K[NWIN][3 * NPOLY], G[3 * NPOLY * 3 * NPOLY], b[3 * NPOLY];
+        double scale[3 * NPOLY], e2 = 0, y2 = 0;
+        size_t perm[3 * NPOLY], j = k - k0;
+        rf_est_bin *o = &out[(*nbins)++];
+        o->f_hz = (double)k * df;
+        o->h[0] = o->h[1] = CMPLX(NAN, NAN);
+        o->coherence = 0;
+        o->cond = 1;
+        for (r = 0; r < NWIN; r++) {
+            double x = ((double)r - RF_EST_HALF_WIDTH) / RF_EST_HALF_WIDTH, xp = 1;
+            size_t s2;
+            for (s2 = 0; s2 < NPOLY; s2++, xp *= x) {
+                for (i = 0; i < ni; i++) K[r][i * NPOLY + s2] = xp * U[i][j - RF_EST_HALF_WIDTH + r];
+                K[r][ni * NPOLY + s2] = xp;
+            }
+        }
+        for (c = 0; c < q; c++) {
+            double s = 0;
+            for (r = 0; r < NWIN; r++) s += creal(K[r][c] * conj(K[r][c]));
+            scale[c] = s > 0 ? 1 / sqrt(s) : 0;
+        }
+        for (c = 0; c < q; c++) {
+            double complex s = 0;
+            size_t d;
+            for (r = 0; r < NWIN; r++) s += conj(K[r][c]) * Y[j - RF_EST_HALF_WIDTH + r];
+            b[c] = s * scale[c];
+            for (d = 0; d < q; d++) {
+                double complex g = 0;
+                for (r = 0; r < NWIN; r++) g += conj(K[r][c]) * K[r][d];
+                G[c * q + d] = g * scale[c] * scale[d];
+            }
+        }
+        o->rel_err[0] = o->rel_err[1] = NAN;
+        if (rf_linalg_lu_decomp(q, G, perm, NULL) != RF_OK) continue;
+        rf_linalg_lu_solve(q, G, perm, 1, b);
+        for (c = 0; c < q; c++) b[c] *= scale[c];
+        for (r = 0; r < NWIN; r++) {
+            double complex yr = Y[j - RF_EST_HALF_WIDTH + r], m = 0;
+            for (c = 0; c < q; c++) m += K[r][c] * b[c];
+            e2 += creal((yr - m) * conj(yr - m));
+            y2 += creal(yr * conj(yr));
+        }
+        for (i = 0; i < ni; i++) {   /* var h_i = σ² [(KᴴK)⁻¹]_ii, σ² = e2/(m − q) */
+            double complex e[3 * NPOLY] = {0};
+            e[i * NPOLY] = 1.0;
+            rf_linalg_lu_solve(q, G, perm, 1, e);
+            o->h[i] = b[i * NPOLY];
+            o->rel_err[i] = sqrt(fabs(creal(e[i * NPOLY])) * e2 / (double)(NWIN - q)) *
+                            scale[i * NPOLY] / cabs(o->h[i]);
+        }
+        /* noise per bin e2/(m − q), output power y2/m */
+        o->coherence = y2 > 0 ? 1 - (e2 / (double)(NWIN - q)) / (y2 / NWIN) : 0;
+        if (o->coherence < 0) o->coherence = 0;
+        if (ni == 2) {
+            double complex x12 = 0;
+            double p1 = 0, p2 = 0, rho;
+            for (r = 0; r < NWIN; r++) {
+                double complex a = U[0][j - RF_EST_HALF_WIDTH + r], d = U[1][j - RF_EST_HALF_WIDTH + r];
+                p1 += creal(a * conj(a));
+                p2 += creal(d * conj(d));
+                x12 += a * conj(d);
+            }
+            rho = p1 > 0 && p2 > 0 ? cabs(x12) / sqrt(p1 * p2) : 1;
+            o->cond = rho < 1 ? (1 + rho) / (1 - rho) : INFINITY;
+        }
+    }
+out:
+    free(Y);
+    free(U[0]);
+    free(U[1]);
+    return st;
+}
