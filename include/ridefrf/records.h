@@ -14,6 +14,7 @@
 #ifndef RIDEFRF_RECORDS_H
 #define RIDEFRF_RECORDS_H
 
+#include <complex.h>
 #include <stddef.h>
 #include "ridefrf/diagnose.h"
 #include "ridefrf/update.h"

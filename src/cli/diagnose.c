@@ -4,23 +4,46 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
+#include "diagnose_records.h"
 #include "extract.h"
 #include "ridefrf/diagnose.h"
 #include "ridefrf/json.h"
 #include "ridefrf/text.h"
+#include "ridefrf/timeseries.h"
 
-static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--help", NULL};
+static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--holdout",
+                                        "--holdout-table", "--holdout-series", "--mode",
+                                        "--help", NULL};
+#define DIAG_MAX_DATA 64
 
 static void diag_help(void)
 {
-    printf("usage: ridefrf diagnose MODEL MEASURED [--json] [--table FILE]\n"
-           "                        [--candidates e1,e2,...] [-s key=value]\n\n"
+    printf("usage: ridefrf diagnose MODEL DATA [DATA ...] [--json] [--table FILE]\n"
+           "                        [--candidates e1,e2,...] [--mode M] [-s key=value]\n"
+           "                        [--holdout DATA] [--holdout-table FILE]\n"
+           "                        [--holdout-series FILE]\n\n"
            "Where the gap between a quarter-car MODEL and rig measurements lies, which\n"
            "unmodelled effect explains it, and how far it shrinks once added.\n\n"
            "MEASURED: whitespace table, '#' comments; the last comment line before the\n"
            "data names the columns (default: f_hz road_amp_m output amp phase_deg);\n"
            "optional columns mean, h2_amp, h3_amp. Several road amplitudes expected.\n"
            "A time series (header '# t zr OUTPUT...') is read as `ridefrf extract` does.\n\n"
+           "Records of any excitation (chirps, random, multisine; a time series with an\n"
+           "`actuator` column - the recorded force, its sign and gain unknown; several\n"
+           "DATA; --holdout; or --mode record) are diagnosed by model updating instead\n"
+           "(doc/diagnose.md): the model driven by each record's measured inputs in the\n"
+           "time domain, the keys the data determine (QR with column pivoting of the\n"
+           "sensitivities; the rest kept at the file's values and said so) added one at\n"
+           "a time while the cross-validated loss falls by 5 %%, actuator_gain and\n"
+           "sensor offsets eliminated in closed form; gaps in dB against a local\n"
+           "polynomial FRF estimate. Effects there are param_KEY and\n"
+           "param_actuator_gain (quarter-car models).\n"
+           "  --mode M          auto (default), stepped, sweep: how a single time\n"
+           "                    series is read into rows; record: model updating\n"
+           "  --holdout DATA    a record that takes part in no fit, predicted by the\n"
+           "                    final model (JSON 'holdout')\n"
+           "  --holdout-table FILE   its road FRF: estimate, bare and fitted model\n"
+           "  --holdout-series FILE  the final model driven by its measured inputs\n\n"
            "Method (doc/diagnose.md): the scatter is estimated from the data (second\n"
            "differences across frequency, the harmonic noise floor); the middle road\n"
            "amplitude (the larger of two) and every third frequency of the others are\n"
@@ -305,11 +328,35 @@ out:
     return rc;
 }
 
+/* Records of any excitation go to model updating: several DATA, a hold-out,
+ * --mode record, or a time series with an actuator column. Returns 1 for
+ * that route; *rc is non-zero when a file could not be read. */
+static int records_route(const char *const *data, size_t ndata, int holdout, const char *mode,
+                         const rf_system *s, int *rc)
+{
+    int yes = 0;
+    char err[512];
+    rf_timeseries ts;
+    *rc = 0;
+    if (ndata > 1 || holdout || (mode && strcmp(mode, "record") == 0)) return 1;
+    if (rf_timeseries_sniff_file(data[0], &yes, err, sizeof err) != RF_OK || !yes) return 0;
+    if (rf_timeseries_load(data[0], s, &ts, err, sizeof err) != RF_OK) {
+        *rc = cli_fail("diagnose", "%s", err);
+        return 1;
+    }
+    yes = ts.act != NULL;
+    rf_timeseries_free(&ts);
+    return yes;
+}
+
 int cli_diagnose(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "diagnose"};
     cli_common c = {0};
-    const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v;
+    const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v, *holdout = NULL,
+               *htable = NULL, *hseries = NULL, *mode = NULL, *data[DIAG_MAX_DATA];
+    size_t ndata = 0;
+    rf_sines_mode smode = RF_SINES_AUTO;
     rf_effect cands[RF_EFFECT_COUNT];
     size_t ncand = 0;
     int json = 0, r;
@@ -324,12 +371,19 @@ int cli_diagnose(int argc, char **argv)
     while (a.i < argc) {
         if (cli_opt(&a, "--help", 0, &v) > 0) { diag_help(); return 0; }
         if (cli_opt(&a, "--json", 0, &v) > 0) { json = 1; continue; }
-        if ((r = cli_opt(&a, "--table", 1, &table)) || (r = cli_opt(&a, "--candidates", 1, &cand_list))) {
+        if ((r = cli_opt(&a, "--table", 1, &table)) || (r = cli_opt(&a, "--candidates", 1, &cand_list)) ||
+            (r = cli_opt(&a, "--holdout", 1, &holdout)) ||
+            (r = cli_opt(&a, "--holdout-table", 1, &htable)) ||
+            (r = cli_opt(&a, "--holdout-series", 1, &hseries)) ||
+            (r = cli_opt(&a, "--mode", 1, &mode))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
-        if (c.model_path && !meas_path && argv[a.i][0] != '-') {
-            meas_path = argv[a.i++];
+        if (c.model_path && argv[a.i][0] != '-') {
+            if (ndata == DIAG_MAX_DATA)
+                return cli_fail("diagnose", "more than %d DATA files", DIAG_MAX_DATA);
+            data[ndata++] = argv[a.i++];
+            if (!meas_path) meas_path = data[0];
             continue;
         }
         if ((r = cli_common_arg(&a, &c)) != 0) {
@@ -339,15 +393,29 @@ int cli_diagnose(int argc, char **argv)
         return cli_unknown(&a, diag_opts);
     }
     if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
+    if (mode && strcmp(mode, "auto") != 0 && strcmp(mode, "stepped") != 0 &&
+        strcmp(mode, "sweep") != 0 && strcmp(mode, "record") != 0)
+        return cli_fail("diagnose", "--mode '%s': auto, stepped, sweep or record", mode);
+    if (mode) smode = strcmp(mode, "stepped") == 0 ? RF_SINES_STEPPED
+                    : strcmp(mode, "sweep") == 0 ? RF_SINES_SWEEP : RF_SINES_AUTO;
     if ((r = cli_load("diagnose", &c, &m, &s)) != 0) return r;
+    if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
+    if (records_route(data, ndata, holdout || htable || hseries, mode, &s, &r)) {
+        if (r) return r;
+        if (cand_list || table)
+            return cli_fail("diagnose", "%s only apply to MEASURED tables and stepped or swept "
+                            "sines, not to records of any excitation",
+                            cand_list ? "--candidates" : "--table");
+        return cli_diagnose_records(&c, &m, &s, data, ndata, holdout, htable, hseries, json);
+    }
+    if (ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
     if (m.kind != RF_QUARTER)
         return cli_fail("diagnose", "%s: diagnosis works on quarter-car models for now (this "
                         "is a %s car)", c.model_path, rf_model_kind_name(m.kind));
     if (rf_model_has_seat(&m))
         return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
                         "(remove seat_m, seat_k, seat_c)", c.model_path);
-    if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
-    if (cli_measured_load("diagnose", meas_path, &s, &meas, err, sizeof err) != RF_OK) {
+    if (cli_measured_load("diagnose", meas_path, &s, smode, &meas, err, sizeof err) != RF_OK) {
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }

@@ -93,11 +93,12 @@ static rf_status extract_rows(const char *verb, const char *path, const rf_syste
 }
 
 rf_status cli_measured_load(const char *verb, const char *path, const rf_system *s,
-                            rf_measured *out, char *err, size_t errlen)
+                            rf_sines_mode mode, rf_measured *out, char *err, size_t errlen)
 {
     int yes = 0;
     rf_sines_options o = rf_sines_options_default();
     rf_status st = rf_timeseries_sniff_file(path, &yes, err, errlen);
+    o.mode = mode;
     if (st != RF_OK) return st;
     if (yes) return extract_rows(verb, path, s, &o, out, err, errlen);
     return rf_measured_load(path, s, out, err, errlen);

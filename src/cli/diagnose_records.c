@@ -1,0 +1,421 @@
+/* ridefrf diagnose on records of any excitation: several experiments, an
+ * actuator force, a held-out record (the library work is records.c). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+#include "diagnose_records.h"
+#include "ridefrf/json.h"
+#include "ridefrf/measured.h"
+#include "ridefrf/records.h"
+#include "ridefrf/timeseries.h"
+
+typedef struct {
+    rf_timeseries ts;
+    rf_record rec;
+} loaded;
+
+static int load_record(const char *path, const rf_system *s, loaded *l)
+{
+    char err[1024];
+    size_t j;
+    if (rf_timeseries_load(path, s, &l->ts, err, sizeof err) != RF_OK)
+        return cli_fail("diagnose", "%s", err);
+    memset(&l->rec, 0, sizeof l->rec);
+    l->rec.ns = l->ts.n;
+    l->rec.dt_s = (l->ts.t[l->ts.n - 1] - l->ts.t[0]) / (double)(l->ts.n - 1);
+    l->rec.u[0] = l->ts.zr;
+    l->rec.act = l->ts.act;
+    l->rec.nout = l->ts.nout;
+    for (j = 0; j < l->ts.nout; j++) {
+        l->rec.out[j] = l->ts.out[j];
+        l->rec.y[j] = l->ts.y[j];
+    }
+    l->rec.name = path;
+    return 0;
+}
+
+/* Column list of a record, for messages: "zs zu (actuator)". */
+static void columns(const rf_system *s, const rf_record *r, char *buf, size_t len)
+{
+    size_t j, n = 0;
+    buf[0] = '\0';
+    for (j = 0; j < r->nout && n + RF_NAME_MAX + 2 < len; j++) {
+        rf_output o;
+        rf_system_output(s, r->out[j], &o);
+        n += (size_t)snprintf(buf + n, len - n, "%s%s", j ? " " : "", o.name);
+    }
+    if (r->act && n + 12 < len) snprintf(buf + n, len - n, " actuator");
+}
+
+static int same_columns(const rf_record *a, const rf_record *b)
+{
+    size_t j;
+    if (a->nout != b->nout || (a->act != NULL) != (b->act != NULL)) return 0;
+    for (j = 0; j < a->nout; j++)
+        if (a->out[j] != b->out[j]) return 0;
+    return 1;
+}
+
+static const char *effect_name(const rf_update_param *p, char *buf, size_t len)
+{
+    snprintf(buf, len, "param_%s", p->name);
+    return buf;
+}
+
+static void json_effect(rf_json *j, const rf_update_param *p)
+{
+    char nm[RF_NAME_MAX + 8];
+    rf_json_begin_object(j);
+    rf_json_key(j, "effect"); rf_json_string(j, effect_name(p, nm, sizeof nm));
+    rf_json_key(j, "params");
+    rf_json_begin_object(j);
+    rf_json_key(j, p->name); rf_json_number(j, p->value);
+    rf_json_end_object(j);
+    rf_json_key(j, "params_sigma");
+    rf_json_begin_object(j);
+    rf_json_key(j, p->name); rf_json_number(j, p->sigma);
+    rf_json_end_object(j);
+    rf_json_key(j, "model_value"); rf_json_number(j, p->file_value);
+    rf_json_end_object(j);
+}
+
+static const char *state_name(rf_up_state st)
+{
+    static const char *const n[] = {"not determined by the data", "not needed", "found",
+                                    "agrees with the file", "at a search limit"};
+    return n[st];
+}
+
+static int write_json(const rf_records_diagnosis *d, const rf_system *s,
+                      const rf_record *hold)
+{
+    rf_json j;
+    rf_output o;
+    const rf_update_result *u = &d->up;
+    size_t i;
+    rf_system_output(s, d->gap_output, &o);
+    rf_json_init(&j, stdout);
+    rf_json_begin_object(&j);
+    rf_json_key(&j, "method"); rf_json_string(&j, "records");
+    rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gap_before_db);
+    rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->gap_after_db);
+    rf_json_key(&j, "heldout_gap_before_db"); rf_json_number(&j, d->heldout_gap_before_db);
+    rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
+    rf_json_key(&j, "gap");
+    rf_json_begin_object(&j);
+    rf_json_key(&j, "output"); rf_json_string(&j, o.name);
+    rf_json_key(&j, "f_lo_hz"); rf_json_number(&j, d->gap_f_lo_hz);
+    rf_json_key(&j, "f_hi_hz"); rf_json_number(&j, d->gap_f_hi_hz);
+    rf_json_key(&j, "band"); rf_json_string(&j, rf_band_name(d->gap_band));
+    rf_json_end_object(&j);
+    if (u->nterm) {
+        const rf_update_param *p = &u->p[u->term[0]];
+        char nm[RF_NAME_MAX + 8];
+        rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        rf_json_key(&j, p->name); rf_json_number(&j, p->value);
+        rf_json_end_object(&j);
+    } else {
+        rf_json_key(&j, "effect"); rf_json_string(&j, "none");
+        rf_json_key(&j, "params"); rf_json_begin_object(&j); rf_json_end_object(&j);
+    }
+    rf_json_key(&j, "effects");
+    rf_json_begin_array(&j);
+    for (i = 0; i < u->nterm; i++)
+        if (u->p[u->term[i]].state == RF_UP_FOUND) json_effect(&j, &u->p[u->term[i]]);
+    rf_json_end_array(&j);
+    rf_json_key(&j, "ranking");
+    rf_json_begin_array(&j);
+    for (i = 0; i < u->nterm; i++) {
+        const rf_update_param *p = &u->p[u->term[i]];
+        char nm[RF_NAME_MAX + 8];
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        rf_json_key(&j, p->name); rf_json_number(&j, p->value);
+        rf_json_end_object(&j);
+        rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
+        rf_json_key(&j, "importance"); rf_json_number(&j, p->importance);
+        rf_json_end_object(&j);
+    }
+    rf_json_end_array(&j);
+    rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
+    if (d->unsure) { rf_json_key(&j, "why"); rf_json_string(&j, d->why); }
+    rf_json_key(&j, "at_bound");
+    rf_json_begin_array(&j);
+    for (i = 0; i < u->nparam; i++)
+        if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(&j, u->p[i].name);
+    rf_json_end_array(&j);
+    rf_json_key(&j, "parameters");
+    rf_json_begin_object(&j);
+    for (i = 0; i < u->nparam; i++) {
+        const rf_update_param *p = &u->p[i];
+        rf_json_key(&j, p->name);
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "value"); rf_json_number(&j, p->value);
+        rf_json_key(&j, "sigma"); rf_json_number(&j, p->sigma);
+        rf_json_key(&j, "model_value"); rf_json_number(&j, p->file_value);
+        rf_json_key(&j, "state"); rf_json_string(&j, state_name(p->state));
+        rf_json_end_object(&j);
+    }
+    rf_json_end_object(&j);
+    rf_json_key(&j, "nrmse_before"); rf_json_number(&j, d->nrmse_before);
+    rf_json_key(&j, "nrmse_after"); rf_json_number(&j, d->nrmse_after);
+    rf_json_key(&j, "noise_nrmse");
+    rf_json_number(&j, sqrt(u->noise_loss));
+    rf_json_key(&j, "excited_band_hz");
+    rf_json_begin_array(&j);
+    rf_json_number(&j, d->band_lo_hz);
+    rf_json_number(&j, d->band_hi_hz);
+    rf_json_end_array(&j);
+    rf_json_key(&j, "input_condition"); rf_json_number(&j, d->input_cond);
+    rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
+    rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
+    rf_json_key(&j, "converged"); rf_json_bool(&j, u->converged);
+    if (d->has_holdout) {
+        rf_json_key(&j, "holdout");
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->holdout_gap_before_db);
+        rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->holdout_gap_after_db);
+        rf_json_key(&j, "nrmse_before");
+        rf_json_begin_object(&j);
+        for (i = 0; i < hold->nout; i++) {
+            rf_system_output(s, hold->out[i], &o);
+            rf_json_key(&j, o.name); rf_json_number(&j, d->holdout_nrmse_before[i]);
+        }
+        rf_json_end_object(&j);
+        rf_json_key(&j, "nrmse_after");
+        rf_json_begin_object(&j);
+        for (i = 0; i < hold->nout; i++) {
+            rf_system_output(s, hold->out[i], &o);
+            rf_json_key(&j, o.name); rf_json_number(&j, d->holdout_nrmse_after[i]);
+        }
+        rf_json_end_object(&j);
+        rf_json_end_object(&j);
+    }
+    rf_json_end_object(&j);
+    return rf_json_finish(&j) == RF_OK ? 0 : cli_fail("diagnose", "write error on stdout");
+}
+
+static void write_text(const rf_records_diagnosis *d, const rf_system *s, const char *model,
+                       const loaded *l, size_t n, const loaded *hold)
+{
+    const rf_update_result *u = &d->up;
+    rf_output o;
+    size_t i;
+    rf_system_output(s, d->gap_output, &o);
+    printf("# ridefrf %s diagnose (records of any excitation)\n# model: %s\n", RF_VERSION, model);
+    for (i = 0; i < n; i++)
+        printf("# fit record: %s (%zu samples, %.6g s)\n", l[i].rec.name, l[i].rec.ns,
+               l[i].rec.dt_s * (double)(l[i].rec.ns - 1));
+    if (hold) printf("# held-out record: %s\n", hold->rec.name);
+    printf("excited band: %.4g-%.4g Hz; modes: body %.4g Hz, wheel hop %.4g Hz\n",
+           d->band_lo_hz, d->band_hi_hz, d->body_hz, d->wheel_hop_hz);
+    if (l[0].rec.act)
+        printf("inputs: road and actuator force, condition %.3g of their cross-spectral matrix "
+               "(median over the band; 1 = independent)\n", d->input_cond);
+    printf("sensor noise (estimated from the data): NRMSE %.3g %% over all outputs\n",
+           100 * sqrt(u->noise_loss / (double)(l[0].rec.nout * n)));
+    printf("gap before: %.4g dB RMS (road FRF against the estimate), NRMSE %.4g %% in time\n",
+           d->gap_before_db, 100 * d->nrmse_before);
+    printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n\n", o.name,
+           rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
+    printf("effects (most important first):%s\n", u->nterm ? "" : " none");
+    for (i = 0; i < u->nterm; i++) {
+        const rf_update_param *p = &u->p[u->term[i]];
+        printf("  param_%s: %s = %.6g +/- %.2g (model file %.6g)%s\n", p->name, p->name,
+               p->value, p->sigma, p->file_value,
+               p->state == RF_UP_AT_BOUND ? "  AT A SEARCH LIMIT: not a finding" : "");
+    }
+    for (i = 0; i < u->nparam; i++) {
+        const rf_update_param *p = &u->p[i];
+        if (p->state == RF_UP_FIXED)
+            printf("  %s: kept at the model file's %.6g (the data do not determine it)\n",
+                   p->name, p->file_value);
+        else if (p->state == RF_UP_AGREES)
+            printf("  %s: %.6g +/- %.2g, agrees with the model file\n", p->name, p->value,
+                   p->sigma);
+        else if (p->state == RF_UP_UNCHANGED)
+            printf("  %s: kept at the model file's %.6g (freeing it does not lower the "
+                   "cross-validated loss by %g %%)\n", p->name, p->file_value,
+                   100 * RF_UPDATE_MIN_GAIN);
+    }
+    if (d->unsure) printf("UNSURE: %s\n", d->why);
+    printf("\ngap after: %.4g dB RMS, NRMSE %.4g %%; cross-validated (each record predicted "
+           "without it): %.4g dB\n", d->gap_after_db, 100 * d->nrmse_after,
+           d->heldout_gap_after_db);
+    if (hold) {
+        printf("held-out record: %.4g dB before, %.4g dB after; NRMSE per output:",
+               d->holdout_gap_before_db, d->holdout_gap_after_db);
+        for (i = 0; i < hold->rec.nout; i++) {
+            rf_system_output(s, hold->rec.out[i], &o);
+            printf(" %s %.3g %% -> %.3g %%", o.name, 100 * d->holdout_nrmse_before[i],
+                   100 * d->holdout_nrmse_after[i]);
+        }
+        printf("\n");
+    }
+    if (!u->converged) printf("note: the fit did not converge\n");
+}
+
+static int write_holdout_table(const char *path, const rf_model *bare,
+                               const rf_records_diagnosis *d, const rf_system *s,
+                               const rf_record *r)
+{
+    rf_records_row *rows;
+    size_t n, i;
+    FILE *f;
+    rf_status st = rf_records_table(bare, &d->fitted, r, &rows, &n);
+    if (st != RF_OK) return cli_fail("diagnose", "--holdout-table: %s", rf_strerror(st));
+    if (!(f = fopen(path, "w"))) {
+        free(rows);
+        return cli_fail("diagnose", "--holdout-table %s: cannot write", path);
+    }
+    fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the road (the "
+            "actuator's part separated)\n# units: amplitudes per metre of road; phases deg; "
+            "meas = local polynomial estimate from the record\n"
+            "# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
+            "fitted_phase_deg coherence\n", RF_VERSION, r->name);
+    for (i = 0; i < n; i++) {
+        rf_output o;
+        rf_system_output(s, r->out[rows[i].output], &o);
+        cli_put_num(f, rows[i].f_hz, 0, 1);
+        fprintf(f, " %s", o.name);
+        cli_put_magphase(f, rows[i].meas, 0);
+        cli_put_magphase(f, rows[i].bare, 0);
+        cli_put_magphase(f, rows[i].fitted, 0);
+        cli_put_num(f, rows[i].coherence, 0, 0);
+        fputc('\n', f);
+    }
+    free(rows);
+    return fclose(f) == 0 ? 0 : cli_fail("diagnose", "--holdout-table %s: write error", path);
+}
+
+static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
+                                const rf_system *s, const loaded *h)
+{
+    const rf_record *r = &h->rec;
+    double *y = malloc(r->nout * r->ns * sizeof *y);
+    FILE *f;
+    size_t i, k;
+    rf_status st;
+    if (!y) return cli_fail("diagnose", "out of memory");
+    if ((st = rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
+        free(y);
+        return cli_fail("diagnose", "--holdout-series: %s", rf_strerror(st));
+    }
+    if (!(f = fopen(path, "w"))) {
+        free(y);
+        return cli_fail("diagnose", "--holdout-series %s: cannot write", path);
+    }
+    fprintf(f, "# ridefrf %s diagnose: the final model driven by %s's measured inputs (zr, "
+            "and actuator times %.12g) from rest\n# t", RF_VERSION, r->name, d->up.gain);
+    for (i = 0; i < r->nout; i++) {
+        rf_output o;
+        rf_system_output(s, r->out[i], &o);
+        fprintf(f, " %s", o.name);
+    }
+    fputc('\n', f);
+    for (k = 0; k < r->ns; k++) {
+        cli_put_num(f, h->ts.t[k], 0, 1);
+        for (i = 0; i < r->nout; i++) cli_put_num(f, y[i * r->ns + k], 0, 0);
+        fputc('\n', f);
+    }
+    free(y);
+    return fclose(f) == 0 ? 0 : cli_fail("diagnose", "--holdout-series %s: write error", path);
+}
+
+int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system *s,
+                         const char *const *data, size_t ndata, const char *holdout,
+                         const char *holdout_table, const char *holdout_series, int json)
+{
+    loaded *l = calloc(ndata + 1, sizeof *l), *hold = NULL;
+    rf_records_diagnosis *d = malloc(sizeof *d);
+    rf_record *rec = calloc(ndata ? ndata : 1, sizeof *rec);
+    size_t i, nl = 0;
+    int r = 0;
+    rf_status st;
+    if (!l || !d || !rec) { r = cli_fail("diagnose", "out of memory"); goto out; }
+    if (m->kind != RF_QUARTER) {
+        r = cli_fail("diagnose", "%s: records of any excitation are diagnosed on quarter-car "
+                     "models for now (this is a %s car)", c->model_path, rf_model_kind_name(m->kind));
+        goto out;
+    }
+    for (i = 0; i < ndata; i++) {
+        int yes = 0;
+        char err[512];
+        if (holdout && strcmp(data[i], holdout) == 0) {
+            r = cli_fail("diagnose", "%s: given both as a fit record and as --holdout: a "
+                         "held-out record takes part in no fit", holdout);
+            goto out;
+        }
+        if (rf_timeseries_sniff_file(data[i], &yes, err, sizeof err) != RF_OK) {
+            r = cli_fail("diagnose", "%s", err);
+            goto out;
+        }
+        if (!yes) {   /* a MEASURED table is refused; anything else gets the reader's word */
+            rf_measured t;
+            if (rf_measured_load(data[i], s, &t, err, sizeof err) == RF_OK) {
+                rf_measured_free(&t);
+                r = cli_fail("diagnose", "%s: a MEASURED table; several experiments and "
+                             "--holdout take time series ('# t zr ...') for now", data[i]);
+                goto out;
+            }
+        }
+        if ((r = load_record(data[i], s, &l[nl])) != 0) goto out;
+        nl++;
+        if (nl > 1 && !same_columns(&l[0].rec, &l[nl - 1].rec)) {
+            char a[256], b[256];
+            columns(s, &l[0].rec, a, sizeof a);
+            columns(s, &l[nl - 1].rec, b, sizeof b);
+            r = cli_fail("diagnose", "%s: columns '%s' differ from %s's '%s': every record "
+                         "must measure the same outputs", data[i], b, data[0], a);
+            goto out;
+        }
+    }
+    if (holdout) {
+        hold = &l[nl];
+        if ((r = load_record(holdout, s, hold)) != 0) { hold = NULL; goto out; }
+        if (!same_columns(&l[0].rec, &hold->rec)) {
+            char a[256], b[256];
+            columns(s, &l[0].rec, a, sizeof a);
+            columns(s, &hold->rec, b, sizeof b);
+            r = cli_fail("diagnose", "%s: columns '%s' differ from the fit records' '%s'",
+                         holdout, b, a);
+            goto out;
+        }
+    }
+    if ((holdout_table || holdout_series) && !hold) {
+        r = cli_fail("diagnose", "--holdout-table and --holdout-series need --holdout DATA");
+        goto out;
+    }
+    for (i = 0; i < nl; i++) {
+        rec[i] = l[i].rec;
+        if (rec[i].ns < 64) {
+            r = cli_fail("diagnose", "%s: %zu samples; a record needs at least 64", data[i],
+                         rec[i].ns);
+            goto out;
+        }
+    }
+    st = rf_records_diagnose(m, rec, nl, hold ? &hold->rec : NULL, d);
+    if (st != RF_OK) {
+        r = cli_fail("diagnose", "%s: %s", data[0], rf_strerror(st));
+        goto out;
+    }
+    if (holdout_table && (r = write_holdout_table(holdout_table, m, d, s, &hold->rec)) != 0)
+        goto out;
+    if (holdout_series && (r = write_holdout_series(holdout_series, d, s, hold)) != 0) goto out;
+    if (json) r = write_json(d, s, hold ? &hold->rec : NULL);
+    else {
+        write_text(d, s, c->model_path, l, nl, hold);
+        r = fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
+    }
+out:
+    for (i = 0; l && i <= ndata; i++) rf_timeseries_free(&l[i].ts);
+    free(l);
+    free(d);
+    free(rec);
+    return r;
+}

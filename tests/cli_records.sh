@@ -1,0 +1,63 @@
+#!/bin/sh
+# CLI tests of diagnose on records of any excitation: the laboratory rig's
+# chirps with an actuator force wired backwards (an independent simulator's
+# data, tests/data/cases/labrig_chirp), the contract's JSON keys, the
+# held-out table and series, and every refusal (exit 2, message, empty stdout).
+. tests/lib.sh
+
+c=tests/data/cases/labrig_chirp
+"$bin" diagnose $c/model.car $c/rec_a.ts $c/rec_b.ts --holdout $c/rec_c.ts --json \
+    --holdout-table "$tmp/ht" --holdout-series "$tmp/hs" >"$tmp/j" 2>"$tmp/e" && ok || bad "labrig run: $(cat "$tmp/e")"
+for k in gap_before_db gap_after_db heldout_gap_before_db heldout_gap_after_db gap effect params \
+         ranking effects unsure at_bound holdout; do
+    grep -q "\"$k\":" "$tmp/j" && ok || bad "JSON key $k"
+done
+# the three findings within 5 %: ks 1600, kt 3400, actuator_gain -1
+param() { tr -d '\n ' <"$tmp/j" | sed -n "s/.*\"effects\":\[\(.*\)\],\"ranking\".*/\1/p" |
+          sed -n "s/.*\"effect\":\"$1\",\"params\":{\"$2\":\([-0-9.e+]*\)}.*/\1/p"; }
+within() { awk -v g="$1" -v w="$2" 'BEGIN {d = g - w; if (d < 0) d = -d; s = w < 0 ? -w : w; exit !(g != "" && d <= 0.05 * s)}'; }
+within "$(param param_ks ks)" 1600 && ok || bad "ks $(param param_ks ks)"
+within "$(param param_kt kt)" 3400 && ok || bad "kt $(param param_kt kt)"
+within "$(param param_actuator_gain actuator_gain)" -1 && ok || bad "actuator_gain"
+[ "$(tr -d '\n ' <"$tmp/j" | grep -o '"effect":"param_[a-z_]*","params"' | sort -u | wc -l)" -eq 3 ] && ok || bad "exactly three effects"
+# the held-out record within 0.5 dB and a few % NRMSE
+tr -d '\n ' <"$tmp/j" | sed -n 's/.*"holdout":{"gap_before_db":\([-0-9.e+]*\),"gap_after_db":\([-0-9.e+]*\),.*"nrmse_after":{"zs":\([-0-9.e+]*\),"zu":\([-0-9.e+]*\)}.*/\1 \2 \3 \4/p' >"$tmp/h"
+awk '{exit !(NF == 4 && $1 > 2 && $2 < 0.5 && $3 < 0.03 && $4 < 0.03)}' "$tmp/h" && ok || bad "held-out prediction: $(cat "$tmp/h")"
+grep -q '"unsure": false' "$tmp/j" && ok || bad "not unsure"
+# the held-out table and series
+grep '^#' "$tmp/ht" | tail -1 | grep -qx '# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg coherence' && ok || bad "table header"
+awk '!/^#/ {n++; d = 20 * log($7 / $3) / log(10); s += d * d} END {exit !(n > 100 && sqrt(s / n) < 0.5)}' "$tmp/ht" && ok || bad "table: fitted within 0.5 dB of the estimate"
+grep '^#' "$tmp/hs" | tail -1 | grep -qx '# t zs zu' && ok || bad "series header"
+[ "$(grep -vc '^#' "$tmp/hs")" -eq 15000 ] && ok || bad "series: the record's samples"
+# the series is the measured trace (offsets aside): NRMSE of zs below 3 %
+grep -v '^#' $c/rec_c.ts | awk '{print $3}' >"$tmp/mz"
+grep -v '^#' "$tmp/hs" | awk '{print $2}' | paste "$tmp/mz" - | awk '{m += $1 - $2; n++; a[n] = $1; b[n] = $2}
+    END {m /= n; for (i = 1; i <= n; i++) {d = a[i] - b[i] - m; e += d * d; y += a[i] * a[i]} exit !(sqrt(e / y) < 0.03)}' && ok || bad "series tracks the measured zs"
+# the text report names the findings and what the data do not determine
+"$bin" diagnose $c/model.car $c/rec_a.ts $c/rec_b.ts >"$tmp/txt" && ok || bad "text run"
+grep -q '^  param_ks: ks = 1[56]' "$tmp/txt" && ok || bad "text: ks"
+grep -q "the data do not determine it" "$tmp/txt" && ok || bad "text: the undetermined key"
+
+# refusals
+expect_error "given both as a fit record and as --holdout" diagnose $c/model.car $c/rec_a.ts --holdout $c/rec_a.ts
+grep -v '^#' $c/rec_a.ts | head -3000 | awk 'BEGIN {print "# t zr zs actuator"} {print $1, $2, $3, $5}' >"$tmp/cols.ts"
+expect_error "cols.ts: columns 'zs actuator' differ from" diagnose $c/model.car $c/rec_b.ts "$tmp/cols.ts"
+printf '# t zr actuator\n0 0 0\n' >"$tmp/noout.ts"
+for i in $(seq 1 20); do printf '%s 0 0\n' "0.00$i"; done >>"$tmp/noout.ts"
+expect_error "the header names no output, only the inputs" diagnose $c/model.car "$tmp/noout.ts"
+expect_error "a MEASURED table; several experiments" diagnose $c/model.car tests/data/cases/none/measured.tsv $c/rec_a.ts
+expect_error "--holdout-table and --holdout-series need --holdout" diagnose $c/model.car $c/rec_a.ts --holdout-table "$tmp/x"
+expect_error "--mode 'chirp': auto, stepped, sweep or record" diagnose $c/model.car $c/rec_a.ts --mode chirp
+expect_error "records of any excitation are diagnosed on quarter-car models" diagnose examples/hatchback_half.car $c/rec_a.ts --mode record
+expect_error "--candidates only apply" diagnose $c/model.car $c/rec_a.ts --candidates none
+awk 'NR == 3000 {next} {print}' $c/rec_a.ts >"$tmp/gap.ts"
+expect_error "non-uniform sampling" diagnose $c/model.car "$tmp/gap.ts" $c/rec_b.ts
+awk 'NR == 500 {$1 = "0.5"} {print}' $c/rec_a.ts >"$tmp/dec.ts"
+expect_error "time not strictly increasing" diagnose $c/model.car "$tmp/dec.ts" $c/rec_b.ts
+awk 'NR == 700 {$3 = "nan"} {print}' $c/rec_a.ts >"$tmp/nan.ts"
+expect_error "'nan' in the middle of the series" diagnose $c/model.car "$tmp/nan.ts" $c/rec_b.ts
+awk 'NR == 3 {print "# t zs zu actuator"; next} {print $1, $3, $4, $5}' $c/rec_a.ts >"$tmp/nozr.ts"
+expect_error "column 'zr': missing" diagnose $c/model.car "$tmp/nozr.ts" $c/rec_b.ts
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
