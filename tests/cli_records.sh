@@ -26,7 +26,10 @@ awk '{exit !(NF == 4 && $1 > 2 && $2 < 0.5 && $3 < 0.03 && $4 < 0.03)}' "$tmp/h"
 grep -q '"unsure": false' "$tmp/j" && ok || bad "not unsure"
 # the held-out table and series
 grep '^#' "$tmp/ht" | tail -1 | grep -qx '# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg coherence' && ok || bad "table header"
-awk '!/^#/ {n++; d = 20 * log($7 / $3) / log(10); s += d * d} END {exit !(n > 100 && sqrt(s / n) < 0.5)}' "$tmp/ht" && ok || bad "table: fitted within 0.5 dB of the estimate"
+# median |dB| of fitted and bare against the record's estimate, every bin
+med() { awk -v c="$1" '!/^#/ {d = 20 * log($c / $3) / log(10); print (d < 0 ? -d : d)}' "$tmp/ht" | sort -g |
+        awk '{a[NR] = $1} END {print (NR > 200 ? a[int(NR / 2)] : 99)}'; }
+awk -v f="$(med 7)" -v b="$(med 5)" 'BEGIN {exit !(f < 0.3 && b > 3)}' && ok || bad "table: fitted $(med 7) dB, bare $(med 5) dB from the estimate"
 grep '^#' "$tmp/hs" | tail -1 | grep -qx '# t zs zu' && ok || bad "series header"
 [ "$(grep -vc '^#' "$tmp/hs")" -eq 15000 ] && ok || bad "series: the record's samples"
 # the series is the measured trace (offsets aside): NRMSE of zs below 3 %

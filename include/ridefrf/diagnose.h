@@ -61,6 +61,8 @@ typedef struct {
     double body_hz, wheel_hop_hz; /* modal fn of the bare model */
     /* scatter of the data, estimated from the data */
     double noise_amp_rel, noise_phase_deg, noise_floor_rel, noise_mean_rel;
+    int scatter_assumed;          /* too few neighbouring rows: amplitude and phase
+                                     scatter taken as 1 % and 0.5 deg, not estimated */
     /* amplitude dependence of the bare residual: RMS over matched (output,
      * f) of the difference between the largest and smallest amplitude, dB,
      * and its ratio to what the scatter alone would give */

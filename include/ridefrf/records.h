@@ -65,9 +65,10 @@ typedef struct {
     size_t output;     /* index into the record's columns */
     double complex meas, bare, fitted;
     double coherence;
+    double rel_err;    /* standard error of meas / |meas| (gaps count <= RF_REC_BIN_ERR) */
 } rf_records_row;
 
-/* The rows for record r (every reliable bin of its band, each column):
+/* The rows for record r (every bin of its band, each column):
  * *rows malloc'd (caller frees), *n set. */
 rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const rf_record *r,
                            rf_records_row **rows, size_t *n);

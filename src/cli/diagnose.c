@@ -155,6 +155,26 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
     rf_json_key(&j, "params"); json_params(&j, best, 1);
     rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
+    if (d->unsure) {
+        rf_json_key(&j, "why");
+        rf_json_string(&j, d->n_rows < RF_DIAG_FEW_ROWS
+                               ? "too few rows to estimate the scatter and separate the candidates"
+                               : "the runner-up explains the data as well, within the scatter");
+    }
+    rf_json_key(&j, "effects");
+    rf_json_begin_array(&j);
+    if (best->effect != RF_EFFECT_NONE) {
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
+        rf_json_key(&j, "params"); json_params(&j, best, 0);
+        rf_json_end_object(&j);
+    }
+    rf_json_end_array(&j);
+    rf_json_key(&j, "at_bound");
+    rf_json_begin_array(&j);
+    for (i = 0; best->at_bound && i < rf_effect_nparams(best->effect); i++)
+        rf_json_string(&j, rf_effect_param_name(best->effect, i));
+    rf_json_end_array(&j);
     rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
     rf_json_key(&j, "band_gap_after_db"); json_bands(&j, best->band_gap_db);
     rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
@@ -167,6 +187,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "phase_deg"); rf_json_number(&j, d->noise_phase_deg);
     rf_json_key(&j, "harmonic_floor_rel"); rf_json_number(&j, d->noise_floor_rel);
     rf_json_key(&j, "mean_rel"); rf_json_number(&j, d->noise_mean_rel);
+    rf_json_key(&j, "assumed"); rf_json_bool(&j, d->scatter_assumed);
     rf_json_end_object(&j);
     rf_json_key(&j, "rows"); rf_json_number(&j, (double)d->n_rows);
     rf_json_key(&j, "heldout_rows"); rf_json_number(&j, (double)d->n_heldout);
@@ -211,7 +232,9 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
         printf(" (road amplitude %.6g m, and every third frequency of the others)\n",
                d->heldout_amp_m);
     else printf(" (every third frequency)\n");
-    printf("scatter (estimated from the data): amplitude %.3g %%, phase %.3g deg",
+    printf("scatter (%s): amplitude %.3g %%, phase %.3g deg",
+           d->scatter_assumed ? "ASSUMED: too few neighbouring rows to estimate it"
+                              : "estimated from the data",
            100 * d->noise_amp_rel, d->noise_phase_deg);
     if (meas->has & ((1u << RF_COL_H2) | (1u << RF_COL_H3)))
         printf(", harmonic floor %.3g %% of the fundamental", 100 * d->noise_floor_rel);
@@ -249,8 +272,9 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     if (second) {
         printf("runner-up: %s", rf_effect_name(second->effect));
         print_params(second, 0);
-        printf(", held-out gap %.4g dB (the chosen: %.4g dB)\n", second->heldout_gap_after_db,
-               best->heldout_gap_after_db);
+        printf(", held-out gap %.4g dB (the chosen: %.4g dB)%s\n", second->heldout_gap_after_db,
+               best->heldout_gap_after_db,
+               second->at_bound ? "; its parameter sits at a search limit: not a finding" : "");
         if (second->score < best->score)
             printf("  it scored better by %.3g, within the parsimony margin, and is no simpler: "
                    "the simpler explanation is preferred\n", best->score - second->score);

@@ -77,6 +77,7 @@ typedef struct {
     unsigned char *pt_held;       /* point is held out */
     rf_rig_harmonics *pred;       /* npt × RF_RIG_NOUT */
     double sa, sp, floor, sm;     /* scatter: amp (ln), phase (deg), floor, mean */
+    int assumed;                  /* the amplitude or phase scatter could not be estimated */
     size_t nterms_held;
 } diag;
 
@@ -255,6 +256,11 @@ static int same_series(const rf_meas_row *a, const rf_meas_row *b)
  * noise is independent from row to row, a model error is smooth, so
  * r_i − (r_{i−1} + r_{i+1})/2 carries the noise (variance 1.5 σ²) and little
  * of the error; the median makes it robust to resonances. */
+/* The scatter taken when no three neighbouring rows of one series exist to
+ * estimate it (reported as assumed): a good stepped-sine rig's 1 % and 0.5°. */
+#define DIAG_ASSUMED_AMP_REL 0.01
+#define DIAG_ASSUMED_PHASE_DEG 0.5
+
 static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
 {
     const rf_measured *m = d->meas;
@@ -279,8 +285,9 @@ static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
         if (isfinite(r->mean) && (r->output == RF_RIG_ZS_ACC || r->output == RF_RIG_ZU_ACC))
             mv[nm++] = fabs(r->mean / r->amp);
     }
-    d->sa = na ? DIAG_MAD_TO_SIGMA * quantile(da, na, 0.5) / sqrt(1.5) : 0.01;
-    d->sp = np ? DIAG_MAD_TO_SIGMA * quantile(dp, np, 0.5) / sqrt(1.5) : 0.5;
+    d->sa = na ? DIAG_MAD_TO_SIGMA * quantile(da, na, 0.5) / sqrt(1.5) : DIAG_ASSUMED_AMP_REL;
+    d->sp = np ? DIAG_MAD_TO_SIGMA * quantile(dp, np, 0.5) / sqrt(1.5) : DIAG_ASSUMED_PHASE_DEG;
+    d->assumed = na == 0 || np == 0;
     d->floor = nh ? quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
     d->sm = nm ? DIAG_MAD_TO_SIGMA * quantile(mv, nm, 0.5) : d->floor;
     if (!(d->sa >= DIAG_MIN_AMP_REL)) d->sa = DIAG_MIN_AMP_REL;
@@ -721,6 +728,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     for (i = 0; i < RF_BAND_COUNT; i++) out->band_gap_before_db[i] = gap_db(&d, SET_ALL, band_lo, (int)i);
     estimate_scatter(&d, order, work);
     out->noise_amp_rel = d.sa;
+    out->scatter_assumed = d.assumed;
     out->noise_phase_deg = d.sp;
     out->noise_floor_rel = d.floor;
     out->noise_mean_rel = d.sm;

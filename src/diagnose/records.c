@@ -283,13 +283,12 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const r
         rf_system_output(&sf, r->out[j], &of);
         for (k = 0; k < e.nbin[j]; k++) {
             const rf_est_bin *b = &e.bin[j][k];
-            rf_records_row *q;
-            if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
-            q = &(*rows)[(*n)++];
+            rf_records_row *q = &(*rows)[(*n)++];
             q->f_hz = b->f_hz;
             q->output = j;
             q->meas = b->h[0];
             q->coherence = b->coherence;
+            q->rel_err = b->rel_err[0];
             rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
             rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
         }
