@@ -1,7 +1,7 @@
 #!/bin/sh
 # CLI tests of diagnose on records of any excitation: the laboratory rig's
 # chirps with an actuator force wired backwards (an independent simulator's
-# data, tests/data/cases/labrig_chirp), the contract's JSON keys, the
+# data, tests/data/cases/labrig_chirp), the JSON keys of doc/interface.md, the
 # held-out table and series, and every refusal (exit 2, message, empty stdout).
 . tests/lib.sh
 

@@ -56,7 +56,7 @@ typedef struct {
  * (force_dof >= 0, "force:X"), or a unit force with the generalised force
  * vector force[] (force_dof = RF_INPUT_FORCES: an actuator between the body
  * point above wheel w and that wheel, force[] = its travel row g_w, so that
- * the force does work on the travel; contract §4.1). */
+ * the force does work on the travel; doc/interface.md, inputs). */
 #define RF_INPUT_ROAD (-1)
 #define RF_INPUT_FORCES (-2)
 typedef struct {
