@@ -43,10 +43,36 @@ static void check_effect(const rf_diagnosis *d, const char *name, rf_effect want
         return;
     }
     for (i = 0; i < rf_effect_nparams(want); i++)
-        if (!CHECK_CLOSE(c->params[i], params[i], 0, 0.25))
+        if (!CHECK_CLOSE(c->params[i], params[i], 0, 0.05))
             fprintf(stderr, "%s: %s = %g, truth %g\n", name, rf_effect_param_name(want, i),
                     c->params[i], params[i]);
     if (want != RF_EFFECT_NONE) check_shrink(d, name);
+    /* one cause: no second effect claimed */
+    if (!CHECK(d->neffects == (want == RF_EFFECT_NONE ? 0u : 1u)))
+        fprintf(stderr, "%s: %zu effects in the final model (second: %s)\n", name, d->neffects,
+                d->neffects > 1 ? rf_effect_name(d->effects[1].effect) : "-");
+}
+
+/* Two causes at once: both effects in the final model, each within 10 %,
+ * and the held-out gap down to the scatter. */
+static void check_pair(const rf_diagnosis *d, const char *name, rf_effect e1, double p1,
+                       rf_effect e2, double p2)
+{
+    size_t i, found = 0;
+    double scatter_db = 20 / log(10.0) * d->noise_amp_rel;
+    if (!CHECK(d->neffects == 2)) {
+        fprintf(stderr, "%s: %zu effects (first %s)\n", name, d->neffects,
+                rf_effect_name(d->cand[0].effect));
+        return;
+    }
+    for (i = 0; i < 2; i++) {
+        const rf_effect_term *t = &d->effects[i];
+        if (t->effect == e1) { found++; CHECK_CLOSE(t->p[0], p1, 0, 0.10); }
+        if (t->effect == e2) { found++; CHECK_CLOSE(t->p[0], p2, 0, 0.10); }
+        fprintf(stderr, "%s: %s %g\n", name, rf_effect_name(t->effect), t->p[0]);
+    }
+    CHECK(found == 2);
+    CHECK(d->final_heldout_gap_after_db <= 2 * scatter_db);
 }
 
 /* Practice case: effect and first parameter from truth.json. */
@@ -87,7 +113,10 @@ static void practice(const char *name)
     }
     rf_diag_options opt = rf_diag_options_default();
     CHECK(rf_diagnose(&m, &meas, &opt, &d) == RF_OK);
-    check_effect(&d, name, (rf_effect)rf_effect_find(effect), p);
+    if (strcmp(name, "compound_friction_cs") == 0)   /* truth.json lists two effects */
+        check_pair(&d, name, RF_EFFECT_FRICTION_BODY, 30, RF_EFFECT_PARAM_CS, 1000);
+    else
+        check_effect(&d, name, (rf_effect)rf_effect_find(effect), p);
     rf_measured_free(&meas);
 }
 
@@ -100,15 +129,25 @@ typedef struct {
  * tire_force, 1% amplitude and 0.5 deg phase noise, harmonics and mean with
  * a noise floor of 0.1% of the fundamental; rows below a channel floor of
  * 1e-4 of the output's largest amplitude are dropped. */
+static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, size_t nt,
+                        const double *amps, unsigned long long seed);
+
 static void blind(const char *name, vehicle v, rf_effect e, double p0, double p1,
                   const double *amps, unsigned long long seed)
+{
+    rf_effect_term t = {e, {p0, p1}};
+    blind_terms(name, v, &t, e == RF_EFFECT_NONE ? 0 : 1, amps, seed);
+}
+
+static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, size_t nt,
+                        const double *amps, unsigned long long seed)
 {
     static const int outs[4] = {RF_RIG_ZS_ACC, RF_RIG_ZU_ACC, RF_RIG_TRAVEL, RF_RIG_TIRE_FORCE};
     rf_model m;
     rf_measured meas;
     rf_diagnosis d;
     rf_rig_options ro = rf_rig_options_default();
-    double p[2] = {p0, p1}, mx[RF_RIG_NOUT] = {0};
+    double mx[RF_RIG_NOUT] = {0};
     size_t ia, i, q, k = 0;
     memset(&m, 0, sizeof m);
     m.kind = RF_QUARTER;
@@ -123,7 +162,7 @@ static void blind(const char *name, vehicle v, rf_effect e, double p0, double p1
         for (i = 0; i < 30; i++) {
             double f = 0.5 * pow(40.0, (double)i / 29.0);
             rf_rig_harmonics h[RF_RIG_NOUT];
-            rf_status st = rf_effect_predict(e, p, &m, &ro, f, amps[ia], h);
+            rf_status st = rf_effect_predict_terms(t, nt, &m, &ro, 0, f, amps[ia], h);
             CHECK(st == RF_OK || st == RF_ENOCONV);
             for (q = 0; q < 4; q++) {
                 rf_meas_row *r = &meas.rows[meas.n++];
@@ -146,7 +185,8 @@ static void blind(const char *name, vehicle v, rf_effect e, double p0, double p1
     meas.n = k;
     rf_diag_options opt = rf_diag_options_default();
     CHECK(rf_diagnose(&m, &meas, &opt, &d) == RF_OK);
-    check_effect(&d, name, e, p);
+    if (nt == 2) check_pair(&d, name, t[0].effect, t[0].p[0], t[1].effect, t[1].p[0]);
+    else check_effect(&d, name, nt ? t[0].effect : RF_EFFECT_NONE, nt ? t[0].p : NULL);
     rf_measured_free(&meas);
 }
 
@@ -158,6 +198,7 @@ int main(void)
     practice("friction_body");
     practice("tire_damping");
     practice("none");
+    practice("compound_friction_cs");
     blind("none v1", v1, RF_EFFECT_NONE, 0, 0, a1, 7);
     blind("none v2", v2, RF_EFFECT_NONE, 0, 0, a2, 8);
     blind("friction_body v1", v1, RF_EFFECT_FRICTION_BODY, 25, 0, a1, 9);
@@ -171,5 +212,10 @@ int main(void)
     blind("tire_damping v2 (faint)", v2, RF_EFFECT_TIRE_DAMPING, 80, 0, a2, 15);
     blind("param_ks v1", v1, RF_EFFECT_PARAM_KS, 29900, 0, a1, 16);
     blind("param_cs v1", v1, RF_EFFECT_PARAM_CS, 2400, 0, a1, 17);
+    {   /* compound: suspension friction and a softer tire at once */
+        const rf_effect_term pair[2] = {{RF_EFFECT_FRICTION_SUSP, {18, 0}},
+                                        {RF_EFFECT_PARAM_KT, {128000, 0}}};
+        blind_terms("friction_susp + param_kt v2", v2, pair, 2, a2, 18);
+    }
     return check_summary();
 }

@@ -22,6 +22,9 @@
 #include "ridefrf/effects.h"
 #include "ridefrf/measured.h"
 
+/* Effects in one final model (the chosen one and at most one more). */
+#define RF_DIAG_MAX_EFFECTS 2
+
 typedef enum {
     RF_BAND_BELOW_BODY = 0, RF_BAND_BODY, RF_BAND_BETWEEN, RF_BAND_WHEEL_HOP,
     RF_BAND_ABOVE_WHEEL_HOP, RF_BAND_COUNT
@@ -73,6 +76,12 @@ typedef struct {
     rf_diag_candidate cand[RF_EFFECT_COUNT];  /* ranked, best first */
     int unsure;                   /* another explanation fits as well, or
                                      fewer than RF_DIAG_FEW_ROWS rows */
+    /* the final model: the chosen effect (refitted), and a second one when
+     * the pair predicts the held-out rows better than the parsimony margin */
+    size_t neffects;
+    rf_effect_term effects[RF_DIAG_MAX_EFFECTS];
+    int effects_at_bound;
+    double final_gap_after_db, final_heldout_gap_after_db;
 } rf_diagnosis;
 
 typedef struct {

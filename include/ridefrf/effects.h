@@ -80,6 +80,14 @@ rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
                             const rf_rig_options *opt, double f_hz, double road_amp_m,
                             rf_rig_harmonics out[RF_RIG_NOUT]);
 
+/* The harmonics with several effects combined (rf_effect_apply_terms):
+ * exact in the frequency domain when every term is linear, else by the rig
+ * (opt) or, with df, by describing functions. RF_EINVAL as
+ * rf_effect_apply_terms. */
+rf_status rf_effect_predict_terms(const rf_effect_term *t, size_t n, const rf_model *base,
+                                  const rf_rig_options *opt, int df, double f_hz,
+                                  double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT]);
+
 /* The same by describing functions (describing.h) for nonlinear effects:
  * microseconds instead of milliseconds, approximate where elements stick or
  * contact is lost for much of the cycle. */

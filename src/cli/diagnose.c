@@ -142,9 +142,9 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_init(&j, stdout);
     rf_json_begin_object(&j);
     rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gap_before_db);
-    rf_json_key(&j, "gap_after_db"); rf_json_number(&j, best->gap_after_db);
+    rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->final_gap_after_db);
     rf_json_key(&j, "heldout_gap_before_db"); rf_json_number(&j, d->heldout_gap_before_db);
-    rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, best->heldout_gap_after_db);
+    rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->final_heldout_gap_after_db);
     rf_json_key(&j, "gap");
     rf_json_begin_object(&j);
     rf_json_key(&j, "output"); rf_json_string(&j, o.name);
@@ -163,17 +163,26 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     }
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
-    if (best->effect != RF_EFFECT_NONE) {
+    for (i = 0; i < d->neffects; i++) {
+        const rf_effect_term *t = &d->effects[i];
         rf_json_begin_object(&j);
-        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
-        rf_json_key(&j, "params"); json_params(&j, best, 0);
+        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(t->effect));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        for (size_t k = 0; k < rf_effect_nparams(t->effect); k++) {
+            rf_json_key(&j, rf_effect_param_name(t->effect, k));
+            rf_json_number(&j, t->p[k]);
+        }
+        rf_json_end_object(&j);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
     rf_json_key(&j, "at_bound");
     rf_json_begin_array(&j);
-    for (i = 0; best->at_bound && i < rf_effect_nparams(best->effect); i++)
-        rf_json_string(&j, rf_effect_param_name(best->effect, i));
+    for (i = 0; i < d->neffects; i++)
+        for (size_t k = 0; (d->neffects > 1 ? d->effects_at_bound : best->at_bound) &&
+                           k < rf_effect_nparams(d->effects[i].effect); k++)
+            rf_json_string(&j, rf_effect_param_name(d->effects[i].effect, k));
     rf_json_end_array(&j);
     rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
     rf_json_key(&j, "band_gap_after_db"); json_bands(&j, best->band_gap_db);
@@ -261,6 +270,18 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     else
         printf("\n");
     if (best->at_bound) printf("  note: a parameter ended on its search bound\n");
+    if (d->neffects > 1) {
+        printf("compound: with a second effect the held-out rows are predicted better than the "
+               "parsimony margin:\n  effects:");
+        for (size_t i = 0; i < d->neffects; i++) {
+            printf("%s %s", i ? ";" : "", rf_effect_name(d->effects[i].effect));
+            for (size_t k = 0; k < rf_effect_nparams(d->effects[i].effect); k++)
+                printf(" %s = %.6g", rf_effect_param_name(d->effects[i].effect, k),
+                       d->effects[i].p[k]);
+        }
+        printf("\n  gap after both: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
+               d->final_gap_after_db, d->final_heldout_gap_after_db);
+    }
     printf("gap after: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
            best->gap_after_db, best->heldout_gap_after_db);
     printf("per band (dB RMS, before -> after):");

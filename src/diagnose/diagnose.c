@@ -38,6 +38,13 @@
  * searches DIAG_DF_REACH grid steps either side of their optimum. */
 #define DIAG_DF_REACH 2.0
 #define DIAG_HOLD_EVERY 3
+/* Second effects screened by describing functions and then fitted exactly
+ * with the chosen one (the rest are dropped at the screening). */
+#define DIAG_COMPOUND_EXACT 2
+/* A second effect is sought only while the chosen one leaves a held-out
+ * loss above this many times its number of terms (each term is one squared
+ * residual in units of the scatter: 1 on average for noise alone). */
+#define DIAG_COMPOUND_MIN_REDUCED 3.0
 #define DIAG_RIG_STEADY_TOL 1e-4
 #define DIAG_RIG_MAX_TIME_S 40.0
 /* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
@@ -78,6 +85,9 @@ typedef struct {
     rf_rig_harmonics *pred;       /* npt × RF_RIG_NOUT */
     double sa, sp, floor, sm;     /* scatter: amp (ln), phase (deg), floor, mean */
     int assumed;                  /* the amplitude or phase scatter could not be estimated */
+    rf_effect_term fixed[RF_DIAG_MAX_EFFECTS];   /* held while another term is fitted */
+    size_t nfixed;
+    int df_only;                  /* fits use describing functions throughout (screening) */
     size_t nterms_held;
 } diag;
 
@@ -118,6 +128,24 @@ static double wrap_deg(double x)
 static rf_status predict_with(diag *d, rf_effect e, const double *p, int set, int df)
 {
     size_t k;
+    if (d->nfixed) {   /* the fixed terms, then this one */
+        rf_effect_term t[RF_DIAG_MAX_EFFECTS + 1];
+        size_t n = d->nfixed, i;
+        memcpy(t, d->fixed, n * sizeof *t);
+        if (e != RF_EFFECT_NONE) {
+            t[n].effect = e;
+            for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) t[n].p[i] = i < rf_effect_nparams(e) ? p[i] : NAN;
+            n++;
+        }
+        for (k = 0; k < d->npt; k++) {
+            rf_status st;
+            if (!pt_in(d, k, set)) continue;
+            st = rf_effect_predict_terms(t, n, d->m, d->rig, df, d->pt_f[k], d->pt_a[k],
+                                         &d->pred[k * RF_RIG_NOUT]);
+            if (st != RF_OK && st != RF_ENOCONV) return st;
+        }
+        return RF_OK;
+    }
     for (k = 0; k < d->npt; k++) {
         if (!pt_in(d, k, set)) continue;
         rf_status st = df ? rf_effect_predict_df(e, p, d->m, d->pt_f[k], d->pt_a[k],
@@ -420,12 +448,14 @@ static double fit(diag *d, rf_effect e, int set, const double *start, double *p_
      * where elements stick, so the exact refinement searches two grid steps
      * either side of their optimum */
     int nonlinear = !rf_effect_is_linear(e);
+    size_t t;
+    for (t = 0; t < d->nfixed; t++) nonlinear |= !rf_effect_is_linear(d->fixed[t].effect);
     objective coarse = {d, e, set, nonlinear, RF_OK};
     double reach = nonlinear ? DIAG_DF_REACH : 1.0;
     double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS], ulo[2], uhi[2], u[2] = {0, 0}, best[2] = {0, 0};
     double L, Lbest = HUGE_VAL;
     size_t np = rf_effect_nparams(e), i, j;
-    objective o = {d, e, set, 0, RF_OK};
+    objective o = {d, e, set, d->df_only && nonlinear, RF_OK};
     rf_effect_bounds(e, d->m, lo, hi);
     for (i = 0; i < np; i++) {
         ulo[i] = log(lo[i]);
@@ -676,6 +706,124 @@ static int by_score(const void *pa, const void *pb)
     return (a->score > b->score) - (a->score < b->score);
 }
 
+static rf_effect_term term_of(rf_effect e, const double *p)
+{
+    rf_effect_term t;
+    size_t i;
+    t.effect = e;
+    for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) t.p[i] = i < rf_effect_nparams(e) ? p[i] : NAN;
+    return t;
+}
+
+/* Fit a (held fixed at p1) and b together on set: b with a fixed, then a
+ * with b fixed, then b again, from the starts given. */
+static void fit_pair(diag *d, rf_effect a, double *pa, rf_effect b, double *pb, int set,
+                     int *at_bound, rf_status *st)
+{
+    int ab = 0, bb = 0;
+    d->nfixed = 1;
+    d->fixed[0] = term_of(a, pa);
+    fit(d, b, set, rf_effect_nparams(b) && pb[0] > 0 ? pb : NULL, pb, &bb, st);
+    if (*st != RF_OK) goto out;
+    d->fixed[0] = term_of(b, pb);
+    if (rf_effect_nparams(a)) fit(d, a, set, pa, pa, &ab, st);
+    if (*st != RF_OK) goto out;
+    d->fixed[0] = term_of(a, pa);
+    fit(d, b, set, pb, pb, &bb, st);
+out:
+    *at_bound = ab || bb;
+}
+
+/* A second effect beside the chosen one (doc/diagnose.md, compound gaps):
+ * every other candidate is screened with the chosen one held, by describing
+ * functions; the best two are fitted jointly with it exactly; the pair is
+ * kept only when its held-out score beats the single effect's by more than
+ * the parsimony margin. */
+static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, size_t ncand,
+                          const double *band_lo, double scale)
+{
+    rf_diag_candidate *c0 = &out->cand[0];
+    rf_effect e1 = c0->effect;
+    size_t c, k, np1 = rf_effect_nparams(e1);
+    rf_effect top[DIAG_COMPOUND_EXACT];
+    double topL[DIAG_COMPOUND_EXACT], best_score = c0->score - DIAG_PARSIMONY;
+    double p1[RF_EFFECT_MAX_PARAMS], p2[RF_EFFECT_MAX_PARAMS], b1[RF_EFFECT_MAX_PARAMS] = {0};
+    double b2[RF_EFFECT_MAX_PARAMS] = {0};
+    rf_effect best = RF_EFFECT_NONE;
+    rf_status st = RF_OK;
+    int ab;
+    out->neffects = e1 == RF_EFFECT_NONE ? 0 : 1;
+    out->effects[0] = term_of(e1, c0->params);
+    out->final_gap_after_db = c0->gap_after_db;
+    out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
+    if (e1 == RF_EFFECT_NONE) return RF_OK;
+    /* nothing can improve beyond the scatter once the held-out rows are at it */
+    if (c0->loss_heldout <= DIAG_COMPOUND_MIN_REDUCED * (double)d->nterms_held) return RF_OK;
+    for (k = 0; k < DIAG_COMPOUND_EXACT; k++) { top[k] = RF_EFFECT_NONE; topL[k] = HUGE_VAL; }
+    /* screening, train rows, the chosen effect at its train fit */
+    d->df_only = 1;
+    for (c = 0; c < ncand; c++) {
+        rf_effect e2 = cands[c];
+        rf_effect_term t[2];
+        double L;
+        if (e2 == RF_EFFECT_NONE || e2 == e1) continue;
+        t[0] = term_of(e1, c0->train_params);
+        t[1] = term_of(e2, c0->train_params);   /* parameters do not matter for the check */
+        for (k = 0; k < RF_EFFECT_MAX_PARAMS; k++) t[1].p[k] = 1.0;
+        if (rf_effect_terms_check(t, 2, d->m, NULL, 0) != RF_OK) continue;
+        d->nfixed = 1;
+        d->fixed[0] = t[0];
+        fit(d, e2, SET_TRAIN, NULL, p2, &ab, &st);
+        if (st != RF_OK) break;
+        if ((st = predict_with(d, e2, p2, SET_HELD, 1)) != RF_OK) break;
+        L = loss(d, SET_HELD);
+        for (k = 0; k < DIAG_COMPOUND_EXACT; k++)
+            if (L < topL[k]) {
+                memmove(&top[k + 1], &top[k], (DIAG_COMPOUND_EXACT - 1 - k) * sizeof *top);
+                memmove(&topL[k + 1], &topL[k], (DIAG_COMPOUND_EXACT - 1 - k) * sizeof *topL);
+                top[k] = e2;
+                topL[k] = L;
+                break;
+            }
+    }
+    d->df_only = 0;
+    /* the best screened, fitted jointly and exactly on the train rows */
+    for (k = 0; st == RF_OK && k < DIAG_COMPOUND_EXACT && top[k] != RF_EFFECT_NONE; k++) {
+        double score;
+        memcpy(p1, c0->train_params, sizeof p1);
+        memset(p2, 0, sizeof p2);
+        fit_pair(d, e1, p1, top[k], p2, SET_TRAIN, &ab, &st);
+        if (st != RF_OK) break;
+        d->fixed[0] = term_of(e1, p1);
+        if ((st = predict(d, top[k], p2, SET_ALL)) != RF_OK) break;
+        score = loss(d, SET_HELD) / scale +
+                DIAG_PARAM_COST * (double)(np1 + rf_effect_nparams(top[k]));
+        if (score < best_score) {
+            best_score = score;
+            best = top[k];
+            memcpy(b1, p1, sizeof b1);
+            memcpy(b2, p2, sizeof b2);
+            out->final_heldout_gap_after_db = gap_db(d, SET_HELD, band_lo, -1);
+        }
+    }
+    if (st == RF_OK && best != RF_EFFECT_NONE) {   /* refit the pair on every row */
+        fit_pair(d, e1, b1, best, b2, SET_ALL, &ab, &st);
+        if (st == RF_OK) {
+            d->fixed[0] = term_of(e1, b1);
+            st = predict(d, best, b2, SET_ALL);
+        }
+        if (st == RF_OK) {
+            out->neffects = 2;
+            out->effects[0] = term_of(e1, b1);
+            out->effects[1] = term_of(best, b2);
+            out->effects_at_bound = ab;
+            out->final_gap_after_db = gap_db(d, SET_ALL, band_lo, -1);
+        }
+    }
+    d->nfixed = 0;
+    return st;
+}
+
 rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_options *opt,
                       rf_diagnosis *out)
 {
@@ -688,7 +836,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     size_t ncand = opt && opt->candidates ? opt->ncandidates : sizeof all / sizeof all[0];
     rf_diag_options dflt = rf_diag_options_default();
     size_t i, c, n;
-    double band_lo[RF_BAND_COUNT + 1], *work = NULL, scale;
+    double band_lo[RF_BAND_COUNT + 1], *work = NULL, scale, scale_held = 1;
     size_t *order = NULL;
     diag d;
     rf_status st;
@@ -756,6 +904,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         double best = HUGE_VAL;
         for (c = 0; c < ncand; c++) best = fmin(best, out->cand[c].loss_heldout);
         scale = fmax(1.0, best / (double)(d.nterms_held ? d.nterms_held : 1));
+        scale_held = scale;
         for (c = 0; c < ncand; c++) {
             rf_diag_candidate *cd = &out->cand[c];
             cd->score = cd->loss_heldout / scale +
@@ -792,6 +941,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         uncertainty(&d, cd->effect, cd->params, Lall, scale, cd->sigma);
         if (opt->progress) opt->progress(opt->ctx, ncand + 1, ncand + 1, rf_effect_name(cd->effect));
     }
+    if ((st = compound(&d, out, cands, ncand, band_lo, scale_held)) != RF_OK) goto done;
     st = RF_OK;
 done:
     free(d.pt_f);

@@ -209,13 +209,14 @@ static void put(rf_rig_harmonics *h, double complex x, double amp)
     h->mean = h->h2_amp = h->h3_amp = 0.0;
 }
 
-/* Exact frequency-domain solution of a linear effect. */
-static void predict_linear(rf_effect e, const double *p, const rf_model *m, double f_hz,
+/* Exact frequency-domain solution of model m with linear rig effects (an
+ * elastic damper mount kb, infinite when rigid). */
+static void predict_linear(const rf_model *m, const rf_rig_effects *fx, double f_hz,
                            double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT])
 {
     const double *v = m->v;
     double complex s = CMPLX(0.0, RF_TWO_PI * f_hz), damper = v[RF_K_CS] * s;
-    if (e == RF_EFFECT_DAMPER_TOPMOUNT) damper = damper * p[0] / (p[0] + damper);
+    if (isfinite(fx->kb)) damper = damper * fx->kb / (fx->kb + damper);
     rf_closed c = rf_closed_quarter_impedance(v[RF_K_MS], v[RF_K_MU], v[RF_K_KS] + damper,
                                               v[RF_K_KT] + v[RF_K_CT] * s, f_hz);
     /* phases are relative to the road's sin, as the rig reports them */
@@ -236,7 +237,7 @@ rf_status rf_effect_predict(rf_effect e, const double *p, const rf_model *base,
     if ((unsigned)e >= RF_EFFECT_COUNT || base->kind != RF_QUARTER) return RF_EINVAL;
     rf_effect_apply(e, p, base, &m, &fx);
     if (!info[e].linear) return rf_rig_point(&m, &fx, opt, f_hz, road_amp_m, out);
-    predict_linear(e, p, &m, f_hz, road_amp_m, out);
+    predict_linear(&m, &fx, f_hz, road_amp_m, out);
     return RF_OK;
 }
 
@@ -249,6 +250,26 @@ rf_status rf_effect_predict_df(rf_effect e, const double *p, const rf_model *bas
     if ((unsigned)e >= RF_EFFECT_COUNT || base->kind != RF_QUARTER) return RF_EINVAL;
     rf_effect_apply(e, p, base, &m, &fx);
     if (!info[e].linear) return rf_describing_point(&m, &fx, f_hz, road_amp_m, out);
-    predict_linear(e, p, &m, f_hz, road_amp_m, out);
+    predict_linear(&m, &fx, f_hz, road_amp_m, out);
     return RF_OK;
+}
+
+rf_status rf_effect_predict_terms(const rf_effect_term *t, size_t n, const rf_model *base,
+                                  const rf_rig_options *opt, int df, double f_hz,
+                                  double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT])
+{
+    rf_model m;
+    rf_rig_effects fx;
+    size_t i;
+    int linear = 1;
+    rf_status st;
+    if (!base || base->kind != RF_QUARTER || (n && !t)) return RF_EINVAL;
+    if ((st = rf_effect_apply_terms(t, n, base, &m, &fx)) != RF_OK) return st;
+    for (i = 0; i < n; i++) linear &= info[t[i].effect].linear;
+    if (linear) {
+        predict_linear(&m, &fx, f_hz, road_amp_m, out);
+        return RF_OK;
+    }
+    return df ? rf_describing_point(&m, &fx, f_hz, road_amp_m, out)
+              : rf_rig_point(&m, &fx, opt, f_hz, road_amp_m, out);
 }
