@@ -31,7 +31,7 @@ static void put_name(char *dst, const char *a, const char *b)
 /* The travel row of wheel w: body point above it minus the wheel. */
 static void travel_row(const rf_system *s, size_t w, double *g)
 {
-    size_t j, nb = s->n - s->nw;
+    size_t j, nb = rf_system_body_dofs(s);
     double body[3] = {1.0, s->wheel_x[w], s->wheel_y[w]};
     for (j = 0; j < s->n; j++) g[j] = 0.0;
     for (j = 0; j < nb; j++) g[j] = body[j];   /* NOLINT: nb <= 3 */
@@ -182,7 +182,7 @@ size_t rf_system_output_count(const rf_system *s)
 
 rf_status rf_system_output(const rf_system *s, size_t i, rf_output *o)
 {
-    size_t n, nw, nb;
+    size_t n, nw, nb, j;
     if (!s || !o || i >= rf_system_output_count(s)) return RF_EINVAL;
     n = s->n;
     nw = s->nw;
