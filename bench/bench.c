@@ -232,6 +232,44 @@ static long table_run(const char *bin, const char *model, const char *format, si
     return ru.ru_maxrss;
 }
 
+/* Wall time of one `ridefrf diagnose ...` run (stdout to /dev/null), or a
+ * negative value when it fails. */
+static double diag_run(char *const *args)
+{
+    int status;
+    double t0 = now();
+    pid_t pid = fork();
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        execv(args[0], args);
+        _exit(127);
+    }
+    if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+        fprintf(stderr, "bench: %s diagnose failed\n", args[0]);
+        failed = 1;
+        return -1;
+    }
+    return now() - t0;
+}
+
+/* The diagnosis lines: two 30 s, 500 Hz chirp records and a held-out one of
+ * the lab rig (target 30 s), and a compound stepped-sine case (target 60 s);
+ * the ratio is target / time, so >= 1 meets it. */
+static void diag_bench(const char *bin)
+{
+    char b[512], c1[] = "tests/data/cases/labrig_chirp/model.car",
+         r1[] = "tests/data/cases/labrig_chirp/rec_a.ts", r2[] = "tests/data/cases/labrig_chirp/rec_b.ts",
+         h[] = "--holdout", r3[] = "tests/data/cases/labrig_chirp/rec_c.ts",
+         c2[] = "tests/data/cases/compound_friction_cs/model.car",
+         m2[] = "tests/data/cases/compound_friction_cs/measured.tsv", verb[] = "diagnose";
+    char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *cmp[] = {b, verb, c2, m2, NULL};
+    double t;
+    snprintf(b, sizeof b, "%s", bin);
+    if ((t = diag_run(rec)) > 0) report("diagnose_records", 3, t, "s", 30.0 / t, -1);
+    if ((t = diag_run(cmp)) > 0) report("diagnose_compound", 360, t, "s", 60.0 / t, -1);
+}
+
 /* rf_fmt_g against snprintf on table-like numbers; byte-identical too.
  * Timed in chunks of 1e4 numbers, the fastest of REPS per chunk as for the
  * engine. *row_rate: the same numbers through rf_fmt_g_row, 15 a row (a
@@ -393,6 +431,7 @@ int main(int argc, char **argv)
         printf("# writing 1e7 rows costs %.3g times computing them as a table, "
                "%.3g times as --format binary\n", s7 / (tc * 10), b7 / (tc * 10));
     }
+    diag_bench(argv[1]);
     if (failed) fprintf(stderr, "bench: FAILED (difference above %g or a run failed)\n", TOL);
     return failed;
 }
