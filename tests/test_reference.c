@@ -1,6 +1,6 @@
 /* An independent reference implementation (test oracle) of the ride models.
  *
- * Written from /work/shared/CONTRACT.md and the public headers only — no use
+ * Written from doc/interface.md and the public headers only — no use
  * of rf_system's matrices, no code shared with src/.  Newton's second law is
  * written out body by body in the frequency domain; the dynamic matrix is read
  * off those force balances by linearity and solved with our own Gaussian

@@ -311,9 +311,10 @@ static void test_halving(void)
 static void test_practice(void)
 {
     static const char *cases[] = {"none", "tire_damping", "friction_body"};
-    static const char *roots[] = {"../shared/cases", "/work/shared/cases"};
+    /* the same data ship in the tree; run from the repository root */
+    static const char *root = "tests/data/cases";
     static const char *names[] = {"zs", "zu", "zs_acc", "zu_acc", "travel", "tire_force"};
-    size_t c, r;
+    size_t c;
     for (c = 0; c < 3; c++) {
         char path[512], line[512], err[256];
         rf_model m;
@@ -322,15 +323,13 @@ static void test_practice(void)
         double s2 = 0, sp = 0, lastf = -1, lasta = -1;
         rf_rig_harmonics h[RF_RIG_NOUT];
         int n = 0, ok = 1;
-        for (r = 0; r < 2 && !f; r++) {
-            snprintf(path, sizeof path, "%s/%s/measured.tsv", roots[r], cases[c]);
-            f = fopen(path, "r");
-        }
-        if (!f) {
-            printf("practice case %s not found; skipped\n", cases[c]);
+        snprintf(path, sizeof path, "%s/%s/measured.tsv", root, cases[c]);
+        f = fopen(path, "r");
+        if (!CHECK(f != NULL)) {   /* missing data is a failure, not a skip */
+            fprintf(stderr, "%s: cannot open (run from the repository root)\n", path);
             continue;
         }
-        snprintf(path, sizeof path, "%s/%s/model.car", roots[r - 1], cases[c]);
+        snprintf(path, sizeof path, "%s/%s/model.car", root, cases[c]);
         if (rf_model_load(path, &m, err, sizeof err) != RF_OK) {
             fclose(f);
             CHECK(0);
