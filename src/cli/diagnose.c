@@ -141,17 +141,9 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_system_output(s, d->gap_output, &o);
     rf_json_init(&j, stdout);
     rf_json_begin_object(&j);
-    rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gap_before_db);
-    rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->final_gap_after_db);
-    rf_json_key(&j, "heldout_gap_before_db"); rf_json_number(&j, d->heldout_gap_before_db);
-    rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->final_heldout_gap_after_db);
-    rf_json_key(&j, "gap");
-    rf_json_begin_object(&j);
-    rf_json_key(&j, "output"); rf_json_string(&j, o.name);
-    rf_json_key(&j, "f_lo_hz"); rf_json_number(&j, d->gap_f_lo_hz);
-    rf_json_key(&j, "f_hi_hz"); rf_json_number(&j, d->gap_f_hi_hz);
-    rf_json_key(&j, "band"); rf_json_string(&j, rf_band_name(d->gap_band));
-    rf_json_end_object(&j);
+    cli_json_gaps(&j, d->gap_before_db, d->final_gap_after_db, d->heldout_gap_before_db,
+                  d->final_heldout_gap_after_db, o.name, d->gap_f_lo_hz, d->gap_f_hi_hz,
+                  d->gap_band);
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
     rf_json_key(&j, "params"); json_params(&j, best, 1);
     rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
