@@ -345,7 +345,7 @@ static size_t nparams(rf_effect e)
 /* Loss at log-parameters u. */
 static double eval_u(objective *o, const double *u)
 {
-    double p[RF_EFFECT_MAX_PARAMS];
+    double p[RF_EFFECT_MAX_PARAMS] = {0};
     size_t i, np = nparams(o->e);
     rf_status st;
     for (i = 0; i < np; i++) p[i] = exp(u[i]);
@@ -747,7 +747,7 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
     size_t c, k, np1 = rf_effect_nparams(e1);
     rf_effect top[DIAG_COMPOUND_EXACT];
     double topL[DIAG_COMPOUND_EXACT], best_score = c0->score - DIAG_PARSIMONY;
-    double p1[RF_EFFECT_MAX_PARAMS], p2[RF_EFFECT_MAX_PARAMS], b1[RF_EFFECT_MAX_PARAMS] = {0};
+    double p1[RF_EFFECT_MAX_PARAMS], p2[RF_EFFECT_MAX_PARAMS] = {0}, b1[RF_EFFECT_MAX_PARAMS] = {0};
     double b2[RF_EFFECT_MAX_PARAMS] = {0};
     rf_effect best = RF_EFFECT_NONE;
     rf_status st = RF_OK;

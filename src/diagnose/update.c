@@ -244,7 +244,7 @@ static int solve_sym(size_t p, double *A, double *b)
 static rf_status jacobian(fitctx *c, const double *th, size_t f, double g, int with_gain,
                           double *J, double *r0, size_t n)
 {
-    double t2[RF_UPDATE_MAX_PARAMS];
+    double t2[RF_UPDATE_MAX_PARAMS] = {0};
     size_t i, k;
     rf_status st;
     if ((st = simulate_all(c, th)) != RF_OK) return st;
@@ -282,8 +282,8 @@ static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, 
     if (c->has_act) { gnan = NAN; loss = loss_of(c, f, 1, &gnan); *g = gnan; }
     else { *g = 0; loss = loss_of(c, f, 1, g); *g = 1.0; }
     if (p == 0) return loss;
-    J = malloc(n * (q ? q : 1) * sizeof *J);
-    r0 = malloc(n * sizeof *r0);
+    J = calloc(n * (q ? q : 1), sizeof *J);
+    r0 = calloc(n, sizeof *r0);
     if (!J || !r0) { free(J); free(r0); *status = RF_ENOMEM; return INFINITY; }
     *conv = 0;
     for (it = 0; it < LM_MAX_ITER; it++) {
@@ -304,7 +304,7 @@ static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, 
         }
         while (lambda < 1e12) {
             double A2[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], d[RF_UPDATE_MAX_PARAMS];
-            double t2[RF_UPDATE_MAX_PARAMS], l2, g2 = NAN;
+            double t2[RF_UPDATE_MAX_PARAMS] = {0}, l2, g2 = NAN;
             memcpy(A2, A, q * q * sizeof *A);
             memcpy(d, rhs, q * sizeof *d);
             for (i = 0; i < q; i++) A2[i * q + i] *= 1 + lambda;
@@ -426,14 +426,14 @@ static double noise_share(const double *y, size_t n)
 static rf_status identifiable(fitctx *c, rf_update_param *all, size_t nall)
 {
     size_t idx[RF_UPDATE_MAX_PARAMS], i, j, k, n, q, used[RF_UPDATE_MAX_PARAMS] = {0};
-    double th[RF_UPDATE_MAX_PARAMS] = {0}, *J, *r0, g = NAN, norm0[RF_UPDATE_MAX_PARAMS];
+    double th[RF_UPDATE_MAX_PARAMS] = {0}, *J, *r0, g = NAN, norm0[RF_UPDATE_MAX_PARAMS] = {0};
     rf_status st;
     for (i = 0; i < nall; i++) idx[i] = i;
     set_params(c, all, idx, nall);
     n = count_set(c, SIZE_MAX, 1);
     q = c->np + (c->has_act ? 1 : 0);
-    J = malloc(n * (q ? q : 1) * sizeof *J);
-    r0 = malloc(n * sizeof *r0);
+    J = calloc(n * (q ? q : 1), sizeof *J);
+    r0 = calloc(n, sizeof *r0);
     if (!J || !r0) { free(J); free(r0); return RF_ENOMEM; }
     if ((st = simulate_all(c, th)) != RF_OK) goto done;
     if (c->has_act) loss_of(c, SIZE_MAX, 1, &g);
@@ -608,8 +608,8 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
          * lag-one correlation ρ as (1 + ρ)/(1 − ρ) */
         n = count_set(&c, SIZE_MAX, 1);
         q = c.np + (c.has_act ? 1 : 0);
-        J = malloc(n * (q ? q : 1) * sizeof *J);
-        r0 = malloc(n * sizeof *r0);
+        J = calloc(n * (q ? q : 1), sizeof *J);
+        r0 = calloc(n, sizeof *r0);
         if (!J || !r0) { free(J); free(r0); st = RF_ENOMEM; goto out; }
         if (q && (st = jacobian(&c, th, SIZE_MAX, c.has_act ? g : 0.0, c.has_act, J, r0, n)) == RF_OK) {
             double s2 = 0, r1 = 0, rho, infl;

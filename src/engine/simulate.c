@@ -173,7 +173,7 @@ rf_status rf_sim_run(const rf_sim_plan *p, const rf_system *s, const double *con
                      const double *fsig, const double *x0, const double *v0, size_t ns,
                      const rf_output *outs, size_t nout, double *y)
 {
-    double z[RF_SIM_MAX_STATE], zn[RF_SIM_MAX_STATE], w[RF_SIM_MAX_INPUT], wn[RF_SIM_MAX_INPUT];
+    double z[RF_SIM_MAX_STATE], zn[RF_SIM_MAX_STATE], w[RF_SIM_MAX_INPUT] = {0}, wn[RF_SIM_MAX_INPUT] = {0};
     size_t n, nw, ni, nz, i, j, k, q;
     if (!p || !s || s->n != p->n || s->nw != p->nw || (nout && (!outs || !y)) || ns == 0)
         return RF_EINVAL;

@@ -31,11 +31,11 @@ static const char *const base_names[] = {"x", "z", "z_left", "z_right"};
 /* Column name (w, n) into kind and unit scale (1 m, 1e-3 mm); 0 if unknown. */
 static int column_of(const char *w, size_t n, col_kind *k, double *scale, int *unit_given)
 {
-    static const struct { const char *name; col_kind k; double scale; int unit; } t[] = {
-        {"x", COL_X, 1, 0},          {"x_m", COL_X, 1, 1},
-        {"z", COL_Z, 1, 0},          {"z_m", COL_Z, 1, 1},        {"z_mm", COL_Z, 1e-3, 1},
-        {"z_left", COL_ZL, 1, 0},    {"z_left_m", COL_ZL, 1, 1},  {"z_left_mm", COL_ZL, 1e-3, 1},
-        {"z_right", COL_ZR, 1, 0},   {"z_right_m", COL_ZR, 1, 1}, {"z_right_mm", COL_ZR, 1e-3, 1},
+    static const struct { const char *name; double scale; col_kind k; int unit; } t[] = {
+        {"x", 1, COL_X, 0},          {"x_m", 1, COL_X, 1},
+        {"z", 1, COL_Z, 0},          {"z_m", 1, COL_Z, 1},        {"z_mm", 1e-3, COL_Z, 1},
+        {"z_left", 1, COL_ZL, 0},    {"z_left_m", 1, COL_ZL, 1},  {"z_left_mm", 1e-3, COL_ZL, 1},
+        {"z_right", 1, COL_ZR, 0},   {"z_right_m", 1, COL_ZR, 1}, {"z_right_mm", 1e-3, COL_ZR, 1},
     };
     size_t i;
     for (i = 0; i < sizeof t / sizeof t[0]; i++)
@@ -277,7 +277,7 @@ rf_status rf_profile_spectrum(const char *path, const rf_profile_info *info,
     reader r;
     rf_status st = RF_OK;
     rf_spectrum *sp;
-    double x, z[2], px = 0, pz[2] = {0, 0};
+    double x, z[2] = {0, 0}, px = 0, pz[2] = {0, 0};
     size_t seg, rows = 0, next = 0, t;
     int got;
     if (err && errlen) err[0] = '\0';
