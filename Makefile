@@ -3,6 +3,11 @@ PREFIX  ?= /usr/local
 DESTDIR ?=
 CC      ?= cc
 CFLAGS  ?= -O2 -g
+CXXFLAGS ?= -O2 -g
+# C++ compiler of tests/test_cxx.cpp: clang++ beside clang, else g++
+ifeq ($(origin CXX),default)
+CXX = $(if $(findstring clang,$(CC)),clang++,g++)
+endif
 BUILD   ?= build
 
 WARN = -std=c11 -Wall -Wextra -Wpedantic -Wconversion -Wshadow \
@@ -24,7 +29,7 @@ CLI_SRC  = $(wildcard src/cli/*.c)
 TEST_SRC = $(wildcard tests/test_*.c)
 LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ  = $(CLI_SRC:%.c=$(BUILD)/%.o)
-TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(BUILD)/tests/test_cxx
 LIB      = $(BUILD)/libridefrf.a
 BIN      = $(BUILD)/ridefrf
 
@@ -47,8 +52,16 @@ $(BUILD)/tests/%: tests/%.c $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(FINAL_CFLAGS) -MMD -MP -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
 
+# The public headers from C++ (CXX, g++ by default; clang++ with CC=clang):
+# always -Werror, so a header that is not clean C++11 fails the suite.
+$(BUILD)/tests/test_cxx: tests/test_cxx.cpp $(LIB)
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++11 -Wall -Wextra -Wpedantic -Werror $(CXXFLAGS) $(SAN) -pthread -Iinclude \
+	    -Itests -MMD -MP $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
+
+# tests/headers.sh compiles each public header alone with $(CC) and $(CXX).
 test: $(BIN) $(TESTS)
-	@bash tests/run.sh $(BUILD)
+	@CC="$(CC)" CXX="$(CXX)" bash tests/run.sh $(BUILD)
 
 # No layer includes a higher one (src/LAYER/ and include/ridefrf/; see
 # scripts/check-layers.sh for the order).

@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.." || exit 1
 order="core vehicle engine ride rig measure diagnose"
 rank() { i=0; for l in $order; do [ "$l" = "$1" ] && { echo $i; return; }; i=$((i + 1)); done; echo 99; }
 layer_of() {   # module name -> layer folder holding src/LAYER/module.c
+    [ "$1" = cplx ] && { echo core; return; }   # rf_complex: a type, no module
     for l in $order; do [ -f "src/$l/$1.c" ] && { echo "$l"; return; }; done; echo "?"
 }
 p=0; f=0

@@ -49,6 +49,10 @@
 #include "ridefrf/status.h"
 #include "ridefrf/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_COMFORT_F_LO_HZ 0.5   /* ISO-road RMS integration range, Hz */
 #define RF_COMFORT_F_HI_HZ 80.0
 
@@ -204,5 +208,9 @@ rf_comfort *rf_comfort_alloc_opts(const rf_system *s, const rf_comfort_options *
  * Never prints. */
 rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
                           size_t n_intervals, rf_comfort_result *res);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -19,6 +19,10 @@
 #include "ridefrf/grid.h"
 #include "ridefrf/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* |d| at or below this is a tie: |H_A| and |H_B| agree to about 1e-12
  * relative, the level at which two LU solves of the same system differ. */
 #define RF_COMPARE_TIE 1e-12
@@ -85,5 +89,9 @@ const char *rf_compare_region_name(size_t i);
  * smaller; NaN when the band is empty or a gain is not finite. */
 double rf_compare_band_db(const rf_compare_side *a, const rf_compare_side *b, double f_lo_hz,
                           double f_hi_hz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

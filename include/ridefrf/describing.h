@@ -23,8 +23,12 @@
 #ifndef RIDEFRF_DESCRIBING_H
 #define RIDEFRF_DESCRIBING_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include "ridefrf/rig.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* The describing functions themselves (SI units), shared by
  * rf_describing_point and the rig's start state (rig.c):
@@ -41,7 +45,9 @@
 double rf_describing_friction(double force_n, double v_amp_mps);
 double rf_describing_damper_asym(double c_comp, double c_reb);
 double rf_describing_progressive(double kt, double k3, double x_amp_m);
-double complex rf_describing_mount(double complex damper, double kb);
+RF_CPLX_RETURNS_BEGIN
+rf_complex rf_describing_mount(rf_complex damper, double kb);
+RF_CPLX_RETURNS_END
 void rf_describing_tire(double load_n, double kt, double k3, double x_amp_m,
                         double *offset_m, double *keq);
 
@@ -49,5 +55,9 @@ void rf_describing_tire(double load_n, double kt, double k3, double x_amp_m,
  * point is not reached (out is then the last iterate). */
 rf_status rf_describing_point(const rf_model *m, const rf_rig_effects *e, double f_hz,
                               double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -22,6 +22,10 @@
 #include "ridefrf/effects.h"
 #include "ridefrf/measured.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Effects in one final model (the chosen one and at most one more). */
 #define RF_DIAG_MAX_EFFECTS 2
 
@@ -108,5 +112,9 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas,
 rf_status rf_diagnose_predict(const rf_model *m, const rf_measured *meas,
                               rf_effect e, const double *params,
                               const rf_rig_options *rig, double *amp, double *phase_deg);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

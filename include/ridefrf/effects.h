@@ -14,6 +14,10 @@
 #include "ridefrf/model.h"
 #include "ridefrf/rig.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     RF_EFFECT_NONE = 0,
     RF_EFFECT_FRICTION_BODY, RF_EFFECT_FRICTION_SUSP, RF_EFFECT_DAMPER_ASYM,
@@ -94,5 +98,9 @@ rf_status rf_effect_predict_terms(const rf_effect_term *t, size_t n, const rf_mo
 rf_status rf_effect_predict_df(rf_effect e, const double *p, const rf_model *base,
                                double f_hz, double road_amp_m,
                                rf_rig_harmonics out[RF_RIG_NOUT]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

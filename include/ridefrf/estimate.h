@@ -18,7 +18,7 @@
 #ifndef RIDEFRF_ESTIMATE_H
 #define RIDEFRF_ESTIMATE_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/status.h"
 
@@ -34,7 +34,7 @@ extern "C" {
 
 typedef struct {
     double f_hz;
-    double complex h[2];   /* per input (h[1] NaN with one input) */
+    rf_complex h[2];   /* per input (h[1] NaN with one input) */
     double rel_err[2];     /* standard error of h[i] / |h[i]| (from the residual) */
     double coherence;      /* 1 − residual power / output power, in [0, 1] */
     double cond;           /* condition of the inputs' 2x2 cross-spectral matrix (1: one input) */

@@ -10,15 +10,20 @@
 #ifndef RIDEFRF_FFT_H
 #define RIDEFRF_FFT_H
 
-#ifdef __STDC_NO_COMPLEX__
-#error "ridefrf needs C99 complex arithmetic (<complex.h>)"
-#endif
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Transform x[0..n) in place; inverse != 0 for the inverse transform.
  * RF_EINVAL for a NULL x or n not a power of two (n = 1 is a no-op). */
-rf_status rf_fft(double complex *x, size_t n, int inverse);
+rf_status rf_fft(rf_complex *x, size_t n, int inverse);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

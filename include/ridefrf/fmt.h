@@ -12,6 +12,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Room rf_fmt_g needs: the longest output, "-1.2345678901234567e-308"
  * (24 characters), and the NUL fit in 25 bytes; the rest is scratch that
  * the fast path may overwrite past the NUL (fixed-size copies instead of
@@ -37,5 +41,9 @@ size_t rf_fmt_g(char *buf, double x, int prec);
  * NUL-terminated). out needs n·(RF_FMT_G_MAX + 1) bytes. The tables' row
  * writer: one call per row, no allocation. */
 char *rf_fmt_g_row(char *out, const double *x, size_t n, int prec, char sep);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -8,9 +8,13 @@
 #ifndef RIDEFRF_FRF_H
 #define RIDEFRF_FRF_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct rf_frf rf_frf;
 
@@ -22,13 +26,13 @@ void rf_frf_free(rf_frf *w);
 /* DOF responses to every wheel input at f_hz: x is n-by-nw row-major.
  * Returns RF_OK, RF_EILLCOND (result computed, digits lost), or RF_ESINGULAR
  * (x filled with NaN). */
-rf_status rf_frf_dofs(rf_frf *w, double f_hz, double complex *x);
+rf_status rf_frf_dofs(rf_frf *w, double f_hz, rf_complex *x);
 
 /* Responses of nout outputs to one input at f_hz, written to h[0..nout).
  * Same return codes as rf_frf_dofs; on RF_ESINGULAR h holds NaN + jNaN
  * except where the output is infinite in a defined way. */
 rf_status rf_frf_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
-                      size_t nout, double f_hz, double complex *h);
+                      size_t nout, double f_hz, rf_complex *h);
 
 /* Reciprocal condition estimate of the last factorisation (0 = singular)
  * by rf_frf_dofs or rf_frf_eval: the LU's pivot ratio min|u_kk|/max|u_kk|,
@@ -104,7 +108,7 @@ double rf_frf_rcond(const rf_frf *w);
  * for the frequencies it computes. Returns RF_EINVAL (nothing computed) for
  * NULL pointers with nf > 0 or a non-finite frequency, else the worst
  * per-frequency status (RF_ESINGULAR, then RF_EILLCOND, then RF_OK). */
-rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex *x,
+rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, rf_complex *x,
                        rf_status *st);
 
 /* Responses of nout outputs to one input at nf frequencies, as rf_frf_eval:
@@ -114,7 +118,7 @@ rf_status rf_frf_batch(rf_frf *w, const double *f_hz, size_t nf, double complex 
  * RF_FRF_LANES at a time, so calls with fewer waste some of the work. */
 rf_status rf_frf_batch_eval(rf_frf *w, const rf_input *in, const rf_output *outs,
                             size_t nout, const double *f_hz, size_t nf,
-                            double complex *h, rf_status *st);
+                            rf_complex *h, rf_status *st);
 
 /* Order of the dense block the batch path factors per frequency after
  * eliminating the wheel blocks (1 for the quarter car, 2 half, 3 full), or
@@ -125,5 +129,9 @@ size_t rf_frf_batch_order(const rf_frf *w);
 /* Frequencies the batch functions have recomputed by the dense path (their
  * checks failed) since the workspace was allocated. */
 size_t rf_frf_batch_fallbacks(const rf_frf *w);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

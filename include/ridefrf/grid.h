@@ -5,6 +5,10 @@
 #include <stddef.h>
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_GRID_MAX_N 100000000u  /* stated limit: 1e8 points */
 
 typedef struct {
@@ -19,5 +23,9 @@ rf_status rf_grid_parse(const char *spec, rf_grid *g, char *err, size_t errlen);
 
 /* The i-th frequency, Hz; exact at both ends. */
 double rf_grid_at(const rf_grid *g, size_t i);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

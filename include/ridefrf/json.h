@@ -21,6 +21,10 @@
 #include <stdio.h>
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_JSON_MAX_DEPTH 16
 
 typedef struct {
@@ -55,5 +59,9 @@ void rf_json_bool(rf_json *j, int b);
  * containers are left open, RF_EIO if the FILE reports an error; RF_OK
  * otherwise. Does not flush or close the FILE. */
 rf_status rf_json_finish(rf_json *j);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

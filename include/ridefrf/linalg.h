@@ -5,12 +5,13 @@
 #ifndef RIDEFRF_LINALG_H
 #define RIDEFRF_LINALG_H
 
-#ifdef __STDC_NO_COMPLEX__
-#error "ridefrf needs C99 complex arithmetic"
-#endif
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 /* Largest order accepted by rf_linalg_lu_decomp and rf_linalg_lu_solve: the
  * row scale factors live in a fixed local array so that nothing allocates.
@@ -30,7 +31,7 @@
  * Returns RF_OK, RF_ESINGULAR when a pivot is exactly zero (a is then
  * partially factored and must not be used for solving), RF_EINVAL for n == 0,
  * n > RF_LINALG_MAX_N, NULL pointers or a non-finite entry (a untouched). */
-rf_status rf_linalg_lu_decomp(size_t n, double complex *a, size_t *perm,
+rf_status rf_linalg_lu_decomp(size_t n, rf_complex *a, size_t *perm,
                               double *rcond_est);
 
 /* Solve A·X = B for nrhs right-hand sides given the factors of
@@ -38,8 +39,8 @@ rf_status rf_linalg_lu_decomp(size_t n, double complex *a, size_t *perm,
  * substitution with unit L, back substitution with U.
  * b is n-by-nrhs row-major and is overwritten by X. Does nothing when n == 0,
  * n > RF_LINALG_MAX_N, nrhs == 0 or a pointer is NULL. */
-void rf_linalg_lu_solve(size_t n, const double complex *lu, const size_t *perm,
-                        size_t nrhs, double complex *b);
+void rf_linalg_lu_solve(size_t n, const rf_complex *lu, const size_t *perm,
+                        size_t nrhs, rf_complex *b);
 
 /* All eigenvalues of a real n-by-n matrix: balancing by powers of two
  * (Parlett & Reinsch; Golub & Van Loan 7.5.7), Hessenberg reduction by
@@ -55,6 +56,10 @@ void rf_linalg_lu_solve(size_t n, const double complex *lu, const size_t *perm,
  * RF_ENOCONV if QR needs more than RF_LINALG_QR_MAX_ITER iterations for one
  * eigenvalue (or pair); eigenvalues not found are then set to NaN. */
 #define RF_LINALG_QR_MAX_ITER 60
-rf_status rf_linalg_eig_real(size_t n, double *a, double complex *eig);
+rf_status rf_linalg_eig_real(size_t n, double *a, rf_complex *eig);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,6 +11,10 @@
 #include "ridefrf/status.h"
 #include "ridefrf/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Columns; bit (1u << RF_COL_x) is set in rf_measured.has when present. */
 typedef enum {
     RF_COL_F_HZ = 0, RF_COL_ROAD_AMP, RF_COL_OUTPUT, RF_COL_AMP, RF_COL_PHASE,
@@ -55,5 +59,9 @@ void rf_measured_free(rf_measured *m);
 
 /* Column name ("f_hz", ...). */
 const char *rf_measured_column_name(rf_column c);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

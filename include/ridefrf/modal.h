@@ -8,16 +8,20 @@
 #ifndef RIDEFRF_MODAL_H
 #define RIDEFRF_MODAL_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/system.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define RF_MAX_MODE (2 * RF_MAX_DOF)
 
 typedef struct {
     double fn_hz, fd_hz, zeta;
-    double complex lambda;             /* the eigenvalue with Im λ >= 0 */
-    double complex shape[RF_MAX_DOF];  /* DOF amplitudes, largest = 1 */
+    rf_complex lambda;             /* the eigenvalue with Im λ >= 0 */
+    rf_complex shape[RF_MAX_DOF];  /* DOF amplitudes, largest = 1 */
 } rf_mode;
 
 /* Modes sorted by fn_hz; *nmodes receives their count (<= RF_MAX_MODE).
@@ -25,5 +29,9 @@ typedef struct {
  * K + λC + λ²M). */
 rf_status rf_modal_analyze(const rf_system *s, int want_shapes,
                            rf_mode *modes, size_t *nmodes);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

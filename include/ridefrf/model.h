@@ -8,6 +8,10 @@
 #include <stddef.h>
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum { RF_QUARTER = 0, RF_HALF, RF_FULL } rf_model_kind;
 
 typedef enum {
@@ -94,5 +98,9 @@ rf_status rf_model_validate(const rf_model *m, const char *source, char *err,
  * with d <= 2 or d <= strlen(name)/2, and d below the longer length (so no
  * suggestion shares no letter). Ties go to the first key in rf_key order. */
 const char *rf_model_key_nearest(rf_model_kind kind, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

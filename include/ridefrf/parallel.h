@@ -31,6 +31,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_PARALLEL_MAX_THREADS 256   /* more threads than this are taken as this */
 
 typedef struct rf_parallel rf_parallel;
@@ -60,5 +64,9 @@ size_t rf_parallel_run(rf_parallel *pool, size_t njobs, rf_parallel_fn fn, void 
 /* The number of processors online (sysconf _SC_NPROCESSORS_ONLN), at
  * least 1. */
 unsigned rf_parallel_ncores(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

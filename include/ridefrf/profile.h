@@ -32,6 +32,10 @@
 #include "ridefrf/spectrum.h"
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_PROFILE_UNIFORM_TOL 0.01   /* relative step deviation still uniform */
 #define RF_PROFILE_MAX_GAP 4.0        /* largest step, in mean steps */
 #define RF_PROFILE_MIN_POINTS 128
@@ -57,5 +61,9 @@ rf_status rf_profile_scan(const char *path, rf_profile_info *info, char *err, si
  * the scan, RF_ENOMEM, RF_EINVAL for bad arguments. */
 rf_status rf_profile_spectrum(const char *path, const rf_profile_info *info,
                               rf_spectrum **out, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,7 +14,7 @@
 #ifndef RIDEFRF_RECORDS_H
 #define RIDEFRF_RECORDS_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/diagnose.h"
 #include "ridefrf/update.h"
@@ -63,7 +63,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
 typedef struct {
     double f_hz;
     size_t output;     /* index into the record's columns */
-    double complex meas, bare, fitted;
+    rf_complex meas, bare, fitted;
     double coherence;
     double rel_err;    /* standard error of meas / |meas| (gaps count <= RF_REC_BIN_ERR) */
 } rf_records_row;

@@ -27,6 +27,10 @@
 #include "ridefrf/model.h"
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Excitation frequencies the rig simulates (a stated limit; outside it
  * rf_rig_point returns RF_EINVAL before any work): a cycle below 0.01 Hz
  * takes millions of steps, and above 1 kHz the max_time_s budget means
@@ -140,5 +144,9 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
                           const rf_rig_options *opt, double f_hz, double road_amp_m,
                           rf_rig_harmonics out[RF_RIG_NOUT], rf_rig_info *info,
                           rf_rig_sample_fn fn, void *ctx);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -16,6 +16,10 @@
 #include <stddef.h>
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_ROAD_ISO8608_N0 0.1        /* reference spatial frequency, cycle/m */
 #define RF_ROAD_ISO8608_NCLASS 7      /* highest class index (H) */
 
@@ -80,5 +84,9 @@ rf_status rf_road_parse(const char *spec, rf_road *r, char *err, size_t errlen);
  * or if fn is NULL. The error is O(h⁴) in h = ln(f_hi/f_lo)/n. */
 double rf_road_integrate_log(double (*fn)(double f_hz, void *ctx), void *ctx,
                              double f_lo, double f_hi, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -70,6 +70,10 @@
 #include "ridefrf/system.h"
 #include "ridefrf/timeseries.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Harmonics in the least-squares basis (2 and 3 are reported; 4 and 5 are
  * there so that they do not leak into the others). */
 #define RF_SINES_HARMONICS 5
@@ -117,5 +121,9 @@ rf_sines_options rf_sines_options_default(void);
 rf_status rf_sines_extract(const rf_timeseries *ts, const rf_system *s,
                            const rf_sines_options *opt, rf_measured *out, char *err,
                            size_t errlen, char *warn, size_t warnlen);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

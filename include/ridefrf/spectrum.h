@@ -34,9 +34,13 @@
 #ifndef RIDEFRF_SPECTRUM_H
 #define RIDEFRF_SPECTRUM_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define RF_SPECTRUM_MAX_TRACKS 2
 #define RF_SPECTRUM_MIN_SEG 32          /* points per segment, at least */
@@ -81,7 +85,7 @@ void rf_spectrum_band(const rf_spectrum *sp, double *n_lo, double *n_hi);
  * band the values are still computed from the bins there are (0 beyond the
  * Nyquist frequency); RF_EINVAL before finish or for n_cpm <= 0. */
 rf_status rf_spectrum_eval(const rf_spectrum *sp, double n_cpm, double *g_ll, double *g_rr,
-                           double complex *g_lr);
+                           rf_complex *g_lr);
 
 typedef struct {
     double gd_n0;          /* fitted Gd(n0), m³ */
@@ -98,5 +102,9 @@ rf_status rf_spectrum_iso8608_fit(const rf_spectrum *sp, rf_spectrum_iso_fit *fi
 /* Class index of a Gd(n0) (m³) by the limits in the header comment; -1 for
  * NaN or a negative value. */
 int rf_spectrum_iso8608_class_of(double gd_n0);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

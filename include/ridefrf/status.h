@@ -2,6 +2,10 @@
 #ifndef RIDEFRF_STATUS_H
 #define RIDEFRF_STATUS_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     RF_OK = 0,       /* success */
     RF_EINVAL,       /* invalid argument (NULL, size out of range, bad name) */
@@ -16,5 +20,9 @@ typedef enum {
 
 /* A static, human-readable description of the code; never NULL. */
 const char *rf_strerror(rf_status s);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -42,6 +42,10 @@
 #include "ridefrf/status.h"
 #include "ridefrf/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_SWEEP_MAX_PARAM 2          /* one parameter, or a grid of two */
 #define RF_SWEEP_MAX_LINKED 4         /* keys moved together by one parameter */
 #define RF_SWEEP_MAX_LIST 4096        /* listed values per parameter */
@@ -131,5 +135,9 @@ rf_status rf_sweep_shard_parse(const char *text, size_t *i, size_t *n, char *err
  * A mode not found has fn_hz = fd_hz = zeta = NaN. Returns
  * rf_modal_analyze's status. */
 rf_status rf_sweep_modes(const rf_system *s, rf_mode *body, rf_mode *hop);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

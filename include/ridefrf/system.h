@@ -15,6 +15,10 @@
 #include "ridefrf/model.h"
 #include "ridefrf/status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_MAX_DOF 8      /* full car (7) plus a seat */
 #define RF_MAX_WHEEL 4
 #define RF_NAME_MAX 24
@@ -107,5 +111,9 @@ rf_status rf_system_point_output(const rf_system *s, double x_m, double y_m, int
  * missing/invalid speed. */
 rf_status rf_system_input(const rf_system *s, const char *name,
                           double speed_mps, rf_input *in);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -4,6 +4,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The candidate nearest to the len bytes at name, for "did you mean"
  * messages: a case-insensitive match wins outright; otherwise the smallest
  * optimal-string-alignment distance (Levenshtein plus adjacent swaps, so
@@ -14,5 +18,9 @@
 #define RF_TEXT_NEAR_DIST 2
 const char *rf_text_nearest(const char *name, size_t len, const char *const *cand,
                             size_t count);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

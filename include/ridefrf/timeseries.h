@@ -22,6 +22,10 @@
 #include "ridefrf/status.h"
 #include "ridefrf/system.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Stated limits (not allocation failures). */
 #define RF_TS_MAX_SAMPLES 10000000u      /* 10^7 samples: 83 min at 2 kHz */
 #define RF_TS_MAX_LINE 4096u             /* bytes per line */
@@ -75,5 +79,9 @@ rf_status rf_timeseries_sniff_file(const char *path, int *yes, char *err, size_t
 
 /* Line of sample k in the source. */
 size_t rf_timeseries_line(const rf_timeseries *ts, size_t k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -21,11 +21,12 @@
 #ifndef RIDEFRF_WEIGHTING_H
 #define RIDEFRF_WEIGHTING_H
 
-#ifdef __STDC_NO_COMPLEX__
-#error "ridefrf needs C99 complex arithmetic (<complex.h>)"
-#endif
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include "ridefrf/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef enum {
     RF_WEIGHT_WK,   /* vertical z, seated/standing/recumbent (health, comfort) */
@@ -58,10 +59,16 @@ const char *rf_weighting_name(rf_weight w);
 /* Complex weighting W(j2πf) of the formula above at f_hz ≥ 0 (W(0) = 0,
  * finite for every finite f). NaN + jNaN if w is not a weighting or f_hz is
  * negative or NaN; 0 at f_hz = +inf. */
-double complex rf_weighting_response(rf_weight w, double f_hz);
+RF_CPLX_RETURNS_BEGIN
+rf_complex rf_weighting_response(rf_weight w, double f_hz);
+RF_CPLX_RETURNS_END
 
 /* |W(j2πf)|, the weighting factor tabulated in ISO 2631-1 Tables 3 and 4.
  * Same domain as rf_weighting_response. */
 double rf_weighting_gain(rf_weight w, double f_hz);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
