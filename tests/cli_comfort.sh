@@ -11,8 +11,8 @@ run() {
 }
 have_python=0
 command -v python3 >/dev/null 2>&1 && have_python=1
-json_ok() {   # stdin parses as JSON (skipped without python3)
-    [ $have_python -eq 1 ] || { cat >/dev/null; ok; return; }
+json_ok() {   # stdin parses as JSON (a counted skip without python3)
+    [ $have_python -eq 1 ] || { cat >/dev/null; skipped "python3 missing: JSON of $1 not parsed"; return; }
     python3 -c 'import json,sys; json.load(sys.stdin)' && ok || bad "JSON does not parse: $1"
 }
 
@@ -51,6 +51,7 @@ for k, v in kv:
     if isinstance(js[k], str): assert js[k] == v, (k, v, js[k])
     else: assert abs(js[k] - float(v)) <= 1e-12 * abs(float(v)), (k, v, js[k])
 EOF
+        else skipped "python3 missing: JSON of $m $road not compared with key:value"
         fi
     done
 done
@@ -85,6 +86,7 @@ grep -v '^#' "$tmp/out" | awk '{ d = $9 - $1 / 4; exit (d > 1e-12 || d < -1e-12)
 if [ $have_python -eq 1 ]; then
     python3 -c 'import json,sys; a = json.load(sys.stdin); assert isinstance(a, list) and len(a) == 4 and a[3]["speed_mps"] == 10' <"$tmp/j" &&
         ok || bad "JSON sweep is an array of 4 objects"
+else skipped "python3 missing: JSON sweep array not checked"
 fi
 run comfort $q --road iso8608:A --speed 4,8 --format csv
 head -1 "$tmp/out" | grep -qx "$(echo $iso_keys | tr ' ' ',')" && ok || bad "csv header"
@@ -211,5 +213,4 @@ expect_error "profile:FILE needs a file name" comfort $f --road profile: --speed
 expect_error "outside 0.5-80 Hz" comfort $f --road profile:"$tmp/p1.txt" --speed 0.01
 expect_error "the profile's two tracks give their own coherence" comfort $f --road profile:"$tmp/p2.txt" --speed 20 --track-coherence 0.5
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

@@ -13,6 +13,7 @@ done
 grep -q '"effect": "tire_damping"' "$tmp/j" && ok || bad "json effect"
 if command -v python3 >/dev/null 2>&1; then
     python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["effect"]=="tire_damping"; assert abs(d["params"]["ct"]-400)<100; assert d["gap"]["band"]=="wheel_hop"; assert d["heldout_gap_after_db"] < 0.3*d["heldout_gap_before_db"]; assert len(d["ranking"])==5 and d["ranking"][0]["effect"]=="tire_damping"' "$tmp/j" && ok || bad "json content"
+else skipped "python3 missing: diagnose JSON content not checked"
 fi
 "$bin" diagnose $c/model.car $c/measured.tsv --candidates $lin --table "$tmp/t" >"$tmp/txt" && ok || bad "text run"
 grep -q '^effect: tire_damping ct = ' "$tmp/txt" && ok || bad "text effect line"
@@ -46,5 +47,4 @@ expect_error "unknown effect 'frction_body' (did you mean 'friction_body'?)" dia
 expect_error "quarter-car models" diagnose examples/hatchback_half.car $c/measured.tsv
 expect_error "unknown option '--jsn' (did you mean '--json'?)" diagnose $c/model.car $c/measured.tsv --jsn
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

@@ -300,5 +300,4 @@ expect_error "$t/dir.car: cannot read" $R --damper-table "$t/dir.car"
 expect_error "$t/none.txt: cannot open" $R --damper-table "$t/none.txt"
 expect_error "option --damper-table needs a value" $R --damper-table
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary

@@ -124,5 +124,4 @@ expect_error "b9:1: column 't': missing" extract $q "$tmp/b9"
 expect_error "no column header" extract $q "$tmp/tscsv"
 expect_error "quarter car" rig examples/rmit_half.car --timeseries "$tmp/z"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary

@@ -76,5 +76,4 @@ expect_error "closed forms exist for the quarter car only" transmissibility $h
 expect_error "unexpected argument" modes $q $h
 expect_error "unknown option '--shape' (did you mean '--shapes'?)" modes $q --shape
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

@@ -62,5 +62,4 @@ expect_error "'nan' in the middle of the series" diagnose $c/model.car "$tmp/nan
 awk 'NR == 3 {print "# t zs zu actuator"; next} {print $1, $3, $4, $5}' $c/rec_a.ts >"$tmp/nozr.ts"
 expect_error "column 'zr': missing" diagnose $c/model.car "$tmp/nozr.ts" $c/rec_b.ts
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

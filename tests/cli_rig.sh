@@ -82,5 +82,4 @@ printf '0 0\n0.1 0\n0.2 5\n' >"$tmp/t3.tsv"
 expect_error "must rise strictly" rig $q --damper-table "$tmp/t3.tsv" --effect damper_topmount:kb=1e5
 expect_error "must be > 0" rig $q --effect param_ms:ms=-3
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary

@@ -13,12 +13,6 @@
 # timeout; the daemons are stopped (by their pid files) and the scratch dir
 # removed on any exit.
 . tests/lib.sh
-skip=0
-skipped() { skip=$((skip + 1)); echo "SKIP: $*" >&2; }
-summary() {
-    if [ $skip -gt 0 ]; then echo "$pass passed, $fail failed, $skip skipped"
-    else echo "$pass passed, $fail failed"; fi
-}
 m=examples/rmit_quarter.car
 study="$m --param cs=500:5000:7 --param ks=15000:30000:2 --grid log:0.5:30:50"
 # shellcheck disable=SC2086
@@ -162,4 +156,3 @@ else
     fi
 fi
 summary
-[ $fail -eq 0 ]

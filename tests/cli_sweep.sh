@@ -249,5 +249,4 @@ expect_error "--at needs a half or full car" sweep examples/rmit_quarter.car --p
 expect_error "csr is swept by both" sweep $f --param csf,csr=1,2 --param csr=3 --speed 20
 expect_error "linked twice" sweep $f --param csf,csf=1,2 --speed 20
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+summary

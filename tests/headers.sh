@@ -29,5 +29,4 @@ done
 for inc in $(sed -n 's/^#include "ridefrf\/\(.*\)"$/\1/p' "$umbrella"); do
     if [ -f "include/ridefrf/$inc" ]; then ok; else bad "$umbrella includes missing ridefrf/$inc"; fi
 done
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary

@@ -1,7 +1,8 @@
 #!/bin/bash
 # Run every test program and shell test, JOBS at a time (default: the number
 # of cores; the slow diagnosis suite first), then report each in a fixed order
-# and one total "N passed, M failed".
+# and one total "N passed, M failed" (", K skipped" added when K > 0: a test
+# that cannot run a check prints "skipped: reason" and counts it).
 build=${1:-build}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 tmp=$(mktemp -d)
@@ -24,17 +25,22 @@ for t in "${tests[@]}"; do
     i=$((i + 1))
 done
 wait
-total_p=0; total_f=0; i=0
+summary='^[0-9]+ passed, [0-9]+ failed(, [0-9]+ skipped)?$'
+total_p=0; total_f=0; total_k=0; i=0
 for t in "${tests[@]}"; do
     out="$tmp/$i"; rc=$(cat "$out.rc"); i=$((i + 1))
-    line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$out" | tail -1)
+    line=$(grep -E "$summary" "$out" | tail -1)
     p=$(printf '%s' "$line" | sed -n 's/^\([0-9]*\) passed.*/\1/p')
-    f=$(printf '%s' "$line" | sed -n 's/.*passed, \([0-9]*\) failed$/\1/p')
+    f=$(printf '%s' "$line" | sed -n 's/.*passed, \([0-9]*\) failed.*/\1/p')
+    k=$(printf '%s' "$line" | sed -n 's/.*failed, \([0-9]*\) skipped$/\1/p')
     [ -n "$p" ] || { p=0; f=1; }
+    [ -n "$k" ] || k=0
     [ "$rc" -ne 0 ] && [ "$f" -eq 0 ] && f=1
-    if [ "$f" -ne 0 ]; then grep -v -E '^[0-9]+ passed' "$out" | tail -20; fi
+    if [ "$f" -ne 0 ]; then grep -v -E '^[0-9]+ passed' "$out" | tail -20
+    elif [ "$k" -ne 0 ]; then grep '^skipped: ' "$out"; fi
     printf '%-40s %s\n' "$(basename "$t")" "${line:-crashed (exit $rc)}"
-    total_p=$((total_p + p)); total_f=$((total_f + f))
+    total_p=$((total_p + p)); total_f=$((total_f + f)); total_k=$((total_k + k))
 done
-echo "$total_p passed, $total_f failed"
+if [ "$total_k" -gt 0 ]; then echo "$total_p passed, $total_f failed, $total_k skipped"
+else echo "$total_p passed, $total_f failed"; fi
 [ "$total_f" -eq 0 ]
