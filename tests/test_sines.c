@@ -65,7 +65,7 @@ static void test_stepped(double noise, double tol_rel, double tol_deg)
     if (CHECK(rf_sines_extract(&ts, &sys, &o, &m, err, sizeof err, warn, sizeof warn) == RF_OK)) {
         if (getenv("TS_VERBOSE")) fprintf(stderr, "%s", warn);
         CHECK(m.n == 2 * NSEG);
-        CHECK(m.has == (1u << RF_COL_COUNT) - 1);
+        CHECK(m.has == (((1u << RF_COL_COUNT) - 1) & ~(1u << RF_COL_INPUT)));
         check_segments(segs, NSEG, &m, tol_rel, tol_deg);
         /* the segments' non-integer ends leave transitions, reported */
         CHECK(strstr(warn, "skipped: 1 cycle") != NULL);

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
+#include "diagnose_fourposter.h"
 #include "diagnose_records.h"
 #include "extract.h"
 #include "ridefrf/diagnose.h"
@@ -142,7 +143,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_init(&j, stdout);
     rf_json_begin_object(&j);
     cli_json_gaps(&j, d->gap_before_db, d->final_gap_after_db, d->heldout_gap_before_db,
-                  d->final_heldout_gap_after_db, o.name, d->gap_f_lo_hz, d->gap_f_hi_hz,
+                  d->final_heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz,
                   d->gap_band);
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
     rf_json_key(&j, "params"); json_params(&j, best, 1);
@@ -429,7 +430,6 @@ int cli_diagnose(int argc, char **argv)
         }
         return cli_unknown(&a, diag_opts);
     }
-    if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
     if (mode && strcmp(mode, "auto") != 0 && strcmp(mode, "stepped") != 0 &&
         strcmp(mode, "sweep") != 0 && strcmp(mode, "record") != 0)
         return cli_fail("diagnose", "--mode '%s': auto, stepped, sweep or record", mode);
@@ -446,9 +446,12 @@ int cli_diagnose(int argc, char **argv)
         return cli_diagnose_records(&c, &m, &s, data, ndata, holdout, htable, hseries, json);
     }
     if (ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
-    if (m.kind != RF_QUARTER)
-        return cli_fail("diagnose", "%s: diagnosis works on quarter-car models for now (this "
-                        "is a %s car)", c.model_path, rf_model_kind_name(m.kind));
+    if (m.kind != RF_QUARTER) {
+        if (mode) return cli_fail("diagnose", "--mode applies to time series, not to a "
+                                  "four-poster MEASURED table");
+        return cli_diagnose_fourposter(&c, &m, &s, meas_path, cand_list, table, json);
+    }
+    if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
     if (rf_model_has_seat(&m))
         return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
                         "(remove seat_m, seat_k, seat_c)", c.model_path);

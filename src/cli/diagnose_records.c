@@ -16,8 +16,8 @@ typedef struct {
 } loaded;
 
 void cli_json_gaps(rf_json *j, double before_db, double after_db, double heldout_before_db,
-                   double heldout_after_db, const char *output, double f_lo_hz, double f_hi_hz,
-                   rf_band band)
+                   double heldout_after_db, const char *output, const char *input,
+                   double f_lo_hz, double f_hi_hz, rf_band band)
 {
     rf_json_key(j, "gap_before_db"); rf_json_number(j, before_db);
     rf_json_key(j, "gap_after_db"); rf_json_number(j, after_db);
@@ -26,6 +26,7 @@ void cli_json_gaps(rf_json *j, double before_db, double after_db, double heldout
     rf_json_key(j, "gap");
     rf_json_begin_object(j);
     rf_json_key(j, "output"); rf_json_string(j, output);
+    if (input) { rf_json_key(j, "input"); rf_json_string(j, input); }
     rf_json_key(j, "f_lo_hz"); rf_json_number(j, f_lo_hz);
     rf_json_key(j, "f_hi_hz"); rf_json_number(j, f_hi_hz);
     rf_json_key(j, "band"); rf_json_string(j, rf_band_name(band));
@@ -116,7 +117,7 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     rf_json_begin_object(&j);
     rf_json_key(&j, "method"); rf_json_string(&j, "records");
     cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
-                  d->heldout_gap_after_db, o.name, d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
+                  d->heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
     if (u->nterm) {
         const rf_update_param *p = &u->p[u->term[0]];
         char nm[RF_NAME_MAX + 8];

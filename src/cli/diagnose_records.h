@@ -16,9 +16,9 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
 
 /* The gap keys shared by both diagnosis routes' JSON: gap_before_db,
  * gap_after_db, heldout_gap_before_db, heldout_gap_after_db and the "gap"
- * object (output, f_lo_hz, f_hi_hz, band). */
+ * object (output, input when not NULL, f_lo_hz, f_hi_hz, band). */
 void cli_json_gaps(rf_json *j, double before_db, double after_db, double heldout_before_db,
-                   double heldout_after_db, const char *output, double f_lo_hz, double f_hi_hz,
-                   rf_band band);
+                   double heldout_after_db, const char *output, const char *input,
+                   double f_lo_hz, double f_hi_hz, rf_band band);
 
 #endif

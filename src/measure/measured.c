@@ -12,7 +12,41 @@
 #define MEAS_DEFAULT_COLS 5   /* f_hz road_amp_m output amp phase_deg */
 
 static const char *const col_names[RF_COL_COUNT] = {
-    "f_hz", "road_amp_m", "output", "amp", "phase_deg", "mean", "h2_amp", "h3_amp"};
+    "f_hz", "road_amp_m", "output", "amp", "phase_deg", "mean", "h2_amp", "h3_amp", "input"};
+
+static const char *const pattern_names[RF_PAD_WHEEL] = {"heave", "pitch", "roll", "warp"};
+
+static double sign_of(double x)
+{
+    return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
+}
+
+rf_status rf_pad_signs(const rf_system *s, int input, double sign[RF_MAX_WHEEL])
+{
+    size_t w;
+    if (!s || !sign || input < 0 || input >= RF_PAD_WHEEL + (int)s->nw) return RF_EINVAL;
+    for (w = 0; w < s->nw; w++) {
+        double sx = sign_of(s->wheel_x[w]), sy = sign_of(s->wheel_y[w]);
+        switch (input) {
+        case RF_PAD_HEAVE: sign[w] = 1; break;
+        case RF_PAD_PITCH: sign[w] = sx; break;
+        case RF_PAD_ROLL: sign[w] = sy; break;
+        case RF_PAD_WARP: sign[w] = sx * sy; break;
+        default: sign[w] = (int)w == input - RF_PAD_WHEEL; break;
+        }
+        /* a pattern the geometry cannot make: pitch without axles, roll or
+         * warp without sides */
+        if (input < RF_PAD_WHEEL && sign[w] == 0) return RF_EINVAL;
+    }
+    return RF_OK;
+}
+
+const char *rf_pad_name(const rf_system *s, int input)
+{
+    double sign[RF_MAX_WHEEL];
+    if (rf_pad_signs(s, input, sign) != RF_OK) return NULL;
+    return input < RF_PAD_WHEEL ? pattern_names[input] : s->wheel[input - RF_PAD_WHEEL];
+}
 
 const char *rf_measured_column_name(rf_column c)
 {
@@ -69,13 +103,15 @@ static int header_columns(const char *p, const char *end, int *cols, size_t *nco
 
 static int same_point(const rf_meas_row *a, const rf_meas_row *b)
 {
-    return a->output == b->output && a->f_hz == b->f_hz && a->road_amp_m == b->road_amp_m;
+    return a->output == b->output && a->input == b->input && a->f_hz == b->f_hz &&
+           a->road_amp_m == b->road_amp_m;
 }
 
 static int by_point(const void *pa, const void *pb)
 {
     const rf_meas_row *a = *(const rf_meas_row *const *)pa, *b = *(const rf_meas_row *const *)pb;
     if (a->output != b->output) return a->output < b->output ? -1 : 1;
+    if (a->input != b->input) return a->input < b->input ? -1 : 1;
     if (a->road_amp_m != b->road_amp_m) return a->road_amp_m < b->road_amp_m ? -1 : 1;
     if (a->f_hz != b->f_hz) return a->f_hz < b->f_hz ? -1 : 1;
     return a->line < b->line ? -1 : (a->line > b->line);
@@ -98,8 +134,9 @@ static rf_status check_duplicates(const rf_measured *m, const char *src, char *e
     for (i = 1; i < m->n; i++)
         if (same_point(idx[i - 1], idx[i])) {
             rf_errorf(err, errlen, "%s:%zu: duplicated test point (f_hz %g, road_amp_m %g, "
-                      "same output as line %zu)", src, idx[i]->line, idx[i]->f_hz,
-                      idx[i]->road_amp_m, idx[i - 1]->line);
+                      "same output%s as line %zu)", src, idx[i]->line, idx[i]->f_hz,
+                      idx[i]->road_amp_m, (m->has & (1u << RF_COL_INPUT)) ? " and input" : "",
+                      idx[i - 1]->line);
             free(idx);
             return RF_EPARSE;
         }
@@ -114,6 +151,26 @@ static int field(rf_meas_row *r, int col, const char *w, size_t wl, const rf_sys
     char why[160], q[RF_QUOTE_MAX + 4];
     double v;
     const char *name = col_names[col];
+    if (col == RF_COL_INPUT) {
+        const char *cand[RF_PAD_COUNT], *near;
+        size_t n = 0;
+        int k;
+        for (k = 0; k < RF_PAD_COUNT; k++) {
+            const char *pn = rf_pad_name(s, k);
+            if (!pn) continue;
+            if (strlen(pn) == wl && memcmp(pn, w, wl) == 0) { r->input = k; return 1; }
+            cand[n++] = pn;
+        }
+        near = rf_text_nearest(w, wl, cand, n);
+        rf_errorf(err, errlen, "%s:%zu: column 'input': '%s' is not an input of a %s car "
+                  "(pads: %s%s%s%s%s; patterns heave, pitch%s)%s%s%s", src, line,
+                  rf_quote(w, wl, q), s->nw == 2 ? "half" : "full", s->wheel[0],
+                  s->nw > 1 ? ", " : "", s->nw > 1 ? s->wheel[1] : "",
+                  s->nw > 2 ? ", " : "", s->nw > 2 ? "rl, rr" : "",
+                  s->nw > 2 ? ", roll, warp" : "", near ? " (did you mean '" : "",
+                  near ? near : "", near ? "'?)" : "");
+        return 0;
+    }
     if (col == RF_COL_OUTPUT) {
         char buf[RF_NAME_MAX];
         rf_output o;
@@ -182,6 +239,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
     int cols[RF_COL_COUNT] = {RF_COL_F_HZ, RF_COL_ROAD_AMP, RF_COL_OUTPUT, RF_COL_AMP,
                               RF_COL_PHASE};
     size_t ncols = MEAS_DEFAULT_COLS, line = 0, cap = 0, i;
+    int pads;   /* a half or full car: the rows name the pads they drive */
     const char *p = text, *end;
     const char *hdr = NULL, *hdr_end = NULL;
     size_t hdr_line = 0;
@@ -190,6 +248,13 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
     rf_status st = RF_EPARSE;
 
     if (!text || !src || !s || !out) return RF_EINVAL;
+    pads = s->nw > 1;
+    if (pads) {   /* f_hz input road_amp_m output amp phase_deg */
+        static const int four_poster[] = {RF_COL_F_HZ, RF_COL_INPUT, RF_COL_ROAD_AMP,
+                                          RF_COL_OUTPUT, RF_COL_AMP, RF_COL_PHASE};
+        memcpy(cols, four_poster, sizeof four_poster);
+        ncols = sizeof four_poster / sizeof four_poster[0];
+    }
     end = text + len;
     memset(out, 0, sizeof *out);
     while (p < end) {
@@ -227,6 +292,15 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
                                   "in the header", src, hdr_line, col_names[i]);
                         goto fail;
                     }
+                if (pads != !!(m.has & (1u << RF_COL_INPUT))) {
+                    rf_errorf(err, errlen, pads ? "%s:%zu: column 'input': required for a %s "
+                              "car (the pads each row drives: a wheel, or heave, pitch%s)"
+                              : "%s:%zu: column 'input': only for half and full cars (a %s "
+                              "car has one pad%s)", src, hdr_line,
+                              s->nw == 1 ? "quarter" : s->nw == 2 ? "half" : "full",
+                              s->nw > 2 ? ", roll, warp" : "");
+                    goto fail;
+                }
                 data_started = 1;
             }
             if (n != ncols) {
@@ -252,6 +326,7 @@ rf_status rf_measured_parse(const char *text, size_t len, const char *src,
             }
             rf_meas_row *r = &m.rows[m.n];
             r->phase_deg = r->mean = r->h2_amp = r->h3_amp = NAN;
+            r->input = RF_PAD_HEAVE;
             r->line = line;
             for (i = 0; i < ncols; i++)
                 if (!field(r, cols[i], w[i], wl[i], s, src, line, err, errlen)) goto fail;

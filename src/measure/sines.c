@@ -415,6 +415,7 @@ static rf_status analyse(extractor *x, window *wd)
         r = &x->rows[x->nrows++];
         r->f_hz = wd->f_hz;
         r->road_amp_m = ar;
+        r->input = RF_PAD_HEAVE;
         r->output = ts->out[c];
         r->amp = amp;
         r->phase_deg = wrap_deg((atan2(q[2], q[1]) - thr) * (180.0 / RF_PI));
@@ -818,7 +819,7 @@ rf_status rf_sines_extract(const rf_timeseries *ts, const rf_system *s,
         (st = check_repeats(&x)) == RF_OK) {
         out->n = x.nrows;
         out->rows = x.rows;
-        out->has = (1u << RF_COL_COUNT) - 1;
+        out->has = ((1u << RF_COL_COUNT) - 1) & ~(1u << RF_COL_INPUT);
         x.rows = NULL;
     }
     free(x.cr);

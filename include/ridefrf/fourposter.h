@@ -1,0 +1,123 @@
+/* ridefrf — four-poster diagnosis: half and full cars on a rig with a pad
+ * under each wheel (doc/diagnose.md, four-poster rigs).
+ *
+ * The rows of a MEASURED table (measured.h) each name the pads they drive
+ * (a wheel alone, or heave, pitch, roll, warp). The linear prediction of a
+ * row is the FRF of its output to that pad pattern,
+ *     H(ω) = Σ_w sign_w · H_w(ω),
+ * H_w the response to wheel w's pad alone (frf.h) and sign_w from
+ * rf_pad_signs, times road_amp_m.
+ *
+ * The diagnosis follows the quarter-car route (diagnose.h): the scatter
+ * estimated from the data, rows held out of every fit (the middle road
+ * amplitude, every third frequency), each candidate fitted on the other rows
+ * by a bounded search in ln(parameter) with a robust loss over amplitudes
+ * and phases, predicted exactly, ranked by held-out loss plus 2 per
+ * parameter with parsimony; a second effect when the pair predicts the
+ * held-out rows clearly better. Candidates: `param_KEY` for every key of the
+ * model (the seat's position excepted) and `tire_damping_f` / `_r` where the
+ * model has no tire damping on that axle. A key the data barely depend on
+ * (roll inertia or an anti-roll bar under heave and pitch alone) is listed
+ * as undetermined instead of ranked. */
+#ifndef RIDEFRF_FOURPOSTER_H
+#define RIDEFRF_FOURPOSTER_H
+
+#include <stddef.h>
+#include "ridefrf/diagnose.h"
+#include "ridefrf/measured.h"
+
+#define RF_FP_NAME_MAX 24
+#define RF_FP_MAX_CAND 32
+#define RF_FP_MAX_EFFECTS 2
+/* Series (output, input) whose gaps are reported per band. */
+#define RF_FP_MAX_SERIES (RF_PAD_COUNT * RF_MAX_OUTPUT)
+
+/* An effect: none, or one model key set to a value (param_KEY; tire
+ * damping missing on one axle, tire_damping_f / tire_damping_r, sets ctf /
+ * ctr). */
+typedef struct {
+    char name[RF_FP_NAME_MAX];    /* "none", "param_ksr", "tire_damping_r" */
+    int key;                      /* rf_key it sets, -1 for none */
+    const char *param;            /* its parameter's name ("ksr", "ct"), NULL for none */
+} rf_fp_effect;
+
+typedef struct {
+    rf_fp_effect effect;
+    double value, sigma;          /* fitted on all rows (rank 1) or = train_value */
+    double train_value;           /* fitted without the held-out rows */
+    double lo, hi;                /* search range */
+    double loss_heldout, score;
+    double gap_after_db, heldout_gap_after_db;
+    double band_gap_db[RF_BAND_COUNT];
+    int at_bound;
+} rf_fp_candidate;
+
+/* The gap of one (output, input) series per band, dB RMS of
+ * 20 log10(model/measured), bare and with the final model (NaN: no rows). */
+typedef struct {
+    size_t output;
+    int input;
+    double before_db[RF_BAND_COUNT], after_db[RF_BAND_COUNT];
+    size_t nrows;
+} rf_fp_series;
+
+typedef struct {
+    double gap_before_db, heldout_gap_before_db;
+    double band_gap_before_db[RF_BAND_COUNT];
+    /* where the bare residual concentrates: the (output, input, band) with the
+     * largest share of the squared dB residual (at least two rows) */
+    size_t gap_output;
+    int gap_input;
+    rf_band gap_band;
+    double gap_f_lo_hz, gap_f_hi_hz;
+    /* modes of the bare model: the body's heave, pitch and roll (NaN when the
+     * model lacks one) and the range of its wheel-hop modes; bands: body from
+     * the lowest body mode /√2 to the highest ·√2, wheel hop likewise */
+    double heave_hz, pitch_hz, roll_hz, wheel_hop_lo_hz, wheel_hop_hi_hz;
+    double band_lo[RF_BAND_COUNT + 1];
+    double noise_amp_rel, noise_phase_deg;
+    int scatter_assumed;
+    double amp_dependence_db, amp_dependence_z;   /* as in rf_diagnosis */
+    double heldout_amp_m;                         /* NaN when only frequencies */
+    size_t n_rows, n_heldout;
+    size_t ncand;
+    rf_fp_candidate cand[RF_FP_MAX_CAND];         /* ranked, best first */
+    /* keys the data do not determine: moving them over their whole search
+     * range changes the fit loss by less than one scatter unit */
+    size_t nundetermined;
+    rf_fp_effect undetermined[RF_FP_MAX_CAND];
+    int unsure;
+    char why[200];                                /* one sentence when unsure */
+    /* the final model */
+    size_t neffects;
+    rf_fp_effect effects[RF_FP_MAX_EFFECTS];
+    double effect_value[RF_FP_MAX_EFFECTS];
+    int effects_at_bound;
+    double final_gap_after_db, final_heldout_gap_after_db;
+    double final_band_gap_db[RF_BAND_COUNT];
+    size_t nseries;
+    rf_fp_series series[RF_FP_MAX_SERIES];
+} rf_fp_diagnosis;
+
+/* The candidates for model m (none first); returns their count. */
+size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max);
+/* The candidate called name for model m; RF_EINVAL when m has none such. */
+rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_effect *out);
+
+/* Amplitude (SI units of the output) and phase (deg, relative to the pads'
+ * reference, measured.h) of every row of meas predicted by the linear model
+ * m with the effects e[0..n) at values v. RF_EINVAL for a quarter car or a
+ * model the effects make invalid; RF_ENOMEM. */
+rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const double *v,
+                                size_t n, const rf_measured *meas, double *amp,
+                                double *phase_deg);
+
+/* Diagnose half or full car m (without a seat's position keys varied)
+ * against meas (parsed against m's system). cands (NULL: every candidate)
+ * as rf_fourposter_candidates gives them. RF_EINVAL for a quarter car,
+ * fewer than RF_DIAG_MIN_ROWS rows; RF_ENOMEM. */
+rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
+                                 const rf_fp_effect *cands, size_t ncand,
+                                 rf_fp_diagnosis *out);
+
+#endif

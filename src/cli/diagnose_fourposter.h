@@ -1,0 +1,16 @@
+/* ridefrf CLI — diagnose half and full cars on a four-poster rig
+ * (diagnose_fourposter.c). */
+#ifndef RIDEFRF_CLI_DIAGNOSE_FOURPOSTER_H
+#define RIDEFRF_CLI_DIAGNOSE_FOURPOSTER_H
+
+#include "cli.h"
+#include "ridefrf/fourposter.h"
+
+/* Diagnose half or full car m on the MEASURED table at meas_path, with the
+ * candidates of cand_list (NULL: all) and a --table (may be NULL); returns
+ * the exit status (messages printed). */
+int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_system *s,
+                            const char *meas_path, const char *cand_list, const char *table,
+                            int json);
+
+#endif

@@ -1,0 +1,37 @@
+/* ridefrf — pieces shared by the diagnosis routes (diagnose.c, the
+ * stepped-sine quarter car; fourposter.c, half and full cars): robust loss,
+ * phase wrapping, quantiles, the scatter from second differences, a
+ * golden-section search. Private to src/diagnose. */
+#ifndef RIDEFRF_DIAG_UTIL_H
+#define RIDEFRF_DIAG_UTIL_H
+
+#include <stddef.h>
+
+/* Huber threshold, in units of the scatter: quadratic within, linear beyond,
+ * so a few outliers cannot drag a fit. */
+#define RF_DIAG_HUBER 3.0
+/* Median absolute deviation to the standard deviation of a normal law. */
+#define RF_DIAG_MAD_TO_SIGMA 1.482602
+
+/* r² within RF_DIAG_HUBER, 2·H·|r| − H² beyond. */
+double rf_diag_huber(double r);
+/* x in degrees wrapped to (−180, 180]. */
+double rf_diag_wrap_deg(double x);
+/* The q-quantile (nearest rank) of v[0..n); sorts v. NaN for n = 0. */
+double rf_diag_quantile(double *v, size_t n, double q);
+
+/* Scatter of a residual from its second differences along a series,
+ * r_i − (r_{i−1} + r_{i+1})/2 over consecutive entries with equal series[]:
+ * noise independent from row to row keeps variance 1.5σ² while a smooth
+ * model error cancels; the median makes it robust to resonances. With wrap
+ * the differences are wrapped as phases in degrees. work holds n doubles.
+ * Returns σ, or NaN when no three neighbours share a series. */
+double rf_diag_second_diff_sigma(const double *r, const size_t *series, size_t n, int wrap,
+                                 double *work);
+
+/* Golden-section search of f(ctx, x) over [a, b] down to width tol; *x
+ * receives the best abscissa evaluated, the return value its f. */
+double rf_diag_golden(double (*f)(void *ctx, double x), void *ctx, double a, double b,
+                      double tol, double *x);
+
+#endif

@@ -1,0 +1,857 @@
+/* ridefrf — four-poster diagnosis of half and full cars (see fourposter.h
+ * and doc/diagnose.md). */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/fourposter.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/modal.h"
+#include "diagnose/diag_util.h"
+#include "internal.h"
+
+/* Ranking as on the quarter-car route (doc/diagnose.md §6): held-out loss in
+ * units of the best candidate's reduced loss, plus FP_PARAM_COST per
+ * parameter; within FP_PARSIMONY of the best the simplest wins. */
+#define FP_PARAM_COST 2.0
+#define FP_PARSIMONY 8.0
+/* Coarse grid in ln(parameter), then golden section within one step of its
+ * best point down to FP_TOL_LOG. */
+#define FP_GRID 13
+#define FP_TOL_LOG 2e-3
+/* A key whose whole search range moves the fit loss by less than this (one
+ * squared residual in units of the scatter) is not determined by the data. */
+#define FP_UNDETERMINED 1.0
+/* A second effect is sought only while the chosen one leaves a held-out
+ * loss above this many times its number of terms (noise alone gives 1). */
+#define FP_COMPOUND_MIN_REDUCED 3.0
+/* Search range of a key the model gives: ×¼ to ×4. Of a key the model
+ * leaves at 0: tire damping from 1e-3 to 1 times the wheel's critical
+ * damping 2·sqrt(kt·mu), an anti-roll bar from 1e-3 to 3 times the axle's
+ * spring. */
+#define FP_RANGE 4.0
+#define FP_ZERO_LO 1e-3
+#define FP_ARB_HI 3.0
+/* A model amplitude below this fraction of the measured one counts as
+ * this (−120 dB), so the loss stays finite. */
+#define FP_AMP_TINY 1e-6
+#define FP_HOLD_EVERY 3
+/* Scatter taken when it cannot be estimated (as the quarter-car route). */
+#define FP_ASSUMED_AMP_REL 0.01
+#define FP_ASSUMED_PHASE_DEG 0.5
+#define FP_MIN_AMP_REL 1e-4
+#define FP_MIN_PHASE_DEG 0.01
+
+/* ---- candidates ---------------------------------------------------------- */
+
+static int tire_damping_key(int k)
+{
+    return k == RF_K_CTF || k == RF_K_CTR;
+}
+
+size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max)
+{
+    size_t n = 0;
+    int k;
+    if (!m || !out || max == 0) return 0;
+    memset(&out[0], 0, sizeof out[0]);
+    snprintf(out[n].name, sizeof out[n].name, "none");
+    out[n++].key = -1;
+    for (k = 0; k < RF_KEY_COUNT && n < max; k++) {
+        rf_fp_effect *e = &out[n];
+        int seat = k >= RF_K_SEAT_M;
+        if (!rf_model_key_valid(m->kind, (rf_key)k) || k == RF_K_SEAT_X || k == RF_K_SEAT_Y)
+            continue;
+        if (seat && !rf_model_has_seat(m)) continue;
+        memset(e, 0, sizeof *e);
+        e->key = k;
+        if (tire_damping_key(k) && m->v[k] == 0) {
+            snprintf(e->name, sizeof e->name, "tire_damping_%s", k == RF_K_CTF ? "f" : "r");
+            e->param = "ct";
+        } else {
+            snprintf(e->name, sizeof e->name, "param_%s", rf_model_key_name((rf_key)k));
+            e->param = rf_model_key_name((rf_key)k);
+        }
+        n++;
+    }
+    return n;
+}
+
+rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_effect *out)
+{
+    rf_fp_effect all[RF_FP_MAX_CAND];
+    size_t n = rf_fourposter_candidates(m, all, RF_FP_MAX_CAND), i;
+    if (!name || !out) return RF_EINVAL;
+    for (i = 0; i < n; i++)
+        if (strcmp(all[i].name, name) == 0) {
+            *out = all[i];
+            return RF_OK;
+        }
+    return RF_EINVAL;
+}
+
+static void bounds(const rf_model *m, const rf_fp_effect *e, double *lo, double *hi)
+{
+    const double *v = m->v;
+    int k = e->key;
+    if (v[k] > 0) {
+        *lo = v[k] / FP_RANGE;
+        *hi = v[k] * FP_RANGE;
+    } else if (tire_damping_key(k)) {
+        int f = k == RF_K_CTF;
+        *hi = 2 * sqrt(v[f ? RF_K_KTF : RF_K_KTR] * v[f ? RF_K_MUF : RF_K_MUR]);
+        *lo = FP_ZERO_LO * *hi;
+    } else {   /* an anti-roll bar (or a seat damper) the model leaves out */
+        double ks = k == RF_K_KARBR ? v[RF_K_KSR] : v[RF_K_KSF];
+        if (k == RF_K_SEAT_C) ks = 2 * sqrt(v[RF_K_SEAT_K] * v[RF_K_SEAT_M]);
+        *hi = FP_ARB_HI * ks;
+        *lo = FP_ZERO_LO * ks;
+    }
+}
+
+/* ---- the linear predictor ----------------------------------------------- */
+
+/* Frequencies and outputs the rows use, and the per-wheel FRFs there. */
+typedef struct {
+    const rf_measured *meas;
+    rf_system s;                  /* of the base model (geometry of the pads) */
+    size_t nf, nuo;
+    double *f;                    /* unique frequencies, ascending */
+    size_t *row_f, *row_o;        /* each row's frequency and output slot */
+    rf_output uo[RF_MAX_OUTPUT];  /* the outputs used */
+    double sign[RF_PAD_COUNT][RF_MAX_WHEEL];
+    double complex *h;            /* nf × nw × nuo, one model's FRFs */
+} predictor;
+
+static void predictor_free(predictor *p)
+{
+    free(p->f);
+    free(p->row_f);
+    free(p->h);
+    memset(p, 0, sizeof *p);
+}
+
+static rf_status predictor_init(predictor *p, const rf_model *m, const rf_measured *meas)
+{
+    size_t i, j, n = meas->n;
+    int used[RF_MAX_OUTPUT];
+    rf_status st;
+    memset(p, 0, sizeof *p);
+    p->meas = meas;
+    if ((st = rf_system_assemble(m, &p->s)) != RF_OK) return st;
+    p->f = malloc(n * sizeof *p->f);
+    p->row_f = malloc(2 * n * sizeof *p->row_f);
+    if (!p->f || !p->row_f) {
+        predictor_free(p);
+        return RF_ENOMEM;
+    }
+    p->row_o = p->row_f + n;
+    for (i = 0; i < n; i++) p->f[i] = meas->rows[i].f_hz;
+    qsort(p->f, n, sizeof *p->f, rf_cmp_double);
+    for (i = 0; i < n; i++)
+        if (p->nf == 0 || p->f[i] != p->f[p->nf - 1]) p->f[p->nf++] = p->f[i];
+    for (i = 0; i < RF_MAX_OUTPUT; i++) used[i] = -1;
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *r = &meas->rows[i];
+        size_t lo = 0, hi = p->nf;
+        while (hi - lo > 1) {   /* binary search of the row's frequency */
+            size_t mid = (lo + hi) / 2;
+            if (p->f[mid] <= r->f_hz) lo = mid; else hi = mid;
+        }
+        p->row_f[i] = lo;
+        if (r->output >= RF_MAX_OUTPUT) {
+            predictor_free(p);
+            return RF_EINVAL;
+        }
+        if (used[r->output] < 0) {
+            used[r->output] = (int)p->nuo;
+            if ((st = rf_system_output(&p->s, r->output, &p->uo[p->nuo])) != RF_OK) {
+                predictor_free(p);
+                return st;
+            }
+            p->nuo++;
+        }
+        p->row_o[i] = (size_t)used[r->output];
+        if (rf_pad_signs(&p->s, r->input, p->sign[r->input]) != RF_OK) {
+            predictor_free(p);
+            return RF_EINVAL;
+        }
+    }
+    j = p->nf * p->s.nw * p->nuo;
+    p->h = malloc(j * sizeof *p->h);
+    if (!p->h) {
+        predictor_free(p);
+        return RF_ENOMEM;
+    }
+    return RF_OK;
+}
+
+/* Amplitude and phase of every row for model m. */
+static rf_status predictor_run(predictor *p, const rf_model *m, double *amp, double *ph)
+{
+    rf_system s;
+    rf_frf *w;
+    size_t q, i, nw = p->s.nw, nuo = p->nuo;
+    double complex *col;
+    rf_status st;
+    if ((st = rf_system_assemble(m, &s)) != RF_OK) return st;
+    if (s.nw != nw) return RF_EINVAL;
+    w = rf_frf_alloc(&s);
+    col = malloc(p->nf * nuo * sizeof *col);
+    if (!w || !col) {
+        rf_frf_free(w);
+        free(col);
+        return RF_ENOMEM;
+    }
+    for (q = 0; q < nw; q++) {
+        rf_input in;
+        size_t k, o;
+        if ((st = rf_system_input(&s, s.wheel[q], 0, &in)) != RF_OK) break;
+        st = rf_frf_batch_eval(w, &in, p->uo, nuo, p->f, p->nf, col, NULL);
+        if (st == RF_EINVAL) break;
+        st = RF_OK;   /* an ill-conditioned or singular frequency is judged by the loss */
+        for (k = 0; k < p->nf; k++)
+            for (o = 0; o < nuo; o++) p->h[(k * nw + q) * nuo + o] = col[k * nuo + o];
+    }
+    rf_frf_free(w);
+    free(col);
+    if (st != RF_OK) return st;
+    for (i = 0; i < p->meas->n; i++) {
+        const rf_meas_row *r = &p->meas->rows[i];
+        const double complex *hk = &p->h[p->row_f[i] * nw * nuo + p->row_o[i]];
+        double complex z = 0;
+        for (q = 0; q < nw; q++) z += p->sign[r->input][q] * hk[q * nuo];
+        amp[i] = cabs(z) * r->road_amp_m;
+        ph[i] = carg(z) * (180.0 / RF_PI);
+        if (!isfinite(amp[i])) amp[i] = ph[i] = NAN;
+    }
+    return RF_OK;
+}
+
+/* m with the effects applied; RF_EINVAL when the result is not a valid model. */
+static rf_status apply(const rf_model *base, const rf_fp_effect *e, const double *v, size_t n,
+                       rf_model *m)
+{
+    size_t i;
+    *m = *base;
+    for (i = 0; i < n; i++) {
+        if (e[i].key < 0) continue;
+        if (e[i].key >= RF_KEY_COUNT || !rf_model_key_valid(base->kind, (rf_key)e[i].key))
+            return RF_EINVAL;
+        m->v[e[i].key] = v[i];
+        m->set[e[i].key] = 1;
+    }
+    return rf_model_validate(m, NULL, NULL, 0) == RF_OK ? RF_OK : RF_EINVAL;
+}
+
+rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const double *v,
+                                size_t n, const rf_measured *meas, double *amp,
+                                double *phase_deg)
+{
+    predictor p;
+    rf_model mm;
+    rf_status st;
+    if (!m || !meas || !amp || !phase_deg || (n && (!e || !v)) || m->kind == RF_QUARTER)
+        return RF_EINVAL;
+    if ((st = apply(m, e, v, n, &mm)) != RF_OK) return st;
+    if ((st = predictor_init(&p, m, meas)) != RF_OK) return st;
+    st = predictor_run(&p, &mm, amp, phase_deg);
+    predictor_free(&p);
+    return st;
+}
+
+/* ---- the diagnosis's working state --------------------------------------- */
+
+enum { SET_TRAIN, SET_HELD, SET_ALL };
+
+typedef struct {
+    const rf_model *m;
+    const rf_measured *meas;
+    predictor p;
+    double *amp, *ph;             /* current prediction of every row */
+    unsigned char *held;          /* row held out of every fit */
+    double sa, sp;                /* scatter: ln amplitude, phase deg */
+    /* the effects held fixed while another is fitted */
+    rf_fp_effect fixed;
+    double fixed_value;
+    int nfixed;
+    /* the effect being fitted */
+    const rf_fp_effect *e;
+    int set;
+    rf_status st;
+} fp;
+
+static int in_set(const fp *d, size_t i, int set)
+{
+    return set == SET_ALL || (set == SET_HELD) == (d->held[i] != 0);
+}
+
+static rf_status predict(fp *d, const rf_fp_effect *e, double v)
+{
+    rf_fp_effect t[2];
+    double tv[2];
+    size_t n = 0;
+    rf_model mm;
+    rf_status st;
+    if (d->nfixed) { t[n] = d->fixed; tv[n++] = d->fixed_value; }
+    if (e && e->key >= 0) { t[n] = *e; tv[n++] = v; }
+    if ((st = apply(d->m, t, tv, n, &mm)) != RF_OK) return st;
+    return predictor_run(&d->p, &mm, d->amp, d->ph);
+}
+
+static double loss(const fp *d, int set)
+{
+    double L = 0;
+    size_t i;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (!in_set(d, i, set)) continue;
+        if (!isfinite(d->amp[i])) return HUGE_VAL;
+        L += rf_diag_huber(log(fmax(d->amp[i], FP_AMP_TINY * r->amp) / r->amp) / d->sa);
+        if (isfinite(r->phase_deg))
+            L += rf_diag_huber(rf_diag_wrap_deg(d->ph[i] - r->phase_deg) / d->sp);
+    }
+    return isfinite(L) ? L : HUGE_VAL;
+}
+
+static size_t count_terms(const fp *d, int set)
+{
+    size_t i, n = 0;
+    for (i = 0; i < d->meas->n; i++)
+        if (in_set(d, i, set)) n += 1u + (isfinite(d->meas->rows[i].phase_deg) ? 1u : 0u);
+    return n;
+}
+
+static double res_db(const fp *d, size_t i)
+{
+    double a = d->meas->rows[i].amp;
+    return 20 * log10(fmax(d->amp[i], FP_AMP_TINY * a) / a);
+}
+
+/* RMS dB gap over rows of set, within band b (−1: all), of one series (−1: all). */
+static double gap_db(const fp *d, int set, const double *band_lo, int b, long series_out,
+                     int series_in)
+{
+    double s = 0;
+    size_t i, n = 0;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (!in_set(d, i, set)) continue;
+        if (b >= 0 && !(r->f_hz >= band_lo[b] && r->f_hz < band_lo[b + 1])) continue;
+        if (series_out >= 0 && (r->output != (size_t)series_out || r->input != series_in)) continue;
+        s += res_db(d, i) * res_db(d, i);
+        n++;
+    }
+    return n ? sqrt(s / (double)n) : NAN;
+}
+
+/* ---- scatter, hold-out, bands ---------------------------------------------- */
+
+typedef struct {
+    size_t row;
+    size_t output;
+    int input;
+    double amp, f;
+} row_key;
+
+static int by_series(const void *pa, const void *pb)
+{
+    const row_key *a = pa, *b = pb;
+    if (a->output != b->output) return a->output < b->output ? -1 : 1;
+    if (a->input != b->input) return a->input < b->input ? -1 : 1;
+    if (a->amp != b->amp) return a->amp < b->amp ? -1 : 1;
+    return (a->f > b->f) - (a->f < b->f);
+}
+
+/* Scatter from second differences of the bare residual along each
+ * (output, input, amplitude) series (diag_util.h). */
+static rf_status estimate_scatter(fp *d)
+{
+    size_t n = d->meas->n, i, *sid = malloc(n * sizeof *sid);
+    row_key *k = malloc(n * sizeof *k);
+    double *ra = malloc(3 * n * sizeof *ra), *rp = ra ? ra + n : NULL, *w = ra ? ra + 2 * n : NULL;
+    if (!sid || !k || !ra) {
+        free(sid);
+        free(k);
+        free(ra);
+        return RF_ENOMEM;
+    }
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        k[i] = (row_key){i, r->output, r->input, r->road_amp_m, r->f_hz};
+    }
+    qsort(k, n, sizeof *k, by_series);
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *r = &d->meas->rows[k[i].row];
+        sid[i] = i && k[i - 1].output == k[i].output && k[i - 1].input == k[i].input &&
+                         k[i - 1].amp == k[i].amp ? sid[i - 1] : i;
+        ra[i] = log(fmax(d->amp[k[i].row], FP_AMP_TINY * r->amp) / r->amp);
+        rp[i] = isfinite(r->phase_deg) ? rf_diag_wrap_deg(d->ph[k[i].row] - r->phase_deg) : NAN;
+    }
+    d->sa = rf_diag_second_diff_sigma(ra, sid, n, 0, w);
+    d->sp = rf_diag_second_diff_sigma(rp, sid, n, 1, w);
+    free(sid);
+    free(k);
+    free(ra);
+    return RF_OK;
+}
+
+/* Hold out the middle road amplitude whole (the larger of two) and every
+ * FP_HOLD_EVERY-th test frequency of the others; returns the whole
+ * amplitude held or NaN. */
+static double hold_out(fp *d)
+{
+    size_t n = d->meas->n, i, nl = 0, nf = d->p.nf;
+    double *lev = malloc(n * sizeof *lev), held = NAN;
+    if (!lev) return NAN;
+    for (i = 0; i < n; i++) lev[i] = d->meas->rows[i].road_amp_m;
+    qsort(lev, n, sizeof *lev, rf_cmp_double);
+    for (i = 0; i < n; i++)
+        if (nl == 0 || lev[i] != lev[nl - 1]) lev[nl++] = lev[i];
+    if (nl >= 2) held = nl == 2 ? lev[1] : lev[nl / 2];
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        d->held[i] = r->road_amp_m == held || (nf >= FP_HOLD_EVERY && d->p.row_f[i] % FP_HOLD_EVERY == 1);
+    }
+    free(lev);
+    return held;
+}
+
+/* Body modes (named by the body DOF that moves most, pitch and roll scaled
+ * to the body points above the wheels) and the wheel-hop range. */
+static rf_status bands(const rf_model *m, const rf_system *s, rf_fp_diagnosis *out)
+{
+    rf_mode modes[RF_MAX_MODE];
+    size_t nm, i, j;
+    double body_lo = INFINITY, body_hi = -INFINITY;
+    double lever[RF_MAX_DOF];
+    rf_status st = rf_modal_analyze(s, 1, modes, &nm);
+    if (st != RF_OK) return st;
+    out->heave_hz = out->pitch_hz = out->roll_hz = NAN;
+    out->wheel_hop_lo_hz = INFINITY;
+    out->wheel_hop_hi_hz = -INFINITY;
+    for (j = 0; j < s->n; j++) lever[j] = 1;
+    if (s->nbody >= 2) lever[1] = 0.5 * (m->v[RF_K_A] + m->v[RF_K_B]);
+    if (s->nbody >= 3) lever[2] = 0.25 * (m->v[RF_K_TF] + m->v[RF_K_TR]);
+    for (i = 0; i < nm; i++) {
+        double bmax = 0, wmax = 0;
+        size_t jb = 0;
+        for (j = 0; j < s->n; j++) {
+            double a = cabs(modes[i].shape[j]) * lever[j];
+            if (j < s->nbody) {
+                if (a > bmax) { bmax = a; jb = j; }
+            } else if (j < s->nbody + s->nw && a > wmax) {
+                wmax = a;
+            }
+        }
+        if (bmax >= wmax) {
+            double *slot = jb == 0 ? &out->heave_hz : jb == 1 ? &out->pitch_hz : &out->roll_hz;
+            if (!isfinite(*slot)) *slot = modes[i].fn_hz;
+            body_lo = fmin(body_lo, modes[i].fn_hz);
+            body_hi = fmax(body_hi, modes[i].fn_hz);
+        } else {
+            out->wheel_hop_lo_hz = fmin(out->wheel_hop_lo_hz, modes[i].fn_hz);
+            out->wheel_hop_hi_hz = fmax(out->wheel_hop_hi_hz, modes[i].fn_hz);
+        }
+    }
+    if (!isfinite(body_lo) || !isfinite(out->wheel_hop_lo_hz)) {   /* degenerate: by order */
+        body_lo = modes[0].fn_hz;
+        body_hi = fmax(body_lo, isfinite(body_hi) ? body_hi : body_lo);
+        out->wheel_hop_lo_hz = fmin(out->wheel_hop_lo_hz, modes[nm - 1].fn_hz);
+        out->wheel_hop_hi_hz = fmax(out->wheel_hop_lo_hz, modes[nm - 1].fn_hz);
+    }
+    out->band_lo[RF_BAND_BELOW_BODY] = -INFINITY;
+    out->band_lo[RF_BAND_BODY] = body_lo / sqrt(2.0);
+    out->band_lo[RF_BAND_BETWEEN] = body_hi * sqrt(2.0);
+    out->band_lo[RF_BAND_WHEEL_HOP] = fmax(out->band_lo[RF_BAND_BETWEEN],
+                                           out->wheel_hop_lo_hz / sqrt(2.0));
+    out->band_lo[RF_BAND_ABOVE_WHEEL_HOP] = fmax(out->band_lo[RF_BAND_WHEEL_HOP],
+                                                 out->wheel_hop_hi_hz * sqrt(2.0));
+    out->band_lo[RF_BAND_COUNT] = INFINITY;
+    return RF_OK;
+}
+
+/* The (output, input, band) with the largest share of the squared residual. */
+static void locate(const fp *d, rf_fp_diagnosis *out)
+{
+    size_t i, j, n = d->meas->n;
+    double best = -1;
+    out->gap_output = d->meas->rows[0].output;
+    out->gap_input = d->meas->rows[0].input;
+    out->gap_band = RF_BAND_BELOW_BODY;
+    for (i = 0; i < n; i++) {   /* each (output, input, band) once, from its first row */
+        const rf_meas_row *r = &d->meas->rows[i];
+        rf_band b = rf_band_of(r->f_hz, out->band_lo);
+        double ss = 0;
+        size_t cnt = 0, first = n;
+        for (j = 0; j < n; j++) {
+            const rf_meas_row *q = &d->meas->rows[j];
+            if (q->output != r->output || q->input != r->input || rf_band_of(q->f_hz, out->band_lo) != b)
+                continue;
+            if (first == n) first = j;
+            ss += res_db(d, j) * res_db(d, j);
+            cnt++;
+        }
+        if (first != i || cnt < 2 || ss <= best) continue;
+        best = ss;
+        out->gap_output = r->output;
+        out->gap_input = r->input;
+        out->gap_band = b;
+    }
+    out->gap_f_lo_hz = INFINITY;
+    out->gap_f_hi_hz = -INFINITY;
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        if (r->output != out->gap_output || r->input != out->gap_input ||
+            rf_band_of(r->f_hz, out->band_lo) != out->gap_band)
+            continue;
+        out->gap_f_lo_hz = fmin(out->gap_f_lo_hz, r->f_hz);
+        out->gap_f_hi_hz = fmax(out->gap_f_hi_hz, r->f_hz);
+    }
+}
+
+/* The bare residual at the largest road amplitude minus that at the
+ * smallest, matched by (output, input, frequency). */
+static void amplitude_dependence(const fp *d, rf_fp_diagnosis *out)
+{
+    size_t n = d->meas->n, i, j, cnt = 0;
+    double amin = INFINITY, amax = -INFINITY, s = 0;
+    for (i = 0; i < n; i++) {
+        amin = fmin(amin, d->meas->rows[i].road_amp_m);
+        amax = fmax(amax, d->meas->rows[i].road_amp_m);
+    }
+    out->amp_dependence_db = out->amp_dependence_z = 0;
+    if (!(amax > amin)) return;
+    for (i = 0; i < n; i++) {
+        const rf_meas_row *a = &d->meas->rows[i];
+        if (a->road_amp_m != amin) continue;
+        for (j = 0; j < n; j++) {
+            const rf_meas_row *b = &d->meas->rows[j];
+            if (b->road_amp_m != amax || b->output != a->output || b->input != a->input ||
+                b->f_hz != a->f_hz)
+                continue;
+            s += (res_db(d, j) - res_db(d, i)) * (res_db(d, j) - res_db(d, i));
+            cnt++;
+            break;
+        }
+    }
+    if (!cnt) return;
+    out->amp_dependence_db = sqrt(s / (double)cnt);
+    out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
+}
+
+/* ---- fitting ------------------------------------------------------------- */
+
+static double eval_u(void *ctx, double u)
+{
+    fp *d = ctx;
+    rf_status st = predict(d, d->e, exp(u));
+    if (st == RF_EINVAL) return HUGE_VAL;   /* outside the valid models */
+    if (st != RF_OK) {
+        d->st = st;
+        return HUGE_VAL;
+    }
+    return loss(d, d->set);
+}
+
+/* Fit e on set from a coarse grid (or around start), golden section after;
+ * *spread receives the grid's loss range (HUGE_VAL when refining). */
+static double fit(fp *d, const rf_fp_candidate *c, int set, const double *start, double *v,
+                  int *at_bound, double *spread)
+{
+    double ulo = log(c->lo), uhi = log(c->hi), step = (uhi - ulo) / (FP_GRID - 1);
+    double best = 0, Lbest = HUGE_VAL, Lmax = -HUGE_VAL, u;
+    size_t i;
+    d->e = &c->effect;
+    d->set = set;
+    if (c->effect.key < 0) {
+        *v = 0;
+        *at_bound = 0;
+        if (spread) *spread = 0;
+        return eval_u(d, 0);
+    }
+    if (start) {
+        best = log(*start);
+        step = 0.25;   /* a refit on more rows moves the optimum little */
+    } else {
+        for (i = 0; i < FP_GRID; i++) {
+            double L;
+            u = ulo + step * (double)i;
+            L = eval_u(d, u);
+            if (L < Lbest) { Lbest = L; best = u; }
+            if (L < HUGE_VAL) Lmax = fmax(Lmax, L);
+        }
+    }
+    if (spread) *spread = start ? HUGE_VAL : Lmax - Lbest;
+    Lbest = rf_diag_golden(eval_u, d, fmax(ulo, best - step), fmin(uhi, best + step), FP_TOL_LOG, &u);
+    *v = exp(u);
+    *at_bound = u - ulo < 2 * FP_TOL_LOG || uhi - u < 2 * FP_TOL_LOG;
+    return Lbest;
+}
+
+/* 1-σ of the value from the curvature of the loss in ln v (a χ² in scatter
+ * units, scaled by its reduced value when worse than the scatter). */
+static double uncertainty(fp *d, const rf_fp_candidate *c, double v, double L0, double scale)
+{
+    const double h = 0.02;
+    double up, um, curv;
+    d->e = &c->effect;
+    d->set = SET_ALL;
+    up = eval_u(d, log(v) + h);
+    um = eval_u(d, log(v) - h);
+    curv = (up - 2 * L0 + um) / (h * h);
+    return curv > 0 ? v * sqrt(2.0 * scale / curv) : INFINITY;
+}
+
+static int by_score(const void *pa, const void *pb)
+{
+    const rf_fp_candidate *a = pa, *b = pb;
+    return (a->score > b->score) - (a->score < b->score);
+}
+
+static size_t nparams(const rf_fp_candidate *c)
+{
+    return c->effect.key < 0 ? 0 : 1;
+}
+
+/* Fit b beside a (both from their starts) on set: b with a fixed, a with b
+ * fixed, b again. Returns the loss. */
+static double fit_pair(fp *d, const rf_fp_candidate *a, double *va, const rf_fp_candidate *b,
+                       double *vb, int set, int *at_bound)
+{
+    int ab = 0, bb = 0;
+    double L;
+    d->nfixed = 1;
+    d->fixed = a->effect;
+    d->fixed_value = *va;
+    fit(d, b, set, *vb > 0 ? vb : NULL, vb, &bb, NULL);
+    d->fixed = b->effect;
+    d->fixed_value = *vb;
+    fit(d, a, set, va, va, &ab, NULL);
+    d->fixed = a->effect;
+    d->fixed_value = *va;
+    L = fit(d, b, set, vb, vb, &bb, NULL);
+    *at_bound = ab || bb;
+    return L;
+}
+
+/* A second effect beside the chosen one: every other ranked candidate
+ * fitted jointly with it on the train rows, the best pair kept when its
+ * held-out score beats the single effect's by more than the parsimony
+ * margin, then refitted on every row. */
+static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nterms_held)
+{
+    rf_fp_candidate *c0 = &out->cand[0];
+    double best_score = c0->score - FP_PARSIMONY, b1 = 0, b2 = 0;
+    size_t c, best = 0;
+    int ab;
+    out->neffects = c0->effect.key < 0 ? 0 : 1;
+    out->effects[0] = c0->effect;
+    out->effect_value[0] = c0->value;
+    out->effects_at_bound = c0->at_bound;
+    out->final_gap_after_db = c0->gap_after_db;
+    out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
+    if (c0->effect.key < 0 || c0->loss_heldout <= FP_COMPOUND_MIN_REDUCED * (double)nterms_held)
+        return RF_OK;
+    for (c = 1; c < out->ncand; c++) {
+        rf_fp_candidate *c2 = &out->cand[c];
+        double v1 = c0->train_value, v2 = 0, score;
+        if (c2->effect.key < 0 || c2->effect.key == c0->effect.key) continue;
+        fit_pair(d, c0, &v1, c2, &v2, SET_TRAIN, &ab);
+        if (d->st != RF_OK) break;
+        d->fixed_value = v1;
+        if ((d->st = predict(d, &c2->effect, v2)) != RF_OK) break;
+        score = loss(d, SET_HELD) / scale + FP_PARAM_COST * 2;
+        if (score < best_score) {
+            best_score = score;
+            best = c;
+            b1 = v1;
+            b2 = v2;
+            out->final_heldout_gap_after_db = gap_db(d, SET_HELD, out->band_lo, -1, -1, 0);
+        }
+    }
+    if (d->st == RF_OK && best) {
+        fit_pair(d, c0, &b1, &out->cand[best], &b2, SET_ALL, &ab);
+        d->fixed_value = b1;
+        if (d->st == RF_OK && (d->st = predict(d, &out->cand[best].effect, b2)) == RF_OK) {
+            out->neffects = 2;
+            out->effect_value[0] = b1;
+            out->effects[1] = out->cand[best].effect;
+            out->effect_value[1] = b2;
+            out->effects_at_bound = ab;
+            out->final_gap_after_db = gap_db(d, SET_ALL, out->band_lo, -1, -1, 0);
+        }
+    }
+    d->nfixed = 0;
+    return d->st;
+}
+
+/* Per (output, input) series: the gap per band, bare and final. */
+static void series_gaps(fp *d, rf_fp_diagnosis *out, int after)
+{
+    size_t i, k;
+    int b;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        rf_fp_series *s = NULL;
+        for (k = 0; k < out->nseries; k++)
+            if (out->series[k].output == r->output && out->series[k].input == r->input) {
+                s = &out->series[k];
+                break;
+            }
+        if (!s) {
+            if (after || out->nseries == RF_FP_MAX_SERIES) continue;
+            s = &out->series[out->nseries++];
+            s->output = r->output;
+            s->input = r->input;
+            s->nrows = 0;
+        }
+        if (after) continue;
+        s->nrows++;
+    }
+    for (k = 0; k < out->nseries; k++) {
+        rf_fp_series *s = &out->series[k];
+        for (b = 0; b < RF_BAND_COUNT; b++)
+            (after ? s->after_db : s->before_db)[b] =
+                gap_db(d, SET_ALL, out->band_lo, b, (long)s->output, s->input);
+    }
+}
+
+rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
+                                 const rf_fp_effect *cands, size_t ncand, rf_fp_diagnosis *out)
+{
+    rf_fp_effect all[RF_FP_MAX_CAND];
+    size_t n, c, nterms_held, i;
+    double scale = 1, Lall;
+    fp d;
+    rf_status st;
+    if (!m || !meas || !out || m->kind == RF_QUARTER || meas->n < RF_DIAG_MIN_ROWS ||
+        ncand > RF_FP_MAX_CAND || (cands && ncand == 0))
+        return RF_EINVAL;
+    if (!cands) {
+        ncand = rf_fourposter_candidates(m, all, RF_FP_MAX_CAND);
+        cands = all;
+    }
+    memset(out, 0, sizeof *out);
+    memset(&d, 0, sizeof d);
+    d.m = m;
+    d.meas = meas;
+    n = meas->n;
+    if ((st = predictor_init(&d.p, m, meas)) != RF_OK) return st;
+    d.amp = malloc(2 * n * sizeof *d.amp);
+    d.held = malloc(n);
+    st = RF_ENOMEM;
+    if (!d.amp || !d.held) goto done;
+    d.ph = d.amp + n;
+    out->n_rows = n;
+    out->heldout_amp_m = hold_out(&d);
+    for (i = 0; i < n; i++) out->n_heldout += d.held[i];
+    if ((st = bands(m, &d.p.s, out)) != RF_OK) goto done;
+
+    /* the bare model */
+    if ((st = predict(&d, NULL, 0)) != RF_OK) goto done;
+    out->gap_before_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
+    out->heldout_gap_before_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
+    for (i = 0; i < RF_BAND_COUNT; i++)
+        out->band_gap_before_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
+    if ((st = estimate_scatter(&d)) != RF_OK) goto done;
+    out->scatter_assumed = !isfinite(d.sa) || !isfinite(d.sp);
+    if (!isfinite(d.sa)) d.sa = FP_ASSUMED_AMP_REL;
+    if (!isfinite(d.sp)) d.sp = FP_ASSUMED_PHASE_DEG;
+    d.sa = fmax(d.sa, FP_MIN_AMP_REL);
+    d.sp = fmax(d.sp, FP_MIN_PHASE_DEG);
+    out->noise_amp_rel = d.sa;
+    out->noise_phase_deg = d.sp;
+    locate(&d, out);
+    amplitude_dependence(&d, out);
+    series_gaps(&d, out, 0);
+    nterms_held = count_terms(&d, SET_HELD);
+
+    /* each candidate on the train rows */
+    for (c = 0; c < ncand; c++) {
+        rf_fp_candidate *cd = &out->cand[out->ncand];
+        double spread;
+        memset(cd, 0, sizeof *cd);
+        cd->effect = cands[c];
+        if (cd->effect.key >= 0) bounds(m, &cd->effect, &cd->lo, &cd->hi);
+        fit(&d, cd, SET_TRAIN, NULL, &cd->train_value, &cd->at_bound, &spread);
+        if ((st = d.st) != RF_OK) goto done;
+        if (cd->effect.key >= 0 && spread < FP_UNDETERMINED) {
+            out->undetermined[out->nundetermined++] = cd->effect;
+            continue;
+        }
+        if ((st = predict(&d, &cd->effect, cd->train_value)) != RF_OK) goto done;
+        cd->loss_heldout = loss(&d, SET_HELD);
+        cd->heldout_gap_after_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
+        cd->value = cd->train_value;
+        cd->sigma = NAN;
+        cd->gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
+        for (i = 0; i < RF_BAND_COUNT; i++)
+            cd->band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
+        out->ncand++;
+    }
+    if (out->ncand == 0) { st = RF_EINVAL; goto done; }
+
+    /* rank; the simplest among the indistinguishable first */
+    {
+        double best = HUGE_VAL;
+        size_t pick = 0;
+        rf_fp_candidate chosen;
+        for (c = 0; c < out->ncand; c++) best = fmin(best, out->cand[c].loss_heldout);
+        scale = fmax(1.0, best / (double)(nterms_held ? nterms_held : 1));
+        for (c = 0; c < out->ncand; c++)
+            out->cand[c].score = out->cand[c].loss_heldout / scale +
+                                 FP_PARAM_COST * (double)nparams(&out->cand[c]);
+        qsort(out->cand, out->ncand, sizeof out->cand[0], by_score);
+        for (c = 1; c < out->ncand && out->cand[c].score <= out->cand[0].score + FP_PARSIMONY; c++)
+            if (nparams(&out->cand[c]) < nparams(&out->cand[pick])) pick = c;
+        chosen = out->cand[pick];
+        memmove(&out->cand[1], &out->cand[0], pick * sizeof out->cand[0]);
+        out->cand[0] = chosen;
+        out->unsure = n < RF_DIAG_FEW_ROWS;
+        if (out->unsure)
+            rf_errorf(out->why, sizeof out->why,
+                     "too few rows to estimate the scatter and separate the candidates");
+        for (c = 1; !out->unsure && c < out->ncand; c++)
+            if (out->cand[c].score <= out->cand[0].score + FP_PARSIMONY &&
+                nparams(&out->cand[c]) >= nparams(&out->cand[0])) {
+                out->unsure = 1;
+                rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, within "
+                         "the scatter", out->cand[c].effect.name, out->cand[0].effect.name);
+            }
+    }
+    /* the chosen one on every row, with its uncertainty */
+    {
+        rf_fp_candidate *cd = &out->cand[0];
+        int has = cd->effect.key >= 0;
+        Lall = fit(&d, cd, SET_ALL, has ? &cd->train_value : NULL, &cd->value, &cd->at_bound, NULL);
+        if ((st = d.st) != RF_OK) goto done;
+        if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
+        cd->gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
+        for (i = 0; i < RF_BAND_COUNT; i++)
+            cd->band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
+        if (has)
+            cd->sigma = uncertainty(&d, cd, cd->value, Lall,
+                                    fmax(1.0, Lall / (double)count_terms(&d, SET_ALL)));
+        if ((st = d.st) != RF_OK) goto done;
+        if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
+    }
+    if ((st = compound(&d, out, scale, nterms_held)) != RF_OK) goto done;
+    /* the final model's prediction, for the gaps per series */
+    d.nfixed = out->neffects == 2;
+    d.fixed = out->effects[0];
+    d.fixed_value = out->effect_value[0];
+    if ((st = predict(&d, out->neffects ? &out->effects[out->neffects - 1] : NULL,
+                      out->neffects ? out->effect_value[out->neffects - 1] : 0)) != RF_OK)
+        goto done;
+    for (i = 0; i < RF_BAND_COUNT; i++)
+        out->final_band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
+    series_gaps(&d, out, 1);
+    st = RF_OK;
+done:
+    predictor_free(&d.p);
+    free(d.amp);
+    free(d.held);
+    return st;
+}
