@@ -1,6 +1,7 @@
 /* ridefrf — pieces shared by the diagnosis routes (see diag_util.h). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "diagnose/diag_util.h"
 #include "internal.h"
 
@@ -57,4 +58,65 @@ double rf_diag_golden(double (*f)(void *ctx, double x), void *ctx, double a, dou
     }
     *x = f1 <= f2 ? x1 : x2;
     return f1 <= f2 ? f1 : f2;
+}
+
+double rf_diag_nelder_mead2(double (*fun)(void *ctx, const double *u), void *ctx, double *u,
+                            const double *h, const double *lo, const double *hi, double tol,
+                            int max_iter)
+{
+    double x[3][2], f[3];
+    size_t i, j;
+    int it;
+    for (i = 0; i < 3; i++) {
+        x[i][0] = u[0] + (i == 1 ? h[0] : 0);
+        x[i][1] = u[1] + (i == 2 ? h[1] : 0);
+        for (j = 0; j < 2; j++) x[i][j] = fmin(hi[j], fmax(lo[j], x[i][j]));
+        f[i] = fun(ctx, x[i]);
+    }
+    for (it = 0; it < max_iter; it++) {
+        size_t b = 0, w = 0, s;
+        for (i = 1; i < 3; i++) {
+            if (f[i] < f[b]) b = i;
+            if (f[i] > f[w]) w = i;
+        }
+        s = 3 - b - w;
+        if (s == b || s == w) s = (b + 1) % 3 == w ? (b + 2) % 3 : (b + 1) % 3;
+        if (fabs(x[w][0] - x[b][0]) < tol && fabs(x[w][1] - x[b][1]) < tol &&
+            fabs(x[s][0] - x[b][0]) < tol && fabs(x[s][1] - x[b][1]) < tol)
+            break;
+        double c[2], r[2], fr;
+        for (j = 0; j < 2; j++) {
+            c[j] = 0.5 * (x[b][j] + x[s][j]);
+            r[j] = fmin(hi[j], fmax(lo[j], 2 * c[j] - x[w][j]));
+        }
+        fr = fun(ctx, r);
+        if (fr < f[b]) {
+            double e2[2], fe;
+            for (j = 0; j < 2; j++) e2[j] = fmin(hi[j], fmax(lo[j], 3 * c[j] - 2 * x[w][j]));
+            fe = fun(ctx, e2);
+            if (fe < fr) { memcpy(x[w], e2, sizeof e2); f[w] = fe; }
+            else { memcpy(x[w], r, sizeof r); f[w] = fr; }
+        } else if (fr < f[s]) {
+            memcpy(x[w], r, sizeof r);
+            f[w] = fr;
+        } else {
+            double k[2], fk;
+            for (j = 0; j < 2; j++) k[j] = 0.5 * (c[j] + x[w][j]);
+            fk = fun(ctx, k);
+            if (fk < f[w]) { memcpy(x[w], k, sizeof k); f[w] = fk; }
+            else {
+                for (i = 0; i < 3; i++)
+                    if (i != b) {
+                        for (j = 0; j < 2; j++) x[i][j] = 0.5 * (x[i][j] + x[b][j]);
+                        f[i] = fun(ctx, x[i]);
+                    }
+            }
+        }
+    }
+    j = 0;
+    for (i = 1; i < 3; i++)
+        if (f[i] < f[j]) j = i;
+    u[0] = x[j][0];
+    u[1] = x[j][1];
+    return f[j];
 }

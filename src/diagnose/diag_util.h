@@ -34,4 +34,12 @@ double rf_diag_second_diff_sigma(const double *r, const size_t *series, size_t n
 double rf_diag_golden(double (*f)(void *ctx, double x), void *ctx, double a, double b,
                       double tol, double *x);
 
+/* Nelder–Mead in two dimensions of f(ctx, u) from u with initial steps h,
+ * kept inside [lo, hi], until the simplex is within tol in both
+ * coordinates or after max_iter iterations; u receives the best vertex,
+ * the return value its f. */
+double rf_diag_nelder_mead2(double (*f)(void *ctx, const double *u), void *ctx, double *u,
+                            const double *h, const double *lo, const double *hi, double tol,
+                            int max_iter);
+
 #endif

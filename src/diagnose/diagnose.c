@@ -4,11 +4,9 @@
 #include <string.h>
 #include "ridefrf/diagnose.h"
 #include "ridefrf/modal.h"
+#include "diagnose/diag_util.h"
 #include "internal.h"
 
-/* Huber threshold, in units of the scatter: quadratic within, linear beyond,
- * so a few outliers cannot drag a fit. */
-#define DIAG_HUBER 3.0
 /* Scatter of a harmonic amplitude in log units once above the noise floor:
  * harmonics are small differences of large signals and less repeatable than
  * fundamentals. */
@@ -50,7 +48,6 @@
 /* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
  * s·sqrt(−ln 0.75). */
 #define DIAG_RAYLEIGH_Q25 0.536328
-#define DIAG_MAD_TO_SIGMA 1.482602
 
 static const char *const band_names[RF_BAND_COUNT] = {
     "below_body", "body", "between", "wheel_hop", "above_wheel_hop"};
@@ -108,20 +105,6 @@ static int in_set(const diag *d, size_t i, int set)
     return pt_in(d, d->row_pt[i], set);
 }
 
-static double huber(double r)
-{
-    double a = fabs(r);
-    return a <= DIAG_HUBER ? r * r : 2 * DIAG_HUBER * a - DIAG_HUBER * DIAG_HUBER;
-}
-
-static double wrap_deg(double x)
-{
-    x = fmod(x, 360.0);
-    if (x > 180) x -= 360;
-    if (x <= -180) x += 360;
-    return x;
-}
-
 /* Predict every point that rows of set need: exactly (linear effects in
  * the frequency domain, nonlinear ones by the rig) or, with df, by
  * describing functions. */
@@ -174,14 +157,14 @@ static double loss(const diag *d, int set)
         const rf_rig_harmonics *h = &d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output];
         double fl = d->floor * r->amp;
         if (!in_set(d, i, set)) continue;
-        L += huber(log(fmax(h->amp, DIAG_AMP_TINY * r->amp) / r->amp) / d->sa);
-        if (isfinite(r->phase_deg)) L += huber(wrap_deg(h->phase_deg - r->phase_deg) / d->sp);
-        if (isfinite(r->mean)) L += huber((h->mean - r->mean) / (d->sm * r->amp));
+        L += rf_diag_huber(log(fmax(h->amp, DIAG_AMP_TINY * r->amp) / r->amp) / d->sa);
+        if (isfinite(r->phase_deg)) L += rf_diag_huber(rf_diag_wrap_deg(h->phase_deg - r->phase_deg) / d->sp);
+        if (isfinite(r->mean)) L += rf_diag_huber((h->mean - r->mean) / (d->sm * r->amp));
         if (isfinite(r->h2_amp))
-            L += huber(0.5 * log((h->h2_amp * h->h2_amp + fl * fl) /
+            L += rf_diag_huber(0.5 * log((h->h2_amp * h->h2_amp + fl * fl) /
                                  (r->h2_amp * r->h2_amp + fl * fl)) / DIAG_SIGMA_HARM);
         if (isfinite(r->h3_amp))
-            L += huber(0.5 * log((h->h3_amp * h->h3_amp + fl * fl) /
+            L += rf_diag_huber(0.5 * log((h->h3_amp * h->h3_amp + fl * fl) /
                                  (r->h3_amp * r->h3_amp + fl * fl)) / DIAG_SIGMA_HARM);
     }
     return isfinite(L) ? L : HUGE_VAL;
@@ -211,7 +194,7 @@ static double res_db(const diag *d, size_t i)
 static double res_deg(const diag *d, size_t i)
 {
     const rf_meas_row *r = &d->meas->rows[i];
-    return wrap_deg(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].phase_deg - r->phase_deg);
+    return rf_diag_wrap_deg(d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output].phase_deg - r->phase_deg);
 }
 
 /* RMS of 20 log10(model/measured) over rows of set, optionally one band. */
@@ -230,19 +213,6 @@ static double gap_db(const diag *d, int set, const double *band_lo, int band)
 }
 
 /* ---- scatter of the data ------------------------------------------------- */
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double quantile(double *v, size_t n, double q)
-{
-    if (n == 0) return NAN;
-    qsort(v, n, sizeof *v, cmp_double);
-    return v[(size_t)(q * (double)(n - 1) + 0.5)];
-}
 
 typedef struct {
     size_t output, row;
@@ -302,7 +272,7 @@ static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
         da[na++] = fabs(rb - 0.5 * (ra + rc)) * (log(10.0) / 20);   /* ln units */
         if (isfinite(a->phase_deg) && isfinite(b->phase_deg) && isfinite(c->phase_deg)) {
             double pa = res_deg(d, order[i - 1]), pb = res_deg(d, order[i]), pc = res_deg(d, order[i + 1]);
-            dp[np++] = fabs(wrap_deg(pb - 0.5 * (pa + pc)));
+            dp[np++] = fabs(rf_diag_wrap_deg(pb - 0.5 * (pa + pc)));
         }
     }
     for (i = 0; i < m->n; i++) {
@@ -313,11 +283,11 @@ static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
         if (isfinite(r->mean) && (r->output == RF_RIG_ZS_ACC || r->output == RF_RIG_ZU_ACC))
             mv[nm++] = fabs(r->mean / r->amp);
     }
-    d->sa = na ? DIAG_MAD_TO_SIGMA * quantile(da, na, 0.5) / sqrt(1.5) : DIAG_ASSUMED_AMP_REL;
-    d->sp = np ? DIAG_MAD_TO_SIGMA * quantile(dp, np, 0.5) / sqrt(1.5) : DIAG_ASSUMED_PHASE_DEG;
+    d->sa = na ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(da, na, 0.5) / sqrt(1.5) : DIAG_ASSUMED_AMP_REL;
+    d->sp = np ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(dp, np, 0.5) / sqrt(1.5) : DIAG_ASSUMED_PHASE_DEG;
     d->assumed = na == 0 || np == 0;
-    d->floor = nh ? quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
-    d->sm = nm ? DIAG_MAD_TO_SIGMA * quantile(mv, nm, 0.5) : d->floor;
+    d->floor = nh ? rf_diag_quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
+    d->sm = nm ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(mv, nm, 0.5) : d->floor;
     if (!(d->sa >= DIAG_MIN_AMP_REL)) d->sa = DIAG_MIN_AMP_REL;
     if (!(d->sp >= DIAG_MIN_PHASE_DEG)) d->sp = DIAG_MIN_PHASE_DEG;
     if (!(d->floor >= DIAG_MIN_FLOOR_REL)) d->floor = DIAG_MIN_FLOOR_REL;
@@ -357,86 +327,37 @@ static double eval_u(objective *o, const double *u)
     return loss(o->d, o->set);
 }
 
+/* eval_u in coordinate 0 (the others held) and in two coordinates, for the
+ * shared searches of diag_util.h. */
+typedef struct {
+    objective *o;
+    double *u;
+} line_ctx;
+
+static double eval_line(void *ctx, double x)
+{
+    line_ctx *c = ctx;
+    c->u[0] = x;
+    return eval_u(c->o, c->u);
+}
+
+static double eval_plane(void *ctx, const double *u)
+{
+    return eval_u(ctx, u);
+}
+
 /* Golden-section search of eval_u over [a, b] in coordinate 0. */
 static double golden(objective *o, double a, double b, double *u)
 {
-    const double g = 0.6180339887498949;
-    double x1 = b - g * (b - a), x2 = a + g * (b - a), f1, f2;
-    u[0] = x1; f1 = eval_u(o, u);
-    u[0] = x2; f2 = eval_u(o, u);
-    while (b - a > DIAG_TOL_LOG) {
-        if (f1 <= f2) {
-            b = x2; x2 = x1; f2 = f1;
-            x1 = b - g * (b - a);
-            u[0] = x1; f1 = eval_u(o, u);
-        } else {
-            a = x1; x1 = x2; f1 = f2;
-            x2 = a + g * (b - a);
-            u[0] = x2; f2 = eval_u(o, u);
-        }
-    }
-    u[0] = f1 <= f2 ? x1 : x2;
-    return f1 <= f2 ? f1 : f2;
+    line_ctx c = {o, u};
+    return rf_diag_golden(eval_line, &c, a, b, DIAG_TOL_LOG, &u[0]);
 }
 
 /* Nelder–Mead in 2-D from u with initial step h, inside [lo, hi]. */
 static double nelder_mead(objective *o, double *u, const double *h, const double *lo,
                           const double *hi)
 {
-    double x[3][2], f[3];
-    size_t i, j, it;
-    for (i = 0; i < 3; i++) {
-        x[i][0] = u[0] + (i == 1 ? h[0] : 0);
-        x[i][1] = u[1] + (i == 2 ? h[1] : 0);
-        for (j = 0; j < 2; j++) x[i][j] = fmin(hi[j], fmax(lo[j], x[i][j]));
-        f[i] = eval_u(o, x[i]);
-    }
-    for (it = 0; it < DIAG_NM_MAX_ITER; it++) {
-        size_t b = 0, w = 0, s;
-        for (i = 1; i < 3; i++) {
-            if (f[i] < f[b]) b = i;
-            if (f[i] > f[w]) w = i;
-        }
-        s = 3 - b - w;
-        if (s == b || s == w) s = (b + 1) % 3 == w ? (b + 2) % 3 : (b + 1) % 3;
-        if (fabs(x[w][0] - x[b][0]) < DIAG_TOL_LOG && fabs(x[w][1] - x[b][1]) < DIAG_TOL_LOG &&
-            fabs(x[s][0] - x[b][0]) < DIAG_TOL_LOG && fabs(x[s][1] - x[b][1]) < DIAG_TOL_LOG)
-            break;
-        double c[2], r[2], fr;
-        for (j = 0; j < 2; j++) {
-            c[j] = 0.5 * (x[b][j] + x[s][j]);
-            r[j] = fmin(hi[j], fmax(lo[j], 2 * c[j] - x[w][j]));
-        }
-        fr = eval_u(o, r);
-        if (fr < f[b]) {
-            double e2[2], fe;
-            for (j = 0; j < 2; j++) e2[j] = fmin(hi[j], fmax(lo[j], 3 * c[j] - 2 * x[w][j]));
-            fe = eval_u(o, e2);
-            if (fe < fr) { memcpy(x[w], e2, sizeof e2); f[w] = fe; }
-            else { memcpy(x[w], r, sizeof r); f[w] = fr; }
-        } else if (fr < f[s]) {
-            memcpy(x[w], r, sizeof r);
-            f[w] = fr;
-        } else {
-            double k[2], fk;
-            for (j = 0; j < 2; j++) k[j] = 0.5 * (c[j] + x[w][j]);
-            fk = eval_u(o, k);
-            if (fk < f[w]) { memcpy(x[w], k, sizeof k); f[w] = fk; }
-            else {
-                for (i = 0; i < 3; i++)
-                    if (i != b) {
-                        for (j = 0; j < 2; j++) x[i][j] = 0.5 * (x[i][j] + x[b][j]);
-                        f[i] = eval_u(o, x[i]);
-                    }
-            }
-        }
-    }
-    j = 0;
-    for (i = 1; i < 3; i++)
-        if (f[i] < f[j]) j = i;
-    u[0] = x[j][0];
-    u[1] = x[j][1];
-    return f[j];
+    return rf_diag_nelder_mead2(eval_plane, o, u, h, lo, hi, DIAG_TOL_LOG, DIAG_NM_MAX_ITER);
 }
 
 /* Fit effect e on rows of set: coarse grid, then local refinement within

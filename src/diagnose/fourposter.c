@@ -26,6 +26,14 @@
 /* A second effect is sought only while the chosen one leaves a held-out
  * loss above this many times its number of terms (noise alone gives 1). */
 #define FP_COMPOUND_MIN_REDUCED 3.0
+/* Joint fit of a pair: Nelder–Mead in ln of both from steps of FP_PAIR_STEP;
+ * a valley along a correlated pair needs more iterations than a round one. */
+#define FP_PAIR_STEP 0.1
+#define FP_PAIR_MAX_ITER 300
+/* Restarts from the best vertex while they lower the loss by FP_PAIR_TOL
+ * (a tenth of a squared scatter unit) or more. */
+#define FP_PAIR_RESTARTS 8
+#define FP_PAIR_TOL 0.1
 /* Search range of a key the model gives: ×¼ to ×4. Of a key the model
  * leaves at 0: tire damping from 1e-3 to 1 times the wheel's critical
  * damping 2·sqrt(kt·mu), an anti-roll bar from 1e-3 to 3 times the axle's
@@ -119,7 +127,7 @@ typedef struct {
     size_t nf, nuo;
     double *f;                    /* unique frequencies, ascending */
     size_t *row_f, *row_o;        /* each row's frequency and output slot */
-    rf_output uo[RF_MAX_OUTPUT];  /* the outputs used */
+    size_t uo[RF_MAX_OUTPUT];     /* the outputs used (system output indices) */
     double sign[RF_PAD_COUNT][RF_MAX_WHEEL];
     double complex *h;            /* nf × nw × nuo, one model's FRFs */
 } predictor;
@@ -164,13 +172,13 @@ static rf_status predictor_init(predictor *p, const rf_model *m, const rf_measur
             predictor_free(p);
             return RF_EINVAL;
         }
+        if (r->output >= rf_system_output_count(&p->s)) {
+            predictor_free(p);
+            return RF_EINVAL;
+        }
         if (used[r->output] < 0) {
             used[r->output] = (int)p->nuo;
-            if ((st = rf_system_output(&p->s, r->output, &p->uo[p->nuo])) != RF_OK) {
-                predictor_free(p);
-                return st;
-            }
-            p->nuo++;
+            p->uo[p->nuo++] = r->output;
         }
         p->row_o[i] = (size_t)used[r->output];
         if (rf_pad_signs(&p->s, r->input, p->sign[r->input]) != RF_OK) {
@@ -192,11 +200,16 @@ static rf_status predictor_run(predictor *p, const rf_model *m, double *amp, dou
 {
     rf_system s;
     rf_frf *w;
+    rf_output outs[RF_MAX_OUTPUT];
     size_t q, i, nw = p->s.nw, nuo = p->nuo;
     double complex *col;
     rf_status st;
     if ((st = rf_system_assemble(m, &s)) != RF_OK) return st;
     if (s.nw != nw) return RF_EINVAL;
+    /* the outputs of this model: travel reads the body point above the
+     * wheel, which moves with a, b, tf, tr */
+    for (q = 0; q < nuo; q++)
+        if ((st = rf_system_output(&s, p->uo[q], &outs[q])) != RF_OK) return st;
     w = rf_frf_alloc(&s);
     col = malloc(p->nf * nuo * sizeof *col);
     if (!w || !col) {
@@ -208,7 +221,7 @@ static rf_status predictor_run(predictor *p, const rf_model *m, double *amp, dou
         rf_input in;
         size_t k, o;
         if ((st = rf_system_input(&s, s.wheel[q], 0, &in)) != RF_OK) break;
-        st = rf_frf_batch_eval(w, &in, p->uo, nuo, p->f, p->nf, col, NULL);
+        st = rf_frf_batch_eval(w, &in, outs, nuo, p->f, p->nf, col, NULL);
         if (st == RF_EINVAL) break;
         st = RF_OK;   /* an ill-conditioned or singular frequency is judged by the loss */
         for (k = 0; k < p->nf; k++)
@@ -615,24 +628,53 @@ static size_t nparams(const rf_fp_candidate *c)
     return c->effect.key < 0 ? 0 : 1;
 }
 
-/* Fit b beside a (both from their starts) on set: b with a fixed, a with b
- * fixed, b again. Returns the loss. */
+typedef struct {
+    fp *d;
+    const rf_fp_candidate *a, *b;
+} pair_ctx;
+
+/* Loss at (ln va, ln vb). */
+static double eval_pair(void *ctx, const double *u)
+{
+    pair_ctx *c = ctx;
+    c->d->fixed = c->a->effect;
+    c->d->fixed_value = exp(u[0]);
+    c->d->e = &c->b->effect;
+    return eval_u(c->d, u[1]);
+}
+
+/* Fit b beside a on set: b with a fixed at *va (from *vb when > 0, else
+ * from a coarse grid), then both by Nelder–Mead (two parameters of one
+ * body, as a and b, can be strongly correlated). Returns the loss. */
 static double fit_pair(fp *d, const rf_fp_candidate *a, double *va, const rf_fp_candidate *b,
                        double *vb, int set, int *at_bound)
 {
-    int ab = 0, bb = 0;
-    double L;
+    pair_ctx c = {d, a, b};
+    double u[2], h[2] = {FP_PAIR_STEP, FP_PAIR_STEP}, lo[2], hi[2], L;
+    int bb = 0, r;
     d->nfixed = 1;
     d->fixed = a->effect;
     d->fixed_value = *va;
     fit(d, b, set, *vb > 0 ? vb : NULL, vb, &bb, NULL);
-    d->fixed = b->effect;
-    d->fixed_value = *vb;
-    fit(d, a, set, va, va, &ab, NULL);
-    d->fixed = a->effect;
+    u[0] = log(*va);
+    u[1] = log(*vb);
+    lo[0] = log(a->lo); hi[0] = log(a->hi);
+    lo[1] = log(b->lo); hi[1] = log(b->hi);
+    d->set = set;
+    L = rf_diag_nelder_mead2(eval_pair, &c, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
+    for (r = 0; r < FP_PAIR_RESTARTS; r++) {   /* a collapsed simplex: start afresh */
+        double L2 = rf_diag_nelder_mead2(eval_pair, &c, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
+        if (L - L2 < FP_PAIR_TOL) {
+            L = fmin(L, L2);
+            break;
+        }
+        L = L2;
+    }
+    *va = exp(u[0]);
+    *vb = exp(u[1]);
     d->fixed_value = *va;
-    L = fit(d, b, set, vb, vb, &bb, NULL);
-    *at_bound = ab || bb;
+    *at_bound = u[0] - lo[0] < 2 * FP_TOL_LOG || hi[0] - u[0] < 2 * FP_TOL_LOG ||
+                u[1] - lo[1] < 2 * FP_TOL_LOG || hi[1] - u[1] < 2 * FP_TOL_LOG;
     return L;
 }
 
@@ -815,7 +857,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                      "too few rows to estimate the scatter and separate the candidates");
         for (c = 1; !out->unsure && c < out->ncand; c++)
             if (out->cand[c].score <= out->cand[0].score + FP_PARSIMONY &&
-                nparams(&out->cand[c]) >= nparams(&out->cand[0])) {
+                nparams(&out->cand[c]) <= nparams(&out->cand[0])) {
                 out->unsure = 1;
                 rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, within "
                          "the scatter", out->cand[c].effect.name, out->cand[0].effect.name);
