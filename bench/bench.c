@@ -254,20 +254,27 @@ static double diag_run(char *const *args)
 }
 
 /* The diagnosis lines: two 30 s, 500 Hz chirp records and a held-out one of
- * the lab rig (target 30 s), and a compound stepped-sine case (target 60 s);
- * the ratio is target / time, so >= 1 meets it. */
+ * the lab rig (target 30 s), a compound stepped-sine case (target 60 s), and
+ * a full car on a four-poster rig (4 patterns x 30 frequencies x 2 pad
+ * amplitudes x 9 outputs, less the outputs a symmetric car does not move
+ * under a pattern: 1795 rows; target 60 s); the ratio is target / time, so
+ * >= 1 meets it. */
 static void diag_bench(const char *bin)
 {
     char b[512], c1[] = "tests/data/cases/labrig_chirp/model.car",
          r1[] = "tests/data/cases/labrig_chirp/rec_a.ts", r2[] = "tests/data/cases/labrig_chirp/rec_b.ts",
          h[] = "--holdout", r3[] = "tests/data/cases/labrig_chirp/rec_c.ts",
          c2[] = "tests/data/cases/compound_friction_cs/model.car",
-         m2[] = "tests/data/cases/compound_friction_cs/measured.tsv", verb[] = "diagnose";
+         m2[] = "tests/data/cases/compound_friction_cs/measured.tsv", verb[] = "diagnose",
+         c3[] = "tests/data/cases/fourposter_ksr/model.car",
+         m3[] = "tests/data/cases/fourposter_ksr/measured.tsv";
     char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *cmp[] = {b, verb, c2, m2, NULL};
+    char *fp[] = {b, verb, c3, m3, NULL};
     double t;
     snprintf(b, sizeof b, "%s", bin);
     if ((t = diag_run(rec)) > 0) report("diagnose_records", 3, t, "s", 30.0 / t, -1);
     if ((t = diag_run(cmp)) > 0) report("diagnose_compound", 360, t, "s", 60.0 / t, -1);
+    if ((t = diag_run(fp)) > 0) report("diagnose_fourposter", 1795, t, "s", 60.0 / t, -1);
 }
 
 /* rf_fmt_g against snprintf on table-like numbers; byte-identical too.

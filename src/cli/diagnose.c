@@ -23,7 +23,7 @@ static void diag_help(void)
            "                        [--candidates e1,e2,...] [--mode M] [-s key=value]\n"
            "                        [--holdout DATA] [--holdout-table FILE]\n"
            "                        [--holdout-series FILE]\n\n"
-           "Where the gap between a quarter-car MODEL and rig measurements lies, which\n"
+           "Where the gap between a MODEL and rig measurements lies, which\n"
            "unmodelled effect explains it, and how far it shrinks once added.\n\n"
            "MEASURED: whitespace table, '#' comments; the last comment line before the\n"
            "data names the columns (default: f_hz road_amp_m output amp phase_deg);\n"
@@ -54,13 +54,23 @@ static void diag_help(void)
            "after a describing-function coarse search - and ranked by its held-out loss\n"
            "plus 2 per parameter; among candidates within the scatter of the best the\n"
            "simplest wins, so 'none' wins when nothing beats the bare model.\n\n"
-           "Limits: quarter-car models; at least %d rows, and fewer than %d are reported\n"
-           "as unsure; test frequencies within the rig's 0.01 to 1000 Hz.\n\n"
+           "Half and full cars (four-poster rigs): MEASURED with an `input` column\n"
+           "(default: f_hz input road_amp_m output amp phase_deg): a wheel pad alone\n"
+           "(f, r; fl, fr, rl, rr) or a pattern of all pads (heave, pitch; full car also\n"
+           "roll, warp), phases relative to the fl (f) pad. Each row is predicted as\n"
+           "the FRF of its output to its pads; candidates none, param_KEY for every\n"
+           "key of the model and tire_damping_f/_r where the model has none; keys the\n"
+           "data cannot see (roll inertia, tracks, bars under heave and pitch alone)\n"
+           "are listed as undetermined; gaps per output, input and band.\n\n"
+           "Limits: at least %d rows, and fewer than %d are reported as unsure; test\n"
+           "frequencies within the rig's 0.01 to 1000 Hz; nonlinear effects for\n"
+           "quarter cars only.\n\n"
            "  --json            one JSON object (doc/interface.md §12)\n"
            "  --table FILE      measured, bare and fitted amplitudes and phases per row,\n"
            "                    one gnuplot index per (output, amplitude): see\n"
            "                    scripts/diagnose.gp\n"
-           "  --candidates L    only these effects (default: all):", RF_DIAG_MIN_ROWS,
+           "  --candidates L    only these effects (default: all; half and full cars:\n"
+           "                    the names above), quarter car:", RF_DIAG_MIN_ROWS,
            RF_DIAG_FEW_ROWS);
     for (int e = 0; e < RF_EFFECT_COUNT; e++) printf("%s%s", e % 5 ? " " : "\n                      ", rf_effect_name((rf_effect)e));
     printf("\n");

@@ -1,0 +1,73 @@
+#!/bin/sh
+# CLI tests of diagnose on four-poster data (half and full cars): the practice
+# case (rear springs 20 % soft, data from an independent implementation), the
+# JSON and text reports, --table, --candidates, and the input column's errors
+# (exit 2, file and line, nothing on stdout).
+. tests/lib.sh
+c=tests/data/cases/fourposter_ksr
+
+"$bin" diagnose $c/model.car $c/measured.tsv --json >"$tmp/j" 2>"$tmp/e" && ok || bad "json run: $(cat "$tmp/e")"
+for key in gap_before_db gap_after_db heldout_gap_before_db heldout_gap_after_db '"gap"' \
+           '"input"' '"effects"' '"undetermined"' '"gaps"' '"heave_hz"' '"roll_hz"' '"ranking"'; do
+    grep -q "$key" "$tmp/j" && ok || bad "json lacks $key"
+done
+if command -v python3 >/dev/null 2>&1; then
+    python3 - "$tmp/j" <<'PY' && ok || bad "json content"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["effect"] == "param_ksr", d["effect"]
+assert abs(d["params"]["ksr"] - 17600) < 0.05 * 17600, d["params"]
+assert d["unsure"] is False and d["at_bound"] == []
+assert [e["effect"] for e in d["effects"]] == ["param_ksr"]
+assert d["heldout_gap_after_db"] < 0.2 * d["heldout_gap_before_db"]
+assert d["gap"]["input"] in ("heave", "pitch", "roll", "warp")
+assert d["undetermined"] == []          # roll and warp rows determine every key
+assert len(d["ranking"]) >= 19 and d["ranking"][0]["effect"] == "param_ksr"
+g = [x for x in d["gaps"] if x["output"] == "travel_rl" and x["input"] == "heave" and x["band"] == "below_body"]
+assert len(g) == 1 and g[0]["gap_before_db"] > 1 and g[0]["gap_after_db"] < 0.3, g
+PY
+fi
+"$bin" diagnose $c/model.car $c/measured.tsv --table "$tmp/t" >"$tmp/txt" && ok || bad "text run"
+grep -q '^effect: param_ksr ksr = 17' "$tmp/txt" && ok || bad "text effect line"
+grep -q '^modes: heave 1.36.* Hz, pitch 1.45.* Hz, roll 2.00.* Hz, wheel hop 11.6.*-12.7.* Hz' "$tmp/txt" && ok || bad "text modes line"
+grep -q '^travel_rl heave: below_body' "$tmp/txt" && ok || bad "text per-series gaps"
+# 13 (output, input) series at two amplitudes: 26 blocks of 7 columns
+[ "$(grep -c '^# index' "$tmp/t")" -eq "$(awk '!/^#/ {print $2, $3, $4}' $c/measured.tsv | sort -u | wc -l)" ] && ok || bad "table blocks"
+grep -v '^#' "$tmp/t" | awk 'NF && NF != 7 {e = 1} END {exit e}' && ok || bad "table columns"
+grep -q '^# index 0: output .*, road_amp_m .*, input ' "$tmp/t" && ok || bad "table block header"
+# heave and pitch rows alone: roll inertia and the bars cannot be seen
+awk '/^#/ || $2 == "heave" || $2 == "pitch"' $c/measured.tsv >"$tmp/hp.tsv"
+"$bin" diagnose $c/model.car "$tmp/hp.tsv" --json >"$tmp/hp" 2>"$tmp/e" && ok || bad "heave+pitch run"
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["effect"]=="param_ksr" and abs(d["params"]["ksr"]-17600)<880; assert set(d["undetermined"])=={"param_ix","param_tf","param_tr","param_karbf","param_karbr"}, d["undetermined"]' "$tmp/hp" && ok || bad "heave+pitch: ksr, and roll keys undetermined"
+fi
+# --candidates with half/full names
+"$bin" diagnose $c/model.car $c/measured.tsv --candidates none,param_ksf,param_karbr --json >"$tmp/c" && ok || bad "candidates run"
+[ "$(grep -o '"score"' "$tmp/c" | wc -l)" -eq 3 ] && ok || bad "three candidates ranked"
+expect_error "--candidates: 'param_ksrr' is not an effect of this full car (did you mean 'param_ksr'?)" \
+    diagnose $c/model.car $c/measured.tsv --candidates none,param_ksrr
+expect_error "--candidates: 'friction_body' is not an effect of this full car" \
+    diagnose $c/model.car $c/measured.tsv --candidates friction_body
+expect_error "--mode applies to time series" diagnose $c/model.car $c/measured.tsv --mode stepped
+
+# the input column
+h=examples/hatchback_half.car
+printf '# f_hz input road_amp_m output amp phase_deg\n1 heave 0.003 z_acc 1 0\n1 roll 0.003 z_acc 1 0\n' >"$tmp/roll.tsv"
+expect_error "roll.tsv:3: column 'input': 'roll' is not an input of a half car" diagnose $h "$tmp/roll.tsv"
+printf '1 fl 0.003 z_acc 1 0\n' >"$tmp/fl.tsv"
+expect_error "fl.tsv:1: column 'input': 'fl' is not an input of a half car (pads: f, r; patterns heave, pitch) (did you mean 'f'?)" diagnose $h "$tmp/fl.tsv"
+printf '1 f 0.003 z_acc 1 0\n' >"$tmp/f.tsv"
+expect_error "f.tsv:1: column 'input': 'f' is not an input of a full car" diagnose $c/model.car "$tmp/f.tsv"
+printf '# f_hz road_amp_m output amp phase_deg\n1 0.003 z_acc 1 0\n' >"$tmp/noin.tsv"
+expect_error "noin.tsv:1: column 'input': required for a full car" diagnose $c/model.car "$tmp/noin.tsv"
+printf '# f_hz input road_amp_m output amp\n1 heave 0.003 zs 1\n' >"$tmp/q.tsv"
+expect_error "q.tsv:1: column 'input': only for half and full cars" diagnose tests/data/cases/none/model.car "$tmp/q.tsv"
+printf '1 heave 0.003 zs_acc 1 0\n' >"$tmp/out.tsv"
+expect_error "out.tsv:1: column 'output': unknown output 'zs_acc' for this model" diagnose $c/model.car "$tmp/out.tsv"
+printf '1 heave 0.003 z_acc 1 0\n1 heave 0.003 z_acc 2 0\n' >"$tmp/dup.tsv"
+expect_error "dup.tsv:2: duplicated test point (f_hz 1, road_amp_m 0.003, same output and input as line 1)" diagnose $c/model.car "$tmp/dup.tsv"
+printf '1 heave 0.003 z_acc 1 0\n2 heave 0.003 z_acc 1 0\n' >"$tmp/few.tsv"
+expect_error "2 rows; the fit needs at least 4" diagnose $c/model.car "$tmp/few.tsv"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
