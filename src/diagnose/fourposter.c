@@ -147,6 +147,7 @@ static rf_status predictor_init(predictor *p, const rf_model *m, const rf_measur
     rf_status st;
     memset(p, 0, sizeof *p);
     p->meas = meas;
+    if (n == 0) return RF_EINVAL;
     if ((st = rf_system_assemble(m, &p->s)) != RF_OK) return st;
     p->f = malloc(n * sizeof *p->f);
     p->row_f = malloc(2 * n * sizeof *p->row_f);
@@ -205,7 +206,7 @@ static rf_status predictor_run(predictor *p, const rf_model *m, double *amp, dou
     double complex *col;
     rf_status st;
     if ((st = rf_system_assemble(m, &s)) != RF_OK) return st;
-    if (s.nw != nw) return RF_EINVAL;
+    if (s.nw != nw || p->nf == 0 || nuo == 0) return RF_EINVAL;
     /* the outputs of this model: travel reads the body point above the
      * wheel, which moves with a, b, tf, tr */
     for (q = 0; q < nuo; q++)
@@ -786,6 +787,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     st = RF_ENOMEM;
     if (!d.amp || !d.held) goto done;
     d.ph = d.amp + n;
+    memset(d.held, 0, n);
     out->n_rows = n;
     out->heldout_amp_m = hold_out(&d);
     for (i = 0; i < n; i++) out->n_heldout += d.held[i];
