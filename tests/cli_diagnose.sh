@@ -44,7 +44,7 @@ expect_error "column 'output': required but not named" diagnose $c/model.car "$t
 expect_error "cannot open" diagnose $c/model.car "$tmp/missing.tsv"
 expect_error "no MEASURED file given" diagnose $c/model.car
 expect_error "unknown effect 'frction_body' (did you mean 'friction_body'?)" diagnose $c/model.car $c/measured.tsv --candidates none,frction_body
-expect_error "quarter-car models" diagnose examples/hatchback_half.car $c/measured.tsv
+expect_error "measured.tsv:5: column 'input': required for a half car" diagnose examples/hatchback_half.car $c/measured.tsv
 expect_error "unknown option '--jsn' (did you mean '--json'?)" diagnose $c/model.car $c/measured.tsv --jsn
 
 summary

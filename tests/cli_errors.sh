@@ -262,7 +262,7 @@ expect_error "no MEASURED file given" $D
 expect_error "--candidates: unknown effect 'frictoin_body' (did you mean 'friction_body'?)" $D "$t/meas.txt" --candidates frictoin_body
 expect_error "--candidates: trailing comma" $D "$t/meas.txt" --candidates none,
 expect_error "option --table needs a value" $D "$t/meas.txt" --table
-expect_error "diagnosis works on quarter-car models" diagnose $h "$t/meas.txt"
+expect_error "meas.txt:1: column 'input': required for a half car" diagnose $h "$t/meas.txt"
 
 # ---- rig options and damper tables ------------------------------------------------
 R="rig $q --freqs 2 --amps 0.002"
