@@ -26,6 +26,10 @@
 #include "ridefrf/diagnose.h"
 #include "ridefrf/measured.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define RF_FP_NAME_MAX 24
 #define RF_FP_MAX_CAND 32
 #define RF_FP_MAX_EFFECTS 2
@@ -119,5 +123,9 @@ rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const 
 rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                                  const rf_fp_effect *cands, size_t ncand,
                                  rf_fp_diagnosis *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

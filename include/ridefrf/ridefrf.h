@@ -13,6 +13,7 @@
 #include "ridefrf/estimate.h"
 #include "ridefrf/fft.h"
 #include "ridefrf/fmt.h"
+#include "ridefrf/fourposter.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
 #include "ridefrf/json.h"
