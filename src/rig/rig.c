@@ -87,9 +87,18 @@ typedef struct {
     double load;
     double fr[NEL];   /* friction limits, N (0: element absent) */
     double amp, w;
+    int rec;          /* driven by a record: the road and actuator force are
+                         linear over the current sample interval */
+    double seg_z, seg_v, seg_f, seg_fv;   /* their values at its start and slopes */
     size_t ns;
     int has_events;   /* friction or kinks present */
 } rig;
+
+/* The inputs at one instant: road displacement and rate, actuator force
+ * (positive pushing body and wheel apart). */
+typedef struct {
+    double z, v, f;
+} rig_in;
 
 typedef struct {
     int stick[NEL];
@@ -206,13 +215,13 @@ static double damper_ceq(const rig *r, double V)
 
 /* ---- equations of motion ------------------------------------------------- */
 
-/* Derivatives dy of state y (zs, zs', zu, zu', p) in mode md at road (zr, vr);
+/* Derivatives dy of state y (zs, zs', zu, zu', p) in mode md at inputs in;
  * lam: force held (stuck) or transmitted (slipping) by each friction element,
  * positive when it pushes the body down; *ft: dynamic tire force. */
-static void rig_eval(const rig *r, const rig_mode *md, double zr, double vr,
-                     const double *y, double *dy, double *lam, double *ft)
+static void rig_eval(const rig *r, const rig_mode *md, const rig_in *in, const double *y,
+                     double *dy, double *lam, double *ft)
 {
-    double d = y[0] - y[2], fd, fsus, x = zr - y[2], tire, fb, fu, lb, ls, as, au;
+    double d = y[0] - y[2], fd, fsus, x = in->z - y[2], tire, fb, fu, lb, ls, as, au;
     if (r->mount) {
         fd = r->kb * (y[0] - y[4]);
         dy[4] = y[3] + damper_rate(r, fd);
@@ -221,11 +230,11 @@ static void rig_eval(const rig *r, const rig_mode *md, double zr, double vr,
         dy[4] = 0;
     }
     fsus = r->ks * d + fd;
-    tire = r->kt * x + r->ct * (vr - y[3]);
+    tire = r->kt * x + r->ct * (in->v - y[3]);
     if (r->k3 != 0) tire += r->k3 * x * x * x;
     if (r->liftoff && r->load + tire < 0) tire = -r->load;
-    fb = -fsus;
-    fu = fsus + tire;
+    fb = in->f - fsus;
+    fu = fsus + tire - in->f;
     lb = md->stick[0] ? 0 : r->fr[0] * md->dir[0];
     ls = md->stick[1] ? 0 : r->fr[1] * md->dir[1];
     if (!md->stick[0] && !md->stick[1]) {
@@ -275,17 +284,17 @@ typedef struct {
 } stage_out;
 
 /* One RK4 step of length H from y (k1 = f(y), ft1 its tire force, given);
- * road at mid and end; stage outputs to g when not NULL. */
+ * inputs at mid and end; stage outputs to g when not NULL. */
 static void rk4(const rig *r, const rig_mode *md, const double *y, const double *k1, double ft1,
-                double H, double zm, double vm, double ze, double ve, double *out, stage_out *g)
+                double H, const rig_in *im, const rig_in *ie, double *out, stage_out *g)
 {
     double k2[NS_MAX], k3[NS_MAX], k4[NS_MAX], t[NS_MAX], lam[NEL], ft2, ft3, ft4;
     size_t i, n = NS_MAX;   /* the unused p state stays 0 */
     for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k1[i];
-    rig_eval(r, md, zm, vm, t, k2, lam, &ft2);
+    rig_eval(r, md, im, t, k2, lam, &ft2);
     if (g) outputs_of(t, k2, ft2, g->gm);
     for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k2[i];
-    rig_eval(r, md, zm, vm, t, k3, lam, &ft3);
+    rig_eval(r, md, im, t, k3, lam, &ft3);
     if (g) {
         double o[RF_RIG_NOUT];
         int q;
@@ -293,7 +302,7 @@ static void rk4(const rig *r, const rig_mode *md, const double *y, const double 
         for (q = 0; q < RF_RIG_NOUT; q++) g->gm[q] += o[q];
     }
     for (i = 0; i < n; i++) t[i] = y[i] + H * k3[i];
-    rig_eval(r, md, ze, ve, t, k4, lam, &ft4);
+    rig_eval(r, md, ie, t, k4, lam, &ft4);
     if (g) {
         outputs_of(t, k4, ft4, g->ge);
         outputs_of(y, k1, ft1, g->g0);
@@ -323,6 +332,7 @@ static void accumulate(block_sums sums, const stage_out *g, double H, const doub
 {
     int q, j;
     double c = H / 6.0;
+    if (!sums) return;   /* a record: no DFT */
     for (q = 0; q < RF_RIG_NOUT; q++) {
         double a = c * g->g0[q], b = 2 * c * g->gm[q], e = c * g->ge[q];
         for (j = 0; j < NSUM; j++) sums[q][j] += a * w0[j] + b * wm[j] + e * we[j];
@@ -340,11 +350,20 @@ typedef struct {
     size_t events;
 } sim;
 
-static void road_at(const rig *r, double tau, double *z, double *v)
+/* Inputs at time tau: from the cycle start on a sine road, from the
+ * sample interval's start when driven by a record. */
+static void road_at(const rig *r, double tau, rig_in *in)
 {
     double ph = r->w * tau;
-    *z = r->amp * sin(ph);
-    *v = r->amp * r->w * cos(ph);
+    if (r->rec) {
+        in->z = r->seg_z + r->seg_v * tau;
+        in->v = r->seg_v;
+        in->f = r->seg_f + r->seg_fv * tau;
+        return;
+    }
+    in->z = r->amp * sin(ph);
+    in->v = r->amp * r->w * cos(ph);
+    in->f = 0;
 }
 
 static void clamp_stuck(const rig *r, const rig_mode *md, double *y)
@@ -361,13 +380,13 @@ static void clamp_stuck(const rig *r, const rig_mode *md, double *y)
 
 /* Release stuck elements whose holding force exceeds their limit (largest
  * excess first), then refresh f at the state. */
-static void resolve(sim *s, double zr, double vr)
+static void resolve(sim *s, const rig_in *in)
 {
     int it;
     for (it = 0; it <= NEL; it++) {
         int i, worst = -1;
         double excess = 1;
-        rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+        rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
         for (i = 0; i < NEL; i++)
             if (s->md.stick[i] && fabs(s->lam[i]) > excess * s->r.fr[i]) {
                 excess = fabs(s->lam[i]) / s->r.fr[i];
@@ -377,7 +396,7 @@ static void resolve(sim *s, double zr, double vr)
         s->md.stick[worst] = 0;
         s->md.dir[worst] = s->lam[worst] > 0 ? 1.0 : -1.0;
     }
-    rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+    rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
 }
 
 /* Event function of friction element i: >= 0 while its mode holds. */
@@ -417,11 +436,11 @@ static const double *kink_breaks(const rig *r, int j, size_t *nb)
     return NULL;
 }
 
-static double kink_u(const rig *r, int j, const double *y, double zr, double vr)
+static double kink_u(const rig *r, int j, const double *y, const rig_in *in)
 {
     if (j == 0) {
-        double x = zr - y[2];
-        return r->load + r->kt * x + r->k3 * x * x * x + r->ct * (vr - y[3]);
+        double x = in->z - y[2];
+        return r->load + r->kt * x + r->k3 * x * x * x + r->ct * (in->v - y[3]);
     }
     if (r->mount) return r->kb * (y[0] - y[4]) + (r->damp == DAMP_TABLE ? r->tab_f0 : 0);
     return y[1] - y[3];
@@ -462,13 +481,14 @@ typedef struct {
 
 static double trial_g(trial *t, double th)
 {
-    double zm, vm, ze, ve, dy[NS_MAX], ft;
+    double dy[NS_MAX], ft;
+    rig_in im, ie;
     const rig *r = &t->s->r;
-    road_at(r, t->tau0 + 0.5 * th * t->H, &zm, &vm);
-    road_at(r, t->tau0 + th * t->H, &ze, &ve);
-    rk4(r, &t->s->md, t->y0, t->k1, 0, th * t->H, zm, vm, ze, ve, t->y, NULL);
-    if (t->el >= NEL) return t->kdir * (t->kb - kink_u(r, t->el - NEL, t->y, ze, ve));
-    if (t->s->md.stick[t->el]) rig_eval(r, &t->s->md, ze, ve, t->y, dy, t->lam, &ft);
+    road_at(r, t->tau0 + 0.5 * th * t->H, &im);
+    road_at(r, t->tau0 + th * t->H, &ie);
+    rk4(r, &t->s->md, t->y0, t->k1, 0, th * t->H, &im, &ie, t->y, NULL);
+    if (t->el >= NEL) return t->kdir * (t->kb - kink_u(r, t->el - NEL, t->y, &ie));
+    if (t->s->md.stick[t->el]) rig_eval(r, &t->s->md, &ie, t->y, dy, t->lam, &ft);
     return event_g(r, &t->s->md, t->el, t->y, t->lam);
 }
 
@@ -500,10 +520,10 @@ static double locate(trial *t, double g0, double g1)
     return hi;
 }
 
-/* Whether anything happens between state y0 (road z0, v0) and ye (road ze,
- * ve; lame its friction forces). */
-static int any_event(const sim *s, const double *y0, double z0, double v0, const double *ye,
-                     double ze, double ve, const double *lame)
+/* Whether anything happens between state y0 (inputs i0) and ye (inputs
+ * ie; lame its friction forces). */
+static int any_event(const sim *s, const double *y0, const rig_in *i0, const double *ye,
+                     const rig_in *ie, const double *lame)
 {
     int i;
     for (i = 0; i < NEL; i++)
@@ -512,7 +532,7 @@ static int any_event(const sim *s, const double *y0, double z0, double v0, const
         size_t nb;
         const double *bp = kink_breaks(&s->r, i, &nb);
         double b;
-        if (nb && kink_cross(bp, nb, kink_u(&s->r, i, y0, z0, v0), kink_u(&s->r, i, ye, ze, ve), &b))
+        if (nb && kink_cross(bp, nb, kink_u(&s->r, i, y0, i0), kink_u(&s->r, i, ye, ie), &b))
             return 1;
     }
     return 0;
@@ -521,14 +541,13 @@ static int any_event(const sim *s, const double *y0, double z0, double v0, const
 static void weights_at(const rig *r, double tau, double *w)
 {
     double ph = r->w * tau;
-    weights(sin(ph), cos(ph), w);
+    if (!r->rec) weights(sin(ph), cos(ph), w);
 }
 
-/* Advance one grid step from in-cycle time tau0 (road at start, mid and end
- * and the DFT weights there given), adding to sums. */
-static void step(sim *s, double tau0, double z0, double v0, double zm, double vm, double ze,
-                 double ve, const double *w0, const double *wm, const double *we,
-                 block_sums sums)
+/* Advance one grid step from time tau0 (inputs at start, mid and end and,
+ * on a sine road, the DFT weights there given), adding to sums (NULL: none). */
+static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const rig_in *ie,
+                 const double *w0, const double *wm, const double *we, block_sums sums)
 {
     double ye[NS_MAX], ke[NS_MAX], lame[NEL], fte;
     double y0[NS_MAX], lam0[NEL], tau = tau0, tend = tau0 + s->h, H = s->h;
@@ -536,17 +555,18 @@ static void step(sim *s, double tau0, double z0, double v0, double zm, double vm
     size_t j, n = NS_MAX;
     stage_out g;
 
-    rk4(&s->r, &s->md, s->y, s->k1, s->ft, H, zm, vm, ze, ve, ye, &g);
-    rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
-    if (s->r.has_events && any_event(s, s->y, z0, v0, ye, ze, ve, lame)) {
-        double wa[NSUM], wb[NSUM], wc[NSUM];
+    rk4(&s->r, &s->md, s->y, s->k1, s->ft, H, im, ie, ye, &g);
+    rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
+    if (s->r.has_events && any_event(s, s->y, i0, ye, ie, lame)) {
+        double wa[NSUM] = {0}, wb[NSUM] = {0}, wc[NSUM] = {0};
         memcpy(y0, s->y, sizeof y0);
         memcpy(lam0, s->lam, sizeof lam0);
         for (nev = 0;; nev++) {
-            double th = 1, zr, vr, zm2, vm2, ze2, ve2, zs0, vs0;
+            double th = 1;
             int which = -1;
+            rig_in is0, im2, ie2, ir;
             trial t;
-            road_at(&s->r, tau, &zs0, &vs0);
+            road_at(&s->r, tau, &is0);
             t.s = s;
             t.y0 = y0;
             t.k1 = s->k1;
@@ -568,8 +588,8 @@ static void step(sim *s, double tau0, double z0, double v0, double zm, double vm
                 const double *bp = kink_breaks(&s->r, i, &nb);
                 double u0, u1, thi;
                 if (!nb) continue;
-                u0 = kink_u(&s->r, i, y0, zs0, vs0);
-                u1 = kink_u(&s->r, i, ye, ze, ve);
+                u0 = kink_u(&s->r, i, y0, &is0);
+                u1 = kink_u(&s->r, i, ye, ie);
                 if (!kink_cross(bp, nb, u0, u1, &t.kb)) continue;
                 t.kdir = u1 > u0 ? 1.0 : -1.0;
                 t.el = NEL + i;
@@ -580,27 +600,26 @@ static void step(sim *s, double tau0, double z0, double v0, double zm, double vm
                 }
             }
             /* integrate to the event, then switch the mode there */
-            road_at(&s->r, tau + 0.5 * th * H, &zm2, &vm2);
-            road_at(&s->r, tau + th * H, &ze2, &ve2);
-            rk4(&s->r, &s->md, y0, s->k1, s->ft, th * H, zm2, vm2, ze2, ve2, s->y, &g);
+            road_at(&s->r, tau + 0.5 * th * H, &im2);
+            road_at(&s->r, tau + th * H, &ie2);
+            rk4(&s->r, &s->md, y0, s->k1, s->ft, th * H, &im2, &ie2, s->y, &g);
             weights_at(&s->r, tau, wa);
             weights_at(&s->r, tau + 0.5 * th * H, wb);
             tau += th * H;
             weights_at(&s->r, tau, wc);
             accumulate(sums, &g, th * H, wa, wb, wc);
-            zr = ze2;
-            vr = ve2;
+            ir = ie2;
             if (which >= NEL) {
                 /* a kink: nothing switches */
             } else if (s->md.stick[which]) {
-                rig_eval(&s->r, &s->md, zr, vr, s->y, s->k1, s->lam, &s->ft);
+                rig_eval(&s->r, &s->md, &ir, s->y, s->k1, s->lam, &s->ft);
                 s->md.stick[which] = 0;
                 s->md.dir[which] = s->lam[which] > 0 ? 1.0 : -1.0;
             } else {
                 s->md.stick[which] = 1;
                 clamp_stuck(&s->r, &s->md, s->y);
             }
-            resolve(s, zr, vr);
+            resolve(s, &ir);
             s->events++;
             memcpy(y0, s->y, sizeof y0);
             memcpy(lam0, s->lam, sizeof lam0);
@@ -609,11 +628,10 @@ static void step(sim *s, double tau0, double z0, double v0, double zm, double vm
                 memcpy(ye, s->y, sizeof ye);
                 break;
             }
-            road_at(&s->r, tau + 0.5 * H, &zm2, &vm2);
-            rk4(&s->r, &s->md, y0, s->k1, s->ft, H, zm2, vm2, ze, ve, ye, &g);
-            rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
-            if (nev + 1 >= RIG_MAX_EVENTS_PER_STEP ||
-                !any_event(s, y0, zr, vr, ye, ze, ve, lame)) {
+            road_at(&s->r, tau + 0.5 * H, &im2);
+            rk4(&s->r, &s->md, y0, s->k1, s->ft, H, &im2, ie, ye, &g);
+            rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
+            if (nev + 1 >= RIG_MAX_EVENTS_PER_STEP || !any_event(s, y0, &ir, ye, ie, lame)) {
                 weights_at(&s->r, tau, wa);
                 weights_at(&s->r, tau + 0.5 * H, wb);
                 accumulate(sums, &g, H, wa, wb, we);
@@ -621,7 +639,7 @@ static void step(sim *s, double tau0, double z0, double v0, double zm, double vm
             }
         }
         clamp_stuck(&s->r, &s->md, ye);
-        rig_eval(&s->r, &s->md, ze, ve, ye, ke, lame, &fte);
+        rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
     } else {
         accumulate(sums, &g, H, w0, wm, we);
     }
@@ -659,8 +677,12 @@ static void run_cycle(sim *s, block_sums sums, rf_rig_sample_fn fn, void *ctx, d
         }
         weights(s1, c1, wm);
         weights(s2, c2, we);
-        step(s, (double)k * s->h, s->r.amp * sn, s->r.amp * s->r.w * cs, s->r.amp * s1, s->r.amp * s->r.w * c1, s->r.amp * s2,
-             s->r.amp * s->r.w * c2, w0, wm, we, sums);
+        {
+            double aw = s->r.amp * s->r.w;
+            rig_in i0 = {s->r.amp * sn, aw * cs, 0}, im = {s->r.amp * s1, aw * c1, 0};
+            rig_in ie = {s->r.amp * s2, aw * c2, 0};
+            step(s, (double)k * s->h, &i0, &im, &ie, w0, wm, we, sums);
+        }
         sn = s2;
         cs = c2;
         memcpy(w0, we, sizeof w0);
@@ -882,15 +904,13 @@ static int table_ok(const rf_damper_table *t, int strict)
     return 1;
 }
 
-static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, double f_hz,
-                           double amp, rig *r)
+/* The rig of model m with effects e (no input set). */
+static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, rig *r)
 {
     const double *v;
     memset(r, 0, sizeof *r);
     if (!m || !e || m->kind != RF_QUARTER || rf_model_has_seat(m)) return RF_EINVAL;
     if (rf_model_validate(m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
-    if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ && isfinite(amp) && amp > 0))
-        return RF_EINVAL;
     v = m->v;
     r->ms = v[RF_K_MS];
     r->mu = v[RF_K_MU];
@@ -929,8 +949,6 @@ static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, double f_
         r->damp = DAMP_LIN;
         if (r->mount && !(r->cs > 0)) return RF_EINVAL;
     }
-    r->amp = amp;
-    r->w = RF_TWO_PI * f_hz;
     r->has_events = r->fr[0] > 0 || r->fr[1] > 0 || r->liftoff || r->damp != DAMP_LIN;
     r->ns = r->mount ? 5 : 4;
     return RF_OK;
@@ -947,6 +965,38 @@ static int options_ok(const rf_rig_options *o)
            isfinite(o->max_time_s) && o->max_time_s > 0;
 }
 
+/* The modes at the start state: an element at zero relative velocity
+ * sticks unless its holding force exceeds its limit. */
+static void init_modes(sim *s, const rig_in *in)
+{
+    int i;
+    for (i = 0; i < NEL; i++) {
+        double vel = el_velocity(i, s->y);
+        if (s->r.fr[i] <= 0) continue;
+        if (vel != 0) s->md.dir[i] = vel > 0 ? 1.0 : -1.0;
+        else s->md.stick[i] = 1;
+    }
+    clamp_stuck(&s->r, &s->md, s->y);
+    resolve(s, in);
+}
+
+/* The step of the linearised rig's fastest mode: f_max from both damper
+ * slopes (and c_mount, the node's slope with a top mount) at tire tangent
+ * stiffness kt_tan. */
+static rf_status rig_fmax(const rig *r, double c_mount, double kt_tan, double *fmax_hz)
+{
+    double clo, chi, l1, s1, lmax = 0;
+    rf_status st;
+    damper_slopes(r, &clo, &chi);
+    if (r->mount) clo = fmin(clo, c_mount);
+    if ((st = lin_eig(r, clo, kt_tan, &l1, &s1)) != RF_OK) return st;
+    lmax = fmax(lmax, l1);
+    if ((st = lin_eig(r, chi, kt_tan, &l1, &s1)) != RF_OK) return st;
+    lmax = fmax(lmax, l1);
+    *fmax_hz = lmax / RF_TWO_PI;
+    return RF_OK;
+}
+
 /* ---- the point ----------------------------------------------------------- */
 
 rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
@@ -957,8 +1007,9 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
     rf_rig_options o = opt ? *opt : rf_rig_options_default();
     sim s;
     lin_state ls;
-    double clo, chi, lmax = 0, sigma = INFINITY, l1, s1, x, kt_tan, fmax_hz, T, nd, tblock;
-    double scale[RF_RIG_NOUT], extrap, change = INFINITY, zr, vr, maxc;
+    double sigma = INFINITY, l1, x, kt_tan, fmax_hz, T, nd, tblock;
+    double scale[RF_RIG_NOUT], extrap, change = INFINITY, maxc;
+    rig_in in0;
     double complex jw, lin[RF_RIG_NOUT];
     size_t settle, meas, cyc, c, q, i;
     int settled = 1;
@@ -969,21 +1020,20 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
 
     if (!out || !options_ok(&o)) return RF_EINVAL;
     memset(&s, 0, sizeof s);
-    if ((st = rig_setup(m, e, f_hz, road_amp_m, &s.r)) != RF_OK) return st;
+    if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ && isfinite(road_amp_m) &&
+          road_amp_m > 0))
+        return RF_EINVAL;
+    if ((st = rig_setup(m, e, &s.r)) != RF_OK) return st;
+    s.r.amp = road_amp_m;
+    s.r.w = RF_TWO_PI * f_hz;
 
     /* linearised rig: initial state, step, decay rate */
     lin_describe(&s.r, &ls);
     x = cabs(s.r.amp - ls.xu) * RIG_DEFLECTION_MARGIN;
     kt_tan = s.r.kt + 3.0 * fabs(s.r.k3) * x * x;
-    damper_slopes(&s.r, &clo, &chi);
-    if (s.r.mount) clo = fmin(clo, ls.cd);
-    if ((st = lin_eig(&s.r, clo, kt_tan, &l1, &s1)) != RF_OK) return st;
-    lmax = fmax(lmax, l1);
-    if ((st = lin_eig(&s.r, chi, kt_tan, &l1, &s1)) != RF_OK) return st;
-    lmax = fmax(lmax, l1);
+    if ((st = rig_fmax(&s.r, ls.cd, kt_tan, &fmax_hz)) != RF_OK) return st;
     if ((st = lin_eig(&s.r, ls.cd, s.r.kt, &l1, &sigma)) != RF_OK) return st;
-    lmax = fmax(lmax, l1);
-    fmax_hz = lmax / RF_TWO_PI;
+    fmax_hz = fmax(fmax_hz, l1 / RF_TWO_PI);
     T = 1.0 / f_hz;
     nd = ceil(fmax(o.steps_per_cycle_min, o.steps_per_mode * fmax_hz * T) - 1e-9);
     if (!(nd <= RIG_MAX_STEPS_PER_CYCLE)) return RF_EINVAL;
@@ -1000,15 +1050,8 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
     s.y[3] = s.r.w * creal(ls.xu);
     s.y[4] = cimag(ls.p) + ls.mean + ls.mean_travel -
              (s.r.mount ? damper_bias(&s.r, cabs(jw * (ls.p - ls.xu))) / s.r.kb : 0);
-    for (i = 0; i < NEL; i++) {
-        double vel = el_velocity((int)i, s.y);
-        if (s.r.fr[i] <= 0) continue;
-        if (vel != 0) s.md.dir[i] = vel > 0 ? 1.0 : -1.0;
-        else s.md.stick[i] = 1;
-    }
-    clamp_stuck(&s.r, &s.md, s.y);
-    road_at(&s.r, 0, &zr, &vr);
-    resolve(&s, zr, vr);
+    road_at(&s.r, 0, &in0);
+    init_modes(&s, &in0);
 
     /* floors for the relative change: a millionth of the linear estimate */
     lin[RF_RIG_ZS] = ls.xs;
