@@ -3,13 +3,14 @@
  * cause is known and, inside `diagnose`, as the exact model of a candidate.
  *
  * Body on a vertical guide, wheel, spring, damper, tire on a road actuator
- * zr = A sin(2π f t). States are measured from static equilibrium, so gravity
+ * zr = A sin(2π f t) (rf_rig_point) or a recorded zr(t), with an actuator
+ * force Fa between body and wheel (rf_rig_drive). States are measured from static equilibrium, so gravity
  * only enters through the static tire load (lift-off).
  *
  * Equations (x = zr − zu tire deflection, d = zs − zu suspension travel,
  * compression is d' < 0):
- *     ms zs'' = −ks d − Fd − Ffs − Ffb
- *     mu zu'' =  ks d + Fd + Ffs + Ft
+ *     ms zs'' = −ks d − Fd − Ffs − Ffb + Fa
+ *     mu zu'' =  ks d + Fd + Ffs + Ft − Fa
  *     Ft = kt x + k3 x³ + ct x'             (dynamic tire force)
  *     Ft = max(0, L + kt x + k3 x³ + ct x') − L   with lift-off, L = static load
  *     Fd = F(d')                           (cs d', c_comp/c_reb d', or table)
@@ -144,6 +145,40 @@ rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
                           const rf_rig_options *opt, double f_hz, double road_amp_m,
                           rf_rig_harmonics out[RF_RIG_NOUT], rf_rig_info *info,
                           rf_rig_sample_fn fn, void *ctx);
+
+/* A record that drives the rig: ns samples at dt_s of the road zr (m; NULL:
+ * still) and of the actuator force act (N, between the body and the wheel,
+ * positive pushing them apart as the actuator input of doc/interface.md
+ * §3.2; NULL: none), and the state at sample 0 (displacements zs0, zu0 and
+ * velocities vs0, vu0 from static equilibrium; all 0: at rest). */
+typedef struct {
+    size_t ns;
+    double dt_s;
+    const double *zr, *act;
+    double zs0, zu0, vs0, vu0;
+} rf_rig_record;
+
+/* Largest number of integration steps rf_rig_drive takes on one record (a
+ * stated limit: 2·10^9 steps are about 10 min). */
+#define RF_RIG_DRIVE_MAX_STEPS 2e9
+
+/* Simulate the rig driven by record rec, the inputs linear between the
+ * samples as prefiltered by rf_sim_drive_sample (simulate.h), so that with
+ * no effect the result is the linear simulator's (rf_sim_run) to the RK4
+ * error. The step is dt_s / n with n >= 1 the fewest whole steps per sample
+ * for opt->steps_per_mode steps per period of the fastest linearised mode
+ * (the other options are unused; opt NULL: defaults); events inside a step
+ * are located as on the sine road. Friction elements start stuck when their
+ * relative velocity is 0 and they can hold. Outputs at each sample, output
+ * q of sample k in y[q * ns + k] (RF_RIG_* order): states, and the
+ * accelerations and tire force from the recorded samples with their central
+ * differences as rates (as rf_sim_run). info (may be NULL): h_s,
+ * f_max_hz, steps_per_cycle = steps per sample, events. RF_EINVAL for the
+ * cases of rf_rig_point, ns < 2, dt_s not finite > 0, a sample or start
+ * value not finite, or more than RF_RIG_DRIVE_MAX_STEPS steps. Allocates
+ * nothing. */
+rf_status rf_rig_drive(const rf_model *m, const rf_rig_effects *e, const rf_rig_options *opt,
+                       const rf_rig_record *rec, double *y, rf_rig_info *info);
 
 #ifdef __cplusplus
 }

@@ -64,6 +64,17 @@ rf_status rf_sim_run(const rf_sim_plan *p, const rf_system *s, const double *con
                      const double *fsig, const double *x0, const double *v0, size_t ns,
                      const rf_output *outs, size_t nout, double *y);
 
+/* The sample that drives the state: u[k] − Δ²u[k]/12 (u[k] at the ends;
+ * u NULL: 0). A piecewise-linear interpolant passes a harmonic at ω with
+ * gain sinc²(ω dt/2) ≈ 1 − (ω dt)²/12; this prefilter raises it by
+ * (ω dt)²/12, so the driven state is right to O(dt⁴) instead of O(dt²)
+ * (which accelerations and tire forces, small differences of large terms,
+ * amplify many times). The rig (rig.h) drives its records the same way. */
+double rf_sim_drive_sample(const double *u, size_t k, size_t ns);
+/* Input rate at sample k by central differences (one-sided at the ends;
+ * u NULL or ns < 2: 0), the rate the outputs use. */
+double rf_sim_rate(const double *u, size_t k, size_t ns, double dt);
+
 #ifdef __cplusplus
 }
 #endif

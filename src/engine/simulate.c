@@ -149,19 +149,13 @@ static double at(const double *u, size_t k)
     return u ? u[k] : 0.0;
 }
 
-/* The sample that drives the state: u[k] − Δ²u[k]/12. A piecewise-linear
- * interpolant passes a harmonic at ω with gain sinc²(ω dt/2) ≈ 1 − (ω dt)²/12;
- * this prefilter raises it by (ω dt)²/12, so the driven state is right to
- * O(dt⁴) instead of O(dt²) (which accelerations and tire forces, small
- * differences of large terms, amplify many times). */
-static double drive(const double *u, size_t k, size_t ns)
+double rf_sim_drive_sample(const double *u, size_t k, size_t ns)
 {
     if (!u || k == 0 || k + 1 >= ns) return at(u, k);
     return u[k] - (u[k + 1] - 2 * u[k] + u[k - 1]) / 12.0;
 }
 
-/* Input rate at sample k by central differences (one-sided at the ends). */
-static double rate(const double *u, size_t k, size_t ns, double dt)
+double rf_sim_rate(const double *u, size_t k, size_t ns, double dt)
 {
     if (!u || ns < 2) return 0.0;
     if (k == 0) return (u[1] - u[0]) / dt;
@@ -191,7 +185,7 @@ rf_status rf_sim_run(const rf_sim_plan *p, const rf_system *s, const double *con
                 if (outs[j].dk[q] != 0 || outs[j].dc[q] != 0) return RF_EINVAL;
         }
 #define SIG(q) ((q) < nw ? (u ? u[q] : NULL) : fsig)
-    for (q = 0; q < ni; q++) w[q] = drive(SIG(q), 0, ns);
+    for (q = 0; q < ni; q++) w[q] = rf_sim_drive_sample(SIG(q), 0, ns);
     for (i = 0; i < n; i++) {
         double c = 0;
         for (q = 0; q < nw; q++) c += p->minv_cr[i * nw + q] * w[q];
@@ -203,7 +197,7 @@ rf_status rf_sim_run(const rf_sim_plan *p, const rf_system *s, const double *con
         int need_acc = 0;
         double raw[RF_SIM_MAX_INPUT];
         for (q = 0; q < ni; q++) raw[q] = at(SIG(q), k);
-        for (q = 0; q < nw; q++) ud[q] = rate(SIG(q), k, ns, p->dt_s);
+        for (q = 0; q < nw; q++) ud[q] = rf_sim_rate(SIG(q), k, ns, p->dt_s);
         for (i = 0; i < n; i++) {
             double c = 0;
             for (q = 0; q < nw; q++) c += p->minv_cr[i * nw + q] * w[q];
@@ -235,7 +229,7 @@ rf_status rf_sim_run(const rf_sim_plan *p, const rf_system *s, const double *con
             y[j * ns + k] = v;
         }
         if (k + 1 == ns) break;
-        for (q = 0; q < ni; q++) wn[q] = drive(SIG(q), k + 1, ns);
+        for (q = 0; q < ni; q++) wn[q] = rf_sim_drive_sample(SIG(q), k + 1, ns);
         for (i = 0; i < nz; i++) {
             double v = 0;
             for (j = 0; j < nz; j++) v += p->phi[i * nz + j] * z[j];
