@@ -82,4 +82,46 @@ printf '0 0\n0.1 0\n0.2 5\n' >"$tmp/t3.tsv"
 expect_error "must rise strictly" rig $q --damper-table "$tmp/t3.tsv" --effect damper_topmount:kb=1e5
 expect_error "must be > 0" rig $q --effect param_ms:ms=-3
 
+# ---- driven by a record (--series) ----------------------------------------------
+awk 'BEGIN {print "# t zr actuator"; for (k = 0; k < 1500; k++) {t = k / 500;
+     printf "%.6f %.9g %.6g\n", t, 0.003 * sin(6.2831853 * (0.5 + 1.5 * t) * t), 20 * sin(6.2831853 * 3.1 * t)}}' >"$tmp/in.ts"
+"$bin" rig $q --series "$tmp/in.ts" --effect friction_susp:F=40 >"$tmp/s1" && ok || bad "series run"
+grep '^#' "$tmp/s1" | tail -1 | grep -qx '# t zr actuator zs zu zs_acc zu_acc travel tire_force' && ok || bad "series header"
+grep -v '^#' "$tmp/s1" | awk 'NF != 9 {e = 1} END {exit e || NR != 1500}' && ok || bad "series rows"
+grep -q '^# truth: friction_susp:F=40' "$tmp/s1" && ok || bad "series truth"
+# t, zr and actuator echoed as read
+grep -v '^#' "$tmp/s1" | awk '{print $1 + 0, $2 + 0, $3 + 0}' >"$tmp/s1in"
+grep -v '^#' "$tmp/in.ts" | awk '{print $1 + 0, $2 + 0, $3 + 0}' | cmp -s - "$tmp/s1in" && ok || bad "series inputs echoed"
+# the output is a record diagnose reads
+"$bin" rig $q --series "$tmp/in.ts" -s ks=30000 --outputs zs_acc,travel >"$tmp/s2" &&
+    "$bin" diagnose $q "$tmp/s2" --json | grep -q '"param_ks"' && ok || bad "series feeds diagnose"
+# noise: seeded, and only where asked
+"$bin" rig $q --series "$tmp/in.ts" --noise 0.01,0.001 --seed 5 >"$tmp/n1"
+"$bin" rig $q --series "$tmp/in.ts" --noise 0.01,0.001 --seed 5 >"$tmp/n2"
+"$bin" rig $q --series "$tmp/in.ts" --noise 0.01,0.001 --seed 6 >"$tmp/n3"
+cmp -s "$tmp/n1" "$tmp/n2" && ok || bad "series same seed differs"
+cmp -s "$tmp/n1" "$tmp/n3" && bad "series seed has no effect" || ok
+# a drop: released from rest at the offset, decays to equilibrium (road still)
+awk 'BEGIN {print "# t zr"; for (k = 0; k < 3000; k++) printf "%.6f 0\n", k / 500}' >"$tmp/still.ts"
+"$bin" rig $q --series "$tmp/still.ts" --release 0.02 --outputs zs,zu >"$tmp/drop" && ok || bad "drop run"
+grep -v '^#' "$tmp/drop" | head -1 | awk '{exit !($3 == 0.02 && $4 > 0.0020 && $4 < 0.00201)}' && ok || bad "drop start"
+grep -v '^#' "$tmp/drop" | tail -1 | awk '{exit !($3 < 1e-5 && $3 > -1e-5)}' && ok || bad "drop decays"
+grep -q '^# start: released from rest at zs = 0.02 m' "$tmp/drop" && ok || bad "drop start line"
+# body friction: the body stops dead off its rest position
+"$bin" rig $q --series "$tmp/still.ts" --release 0.02 --outputs zs --effect friction_body:F=150 |
+    grep -v '^#' | tail -2 | awk '{z[NR] = $3} END {d = z[2] - z[1]; exit !(d == 0 && (z[2] > 1e-4 || z[2] < -1e-4))}' && ok || bad "drop friction stops dead"
+expect_error "do not apply" rig $q --series "$tmp/in.ts" --amps 0.01
+expect_error "do not apply" rig $q --series "$tmp/in.ts" --freqs 2
+expect_error "--release needs --series" rig $q --release 0.01
+expect_error "--release: 'x' is not a number" rig $q --series "$tmp/still.ts" --release x
+expect_error "--noise '-1'" rig $q --series "$tmp/in.ts" --noise -1
+expect_error "cannot open" rig $q --series "$tmp/missing.ts"
+printf '# t zr\n0 0\n0.002 0\n0.003 0\n' >"$tmp/bad.ts"
+expect_error "$tmp/bad.ts:" rig $q --series "$tmp/bad.ts"
+printf '# t zx\n0 0\n' >"$tmp/bad2.ts"
+expect_error "column 'zr': missing" rig $q --series "$tmp/bad2.ts"
+expect_error "quarter car" rig examples/rmit_half.car --series "$tmp/in.ts"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
 summary

@@ -8,7 +8,7 @@
  * model (rf_system_output names: zs_acc, travel, tire_force, ...), each once,
  * and optionally, anywhere among them, `actuator`: the recorded force of an
  * actuator between body and wheel (N, as recorded: sign and gain may be off).
- * `ridefrf rig --timeseries` writes this format. Values are taken as
+ * `ridefrf rig --timeseries` and `rig --series` write this format. Values are taken as
  * measured from the static equilibrium (the rig writes them so; a real rig's
  * transducers are zeroed at rest): the `mean` column of the extraction is the
  * mean of the signal itself. Sampling must be uniform (the fits use the time
@@ -67,6 +67,11 @@ rf_status rf_timeseries_parse(const char *text, size_t len, const char *source,
  * parse it; RF_EIO "PATH: cannot open: ..." when it cannot be read. */
 rf_status rf_timeseries_load(const char *path, const rf_system *s, rf_timeseries *ts,
                              char *err, size_t errlen);
+
+/* The same for a file of inputs: outputs may be absent (t zr [actuator]
+ * and any outputs, which are read as usual). */
+rf_status rf_timeseries_load_inputs(const char *path, const rf_system *s, rf_timeseries *ts,
+                                    char *err, size_t errlen);
 
 void rf_timeseries_free(rf_timeseries *ts);
 

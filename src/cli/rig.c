@@ -10,11 +10,12 @@
 #include "ridefrf/grid.h"
 #include "ridefrf/rig.h"
 #include "ridefrf/text.h"
+#include "ridefrf/timeseries.h"
 
 static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs", "--outputs",
                                        "--noise", "--seed", "--damper-table", "--timeseries",
                                        "--ts-cycles", "--ts-rate", "--ts-noise", "--format",
-                                       "--help", NULL};
+                                       "--series", "--release", "--help", NULL};
 
 /* Harmonic and mean noise floor with --noise: complex Gaussian of RMS
  * 0.1 % of the fundamental on h2 and h3, N(0, 0.1 %) on the mean, as in the
@@ -39,7 +40,9 @@ static const char *const out_names[RF_RIG_NOUT] = {"zs", "zu", "zs_acc", "zu_acc
 
 static void rig_help(void)
 {
-    printf("usage: ridefrf rig MODEL [options]   (quarter car)\n\n"
+    printf("usage: ridefrf rig MODEL [options]   (quarter car)\n"
+           "       ridefrf rig MODEL --series FILE [--release ZS[,ZU]] [--effect ...]\n"
+           "           [--outputs ...] [--noise REL[,IN_REL]] [--seed N]\n\n"
            "Virtual test rig: time-domain simulation of the quarter car on a road\n"
            "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
            "the fundamental (amp, phase_deg), the mean drift and the 2nd/3rd harmonic\n"
@@ -94,6 +97,24 @@ static void rig_help(void)
            "bouncing) is reported from its last cycles with a warning on stderr; a row\n"
            "whose fundamental is exactly zero (an element locked all cycle) is dropped.\n",
            RIG_TS_CYCLES, RIG_TS_SAMPLES_PER_CYCLE, RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ, RIG_MAX_LIST);
+    printf("\nDriven by a record:\n"
+           "  --series FILE           drive the rig by a recorded road instead: FILE is a\n"
+           "                          time series '# t zr [actuator] [outputs...]' (outputs\n"
+           "                          in it are ignored); zr and the actuator force (N,\n"
+           "                          pushing body and wheel apart) are taken as linear\n"
+           "                          between samples. Prints the time series\n"
+           "                          't zr [actuator] OUTPUTS' on the record's samples,\n"
+           "                          the input of `ridefrf diagnose` (default outputs:\n"
+           "                          all six). --amps, --grid, --freqs, --timeseries\n"
+           "                          and --ts-* do not apply\n"
+           "  --release ZS[,ZU]       with --series: start released from rest at body ZS\n"
+           "                          and wheel ZU (m from static equilibrium; ZU default\n"
+           "                          ks ZS/(ks+kt), the wheel hanging at rest) - a drop\n"
+           "                          or free-decay test (default: from rest at 0)\n"
+           "  --noise REL[,IN_REL]    with --series: Gaussian noise on each output sample\n"
+           "                          of RMS REL times that output's RMS over the record,\n"
+           "                          and IN_REL times the RMS of zr and actuator on those\n"
+           "                          columns as printed (the simulation uses the clean ones)\n");
 }
 
 /* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
@@ -318,14 +339,130 @@ static void describe_truth(FILE *out, const rf_effect_term *t, size_t ne,
     fputc('\n', out);
 }
 
+/* RMS of n samples. */
+static double rms_of(const double *y, size_t n)
+{
+    double s = 0;
+    size_t k;
+    for (k = 0; k < n; k++) s += y[k] * y[k];
+    return sqrt(s / (double)(n ? n : 1));
+}
+
+/* rig --series: the model m with effects fx driven by the record in path. */
+static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s,
+                      const rf_rig_effects *fx, const rf_effect_term *terms, size_t ne,
+                      const char *table_path, const char *path, const char *release,
+                      const int *outsel, size_t nout, const char *noise_text,
+                      unsigned long long seed)
+{
+    rf_timeseries ts;
+    rf_rig_record rec;
+    rf_rig_info info;
+    double rel[2] = {0, 0}, dt, *y, sc[RF_RIG_NOUT], sz, sa;
+    char err[512];
+    size_t k, q, nn = 0;
+    int r;
+    rng gen;
+    rf_status st;
+    memset(&rec, 0, sizeof rec);
+    if (noise_text) {
+        if ((r = parse_list("rig", "--noise", noise_text, rel, &nn, 2, 0)) != 0) return r;
+        if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
+            return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", noise_text);
+    }
+    if (release) {
+        double v[2];
+        size_t nv;
+        if ((r = parse_list("rig", "--release", release, v, &nv, 2, 0)) != 0) return r;
+        rec.zs0 = v[0];
+        rec.zu0 = nv > 1 ? v[1] : m->v[RF_K_KS] * v[0] / (m->v[RF_K_KS] + m->v[RF_K_KT]);
+        if (!(fabs(rec.zs0) <= 10 && fabs(rec.zu0) <= 10))
+            return cli_fail("rig", "--release '%s': offsets must be within 10 m", release);
+    }
+    if (rf_timeseries_load_inputs(path, s, &ts, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "--series %s", err);
+    dt = (ts.t[ts.n - 1] - ts.t[0]) / (double)(ts.n - 1);
+    rec.ns = ts.n;
+    rec.dt_s = dt;
+    rec.zr = ts.zr;
+    rec.act = ts.act;
+    y = malloc(RF_RIG_NOUT * ts.n * sizeof *y);
+    if (!y) {
+        rf_timeseries_free(&ts);
+        return cli_fail("rig", "--series %s: out of memory", path);
+    }
+    st = rf_rig_drive(m, fx, NULL, &rec, y, &info);
+    if (st != RF_OK) {
+        free(y);
+        rf_timeseries_free(&ts);
+        return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at "
+                        "most %.0f integration steps)", path, rec.ns, 1.0 / dt, rf_strerror(st),
+                        RF_RIG_DRIVE_MAX_STEPS);
+    }
+    for (q = 0; q < RF_RIG_NOUT; q++) sc[q] = rms_of(&y[q * ts.n], ts.n);
+    sz = rms_of(ts.zr, ts.n);
+    sa = ts.act ? rms_of(ts.act, ts.n) : 0;
+    gen.s = seed;
+    gen.have = 0;
+    if (!c->csv) {
+        printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, road and "
+               "actuator force linear between samples\n", RF_VERSION, path, ts.n, 1.0 / dt);
+        printf("# model: %s (quarter car)\n", c->model_path);
+        for (k = 0; k < (size_t)c->nsets; k++) printf("# override: %s\n", c->sets[k]);
+        describe_truth(stdout, terms, ne, fx, table_path);
+        printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
+               "tire load %.12g N\n", m->v[RF_K_MS], m->v[RF_K_MU], m->v[RF_K_KS], m->v[RF_K_CS],
+               m->v[RF_K_KT], m->v[RF_K_CT], (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G);
+        if (release)
+            printf("# start: released from rest at zs = %.12g m, zu = %.12g m (free decay)\n",
+                   rec.zs0, rec.zu0);
+        else
+            printf("# start: at rest in static equilibrium\n");
+        if (noise_text)
+            printf("# noise: outputs + %.12g x their RMS N(0,1), zr and actuator + %.12g x their "
+                   "RMS N(0,1); seed %llu\n", rel[0], rel[1], seed);
+        else
+            printf("# noise: none\n");
+        printf("# integrator: RK4, %zu steps per sample (h = %.6g s, fastest linearised mode "
+               "%.6g Hz), %zu located stick-slip and kink events (src/rig/rig.c)\n",
+               info.steps_per_cycle, info.h_s, info.f_max_hz, info.events);
+        printf("# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N (dynamic); "
+               "actuator N; all from static equilibrium\n");
+        printf("# t zr%s", ts.act ? " actuator" : "");
+        for (q = 0; q < nout; q++) printf(" %s", out_names[outsel[q]]);
+        putchar('\n');
+    } else {
+        printf("t,zr%s", ts.act ? ",actuator" : "");
+        for (q = 0; q < nout; q++) printf(",%s", out_names[outsel[q]]);
+        putchar('\n');
+    }
+    for (k = 0; k < ts.n; k++) {
+        cli_put_num(stdout, ts.t[k], c->csv, 1);
+        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * rng_normal(&gen) : 0), c->csv, 0);
+        if (ts.act)
+            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * rng_normal(&gen) : 0),
+                        c->csv, 0);
+        for (q = 0; q < nout; q++) {
+            size_t o = (size_t)outsel[q];
+            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * rng_normal(&gen) : 0),
+                        c->csv, 0);
+        }
+        putchar('\n');
+    }
+    free(y);
+    rf_timeseries_free(&ts);
+    if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
+    return 0;
+}
+
 int cli_rig(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "rig"};
     cli_common c = {0};
-    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = "0.002,0.004,0.007",
-               *outputs = "zs_acc,zu_acc,travel,tire_force", *noise_text = NULL,
+    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = NULL,
+               *outputs = NULL, *noise_text = NULL,
                *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *ts_cycles_text = NULL,
-               *ts_rate_text = NULL, *ts_noise_text = NULL, *v;
+               *ts_rate_text = NULL, *ts_noise_text = NULL, *series = NULL, *release = NULL, *v;
     const char *effects_text[RIG_MAX_EFFECTS];
     rf_effect_term terms[RIG_MAX_EFFECTS];
     size_t ne = 0, namps = 0, nf = 0, nout = 0, i, j, q;
@@ -367,6 +504,8 @@ int cli_rig(int argc, char **argv)
             (r = cli_opt(&a, "--ts-cycles", 1, &ts_cycles_text)) ||
             (r = cli_opt(&a, "--ts-rate", 1, &ts_rate_text)) ||
             (r = cli_opt(&a, "--ts-noise", 1, &ts_noise_text)) ||
+            (r = cli_opt(&a, "--series", 1, &series)) ||
+            (r = cli_opt(&a, "--release", 1, &release)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -377,6 +516,13 @@ int cli_rig(int argc, char **argv)
     /* everything is checked before the first point is simulated */
     for (i = 0; i < ne; i++)
         if ((r = parse_effect(effects_text[i], &terms[i])) != 0) return r;
+    if (series && (grid_spec || freqs_text || amps_text || ts_path))
+        return cli_fail("rig", "--series drives the rig by a record: --amps, --grid, --freqs "
+                        "and --timeseries do not apply");
+    if (release && !series) return cli_fail("rig", "--release needs --series FILE");
+    if (!outputs) outputs = series ? "zs,zu,zs_acc,zu_acc,travel,tire_force"
+                                   : "zs_acc,zu_acc,travel,tire_force";
+    if (!amps_text) amps_text = "0.002,0.004,0.007";
     if (grid_spec && freqs_text) return cli_fail("rig", "give --grid or --freqs, not both");
     if (freqs_text) {
         if ((r = parse_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
@@ -412,7 +558,7 @@ int cli_rig(int argc, char **argv)
         }
         if (nout == 0) return cli_fail("rig", "--outputs: empty list");
     }
-    if (noise_text) {
+    if (noise_text && !series) {
         size_t nn;
         if ((r = parse_list("rig", "--noise", noise_text, noise, &nn, 2, 0)) != 0) return r;
         noise_rel = noise[0];
@@ -482,6 +628,9 @@ int cli_rig(int argc, char **argv)
             return cli_fail("rig", "--effect damper_topmount needs a damper coefficient > 0");
     }
 
+    if (series)
+        return rig_series(&c, &m, &s, &fx, terms, ne, table_path, series, release, outsel, nout,
+                          noise_text, seed);
     res = malloc(nf * RF_RIG_NOUT * sizeof *res);
     if (!res) return cli_fail("rig", "out of memory");
     gen.s = seed;

@@ -75,6 +75,7 @@ typedef struct {
     int started;
     size_t ncols, last_line;
     size_t act_col;                 /* column of `actuator` (0: none) */
+    int inputs_only;                /* outputs may be absent */
     const char *colname[TS_MAX_COLS];
     char outname[RF_TS_MAX_OUT][RF_NAME_MAX];
     double dts[TS_MEDIAN_SAMPLE];
@@ -122,7 +123,7 @@ static int header(parser *p)
         return fail(p, RF_EPARSE, "%s:%zu: column 't': missing (%s)", p->src, p->hdr_line, hint);
     if (n < 2 || !word_is(w[1], wl[1], "zr"))
         return fail(p, RF_EPARSE, "%s:%zu: column 'zr': missing (%s)", p->src, p->hdr_line, hint);
-    if (n < 3)
+    if (n < 3 && !p->inputs_only)
         return fail(p, RF_EPARSE, "%s:%zu: the header names no output (%s)", p->src,
                     p->hdr_line, hint);
     if (nsys > RF_TS_MAX_OUT) nsys = RF_TS_MAX_OUT;
@@ -165,7 +166,7 @@ static int header(parser *p)
         p->colname[i] = p->outname[no];
         no++;
     }
-    if (no == 0)
+    if (no == 0 && !p->inputs_only)
         return fail(p, RF_EPARSE, "%s:%zu: the header names no output, only the inputs (%s)",
                     p->src, p->hdr_line, hint);
     p->ncols = n;
@@ -421,8 +422,8 @@ static rf_status open_reader(const char *path, line_reader **out, char *err, siz
     return RF_OK;
 }
 
-rf_status rf_timeseries_load(const char *path, const rf_system *s, rf_timeseries *ts,
-                             char *err, size_t errlen)
+static rf_status load(const char *path, const rf_system *s, int inputs_only, rf_timeseries *ts,
+                      char *err, size_t errlen)
 {
     line_reader *r;
     parser *p;
@@ -441,6 +442,7 @@ rf_status rf_timeseries_load(const char *path, const rf_system *s, rf_timeseries
         return RF_ENOMEM;
     }
     parser_init(p, path, s, err, errlen);
+    p->inputs_only = inputs_only;
     while (ok && (got = read_line(r, &n)) != 0) {
         if (got < 0) {
             ok = fail(p, RF_EIO, "%s: cannot read: %s", path, strerror(errno ? errno : EIO));
@@ -518,4 +520,16 @@ rf_status rf_timeseries_sniff_file(const char *path, int *yes, char *err, size_t
     free(r);
     *yes = res;
     return RF_OK;
+}
+
+rf_status rf_timeseries_load(const char *path, const rf_system *s, rf_timeseries *ts,
+                             char *err, size_t errlen)
+{
+    return load(path, s, 0, ts, err, errlen);
+}
+
+rf_status rf_timeseries_load_inputs(const char *path, const rf_system *s, rf_timeseries *ts,
+                                    char *err, size_t errlen)
+{
+    return load(path, s, 1, ts, err, errlen);
 }
