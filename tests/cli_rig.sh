@@ -122,6 +122,4 @@ printf '# t zx\n0 0\n' >"$tmp/bad2.ts"
 expect_error "column 'zr': missing" rig $q --series "$tmp/bad2.ts"
 expect_error "quarter car" rig examples/rmit_half.car --series "$tmp/in.ts"
 
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
 summary
