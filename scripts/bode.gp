@@ -1,5 +1,9 @@
 # Bode plot of a `ridefrf frf` table: magnitude in dB (20 log10 |H|) over
-# phase in degrees, log frequency axis, one curve per output.
+# phase in degrees, log frequency axis, one curve per output. The phase is
+# unwrapped along each curve, with ticks every 45, 90 or 180 deg; when the
+# unwrapped phase spans more than 1080 deg (a road input's wheelbase delay
+# adds -360 deg per V/(a+b) Hz) it is drawn wrapped to (-180, 180] as dots
+# instead, so that the suspension's own phase stays readable.
 #   gnuplot -e "in='frf.dat'; out='frf.png'" scripts/bode.gp
 # Optional: ttl='title' (default: the table's model and input lines),
 #           fmin=, fmax= (Hz; default: the table's range).
@@ -25,8 +29,18 @@ unwrap(p) = ($0 == 0) ? (uw_off = 0, uw_last = p) : \
      (uw_last - uw_v > 180 ? (uw_off = uw_off + 360, uw_v = uw_v + 360) : 0), \
      uw_last = uw_v)
 
-set terminal pngcairo noenhanced size 1000,800 font "Sans,11"
-set output out
+# the unwrapped phase's span over every curve
+ph_lo = 1e300; ph_hi = -1e300
+do for [i = 1:nout] {
+    stats in using (unwrap(column(2 * i + 1))) nooutput
+    if (STATS_min < ph_lo) { ph_lo = STATS_min }
+    if (STATS_max > ph_hi) { ph_hi = STATS_max }
+}
+ph_span = ph_hi - ph_lo
+wrapped = ph_span > 1080
+
+pw = 1000; ph = 800; fs = 11
+load dir . "/term.gp"
 set multiplot layout 2,1 title ttl
 set logscale x
 set format x "%g"
@@ -39,9 +53,16 @@ set lmargin 10; set rmargin 26
 set ylabel "|H|, dB (20 log10)"
 unset xlabel
 plot for [i = 1:nout] in using 1:(20 * log10(column(2 * i))) with lines lw 2 title sprintf("%s (%s)", name(i), unit[i])
-set ylabel "phase, deg"
 set xlabel "frequency, Hz"
-set ytics 45
-set autoscale y
-plot for [i = 1:nout] in using 1:(unwrap(column(2 * i + 1))) with lines lw 2 title name(i)
+if (wrapped) {
+    set ylabel "phase (wrapped), deg"
+    set yrange [-180:180]
+    set ytics 90
+    plot for [i = 1:nout] in using 1:(column(2 * i + 1)) with points pt 7 ps 0.3 title name(i)
+} else {
+    set ylabel "phase, deg"
+    set ytics (ph_span <= 360 ? 45 : ph_span <= 720 ? 90 : 180)
+    set autoscale y
+    plot for [i = 1:nout] in using 1:(unwrap(column(2 * i + 1))) with lines lw 2 title name(i)
+}
 unset multiplot

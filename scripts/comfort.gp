@@ -9,7 +9,8 @@
 # force over the static load.
 # Optional:
 #   ttl='title'   (default: the table's model and road lines)
-#   mark=V        a vertical line at speed V (m/s), e.g. mark=6.94444 (25 km/h)
+#   mark=V        a vertical line at speed V (m/s), e.g. mark=6.94444 (25 km/h),
+#                 labelled with V in m/s and km/h (or marktxt='text')
 #   pts='file'    extra points: rows 'speed_mps value panel "label" side'
 #                 (panel 1 or 2; the label in double quotes, written to the
 #                 right of the point for side 1, to the left for side -1),
@@ -23,24 +24,36 @@ c_v = col("speed_mps"); c_acc = col("rms_acc"); c_wk = col("rms_acc_wk")
 c_wheel = col("rms_wheel_acc"); c_tr = col("rms_travel"); c_tf = col("rms_tire_force_ratio")
 if (c_v == 0 || c_acc == 0 || c_wk == 0) { print "comfort.gp: ", in, ": not a comfort speed sweep (need speed_mps rms_acc rms_acc_wk columns)"; exit status 1 }
 ov = info("overrides", "")
-if (!exists("ttl")) { ttl = info("meta", "-v key=model") . (ov ne "" ? ", with " . ov : "") . "\nroad: " . info("meta", "-v key=road") }
+pw = 1150; ph = 1050; fs = 11
+# the road line's details folded to the image's width (0.8 fs px a character)
+wrapw = int(pw / (0.8 * fs))
+if (!exists("ttl")) { ttl = info("meta", "-v key=model") . (ov ne "" ? ", with " . ov : "") . "\n" . \
+    system(sprintf("awk -v what=meta -v key=road -v wrap=%d -f '%s/tabinfo.awk' '%s' | sed '1s/^/road: /'", wrapw - 6, dir, in)) }
 g0 = 9.80665
 smooth_lim = 0.04 * g0
 medium_lim = 0.06 * g0
 iso_lim = 0.315
 
-set terminal pngcairo noenhanced size 1150,1050 font "Sans,11"
-set output out
+load dir . "/term.gp"
 set multiplot layout 3,1 title ttl
 set lmargin 12; set rmargin 42
 set grid xtics ytics
 set key outside right top
 set autoscale xfix
 set link x2 via x * 3.6 inverse x / 3.6
-set x2tics
+# km/h ticks on round numbers: the smallest step of 1, 2, 5 x 10^k giving at most 10
+stats in using c_v nooutput
+kmh_span = 3.6 * (STATS_max - STATS_min)
+kmh_step = 10 ** floor(log10(kmh_span / 10))
+kmh_step = kmh_span / kmh_step <= 10 ? kmh_step : kmh_span / (2 * kmh_step) <= 10 ? 2 * kmh_step : 5 * kmh_step
+set x2tics kmh_step
 set mx2tics
 set x2label "speed, km/h"
-if (exists("mark")) { set arrow 1 from mark, graph 0 to mark, graph 1 nohead dt 3 lw 1.5 lc "black" }
+if (exists("mark")) {
+    set arrow 1 from mark, graph 0 to mark, graph 1 nohead dt 3 lw 1.5 lc "black"
+    if (!exists("marktxt")) { marktxt = sprintf("%.4g m/s = %.4g km/h", mark, 3.6 * mark) }
+    set label 5 marktxt at mark, graph 0.93 left offset 0.6,0 front
+}
 set yrange [0:*]
 set ylabel "RMS body acceleration, m/s²"
 set tmargin 5
@@ -55,6 +68,7 @@ points(n) = sprintf(", pts using 1:($3 == %d ? $2 : NaN) with points pt 9 ps 1.6
     "pts using 1:($3 == %d && $5 < 0 ? $2 : NaN):4 with labels offset -1.2,0 right notitle", n, n, n)
 eval "plot " . curves1 . (pts_ok ? points(1) : "")
 set tmargin 1
+unset label 5
 unset x2label
 set format x2 ""
 if (c_wheel > 0) {

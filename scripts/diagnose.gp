@@ -2,8 +2,8 @@
 # (one per output and road amplitude, gnuplot index) the measured amplitude
 # (points), the bare model's (dashed, black: linear, so one curve for every
 # amplitude) and the fitted model's (solid), as gain amp / road_amp_m on
-# log-log axes, one panel per output, one colour per road amplitude. Phases
-# are not drawn.
+# log-log axes over the measured frequencies, one panel per output, one
+# colour per road amplitude. Phases are not drawn.
 #   gnuplot -e "in='diag.tab'; out='diag.png'" scripts/diagnose.gp
 # Optional: ttl='title' (default: the table's first line, with the effect).
 if (!exists("in") || !exists("out")) { print "usage: gnuplot -e \"in='diag.tab'; out='diag.png'\" diagnose.gp"; exit status 2 }
@@ -34,13 +34,25 @@ amptxt(a) = sprintf("%g mm", 1000 * a)
 
 rows = (no + 1) / 2
 ncol = no > 1 ? 2 : 1
-set terminal pngcairo noenhanced size (ncol == 2 ? 1300 : 800),(rows * 420 + 60) font "Sans,10"
-set output out
+# the frequency axis spans the data (a tenth of an octave beyond each end)
+stats in using c_f nooutput
+f_lo = STATS_min / 2 ** 0.1; f_hi = STATS_max * 2 ** 0.1
+pw = ncol == 2 ? 1300 : 800; ph = rows * 420 + 60; fs = 10
+load dir . "/term.gp"
 set multiplot layout rows,ncol title ttl
 set logscale xy
 set format x "%g"
 set format y "%g"
 set xtics add ("0.2" 0.2, "0.5" 0.5, "2" 2, "5" 5, "20" 20, "50" 50)
+set xrange [f_lo:f_hi]
+# less than a decade: ticks at 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 x 10^k (at least three)
+if (f_hi / f_lo < 10) {
+    array mant[10] = [1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8]
+    do for [k = floor(log10(f_lo)):ceil(log10(f_hi))] { do for [m = 1:10] {
+        t = mant[m] * 10.0 ** k
+        if (t >= f_lo && t <= f_hi) { set xtics add (sprintf("%g", t) t) }
+    } }
+}
 set mxtics 10
 set grid xtics mxtics ytics
 set key top left font "Sans,8" spacing 0.9

@@ -10,8 +10,9 @@ if (no < 1) { print "holdout.gp: ", in, ": no rows"; exit status 1 }
 rec = system(sprintf("sed -n '1s/.*held-out record \\([^,]*\\),.*/\\1/p' '%s' | sed 's|.*/||'", in))
 fr = system(sprintf("awk '!/^#/ {if (!n++ || $1 < a) a = $1; if ($1 > b) b = $1} END {print a, b}' '%s'", in))
 set xrange [0.9 * real(word(fr, 1)):1.1 * real(word(fr, 2))]
-set terminal pngcairo size 900, 360 * no font ",10"
-set output out
+dir = system("dirname '" . ARG0 . "'")
+pw = 900; ph = 360 * no; fs = 10
+load dir . "/term.gp"
 set multiplot layout no, 1 title sprintf("held-out record %s: estimate, model file, fitted", rec) noenhanced
 set logscale xy
 set grid

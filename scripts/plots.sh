@@ -20,11 +20,15 @@ tab() {
     f=$1; shift
     "$bin" "$@" >"$data/$f" 2>"$data/$f.err" || { echo "plots.sh: ridefrf $* failed:" >&2; cat "$data/$f.err" >&2; fail=1; return 1; }
 }
-# png SCRIPT DATAFILE PNGNAME [gnuplot assignments]
+# png SCRIPT DATAFILE PNGNAME [gnuplot assignments]; each PNG's recipe goes
+# to OUTDIR/plots.manifest ('script|data file|png|assignments'), from which
+# tests/plots.sh renders the same figures as SVG to read their text
+: >"$out/plots.manifest" || exit 1
 png() {
     s=$1; d=$2; p=$3; shift 3
     if gnuplot -e "in='$data/$d'; out='$out/$p'; $*" "scripts/$s.gp" 2>"$data/$p.gperr"; then
         echo "  $out/$p"; made=$((made + 1))
+        echo "$s|$d|$p|$*" >>"$out/plots.manifest"
     else
         echo "plots.sh: gnuplot scripts/$s.gp for $p failed:" >&2; cat "$data/$p.gperr" >&2; fail=1
     fi
@@ -70,11 +74,11 @@ for spec in fig10a_ms:ms=250,329,400 fig10b_mu:mu=20,31,45 fig11a_ks:ks=16000,23
             fig11b_cs:cs=1000,2000,3000; do
     n=${spec%%:*}; p=${spec#*:}
     tab "dualdamping2011_$n.dat" sweep examples/rmit_quarter.car --param "$p" --outputs zs_acc \
-        --grid log:0.3:50:800 && png sweep "dualdamping2011_$n.dat" "dualdamping2011_$n.png" "logy=1"
+        --grid log:0.3:50:800 && png sweep "dualdamping2011_$n.dat" "dualdamping2011_$n.png"
 done
 tab dualdamping2011_fig11b_cs_ct0.dat sweep examples/rmit_quarter.car -s ct=0 --param cs=1000,2000,3000 \
     --outputs zs_acc --grid log:0.3:50:800 &&
-    png sweep dualdamping2011_fig11b_cs_ct0.dat dualdamping2011_fig11b_cs_ct0.png "logy=1"
+    png sweep dualdamping2011_fig11b_cs_ct0.dat dualdamping2011_fig11b_cs_ct0.png
 
 echo "Tiwari and Bhavikatti (2020) (hatchback half car, 25 km/h = 6.94444 m/s):"
 tab tiwari2020_frf_25kmh.dat frf examples/hatchback_half.car --input road --speed 6.94444444444 \

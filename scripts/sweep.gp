@@ -4,12 +4,14 @@
 # Optional:
 #   output='zu'    which output to draw (default: the first in the table)
 #   db=1           Bode form: magnitude in dB over the unwrapped phase
-#                  (default: |H| on a linear axis, one panel)
-#   logy=1         |H| on a log axis (single-panel form)
+#                  (default: |H| alone, one panel)
+#   logy=0         |H| on a linear axis (single-panel form; default log,
+#                  which shows the body and the wheel-hop peaks alike)
 #   ttl='title'    (default: the table's model line and the output)
 #   fmin=, fmax=   frequency range, Hz (default: the table's)
 #   ymax=          upper end of the |H| axis (single-panel form)
-# Frequency is on a log axis. Units come from the table's '# units:' line.
+# Frequency is on a log axis. Units come from the table's '# units:' line,
+# those of the swept keys in the legend from its '# key units:' line.
 if (!exists("in") || !exists("out")) { print "usage: gnuplot -e \"in='sweep.dat'; out='sweep.png'\" sweep.gp"; exit status 2 }
 dir = system("dirname '" . ARG0 . "'")
 info(w, extra) = system(sprintf("awk -v what=%s %s -f '%s/tabinfo.awk' '%s'", w, extra, dir, in))
@@ -32,8 +34,8 @@ unwrap(p) = ($0 == 0) ? (uw_off = 0, uw_last = p) : \
      (uw_last - uw_v > 180 ? (uw_off = uw_off + 360, uw_v = uw_v + 360) : 0), \
      uw_last = uw_v)
 
-set terminal pngcairo noenhanced size 1000,(db ? 800 : 600) font "Sans,11"
-set output out
+pw = 1000; ph = db ? 800 : 600; fs = 11
+load dir . "/term.gp"
 set logscale x
 set format x "%g"
 set xtics add ("0.2" 0.2, "0.5" 0.5, "2" 2, "5" 5, "20" 20, "50" 50)
@@ -52,14 +54,21 @@ if (db) {
     plot for [b = 0:nb - 1] in index b using 1:(20 * log10(column(mc))) with lines lw 2 title word(titles, b + 1)
     set ylabel sprintf("%s phase, deg", output)
     set xlabel "frequency, Hz"
-    set ytics 45
+    # ticks every 45, 90 or 180 deg as the span asks (at most 9 of them)
+    ph_lo = 1e300; ph_hi = -1e300
+    do for [b = 0:nb - 1] {
+        stats in index b using (unwrap(column(mc + 1))) nooutput
+        if (STATS_min < ph_lo) { ph_lo = STATS_min }
+        if (STATS_max > ph_hi) { ph_hi = STATS_max }
+    }
+    set ytics ((ph_hi - ph_lo) <= 360 ? 45 : (ph_hi - ph_lo) <= 720 ? 90 : 180)
     plot for [b = 0:nb - 1] in index b using 1:(unwrap(column(mc + 1))) with lines lw 2 title word(titles, b + 1)
     unset multiplot
 } else {
     set title ttl
     set xlabel "frequency, Hz"
     set ylabel sprintf("|%s|, %s", output, u)
-    if (exists("logy") && logy) { set logscale y; set format y "%g" } else { set yrange [0:*] }
+    if (!exists("logy") || logy) { set logscale y; set format y "%g" } else { set yrange [0:*] }
     if (exists("ymax")) { set yrange [*:ymax] }
     plot for [b = 0:nb - 1] in index b using 1:(column(mc)) with lines lw 2 title word(titles, b + 1)
 }

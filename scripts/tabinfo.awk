@@ -5,10 +5,15 @@
 #   awk -v what=titles -f tabinfo.awk FILE   one double-quoted title per block
 #                                            (the '#' line before each block's
 #                                            column line: '# KEY = value'),
-#                                            numbers shortened to 4 digits
+#                                            numbers shortened to 4 digits,
+#                                            each 'KEY = number' followed by
+#                                            KEY's unit from '# key units:'
+#                                            (none for unit 1)
 #   awk -v what=diag   -f tabinfo.awk FILE   diagnose --table: 'output amp'
 #                                            per block, from '# index N: ...'
-#   awk -v what=meta -v key=model -f ...     the text after '# model: '
+#   awk -v what=meta -v key=model -f ...     the text after '# model: ';
+#                                            with -v wrap=N folded at spaces
+#                                            into lines of at most N characters
 #   awk -v what=overrides -f tabinfo.awk F  the '# override: k=v' values, joined
 #                                            by ', '
 #   awk -v what=unit -v col=zs_mag -f ...    that column's unit from '# units:'
@@ -25,6 +30,28 @@ function short(s,    out, n) {
     }
     return out s
 }
+function withunits(s,    out, m, eq, k) {
+    # "cs = 339.4" -> "cs = 339.4 N s/m" for the keys of '# key units:'
+    out = ""
+    while (match(s, /[A-Za-z_][A-Za-z_0-9]* = -?[0-9]+(\.[0-9]+)?([eE][-+]?[0-9]+)?/)) {
+        m = substr(s, RSTART, RLENGTH)
+        eq = index(m, " = ")
+        k = substr(m, 1, eq - 1)
+        out = out substr(s, 1, RSTART - 1) m ((k in kunit) && kunit[k] != "1" ? " " kunit[k] : "")
+        s = substr(s, RSTART + RLENGTH)
+    }
+    return out s
+}
+function fold(s, n,    out, line, w, i, nw) {
+    # s in lines of at most n characters, broken at spaces
+    nw = split(s, w, " ")
+    out = ""; line = ""
+    for (i = 1; i <= nw; i++) {
+        if (line != "" && length(line) + 1 + length(w[i]) > n) { out = out line "\n"; line = w[i] }
+        else line = line (line == "" ? "" : " ") w[i]
+    }
+    return out line
+}
 function pretty(u) {
     gsub(/\^2/, "²", u)
     return u
@@ -36,7 +63,15 @@ BEGIN { ncom = 0; indata = 0; done_cols = 0 }
     if (indata) { ncom = 0; indata = 0 }
     com[++ncom] = line
     if (what == "meta" && index(line, key ": ") == 1 && !done_meta) {
-        print substr(line, length(key) + 3); done_meta = 1
+        txt = substr(line, length(key) + 3)
+        print (wrap > 0 ? fold(txt, wrap) : txt); done_meta = 1
+    }
+    if (index(line, "key units: ") == 1) {
+        n = split(substr(line, 12), parts, /; */)
+        for (i = 1; i <= n; i++) {
+            sp = index(parts[i], " ")
+            if (sp > 1) kunit[substr(parts[i], 1, sp - 1)] = pretty(substr(parts[i], sp + 1))
+        }
     }
     if (what == "overrides" && index(line, "override: ") == 1)
         ov = ov (ov == "" ? "" : ", ") substr(line, 11)
@@ -65,7 +100,7 @@ NF == 0 { next }
         indata = 1
         if (what == "cols" && !done_cols) { print com[ncom]; done_cols = 1 }
         t = (ncom >= 2) ? com[ncom - 1] : ""
-        if (what == "titles") printf "\"%s\" ", short(t)
+        if (what == "titles") printf "\"%s\" ", withunits(short(t))
         if (what == "diag" && match(t, /^index [0-9]+: output /)) {
             rest = substr(t, RLENGTH + 1)
             sub(/, road_amp_m /, " ", rest)

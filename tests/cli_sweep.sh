@@ -30,6 +30,9 @@ for v in sweep compare; do expect_ok $v --help; done
 grid="log:0.2:60:37"
 "$bin" sweep $q --param cs=1000,2385.5,3000 --grid $grid --outputs zs,zs_acc,travel,tire_force >"$tmp/s"
 [ "$(grep -c '^# cs = ' "$tmp/s")" -eq 3 ] && ok || bad "sweep: 3 block headers"
+grep -qx '# key units: cs N s/m' "$tmp/s" && ok || bad "sweep: key units line"
+"$bin" sweep $q --param zeta=0.2,0.3 --param ms=250,300 --grid lin:1:2:2 | grep -qx '# key units: zeta 1; cs N s/m; ms kg' && ok || bad "sweep: key units of a derived key on a grid"
+"$bin" sweep $h --input f --param csf,csr=1000,2000 --grid lin:1:2:2 | grep -qx '# key units: csf N s/m; csr N s/m' && ok || bad "sweep: key units of linked keys"
 k=0
 for cs in 1000 2385.5 3000; do
     grep -q "^# cs = $cs\$" "$tmp/s" && ok || bad "sweep header '# cs = $cs'"

@@ -351,6 +351,21 @@ static void test_names(void)
                                                                   : RF_QUARTER;
         CHECK(rf_model_key_find(kd, rf_model_key_name((rf_key)k)) == k);
     }
+    /* units as doc/interface.md §2 gives them */
+    CHECK(strcmp(rf_model_key_unit(RF_K_CS), "N s/m") == 0);
+    CHECK(strcmp(rf_model_key_unit(RF_K_SEAT_C), "N s/m") == 0);
+    CHECK(strcmp(rf_model_key_unit(RF_K_IY), "kg m^2") == 0);
+    CHECK(strcmp(rf_model_key_unit(RF_K_KARBF), "N/m") == 0);
+    CHECK(strcmp(rf_model_key_unit(RF_K_SEAT_X), "m") == 0);
+    CHECK(strcmp(rf_model_key_unit(RF_K_MUR), "kg") == 0);
+    CHECK(rf_model_key_unit(RF_KEY_COUNT) == NULL);
+    for (k = 0; k < RF_KEY_COUNT; k++) {   /* every key has one: a mass, stiffness, ... */
+        const char *u = rf_model_key_unit((rf_key)k), *n = rf_model_key_name((rf_key)k);
+        CHECK(u != NULL && u[0] != '\0');
+        if (!u) continue;
+        if (n[0] == 'm' || strcmp(n, "seat_m") == 0) CHECK(strcmp(u, "kg") == 0);
+        if (n[0] == 'c' || strcmp(n, "seat_c") == 0) CHECK(strcmp(u, "N s/m") == 0);
+    }
     CHECK(rf_model_key_find(RF_QUARTER, "ksf") == -1);
     CHECK(rf_model_key_find(RF_HALF, "ksf") == RF_K_KSF);
     CHECK(rf_model_key_find(RF_HALF, NULL) == -1);

@@ -34,6 +34,9 @@ typedef struct {
  * range. Static strings. */
 const char *rf_model_key_name(rf_key k);
 const char *rf_model_kind_name(rf_model_kind kind);
+/* SI unit of key k as the tables write it ("kg", "N s/m", "kg m^2"); NULL
+ * when out of range. Static string. */
+const char *rf_model_key_unit(rf_key k);
 
 /* The key called name (case-sensitive) in models of this kind, or -1. */
 int rf_model_key_find(rf_model_kind kind, const char *name);

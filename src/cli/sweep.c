@@ -114,6 +114,20 @@ static void describe_sweep(FILE *out, const rf_sweep *sw)
                     "factor", rf_model_key_name(p->key));
         fputc('\n', out);
     }
+    /* units of every key a block title names, for plot legends */
+    fputs("# key units:", out);
+    for (j = 0; j < sw->np; j++) {
+        const rf_sweep_param *p = &sw->p[j];
+        size_t k;
+        fprintf(out, "%s %s %s", j ? ";" : "", p->name,
+                p->kind == RF_SWEEP_KEY ? rf_model_key_unit(p->key) : "1");
+        if (p->kind != RF_SWEEP_KEY)
+            fprintf(out, "; %s %s", rf_model_key_name(p->key), rf_model_key_unit(p->key));
+        for (k = 0; k < p->nlinked; k++)
+            fprintf(out, "; %s %s", rf_model_key_name(p->linked[k]),
+                    rf_model_key_unit(p->linked[k]));
+    }
+    fputc('\n', out);
 }
 
 /* A label as one whitespace-free token for the table (as ridefrf comfort). */

@@ -24,36 +24,37 @@ static const struct {
     unsigned char valid;    /* kinds (bit mask) the key belongs to */
     unsigned char required; /* kinds in which it is required */
     unsigned char range;    /* R_POSITIVE: > 0; R_NONNEG: >= 0; R_ANY: finite */
+    const char *unit;       /* SI unit (doc/interface.md §2) */
 } key_info[RF_KEY_COUNT] = {
-    [RF_K_MS]    = {"ms",    KQ | KH | KF, KQ | KH | KF, R_POSITIVE},
-    [RF_K_MU]    = {"mu",    KQ,           KQ,           R_POSITIVE},
-    [RF_K_KS]    = {"ks",    KQ,           KQ,           R_POSITIVE},
-    [RF_K_CS]    = {"cs",    KQ,           KQ,           R_NONNEG},
-    [RF_K_KT]    = {"kt",    KQ,           KQ,           R_POSITIVE},
-    [RF_K_CT]    = {"ct",    KQ,           0,            R_NONNEG},
-    [RF_K_IX]    = {"ix",    KF,           KF,           R_POSITIVE},
-    [RF_K_IY]    = {"iy",    KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_A]     = {"a",     KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_B]     = {"b",     KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_TF]    = {"tf",    KF,           KF,           R_POSITIVE},
-    [RF_K_TR]    = {"tr",    KF,           KF,           R_POSITIVE},
-    [RF_K_MUF]   = {"muf",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_MUR]   = {"mur",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_KSF]   = {"ksf",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_KSR]   = {"ksr",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_CSF]   = {"csf",   KH | KF,      KH | KF,      R_NONNEG},
-    [RF_K_CSR]   = {"csr",   KH | KF,      KH | KF,      R_NONNEG},
-    [RF_K_KTF]   = {"ktf",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_KTR]   = {"ktr",   KH | KF,      KH | KF,      R_POSITIVE},
-    [RF_K_CTF]   = {"ctf",   KH | KF,      0,            R_NONNEG},
-    [RF_K_CTR]   = {"ctr",   KH | KF,      0,            R_NONNEG},
-    [RF_K_KARBF] = {"karbf", KF,           0,            R_NONNEG},
-    [RF_K_KARBR] = {"karbr", KF,           0,            R_NONNEG},
-    [RF_K_SEAT_M] = {"seat_m", KQ | KH | KF, 0,          R_POSITIVE},
-    [RF_K_SEAT_K] = {"seat_k", KQ | KH | KF, 0,          R_POSITIVE},
-    [RF_K_SEAT_C] = {"seat_c", KQ | KH | KF, 0,          R_NONNEG},
-    [RF_K_SEAT_X] = {"seat_x", KH | KF,      0,          R_ANY},
-    [RF_K_SEAT_Y] = {"seat_y", KF,           0,          R_ANY},
+    [RF_K_MS]    = {"ms",    KQ | KH | KF, KQ | KH | KF, R_POSITIVE, "kg"},
+    [RF_K_MU]    = {"mu",    KQ,           KQ,           R_POSITIVE, "kg"},
+    [RF_K_KS]    = {"ks",    KQ,           KQ,           R_POSITIVE, "N/m"},
+    [RF_K_CS]    = {"cs",    KQ,           KQ,           R_NONNEG, "N s/m"},
+    [RF_K_KT]    = {"kt",    KQ,           KQ,           R_POSITIVE, "N/m"},
+    [RF_K_CT]    = {"ct",    KQ,           0,            R_NONNEG, "N s/m"},
+    [RF_K_IX]    = {"ix",    KF,           KF,           R_POSITIVE, "kg m^2"},
+    [RF_K_IY]    = {"iy",    KH | KF,      KH | KF,      R_POSITIVE, "kg m^2"},
+    [RF_K_A]     = {"a",     KH | KF,      KH | KF,      R_POSITIVE, "m"},
+    [RF_K_B]     = {"b",     KH | KF,      KH | KF,      R_POSITIVE, "m"},
+    [RF_K_TF]    = {"tf",    KF,           KF,           R_POSITIVE, "m"},
+    [RF_K_TR]    = {"tr",    KF,           KF,           R_POSITIVE, "m"},
+    [RF_K_MUF]   = {"muf",   KH | KF,      KH | KF,      R_POSITIVE, "kg"},
+    [RF_K_MUR]   = {"mur",   KH | KF,      KH | KF,      R_POSITIVE, "kg"},
+    [RF_K_KSF]   = {"ksf",   KH | KF,      KH | KF,      R_POSITIVE, "N/m"},
+    [RF_K_KSR]   = {"ksr",   KH | KF,      KH | KF,      R_POSITIVE, "N/m"},
+    [RF_K_CSF]   = {"csf",   KH | KF,      KH | KF,      R_NONNEG, "N s/m"},
+    [RF_K_CSR]   = {"csr",   KH | KF,      KH | KF,      R_NONNEG, "N s/m"},
+    [RF_K_KTF]   = {"ktf",   KH | KF,      KH | KF,      R_POSITIVE, "N/m"},
+    [RF_K_KTR]   = {"ktr",   KH | KF,      KH | KF,      R_POSITIVE, "N/m"},
+    [RF_K_CTF]   = {"ctf",   KH | KF,      0,            R_NONNEG, "N s/m"},
+    [RF_K_CTR]   = {"ctr",   KH | KF,      0,            R_NONNEG, "N s/m"},
+    [RF_K_KARBF] = {"karbf", KF,           0,            R_NONNEG, "N/m"},
+    [RF_K_KARBR] = {"karbr", KF,           0,            R_NONNEG, "N/m"},
+    [RF_K_SEAT_M] = {"seat_m", KQ | KH | KF, 0,          R_POSITIVE, "kg"},
+    [RF_K_SEAT_K] = {"seat_k", KQ | KH | KF, 0,          R_POSITIVE, "N/m"},
+    [RF_K_SEAT_C] = {"seat_c", KQ | KH | KF, 0,          R_NONNEG, "N s/m"},
+    [RF_K_SEAT_X] = {"seat_x", KH | KF,      0,          R_ANY, "m"},
+    [RF_K_SEAT_Y] = {"seat_y", KF,           0,          R_ANY, "m"},
 };
 
 static const char *const kind_names[] = {"quarter", "half", "full"};
@@ -68,6 +69,12 @@ const char *rf_model_key_name(rf_key k)
 {
     if ((int)k < 0 || (int)k >= RF_KEY_COUNT) return NULL;
     return key_info[k].name;
+}
+
+const char *rf_model_key_unit(rf_key k)
+{
+    if ((int)k < 0 || (int)k >= RF_KEY_COUNT) return NULL;
+    return key_info[k].unit;
 }
 
 const char *rf_model_kind_name(rf_model_kind kind)
