@@ -119,10 +119,9 @@ static void describe_sweep(FILE *out, const rf_sweep *sw)
     for (j = 0; j < sw->np; j++) {
         const rf_sweep_param *p = &sw->p[j];
         size_t k;
-        fprintf(out, "%s %s %s", j ? ";" : "", p->name,
-                p->kind == RF_SWEEP_KEY ? rf_model_key_unit(p->key) : "1");
-        if (p->kind != RF_SWEEP_KEY)
-            fprintf(out, "; %s %s", rf_model_key_name(p->key), rf_model_key_unit(p->key));
+        if (p->kind != RF_SWEEP_KEY) fprintf(out, "%s %s 1", j ? ";" : "", p->name);
+        fprintf(out, "%s %s %s", j || p->kind != RF_SWEEP_KEY ? ";" : "",
+                rf_model_key_name(p->key), rf_model_key_unit(p->key));
         for (k = 0; k < p->nlinked; k++)
             fprintf(out, "; %s %s", rf_model_key_name(p->linked[k]),
                     rf_model_key_unit(p->linked[k]));
