@@ -80,6 +80,50 @@ awk '/"F":/ {gsub(/,/, "", $2); if ($2 > 36 && $2 < 44) f = 1} END {exit !f}' "$
 "$bin" extract $q "$tmp/ts5" --settle 0,0 >"$tmp/ext5" && ok || bad "one point, settle 0"
 compare "$tmp/meas5" "$tmp/ext5" 1e-6 1e-3 1e-6 1e-6 && ok || bad "one point on the rig grid: 1e-6"
 
+# a lab rig's chirps (an independent simulator's data: ks 1600, kt 3400, the
+# actuator force recorded with the wrong sign, a distorted road plate):
+# detected as a sweep, no rate limit, the road path separated from the
+# actuator's; every row within 1 dB (RMS 0.3 dB) of the true response
+c=tests/data/cases/labrig_chirp
+"$bin" extract $c/model.car $c/rec_a.ts >"$tmp/lab" 2>/dev/null && ok || bad "labrig chirp extracted"
+grep -q '^# mode: sweep (' "$tmp/lab" && ok || bad "labrig read as a sweep"
+"$bin" extract $c/model.car $c/rec_a.ts --mode sweep >"$tmp/lab2" 2>/dev/null && ok || bad "--mode sweep: no rate limit"
+grep -v '^#' "$tmp/lab" | awk '{print $1}' | sort -u -g >"$tmp/labf"
+: >"$tmp/labx"
+while read -r f; do
+    "$bin" frf $c/model.car -s ks=1600 -s kt=3400 --outputs zs,zu --grid "lin:$f:$(awk -v f="$f" 'BEGIN {printf "%.15g", f * 1.000001}'):2" |
+        grep -v '^#' | head -1 >>"$tmp/labx"
+done <"$tmp/labf"
+awk 'function abs(x) { return x < 0 ? -x : x }
+    FNR == 1 { file++ }
+    file == 1 { Z[$1] = $2; U[$1] = $4; next }
+    /^#/ { next }
+    { h = ($3 == "zs" ? Z[$1] : U[$1]); if (h == "") { e = 1; next }
+      d = 20 * log($4 / $2 / h) / log(10); s += d * d; n++; if (abs(d) > m) m = abs(d) }
+    END { if (e || n < 40 || m > 1 || sqrt(s / n) > 0.3) { print n, m, sqrt(s / n) > "/dev/stderr"; exit 1 } }' \
+    "$tmp/labx" "$tmp/lab" && ok || bad "labrig sweep rows vs the true response"
+# the frequency-response tables: two inputs, coherence, condition number
+"$bin" extract $c/model.car $c/rec_a.ts --estimator h1 >"$tmp/h1" && ok || bad "h1 table"
+grep -q '^# f_hz input output amp phase_deg coherence partial_coherence rel_err cond$' "$tmp/h1" && ok || bad "h1 header"
+[ "$(grep -c '^# index' "$tmp/h1")" -eq 4 ] && ok || bad "4 blocks (zs, zu) x (road, actuator)"
+grep -q '^# estimator: h1 (Welch, Hann, 50% overlap, segments of 1024 samples' "$tmp/h1" && ok || bad "h1 segments said"
+"$bin" extract $c/model.car $c/rec_a.ts --estimator lpm --band 3:4 >"$tmp/lpm" && ok || bad "lpm table"
+grep -v '^#' "$tmp/lpm" | awk 'NF && ($1 < 3 || $1 > 4 || $6 < 0.9 || $9 < 1) {e = 1} NF {n++} END {exit e || n < 100}' && ok || bad "lpm band 3-4 Hz, coherence > 0.9, cond >= 1"
+"$bin" extract $c/model.car $c/rec_a.ts --estimator h1 --segment 2048 --format csv >"$tmp/h1c" && ok || bad "h1 csv"
+head -1 "$tmp/h1c" | grep -qx 'f_hz,input,output,amp,phase_deg,coherence,partial_coherence,rel_err,cond' && ok || bad "csv header"
+expect_error "--estimator h2 needs one input" extract $c/model.car $c/rec_a.ts --estimator h2
+expect_error "--band '4:3': F1:F2 with 0 < F1 < F2 (Hz)" extract $c/model.car $c/rec_a.ts --estimator lpm --band 4:3
+expect_error "--band 'x': expected F1:F2" extract $c/model.car $c/rec_a.ts --estimator lpm --band x
+expect_error "--segment '1000': a power of two from 16 to 65536" extract $c/model.car $c/rec_a.ts --estimator h1 --segment 1000
+expect_error "too few for h1" extract $c/model.car $c/rec_a.ts --estimator h1 --segment 65536
+expect_error "no frequency bin in the band" extract $c/model.car $c/rec_a.ts --estimator h1 --band 300:400
+# diagnose passes the extraction options through
+expect_error "too short" diagnose $q "$tmp/ts" --min-cycles 20
+expect_error "--window '2.5': a whole number" diagnose $q "$tmp/ts" --window 2.5
+"$bin" diagnose $q "$tmp/ts4" --settle 0.6,3 --json >"$tmp/d4b" && ok || bad "diagnose --settle"
+grep -q '"extract_mode": "stepped"' "$tmp/d4b" && ok || bad "diagnose JSON says how the series was read"
+"$bin" diagnose $q "$tmp/ts4" | grep -q '^# time series read as: stepped (' && ok || bad "diagnose report says the mode"
+
 # errors: exit 2, nothing on stdout
 expect_error "cannot open" extract $q "$tmp/none"
 expect_error "no TIMESERIES file given" extract $q
@@ -87,11 +131,13 @@ expect_error "cannot open" diagnose $q "$tmp/none"
 expect_error "too short: " extract $q "$tmp/ts5"
 expect_error "at least 3 are needed" extract $q "$tmp/ts5"
 expect_error "too short" extract $q "$tmp/ts" --min-cycles 20
-"$bin" rig $q --freqs 1.3,2.2 --amps 0.004 --timeseries "$tmp/noisy" --ts-noise 0.3 >/dev/null
-expect_error "too noisy: the road zr" extract $q "$tmp/noisy"
-expect_error "too noisy: the road zr" diagnose $q "$tmp/noisy"
-expect_error "sweep too fast" extract $q "$tmp/ts" --mode sweep
-expect_error "--mode 'stepwise': auto, stepped or sweep" extract $q "$tmp/ts" --mode stepwise
+"$bin" rig $q --freqs 1.3,2.2 --amps 0.004 --timeseries "$tmp/noisy" --ts-noise 0.6 >/dev/null
+expect_error "too noisy: the road zr" extract $q "$tmp/noisy" --mode stepped
+expect_error "too noisy: the road zr" diagnose $q "$tmp/noisy" --mode stepped
+# so noisy that no sine is seen: broadband, the frequency response instead
+"$bin" extract $q "$tmp/noisy" | grep -q '^# mode: broadband (the road is no sine' && ok || bad "60 % noise: broadband"
+expect_error "--estimator 'h3': lpm, h1 or h2" extract $q "$tmp/ts" --estimator h3
+expect_error "--mode 'stepwise': auto, stepped, sweep or broadband" extract $q "$tmp/ts" --mode stepwise
 expect_error "--settle 'x'" extract $q "$tmp/ts" --settle x
 expect_error "--settle '1.5': must be a number from 0 to 0.95" extract $q "$tmp/ts" --settle 1.5
 expect_error "--window '2.5': a whole number" extract $q "$tmp/ts" --window 2.5

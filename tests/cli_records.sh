@@ -50,7 +50,7 @@ for i in $(seq 1 20); do printf '%s 0 0\n' "0.00$i"; done >>"$tmp/noout.ts"
 expect_error "the header names no output, only the inputs" diagnose $c/model.car "$tmp/noout.ts"
 expect_error "a MEASURED table; several experiments" diagnose $c/model.car tests/data/cases/none/measured.tsv $c/rec_a.ts
 expect_error "--holdout-table and --holdout-series need --holdout" diagnose $c/model.car $c/rec_a.ts --holdout-table "$tmp/x"
-expect_error "--mode 'chirp': auto, stepped, sweep or record" diagnose $c/model.car $c/rec_a.ts --mode chirp
+expect_error "--mode 'chirp': auto, stepped, sweep, broadband or record" diagnose $c/model.car $c/rec_a.ts --mode chirp
 expect_error "records of any excitation are diagnosed on quarter-car models" diagnose examples/hatchback_half.car $c/rec_a.ts --mode record
 expect_error "--candidates only apply" diagnose $c/model.car $c/rec_a.ts --candidates none
 awk 'NR == 3000 {next} {print}' $c/rec_a.ts >"$tmp/gap.ts"

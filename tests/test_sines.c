@@ -2,7 +2,11 @@
  * (src/measure/sines.c) on synthetic signals whose amplitudes, phases,
  * harmonics and means are known exactly: stepped segments of non-integer
  * length at a sample rate that is not a multiple of any frequency, with a
- * start transient and noise; a linear sine sweep; every error path. */
+ * start transient and noise; sine sweeps slow and fast through a quarter car
+ * simulated here (RK4) and checked against its closed-form frequency
+ * response, with a distorted, noisy, offset road; the mode detection on
+ * stepped, swept, random and multisine roads; every error path. */
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -85,11 +89,14 @@ static void test_stepped(double noise, double tol_rel, double tol_deg)
     if (!CHECK(rf_sines_extract(&ts, &sys, &o, &m, err, sizeof err, NULL, 0) == RF_OK))
         fprintf(stderr, "%s\n", err);
     rf_measured_free(&m);
-    /* forced sweep mode on a stepped record: the steps are far too fast */
-    o = rf_sines_options_default();
-    o.mode = RF_SINES_SWEEP;
-    CHECK(rf_sines_extract(&ts, &sys, &o, &m, err, sizeof err, NULL, 0) == RF_EPARSE);
-    CHECK(strstr(err, "sweep too fast") != NULL);
+    /* the detection sees the steps */
+    {
+        rf_sines_mode md = RF_SINES_AUTO;
+        char why[256];
+        CHECK(rf_sines_detect(&ts, &md, why, sizeof why, err, sizeof err) == RF_OK);
+        if (!CHECK(md == RF_SINES_STEPPED)) fprintf(stderr, "stepped read as %s: %s\n",
+                                                     rf_sines_mode_name(md), why);
+    }
     /* demanding more cycles than a segment holds */
     o = rf_sines_options_default();
     o.min_cycles = 8;
@@ -113,10 +120,16 @@ static void test_noisy(void)
     rf_measured m;
     char err[512], warn[2048];
     seg s1[2] = {segs[0], segs[1]};
-    write_stepped(&b, s1, 2, 487.3, 0.2);
+    rf_sines_options so = rf_sines_options_default();
+    write_stepped(&b, s1, 2, 487.3, 0.6);
     CHECK(rf_timeseries_parse(b.p, b.n, "noisy", &sys, &ts, err, sizeof err) == RF_OK);
+    /* auto: so noisy that it is no sine (broadband); read as steps: too noisy */
     CHECK(rf_sines_extract(&ts, &sys, NULL, &m, err, sizeof err, warn, sizeof warn) == RF_EPARSE);
-    CHECK(strstr(err, "noisy: t = ") != NULL && strstr(err, "too noisy: the road zr") != NULL);
+    CHECK(strstr(err, "noisy: the road is broadband") != NULL);
+    so.mode = RF_SINES_STEPPED;
+    CHECK(rf_sines_extract(&ts, &sys, &so, &m, err, sizeof err, warn, sizeof warn) == RF_EPARSE);
+    if (!CHECK(strstr(err, "noisy: t = ") != NULL && strstr(err, "too noisy: the road zr") != NULL))
+        fprintf(stderr, "%s\n", err);
     rf_timeseries_free(&ts);
     free(b.p);
 
@@ -165,38 +178,139 @@ static void test_repeat(void)
     free(b.p);
 }
 
-/* A linear sweep: road A sin φ(t), output B sin(φ + θ) — the quasi-steady
- * answer is exact, so the windows must return B and θ at their frequency. */
-static void test_sweep(double rate, int want_ok)
+/* ---- a quarter car simulated here, independent of the library ---------- */
+#define QMS 329.0
+#define QMU 31.0
+#define QKS 23622.0
+#define QCS 2000.0
+#define QKT 212108.0
+#define QCT 207.0
+
+/* Closed form: (K − ω²M + jωC) X = (Kr + jωCr) for X = (zs, zu) per metre
+ * of road, by Cramer's rule. */
+static void qc_h(double f_hz, double complex *hs, double complex *hu)
 {
-    double fs = 400, f0 = 1.5, f1 = 6, A = 0.0045, dur = (f1 - f0) / rate;
-    size_t k, n = (size_t)(dur * fs), i;
+    double w = 2 * PI * f_hz;
+    double complex a11 = QKS - w * w * QMS + I * w * QCS, a12 = -(QKS + I * w * QCS);
+    double complex a22 = QKS + QKT - w * w * QMU + I * w * (QCS + QCT), b2 = QKT + I * w * QCT;
+    double complex det = a11 * a22 - a12 * a12;
+    *hs = -a12 * b2 / det;
+    *hu = a11 * b2 / det;
+}
+
+typedef void (*road_fn)(double t, const void *ctx, double *z, double *zd);
+
+static void qc_deriv(const double *x, double z, double zd, double *dx)
+{
+    double fs = QKS * (x[0] - x[1]) + QCS * (x[2] - x[3]);
+    double ft = QKT * (x[1] - z) + QCT * (x[3] - zd);
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = -fs / QMS;
+    dx[3] = (fs - ft) / QMU;
+}
+
+/* Writes "# t zr zs zu" at fs from rest, RK4 with 8 sub steps per sample:
+ * the car is driven by road() (which may be distorted, as a servo-driven
+ * plate is); the zr column adds a sensor offset and noise noise_rel × A,
+ * zs a noise 1e-3 of that. */
+static void write_qc(sbuf *b, road_fn road, const void *ctx, double dur, double fs,
+                     double A, double noise_rel, double offset)
+{
+    double x[4] = {0, 0, 0, 0}, h = 1 / (fs * 8);
+    size_t k, j, n = (size_t)(dur * fs);
+    sb_printf(b, "# t zr zs zu\n");
+    for (k = 0; k < n; k++) {
+        double t = (double)k / fs, z, zd;
+        road(t, ctx, &z, &zd);
+        sb_printf(b, "%.12g %.12g %.12g %.12g\n", t, z + offset + noise_rel * A * gauss(),
+                  x[0] + noise_rel * 1e-3 * A * gauss(), x[1]);
+        for (j = 0; j < 8; j++) {
+            double tt = t + (double)j * h, k1[4], k2[4], k3[4], k4[4], y[4];
+            size_t i;
+            road(tt, ctx, &z, &zd);
+            qc_deriv(x, z, zd, k1);
+            road(tt + h / 2, ctx, &z, &zd);
+            for (i = 0; i < 4; i++) y[i] = x[i] + h / 2 * k1[i];
+            qc_deriv(y, z, zd, k2);
+            for (i = 0; i < 4; i++) y[i] = x[i] + h / 2 * k2[i];
+            qc_deriv(y, z, zd, k3);
+            road(tt + h, ctx, &z, &zd);
+            for (i = 0; i < 4; i++) y[i] = x[i] + h * k3[i];
+            qc_deriv(y, z, zd, k4);
+            for (i = 0; i < 4; i++) x[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+        }
+    }
+}
+
+/* A linear chirp f0 + rate·t of amplitude A with 2nd and 3rd harmonics
+ * of relative size dist (the plate's distortion). */
+typedef struct {
+    double f0, rate, A, dist;
+} chirp;
+
+static void chirp_road(double t, const void *ctx, double *z, double *zd)
+{
+    const chirp *c = ctx;
+    double phi = 2 * PI * (c->f0 * t + 0.5 * c->rate * t * t), w = 2 * PI * (c->f0 + c->rate * t);
+    *z = c->A * (sin(phi) + c->dist * sin(2 * phi + 0.4) + c->dist * sin(3 * phi - 0.7));
+    *zd = c->A * w * (cos(phi) + 2 * c->dist * cos(2 * phi + 0.4) + 3 * c->dist * cos(3 * phi - 0.7));
+}
+
+/* Sweeps slow and far faster than any quasi-steady window allows (the old
+ * limit 0.1·4πζ²fn² of this car's body mode was 0.2 Hz/s): every row's
+ * amp/road_amp_m and phase within tol_db/tol_deg of the closed form. */
+static void test_sweep(double rate, double dist, double noise, double tol_db, double tol_deg)
+{
+    chirp c = {0.6, rate, 0.0045, dist};
+    double dur = (9 - c.f0) / rate, fs = 200, worst_db = 0, worst_deg = 0;
     sbuf b = {0};
     rf_timeseries ts;
     rf_measured m;
-    char err[512];
-    sb_printf(&b, "# t zr zs_acc\n");
-    for (k = 0; k < n; k++) {
-        double t = (double)k / fs, phi = 2 * PI * (f0 * t + 0.5 * rate * t * t);
-        sb_printf(&b, "%.12g %.12g %.12g\n", t, A * sin(phi), 0.0123 + 0.91 * sin(phi - 1.2) +
-                  0.02 * sin(3 * phi));
-    }
-    CHECK(rf_timeseries_parse(b.p, b.n, "sweep", &sys, &ts, err, sizeof err) == RF_OK);
-    if (!want_ok) {
-        CHECK(rf_sines_extract(&ts, &sys, NULL, &m, err, sizeof err, NULL, 0) == RF_EPARSE);
-        if (!CHECK(strstr(err, "sweep: t = ") != NULL && strstr(err, "sweep too fast") != NULL))
-            fprintf(stderr, "%s\n", err);
-    } else if (CHECK(rf_sines_extract(&ts, &sys, NULL, &m, err, sizeof err, NULL, 0) == RF_OK)) {
-        CHECK(m.n > 10);
-        for (i = 0; i < m.n; i++) {
-            CHECK_CLOSE(m.rows[i].road_amp_m, A, 0, 1e-6);
-            CHECK_CLOSE(m.rows[i].amp, 0.91, 0, 1e-4);
-            CHECK_CLOSE(m.rows[i].phase_deg, -1.2 * 180 / PI, 0.01, 0);
-            CHECK_CLOSE(m.rows[i].h3_amp, 0.02, 1e-4, 0);
-            CHECK_CLOSE(m.rows[i].mean, 0.0123, 1e-4, 0);
-            CHECK(m.rows[i].f_hz > f0 && m.rows[i].f_hz < f1);
+    rf_sines_mode md;
+    char err[512], why[256], warn[8192];
+    size_t i, nrow = 0;
+    write_qc(&b, chirp_road, &c, dur, fs, c.A, noise, 1.7e-3);
+    if (getenv("TS_DUMP")) {   /* a copy to look at */
+        FILE *f = fopen(getenv("TS_DUMP"), "w");
+        if (f) {
+            fwrite(b.p, 1, b.n, f);
+            fclose(f);
         }
-        /* increasing frequency */
+    }
+    if (!CHECK(rf_timeseries_parse(b.p, b.n, "sweep", &sys, &ts, err, sizeof err) == RF_OK)) {
+        fprintf(stderr, "%s\n", err);
+        free(b.p);
+        return;
+    }
+    CHECK(rf_sines_detect(&ts, &md, why, sizeof why, err, sizeof err) == RF_OK);
+    if (!CHECK(md == RF_SINES_SWEEP))
+        fprintf(stderr, "sweep %g Hz/s read as %s: %s\n", rate, rf_sines_mode_name(md), why);
+    if (CHECK(rf_sines_extract(&ts, &sys, NULL, &m, err, sizeof err, warn, sizeof warn) == RF_OK)) {
+        if (getenv("TS_VERBOSE")) fprintf(stderr, "%s", warn);
+        for (i = 0; i < m.n; i++) {
+            const rf_meas_row *r = &m.rows[i];
+            double complex hs, hu, h;
+            double db, dp;
+            rf_output o;
+            rf_system_output(&sys, r->output, &o);
+            qc_h(r->f_hz, &hs, &hu);
+            h = strcmp(o.name, "zs") == 0 ? hs : hu;
+            db = 20 * log10(r->amp / r->road_amp_m / cabs(h));
+            dp = remainder(r->phase_deg - carg(h) * 180 / PI, 360);
+            if (fabs(db) > fabs(worst_db)) worst_db = db;
+            if (fabs(dp) > fabs(worst_deg)) worst_deg = dp;
+            if (getenv("TS_VERBOSE"))
+                fprintf(stderr, "%g %s %g dB %g deg\n", r->f_hz, o.name, db, dp);
+            nrow++;
+            CHECK(r->f_hz > c.f0 && r->f_hz < 9);
+            CHECK_CLOSE(r->road_amp_m, c.A, 0, 0.02);
+        }
+        CHECK(nrow >= 16);
+        if (!CHECK(fabs(worst_db) <= tol_db && fabs(worst_deg) <= tol_deg))
+            fprintf(stderr, "sweep %g Hz/s: worst %g dB, %g deg over %zu rows\n", rate, worst_db,
+                    worst_deg, nrow);
+        /* rows in time order: rising frequency */
         CHECK(m.rows[m.n - 1].f_hz > m.rows[0].f_hz);
         rf_measured_free(&m);
     } else {
@@ -204,6 +318,66 @@ static void test_sweep(double rate, int want_ok)
     }
     rf_timeseries_free(&ts);
     free(b.p);
+}
+
+/* Broadband roads: random (filtered noise) and a multisine. */
+/* 40 tones 0.25 Hz apart; ctx NULL: Schroeder phases, else random phases */
+static void multi_road(double t, const void *ctx, double *z, double *zd)
+{
+    const double *rph = ctx;
+    int i;
+    *z = *zd = 0;
+    for (i = 1; i <= 40; i++) {
+        double f = 0.25 * i, ph = rph ? rph[i - 1] : -PI * i * (i - 1) / 40.0;
+        *z += 1e-3 * sin(2 * PI * f * t + ph);
+        *zd += 1e-3 * 2 * PI * f * cos(2 * PI * f * t + ph);
+    }
+}
+
+static void test_detect(void)
+{
+    sbuf b = {0};
+    rf_timeseries ts;
+    rf_sines_mode md;
+    rf_measured m;
+    char err[512], why[256];
+    size_t k;
+    double y = 0, yp = 0;
+    /* random: white noise through two first-order low passes at 200 Hz */
+    sb_printf(&b, "# t zr zs\n");
+    for (k = 0; k < 6000; k++) {
+        y += 0.2 * (gauss() - y);
+        yp += 0.2 * (y - yp);
+        sb_printf(&b, "%.12g %.12g %.12g\n", (double)k / 200, 1e-3 * yp, 2e-3 * y);
+    }
+    CHECK(rf_timeseries_parse(b.p, b.n, "rand", &sys, &ts, err, sizeof err) == RF_OK);
+    CHECK(rf_sines_detect(&ts, &md, why, sizeof why, err, sizeof err) == RF_OK);
+    if (!CHECK(md == RF_SINES_BROADBAND) || getenv("TS_VERBOSE")) fprintf(stderr, "random read as %s: %s\n",
+                                                  rf_sines_mode_name(md), why);
+    CHECK(rf_sines_extract(&ts, &sys, NULL, &m, err, sizeof err, NULL, 0) == RF_EPARSE);
+    CHECK(strstr(err, "rand: the road is broadband") != NULL);
+    rf_timeseries_free(&ts);
+    free(b.p);
+    /* random phases (a Schroeder multisine is locally a chirp repeating each
+     * period: read as steps or a sweep; sines.h) */
+    for (k = 1; k < 2; k++) {
+        double rph[40];
+        size_t i;
+        for (i = 0; i < 40; i++) rph[i] = 2 * PI * unif();
+        memset(&b, 0, sizeof b);
+        write_qc(&b, multi_road, k ? rph : NULL, 20, 200, 1e-3, 0.01, 0);
+        CHECK(rf_timeseries_parse(b.p, b.n, "multi", &sys, &ts, err, sizeof err) == RF_OK);
+        CHECK(rf_sines_detect(&ts, &md, why, sizeof why, err, sizeof err) == RF_OK);
+        if (!CHECK(md == RF_SINES_BROADBAND) || getenv("TS_VERBOSE"))
+            fprintf(stderr, "multisine (%s phases) read as %s: %s\n", k ? "random" : "Schroeder",
+                    rf_sines_mode_name(md), why);
+        rf_timeseries_free(&ts);
+        free(b.p);
+    }
+    /* NULL arguments */
+    CHECK(rf_sines_detect(NULL, &md, NULL, 0, err, sizeof err) == RF_EINVAL);
+    CHECK(strcmp(rf_sines_mode_name(RF_SINES_BROADBAND), "broadband") == 0);
+    CHECK(rf_sines_mode_name((rf_sines_mode)9) == NULL);
 }
 
 /* Error paths of the extraction itself. */
@@ -238,8 +412,13 @@ int main(void)
     test_stepped(0.01, 3e-3, 0.2);
     test_noisy();
     test_repeat();
-    test_sweep(0.05, 1);
-    test_sweep(1, 0);   /* limit: 0.1 x 4 pi 0.311^2 1.307^2 = 0.208 Hz/s */
+    /* clean road, a slow and a fast sweep (the body mode's decay time 1/(ζω)
+     * is 0.3 s: 0.3 Hz of the fast sweep pass in it, twice its half-power
+     * band); then a road 6 % distorted, 3 % noisy and offset */
+    test_sweep(0.05, 0, 0, 0.05, 1);
+    test_sweep(1, 0, 0, 0.05, 1);
+    test_sweep(0.3, 0.04, 0.03, 0.3, 2);
+    test_detect();
     test_errors();
     return check_summary();
 }

@@ -3,7 +3,9 @@
  * (doc/interface.md §11).
  *
  * Extraction (rf_sines_extract):
- *   1. Cycles: upward crossings of zr minus its mean, with hysteresis (a
+ *   1. Cycles: upward crossings of zr minus its mean (on a centred moving
+ *      average of zr when the road is noisy, see SN_SMOOTH_TARGET in
+ *      sines.c; the fits below use the raw samples), with hysteresis (a
  *      crossing counts once the road has been at or below −θ and reaches +θ,
  *      θ = RF_SINES_HYST_SIGMA times the sample noise of zr estimated from its
  *      second differences, at most 0.3 of its median |value|); its time is
@@ -32,17 +34,21 @@
  *   3. Sine sweep: windows of sweep_window_cycles consecutive cycles; the
  *      road's phase is a quadratic fitted to the crossing times (local
  *      frequency and rate df/dt), and the same least squares runs on
- *      {1, sin kφ(t), cos kφ(t)}. Each window is a quasi-steady estimate at
- *      its middle frequency. Its bias: a response lags the excitation by its
- *      group delay τg (≤ 1/(ζ ωn) at a mode), so a window reports the
- *      response to the frequency f − τg·df/dt; relative to the mode's
- *      half-power bandwidth 2ζ fn the shift is (df/dt)/(4π ζ² fn²). The sweep
- *      is refused (RF_EPARSE, "sweep too fast") where |df/dt| exceeds
- *      sweep_rate_frac × min over the model's modes of 4π ζ² fn², so the peak
- *      shifts by at most that fraction of its bandwidth (default 0.1: for a
- *      single resonance about 2 % on the peak amplitude, 1/√(1 + (2·0.1)²);
- *      an estimate from this argument, not checked against a simulation). The first settle_cycles cycles of a sweep
- *      are dropped; leftover cycles that do not fill a window are unused.
+ *      {1, sin kφ(t), cos kφ(t)} for the road's amplitude, each output's
+ *      mean and harmonics (quasi-steady). The fundamentals (amp, phase_deg)
+ *      are not quasi-steady: they are the local polynomial estimate of the
+ *      frequency response (ridefrf/estimate.h) on the DFT of the whole
+ *      record, from the measured road (and the `actuator` column as a
+ *      second input, whose part is so separated), interpolated linearly
+ *      between the two DFT bins around the window's frequency, times the
+ *      window's road amplitude. That estimate assumes nothing about the
+ *      sweep rate (a response lagging a fast sweep is exactly what a
+ *      frequency response predicts), so no sweep is too fast; rel_err of
+ *      the estimate is the row's amplitude uncertainty. The first
+ *      settle_cycles cycles are dropped; leftover cycles that do not fill a
+ *      window are unused; a window below the estimate's lowest bin
+ *      ((RF_EST_HALF_WIDTH + 1) / record length) loses its rows with a
+ *      warning.
  *   4. Per window: road_amp_m = the fitted road amplitude, f_hz the frequency;
  *      for each output amp and phase_deg of the fundamental relative to the
  *      road's (response = amp·sin(2πft + phase) when zr = A sin 2πft,
@@ -55,10 +61,36 @@
  *      expects. Frequencies within freq_tol are merged likewise.
  *
  * Quality: RF_EPARSE with "SOURCE: t = A-B s (line L): ..." when a segment is
- * too short, when the road is too noisy or not sinusoidal (RMS of zr minus
- * its fitted offset and fundamental above max_road_noise times the
- * fundamental's RMS), when a sweep is too fast or too short, when no
- * segment is found, or two segments repeat a test point. An output whose
+ * too short, when the road is too noisy (RMS of zr minus its fitted offset,
+ * fundamental and harmonics above max_road_noise times the fundamental's
+ * RMS: a distorted road plate is measured, its harmonics are no noise), when
+ * a sweep is too short, when no segment is found, or two segments repeat a
+ * test point; for a broadband road (random, multisine: no sine test points
+ * to tabulate; use ridefrf/estimate.h or ridefrf/welch.h).
+ *
+ * Mode detection (rf_sines_detect, and RF_SINES_AUTO):
+ *   - broadband when the road is no sine from crossing to crossing: over
+ *     each pair of consecutive cycles the RMS of zr beyond a fitted offset
+ *     and sine at that pair's frequency is above RF_SINES_BROADBAND_RESID of
+ *     zr's RMS there, for the median pair (a sine with 10 % sample noise
+ *     leaves 0.14, with 40 % 0.49; a random road 0.86, a multisine of 40
+ *     tones with random phases 0.73);
+ *   - else a sweep when the cycle frequencies drift rather than hold: over
+ *     every run of 2H + 1 consecutive cycles (H = RF_SINES_TREND_HALF, fewer
+ *     for short records) a quadratic in time is fitted to ln f; a run whose
+ *     residual RMS is within RF_SINES_TREND_RESID times the cycle-to-cycle
+ *     jitter of ln f (from its second differences) and whose slope differs
+ *     from 0 by more than RF_SINES_TREND_Z standard errors drifts; at least
+ *     RF_SINES_DRIFT_FRACTION of the runs drift, nearly all one way. Runs
+ *     on a plateau of a stepped record have no slope, runs across a step do
+ *     not fit a quadratic (residual also above a tenth of the run's range
+ *     of ln f, which a smooth curve does not leave). A 1.7 % jitter of the
+ *     cycle periods (a noisy road) hides no sweep of 0.3 Hz/s at 10 Hz;
+ *   - else broadband when fewer than half of the cycles keep the previous
+ *     cycle's frequency within the step tolerance of stepped sines. A
+ *     multisine with Schroeder phases is locally a sine sweeping over and
+ *     over within each period and may pass for steps: give the mode.
+ *   - else stepped. An output whose
  * fundamental is too noisy (relative standard error of amp above
  * max_amp_uncert) loses that row with a warning. */
 #ifndef RIDEFRF_SINES_H
@@ -86,12 +118,18 @@ extern "C" {
 #define RF_SINES_STEP_AMP_TOL 0.03
 #define RF_SINES_MIN_RUN 2
 
+/* Mode detection (above). */
+#define RF_SINES_BROADBAND_RESID 0.55
+#define RF_SINES_TREND_HALF 12
+#define RF_SINES_TREND_RESID 3.0
+#define RF_SINES_TREND_Z 4.0
+#define RF_SINES_DRIFT_FRACTION 0.7
+
 typedef enum {
-    RF_SINES_AUTO = 0,   /* a sweep when the frequency of at least 80 % of the cycles
-                         differs from the previous cycle's beyond 4 times its
-                         noise, in one direction (no plateaus); else stepped */
+    RF_SINES_AUTO = 0,   /* detected from the data (rf_sines_detect) */
     RF_SINES_STEPPED,
-    RF_SINES_SWEEP
+    RF_SINES_SWEEP,
+    RF_SINES_BROADBAND   /* random or multisine: no sine test points */
 } rf_sines_mode;
 
 typedef struct {
@@ -99,10 +137,10 @@ typedef struct {
     double settle_frac;        /* fraction of each stepped segment dropped (0.5) */
     double settle_cycles;      /* at least this many cycles dropped (2) */
     double min_cycles;         /* whole cycles needed after the settle part (3) */
-    double max_road_noise;     /* residual RMS / fundamental RMS of zr (0.05) */
+    double max_road_noise;     /* residual RMS beyond offset, fundamental and
+                                  harmonics / fundamental RMS of zr (0.3) */
     double max_amp_uncert;     /* relative standard error of an output's amp (0.05) */
     double sweep_window_cycles;/* cycles per sweep window, >= 2 (4) */
-    double sweep_rate_frac;    /* sweep rate limit, fraction of 4π ζ² fn² (0.1) */
     double level_tol;          /* road amplitudes merged into one level (0.02) */
     double freq_tol;           /* frequencies merged across segments (1e-3: the
                                   scatter of f from 5 noisy cycles at 15 Hz is 1e-4) */
@@ -111,10 +149,20 @@ typedef struct {
 /* The defaults given in brackets above. */
 rf_sines_options rf_sines_options_default(void);
 
+/* "auto", "stepped", "sweep", "broadband" (NULL for another value). */
+const char *rf_sines_mode_name(rf_sines_mode m);
+
+/* The excitation of ts's road (stepped, sweep or broadband, as above) in
+ * *mode, and in why one sentence of the evidence ("median sine residual
+ * 0.021 of the road's RMS; 96 % of 160 runs of 25 cycles drift upwards",
+ * may be NULL). RF_EPARSE with the message in err when the road completes
+ * fewer than two cycles (then nothing can be told), RF_EINVAL, RF_ENOMEM. */
+rf_status rf_sines_detect(const rf_timeseries *ts, rf_sines_mode *mode, char *why,
+                          size_t whylen, char *err, size_t errlen);
+
 /* Extract one row per (segment or sweep window, output) into *out (owned by
  * the caller afterwards: rf_measured_free), rows in time order, outputs in
- * column order, has = every column of rf_column. s gives the modes for the
- * sweep-rate limit. Warnings (skipped transitions, dropped noisy rows) are
+ * column order, has = every column of rf_column. s names the outputs. Warnings (skipped transitions, dropped noisy rows) are
  * appended to warn, one per line, cut with "..." when warnlen is too small
  * (warn may be NULL). Returns RF_OK, RF_EPARSE (message as described at the
  * top; opt NULL: the defaults), RF_EINVAL (NULL arguments, bad options), RF_ENOMEM. */

@@ -14,7 +14,8 @@
 
 static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--holdout",
                                         "--holdout-table", "--holdout-series", "--mode",
-                                        "--help", NULL};
+                                        "--settle", "--min-cycles", "--max-road-noise",
+                                        "--max-amp-uncert", "--window", "--help", NULL};
 #define DIAG_MAX_DATA 64
 
 static void diag_help(void)
@@ -143,7 +144,7 @@ static void json_bands(rf_json *j, const double *db)
     rf_json_end_object(j);
 }
 
-static int write_json(const rf_diagnosis *d, const rf_system *s)
+static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mode_note)
 {
     rf_json j;
     rf_output o;
@@ -201,6 +202,20 @@ static int write_json(const rf_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "mean_rel"); rf_json_number(&j, d->noise_mean_rel);
     rf_json_key(&j, "assumed"); rf_json_bool(&j, d->scatter_assumed);
     rf_json_end_object(&j);
+    if (mode_note[0]) {   /* a time series: how it was read, "MODE (WHY)" */
+        size_t len = strcspn(mode_note, " ");
+        char name[16];
+        snprintf(name, sizeof name, "%.*s", (int)len, mode_note);
+        rf_json_key(&j, "extract_mode");
+        rf_json_string(&j, name);
+        if (mode_note[len] == ' ' && mode_note[len + 1] == '(') {
+            char why[600];
+            snprintf(why, sizeof why, "%s", mode_note + len + 2);
+            why[strcspn(why, "\0") - (strlen(why) && why[strlen(why) - 1] == ')')] = '\0';
+            rf_json_key(&j, "extract_why");
+            rf_json_string(&j, why);
+        }
+    }
     rf_json_key(&j, "rows"); rf_json_number(&j, (double)d->n_rows);
     rf_json_key(&j, "heldout_rows"); rf_json_number(&j, (double)d->n_heldout);
     rf_json_key(&j, "heldout_road_amp_m"); rf_json_number(&j, d->heldout_amp_m);
@@ -232,13 +247,14 @@ static void print_params(const rf_diag_candidate *c, int with_sigma)
 }
 
 static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measured *meas,
-                       const char *model, const char *meas_path)
+                       const char *model, const char *meas_path, const char *mode_note)
 {
     const rf_diag_candidate *best = &d->cand[0], *second = d->ncand > 1 ? &d->cand[1] : NULL;
     rf_output o;
     int b;
     rf_system_output(s, d->gap_output, &o);
     printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RF_VERSION, model, meas_path);
+    if (mode_note[0]) printf("# time series read as: %s\n", mode_note);
     printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
     if (isfinite(d->heldout_amp_m))
         printf(" (road amplitude %.6g m, and every third frequency of the others)\n",
@@ -377,22 +393,26 @@ out:
 }
 
 /* Records of any excitation go to model updating: several DATA, a hold-out,
- * --mode record, or a time series with an actuator column. Returns 1 for
- * that route; *rc is non-zero when a file could not be read. */
-static int records_route(const char *const *data, size_t ndata, int holdout, const char *mode,
-                         const rf_system *s, int *rc)
+ * --mode record or broadband, a time series with an actuator column, or one
+ * whose road is broadband (detected with --mode auto). Returns 1 for that
+ * route; *rc is non-zero when a file could not be read. */
+static int records_route(const char *const *data, size_t ndata, int holdout,
+                         const cli_extract_options *xo, const rf_system *s, int *rc)
 {
     int yes = 0;
     char err[512];
     rf_timeseries ts;
+    rf_sines_mode mode = xo->sines.mode;
     *rc = 0;
-    if (ndata > 1 || holdout || (mode && strcmp(mode, "record") == 0)) return 1;
+    if (ndata > 1 || holdout || xo->record || mode == RF_SINES_BROADBAND) return 1;
     if (rf_timeseries_sniff_file(data[0], &yes, err, sizeof err) != RF_OK || !yes) return 0;
     if (rf_timeseries_load(data[0], s, &ts, err, sizeof err) != RF_OK) {
         *rc = cli_fail("diagnose", "%s", err);
         return 1;
     }
     yes = ts.act != NULL;
+    if (!yes && mode == RF_SINES_AUTO && rf_sines_detect(&ts, &mode, NULL, 0, err, sizeof err) == RF_OK)
+        yes = mode == RF_SINES_BROADBAND;
     rf_timeseries_free(&ts);
     return yes;
 }
@@ -402,9 +422,9 @@ int cli_diagnose(int argc, char **argv)
     cli_args a = {argc, 1, argv, "diagnose"};
     cli_common c = {0};
     const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v, *holdout = NULL,
-               *htable = NULL, *hseries = NULL, *mode = NULL, *data[DIAG_MAX_DATA];
+               *htable = NULL, *hseries = NULL, *data[DIAG_MAX_DATA];
     size_t ndata = 0;
-    rf_sines_mode smode = RF_SINES_AUTO;
+    cli_extract_options xo = cli_extract_defaults();
     rf_effect cands[RF_EFFECT_COUNT];
     size_t ncand = 0;
     int json = 0, r;
@@ -413,7 +433,7 @@ int cli_diagnose(int argc, char **argv)
     rf_measured meas;
     rf_diagnosis d;
     rf_diag_options opt = rf_diag_options_default();
-    char err[512];
+    char err[512], note[600];
     rf_status st;
 
     while (a.i < argc) {
@@ -423,7 +443,7 @@ int cli_diagnose(int argc, char **argv)
             (r = cli_opt(&a, "--holdout", 1, &holdout)) ||
             (r = cli_opt(&a, "--holdout-table", 1, &htable)) ||
             (r = cli_opt(&a, "--holdout-series", 1, &hseries)) ||
-            (r = cli_opt(&a, "--mode", 1, &mode))) {
+            (r = cli_extract_arg(&a, &xo, 0))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
@@ -440,14 +460,9 @@ int cli_diagnose(int argc, char **argv)
         }
         return cli_unknown(&a, diag_opts);
     }
-    if (mode && strcmp(mode, "auto") != 0 && strcmp(mode, "stepped") != 0 &&
-        strcmp(mode, "sweep") != 0 && strcmp(mode, "record") != 0)
-        return cli_fail("diagnose", "--mode '%s': auto, stepped, sweep or record", mode);
-    if (mode) smode = strcmp(mode, "stepped") == 0 ? RF_SINES_STEPPED
-                    : strcmp(mode, "sweep") == 0 ? RF_SINES_SWEEP : RF_SINES_AUTO;
     if ((r = cli_load("diagnose", &c, &m, &s)) != 0) return r;
     if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
-    if (records_route(data, ndata, holdout || htable || hseries, mode, &s, &r)) {
+    if (records_route(data, ndata, holdout || htable || hseries, &xo, &s, &r)) {
         if (r) return r;
         if (cand_list || table)
             return cli_fail("diagnose", "%s only apply to MEASURED tables and stepped or swept "
@@ -457,7 +472,8 @@ int cli_diagnose(int argc, char **argv)
     }
     if (ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
     if (m.kind != RF_QUARTER) {
-        if (mode) return cli_fail("diagnose", "--mode applies to time series, not to a "
+        if (xo.sines.mode != RF_SINES_AUTO || xo.record)
+            return cli_fail("diagnose", "--mode applies to time series, not to a "
                                   "four-poster MEASURED table");
         return cli_diagnose_fourposter(&c, &m, &s, meas_path, cand_list, table, json);
     }
@@ -465,7 +481,8 @@ int cli_diagnose(int argc, char **argv)
     if (rf_model_has_seat(&m))
         return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
                         "(remove seat_m, seat_k, seat_c)", c.model_path);
-    if (cli_measured_load("diagnose", meas_path, &s, smode, &meas, err, sizeof err) != RF_OK) {
+    if (cli_measured_load("diagnose", meas_path, &s, &xo.sines, &meas, note, sizeof note, err,
+                          sizeof err) != RF_OK) {
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }
@@ -489,8 +506,8 @@ int cli_diagnose(int argc, char **argv)
         rf_measured_free(&meas);
         return r;
     }
-    if (json) r = write_json(&d, &s);
-    else write_text(&d, &s, &meas, c.model_path, meas_path);
+    if (json) r = write_json(&d, &s, note);
+    else write_text(&d, &s, &meas, c.model_path, meas_path, note);
     rf_measured_free(&meas);
     if (json) return r;
     return fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "ridefrf/modal.h"
+#include "ridefrf/estimate.h"
 #include "ridefrf/sines.h"
 #include "internal.h"
 
@@ -30,15 +30,32 @@
 /* The first sample counts as a rising zero when it is within the
  * hysteresis or within this fraction of the first step of the road. */
 #define SN_START_ZERO 0.5
-/* Sweep detection (classify): the smallest change of ln f from one cycle to
- * the next that counts (below: a plateau, numerically), and the fraction of
- * cycle-to-cycle changes that must be significant and of one sign. */
+/* Sweep detection (classify): the smallest jitter of ln f taken (below: a
+ * plateau, numerically exact), the fewest cycles either side of a trend
+ * run (shorter records: a sweep when nearly every cycle-to-cycle change is
+ * significant and of one sign), and the share of drifting runs that must
+ * go one way. */
 #define SN_SWEEP_MIN_STEP 1e-6
+#define SN_TREND_MIN_HALF 3
+/* A run holds a step only when its residual from the quadratic is also
+ * this share of its range of ln f (a quadratic leaves 0.2-0.3 of a step,
+ * a few per cent of a smooth curve such as ln f of a fast linear chirp). */
+#define SN_STEP_SHARE 0.1
+/* Neither drifting nor stepped: fewer than this share of the cycles keep
+ * the previous cycle's frequency (within the step tolerance). */
+#define SN_HELD_FRACTION 0.5
 #define SN_SWEEP_FRACTION 0.8
+#define SN_ONE_WAY 0.9
 /* Cap of the crossing hysteresis: a fraction of the median |zr − mean|
  * (0.7 A for a sine), so that coarse sampling (a large second-difference
  * "noise") still leaves crossings to find. */
 #define SN_HYST_MAX_FRAC 0.3
+/* Crossings of a noisy road are found on a centred moving average of L
+ * samples, L chosen so that the averaged noise is this fraction of the
+ * median |zr − mean| (L = 1 for a clean road; 10 % sample noise on a sine
+ * gives L = 8), at most SN_SMOOTH_MAX samples and a 64th of the record. */
+#define SN_SMOOTH_TARGET 0.03
+#define SN_SMOOTH_MAX 4096
 
 rf_sines_options rf_sines_options_default(void)
 {
@@ -47,10 +64,9 @@ rf_sines_options rf_sines_options_default(void)
     o.settle_frac = 0.5;
     o.settle_cycles = 2;
     o.min_cycles = 3;
-    o.max_road_noise = 0.05;
+    o.max_road_noise = 0.3;
     o.max_amp_uncert = 0.05;
     o.sweep_window_cycles = 4;
-    o.sweep_rate_frac = 0.1;
     o.level_tol = 0.02;
     o.freq_tol = 1e-3;
     return o;
@@ -310,28 +326,6 @@ static double wrap_deg(double d)
     return d;
 }
 
-/* Lowest sweep-rate limit over the modes: min 4π ζ² fn² (Hz/s). */
-static double sweep_limit(const rf_system *s, double *fn, double *zeta)
-{
-    rf_mode modes[RF_MAX_MODE];
-    size_t nm = 0, i;
-    double best = INFINITY;
-    *fn = NAN;
-    *zeta = NAN;
-    if (rf_modal_analyze(s, 0, modes, &nm) != RF_OK) return INFINITY;
-    for (i = 0; i < nm; i++) {
-        double z = fmin(fmax(modes[i].zeta, 0), 1), lim;
-        if (!(modes[i].fn_hz > 0)) continue;
-        lim = 4 * RF_PI * z * z * modes[i].fn_hz * modes[i].fn_hz;
-        if (lim < best) {
-            best = lim;
-            *fn = modes[i].fn_hz;
-            *zeta = z;
-        }
-    }
-    return best;
-}
-
 /* The state of one extraction, filled step by step (rf_sines_extract). */
 typedef struct {
     const rf_timeseries *ts;
@@ -348,6 +342,11 @@ typedef struct {
     /* find_windows */
     window *win;
     size_t nwin;
+    /* sweep_estimates: the local polynomial estimates of each output (nest[c]
+     * bins from est + c * est_stride) */
+    rf_est_bin *est;
+    size_t nest[RF_TS_MAX_OUT], est_stride;
+    int swept;
     /* fit_windows */
     rf_meas_row *rows;
     size_t nrows;
@@ -360,6 +359,28 @@ typedef struct {
 #define SN_WHERE_ARGS(x, wdw) (x)->ts->source, (wdw)->t0, (wdw)->t1, \
     rf_timeseries_line((x)->ts, (wdw)->kseg)
 
+/* The road-to-output c frequency response at f_hz from the sweep's local
+ * polynomial estimates, linear between the two bins around f_hz, and its
+ * relative standard error; 0 when f_hz is outside the estimated bins. */
+static int sweep_response(const extractor *x, size_t c, double f_hz, double complex *h,
+                          double *rel_err)
+{
+    const rf_est_bin *e = x->est + c * x->est_stride;
+    size_t n = x->nest[c], lo = 0, hi;
+    double a;
+    if (n < 2 || f_hz < e[0].f_hz || f_hz > e[n - 1].f_hz) return 0;
+    hi = n - 1;
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (e[mid].f_hz <= f_hz) lo = mid;
+        else hi = mid;
+    }
+    a = (f_hz - e[lo].f_hz) / (e[hi].f_hz - e[lo].f_hz);
+    *h = (1 - a) * e[lo].h[0] + a * e[hi].h[0];
+    *rel_err = (1 - a) * e[lo].rel_err[0] + a * e[hi].rel_err[0];
+    return isfinite(creal(*h)) && isfinite(cimag(*h));
+}
+
 /* Fit the window and append its rows; RF_EPARSE on a noisy road. */
 static rf_status analyse(extractor *x, window *wd)
 {
@@ -368,8 +389,7 @@ static rf_status analyse(extractor *x, window *wd)
     fit_result fr[SN_MAX_COLS];
     phase_model pm;
     size_t c, n = wd->k1 - wd->k0;
-    double ar, thr, harm = 0, noise;
-    int m;
+    double ar, thr, noise;
     pm.tc = wd->tc;
     pm.f_hz = wd->f_hz;
     pm.rate_hz_s = wd->rate;
@@ -382,13 +402,12 @@ static rf_status analyse(extractor *x, window *wd)
     }
     ar = hypot(fr[0].coef[1], fr[0].coef[2]);
     thr = atan2(fr[0].coef[2], fr[0].coef[1]);
-    for (m = 2; m <= RF_SINES_HARMONICS; m++)
-        harm += 0.5 * (fr[0].coef[2 * m - 1] * fr[0].coef[2 * m - 1] +
-                       fr[0].coef[2 * m] * fr[0].coef[2 * m]);
-    noise = ar > 0 ? sqrt(fr[0].resid_ms + harm) / (ar / sqrt(2.0)) : INFINITY;
+    /* the road's harmonics are measured (a distorted plate), not noise */
+    noise = ar > 0 ? sqrt(fr[0].resid_ms) / (ar / sqrt(2.0)) : INFINITY;
     if (!(noise <= x->o->max_road_noise)) {
-        rf_errorf(x->err, x->errlen, SN_WHERE "too noisy: the road zr at %.6g Hz is not a clean "
-                  "sine (residual RMS %.3g of the fundamental's RMS, at most %g accepted)",
+        rf_errorf(x->err, x->errlen, SN_WHERE "too noisy: the road zr at %.6g Hz is not a sine "
+                  "(RMS beyond its fitted harmonics %.3g of the fundamental's RMS, at most %g "
+                  "accepted)",
                   SN_WHERE_ARGS(x, wd), wd->f_hz, noise, x->o->max_road_noise);
         return RF_EPARSE;
     }
@@ -398,7 +417,22 @@ static rf_status analyse(extractor *x, window *wd)
         const double *q = fr[c + 1].coef;
         double amp = hypot(q[1], q[2]), se = amp > 0 ? sqrt(2 * fr[c + 1].resid_ms / (double)n) / amp
                                                      : INFINITY;
+        double phase_deg = wrap_deg((atan2(q[2], q[1]) - thr) * (180.0 / RF_PI));
         rf_meas_row *r;
+        if (x->swept) {
+            double complex h;
+            if (!sweep_response(x, c, wd->f_hz, &h, &se)) {
+                rf_output o;
+                if (rf_system_output(x->s, ts->out[c], &o) != RF_OK)
+                    snprintf(o.name, sizeof o.name, "?");
+                warnf(&x->wb, SN_WHERE "column '%s': row dropped at %.6g Hz: below the lowest "
+                      "frequency the record's length resolves", SN_WHERE_ARGS(x, wd), o.name,
+                      wd->f_hz);
+                continue;
+            }
+            amp = cabs(h) * ar;
+            phase_deg = wrap_deg(carg(h) * (180.0 / RF_PI));
+        }
         if (!(se <= x->o->max_amp_uncert)) {
             rf_output o;
             if (rf_system_output(x->s, ts->out[c], &o) != RF_OK) snprintf(o.name, sizeof o.name, "?");
@@ -418,7 +452,7 @@ static rf_status analyse(extractor *x, window *wd)
         r->input = RF_PAD_HEAVE;
         r->output = ts->out[c];
         r->amp = amp;
-        r->phase_deg = wrap_deg((atan2(q[2], q[1]) - thr) * (180.0 / RF_PI));
+        r->phase_deg = phase_deg;
         r->mean = q[0];
         r->h2_amp = hypot(q[3], q[4]);
         r->h3_amp = hypot(q[5], q[6]);
@@ -515,7 +549,6 @@ static rf_status sweep(extractor *x)
     const crossing *cr = x->cr;
     size_t W = (size_t)o->sweep_window_cycles, i, ncyc = x->ncr - 1;
     size_t skip = (size_t)ceil(o->settle_cycles);
-    double fn, zeta, lim = o->sweep_rate_frac * sweep_limit(x->s, &fn, &zeta);
     if (ncyc < skip + W) {
         window wd;
         memset(&wd, 0, sizeof wd);
@@ -548,13 +581,6 @@ static rf_status sweep(extractor *x)
         }
         wd.f_hz = r[1];
         wd.rate = 2 * r[2];
-        if (fabs(wd.rate) > lim) {
-            rf_errorf(x->err, x->errlen, SN_WHERE "sweep too fast: df/dt = %.4g Hz/s at %.4g Hz; "
-                      "the quasi-steady estimate needs |df/dt| <= %.4g Hz/s (%g of 4 pi zeta^2 "
-                      "fn^2 of the mode at %.4g Hz, zeta %.3g)", SN_WHERE_ARGS(x, &wd), wd.rate,
-                      wd.f_hz, lim, o->sweep_rate_frac, fn, zeta);
-            return RF_EPARSE;
-        }
         wd.tc = tc;
         wd.k0 = cr[i].k;
         wd.k1 = cr[i + W].k;
@@ -563,12 +589,10 @@ static rf_status sweep(extractor *x)
     return RF_OK;
 }
 
-/* Stepped sine or sweep: in a sweep nearly every cycle's frequency differs
- * from the previous cycle's beyond its noise, in one direction; a stepped
- * record has plateaus, where the differences are noise. (A sweep too slow
- * to show above the noise from cycle to cycle is analysed as steps; its
- * runs then stay within the step tolerance.) */
-static rf_sines_mode classify(const double *lf, size_t ncyc, double sig_f)
+/* Short records (fewer than 2 SN_TREND_MIN_HALF + 1 cycles): a sweep when
+ * nearly every cycle's frequency differs from the previous cycle's beyond
+ * its noise, in one direction. */
+static rf_sines_mode classify_short(const double *lf, size_t ncyc, double sig_f)
 {
     size_t i, sig = 0, up = 0;
     double thr = fmax(4 * sqrt(2.0) * sig_f, SN_SWEEP_MIN_STEP);
@@ -585,6 +609,125 @@ static rf_sines_mode classify(const double *lf, size_t ncyc, double sig_f)
         (double)(sig - up) < SN_SWEEP_FRACTION * (double)sig)
         return RF_SINES_STEPPED;
     return RF_SINES_SWEEP;
+}
+
+/* Stepped or sweep from the runs of 2H + 1 cycles (sines.h): ln f of cycle
+ * i is lf[i] at its middle time tm[i]. */
+static rf_sines_mode classify(const double *lf, const double *tm, size_t ncyc, double sig_f,
+                              double dt, char *why, size_t whylen)
+{
+    size_t h = RF_SINES_TREND_HALF, i, j, nrun = 0, up = 0, down = 0, nstep = 0, held = 0;
+    double sigma = fmax(sig_f, SN_SWEEP_MIN_STEP);
+    if (ncyc < 2 * h + 1) h = (ncyc - 1) / 2;
+    if (h < SN_TREND_MIN_HALF) {
+        rf_sines_mode m = classify_short(lf, ncyc, sig_f);
+        rf_errorf(why, whylen, "%zu cycles, %s", ncyc,
+                  m == RF_SINES_SWEEP ? "nearly every one at a new frequency"
+                                      : "too few to show a drift");
+        return m;
+    }
+    for (i = h; i + h < ncyc; i++) {
+        /* least squares lf ≈ a + b τ + c τ², τ = (tm − tm[i]) / span, by the
+         * normal equations (3x3, Cholesky) */
+        double g[9] = {0}, r[3] = {0}, span = tm[i + h] - tm[i - h], ss = 0, rr, se;
+        double lmin = lf[i], lmax = lf[i];
+        size_t a, b;
+        if (!(span > 0)) continue;
+        for (j = i - h; j <= i + h; j++) {
+            lmin = fmin(lmin, lf[j]);
+            lmax = fmax(lmax, lf[j]);
+            double tau = (tm[j] - tm[i]) / span, ph[3] = {1, tau, tau * tau};
+            for (a = 0; a < 3; a++) {
+                r[a] += ph[a] * lf[j];
+                for (b = 0; b < 3; b++) g[a * 3 + b] += ph[a] * ph[b];
+            }
+        }
+        {
+            double gc[9];
+            double x[3];
+            memcpy(gc, g, sizeof gc);
+            memcpy(x, r, sizeof x);
+            if (!chol_solve(gc, x, 3)) continue;
+            for (j = i - h; j <= i + h; j++) {
+                double tau = (tm[j] - tm[i]) / span, e = lf[j] - (x[0] + x[1] * tau + x[2] * tau * tau);
+                ss += e * e;
+            }
+            rr = sqrt(ss / (double)(2 * h + 1 - 3));
+            {   /* var b = σ² [G⁻¹]_11 */
+                double e1[3] = {0, 1, 0};
+                memcpy(gc, g, sizeof gc);
+                if (!chol_solve(gc, e1, 3)) continue;
+                se = sigma * sqrt(e1[1]);
+            }
+            nrun++;
+            if (rr > RF_SINES_TREND_RESID * sigma && rr > SN_STEP_SHARE * (lmax - lmin)) nstep++;
+            else if (fabs(x[1]) > RF_SINES_TREND_Z * se) {
+                if (x[1] > 0) up++;
+                else down++;
+            }
+        }
+    }
+    if (nrun == 0) return RF_SINES_STEPPED;
+    for (i = 0; i + 1 < ncyc; i++)   /* the step tolerance of stepped() */
+        held += fabs(lf[i + 1] - lf[i]) <=
+                fmax(RF_SINES_STEP_FREQ_TOL, 4 * sig_f) + dt * exp(lf[i + 1]);
+    rf_errorf(why, whylen, "of %zu runs of %zu cycles, %zu drift up, %zu down, %zu hold "
+              "still, %zu hold a step; %zu of %zu cycles keep the previous one's frequency "
+              "(cycle jitter of ln f %.3g)", nrun, 2 * h + 1, up, down,
+              nrun - up - down - nstep, nstep, held, ncyc - 1, sig_f);
+    if ((double)(up + down) >= RF_SINES_DRIFT_FRACTION * (double)nrun &&
+        (double)(up > down ? up : down) >= SN_ONE_WAY * (double)(up + down))
+        return RF_SINES_SWEEP;
+    if ((double)held < SN_HELD_FRACTION * (double)(ncyc - 1)) return RF_SINES_BROADBAND;
+    return RF_SINES_STEPPED;
+}
+
+/* Median over pairs of consecutive cycles of the RMS of zr beyond a fitted
+ * offset and sine at the pair's frequency, relative to zr's RMS about its
+ * mean there (1 where the fit fails). */
+static double sine_residual(const rf_timeseries *ts, const crossing *cr, size_t ncr,
+                            double *scratch)
+{
+    size_t i, m = 0;
+    for (i = 0; i + 2 < ncr; i++) {
+        size_t k0 = cr[i].k, k1 = cr[i + 2].k, k;
+        phase_model pm;
+        double g[9] = {0}, r[3] = {0}, yy = 0, sum = 0, ss, var;
+        size_t a, b;
+        if (k1 > ts->n) k1 = ts->n;
+        if (k1 < k0 + 8 || !(cr[i + 2].t > cr[i].t)) {
+            scratch[m++] = 1;
+            continue;
+        }
+        pm.tc = 0.5 * (cr[i].t + cr[i + 2].t);
+        pm.f_hz = 2 / (cr[i + 2].t - cr[i].t);
+        pm.rate_hz_s = 0;
+        for (k = k0; k < k1; k++) {
+            double ph = RF_TWO_PI * pm.f_hz * (ts->t[k] - pm.tc);
+            double phi[3] = {1, sin(ph), cos(ph)}, y = ts->zr[k];
+            for (a = 0; a < 3; a++) {
+                r[a] += phi[a] * y;
+                for (b = 0; b < 3; b++) g[a * 3 + b] += phi[a] * phi[b];
+            }
+            yy += y * y;
+            sum += y;
+        }
+        {
+            double rc[3];
+            memcpy(rc, r, sizeof rc);
+            if (!chol_solve(g, rc, 3)) {
+                scratch[m++] = 1;
+                continue;
+            }
+            ss = yy;
+            for (a = 0; a < 3; a++) ss -= rc[a] * r[a];
+        }
+        var = yy - sum * sum / (double)(k1 - k0);
+        scratch[m++] = var > 0 ? sqrt(fmax(ss, 0) / var) : 1;
+    }
+    if (m == 0) return 1;
+    qsort(scratch, m, sizeof *scratch, rf_cmp_double);
+    return scratch[m / 2];
 }
 
 /* Merge values within a relative tolerance into their mean (levels). */
@@ -636,10 +779,23 @@ static int options_valid(const rf_sines_options *o)
     return o->settle_frac >= 0 && o->settle_frac < 1 && o->settle_cycles >= 0 &&
            o->min_cycles >= 1 && o->max_road_noise > 0 && o->max_amp_uncert > 0 &&
            o->sweep_window_cycles >= 2 && o->sweep_window_cycles <= 1e6 &&
-           o->sweep_rate_frac > 0 && o->level_tol >= 0 && o->level_tol < 0.5 &&
+           o->level_tol >= 0 && o->level_tol < 0.5 &&
            o->freq_tol >= 0 && o->freq_tol < 0.5 && o->settle_cycles <= 1e9 &&
            (o->mode == RF_SINES_AUTO || o->mode == RF_SINES_STEPPED ||
-            o->mode == RF_SINES_SWEEP);
+            o->mode == RF_SINES_SWEEP || o->mode == RF_SINES_BROADBAND);
+}
+
+/* Centred moving average of len samples (fewer at the ends). */
+static void moving_average(const double *x, size_t n, size_t len, double *out)
+{
+    size_t h = len / 2, k, lo = 0, hi = 0;
+    double sum = 0;
+    for (k = 0; k < n; k++) {
+        size_t want_lo = k >= h ? k - h : 0, want_hi = k + h + 1 < n ? k + h + 1 : n;
+        while (hi < want_hi) sum += x[hi++];
+        while (lo < want_lo) sum -= x[lo++];
+        out[k] = sum / (double)(hi - lo);
+    }
 }
 
 /* Step 1: the road's cycles (x->cr, ncr >= 3), their log frequency and
@@ -647,7 +803,7 @@ static int options_valid(const rf_sines_options *o)
 static rf_status find_cycles(extractor *x)
 {
     const rf_timeseries *ts = x->ts;
-    double *scratch, mean = 0, sig, theta;
+    double *scratch, *smooth = NULL, mean = 0, sig, theta;
     size_t i, nscr = ts->n < SN_NOISE_SAMPLE ? ts->n : SN_NOISE_SAMPLE;
     scratch = malloc(nscr * sizeof *scratch);
     x->cr = malloc((ts->n / 2 + 3) * sizeof *x->cr);
@@ -658,16 +814,32 @@ static rf_status find_cycles(extractor *x)
     for (i = 0; i < ts->n; i++) mean += ts->zr[i];
     mean /= (double)ts->n;
     sig = noise_sigma(ts->zr, 0, ts->n, scratch);
-    theta = RF_SINES_HYST_SIGMA * sig;
-    {   /* at most SN_HYST_MAX_FRAC of the median |zr − mean| (coarse sampling) */
-        size_t m = 0, step = (ts->n + nscr - 1) / nscr;
+    {   /* the median |zr − mean|; smoothing against noise; the hysteresis, at
+         * most SN_HYST_MAX_FRAC of the median (coarse sampling) */
+        size_t m = 0, step = (ts->n + nscr - 1) / nscr, len = 1;
+        double med;
         for (i = 0; i < ts->n && m < nscr; i += step) scratch[m++] = fabs(ts->zr[i] - mean);
         qsort(scratch, m, sizeof *scratch, rf_cmp_double);
-        theta = fmin(theta, SN_HYST_MAX_FRAC * scratch[m / 2]);
+        med = scratch[m / 2];
+        if (med > 0 && sig > SN_SMOOTH_TARGET * med) {
+            double l = ceil(pow(sig / (SN_SMOOTH_TARGET * med), 2));
+            len = (size_t)fmin(fmin(l, SN_SMOOTH_MAX), (double)(ts->n / 64 + 1));
+        }
+        if (len > 1) {
+            smooth = malloc(ts->n * sizeof *smooth);
+            if (!smooth) {
+                free(scratch);
+                return out_of_memory(x);
+            }
+            moving_average(ts->zr, ts->n, len, smooth);
+            sig /= sqrt((double)len);
+        }
+        theta = fmin(RF_SINES_HYST_SIGMA * sig, SN_HYST_MAX_FRAC * med);
     }
     free(scratch);
     x->dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
-    x->ncr = find_crossings(ts->t, ts->zr, ts->n, mean, theta, x->cr);
+    x->ncr = find_crossings(ts->t, smooth ? smooth : ts->zr, ts->n, mean, theta, x->cr);
+    free(smooth);
     if (x->ncr < 3) {
         rf_errorf(x->err, x->errlen, "%s: t = %.6g-%.6g s: too short: the road zr completes %zu "
                   "cycle%s (upward crossings of its mean %.6g m with hysteresis %.3g m)",
@@ -695,6 +867,60 @@ static rf_status find_cycles(extractor *x)
     return RF_OK;
 }
 
+/* The road's excitation from its cycles (after find_cycles). */
+static rf_status detect(extractor *x, rf_sines_mode *mode, char *why, size_t whylen)
+{
+    size_t i, ncyc = x->ncr - 1;
+    double *tm = malloc((ncyc + 1) * sizeof *tm), res;
+    char trend[200];
+    if (!tm) return out_of_memory(x);
+    res = sine_residual(x->ts, x->cr, x->ncr, tm);
+    if (res > RF_SINES_BROADBAND_RESID) {
+        *mode = RF_SINES_BROADBAND;
+        rf_errorf(why, whylen, "the road is no sine from crossing to crossing (median RMS "
+                  "beyond a sine over two cycles %.3g of its RMS, more than %g)", res,
+                  RF_SINES_BROADBAND_RESID);
+        free(tm);
+        return RF_OK;
+    }
+    for (i = 0; i < ncyc; i++) tm[i] = 0.5 * (x->cr[i].t + x->cr[i + 1].t);
+    *mode = classify(x->lf, tm, ncyc, x->sig_f, x->dt, trend, sizeof trend);
+    rf_errorf(why, whylen, "median RMS beyond a sine over two cycles %.3g of the road's; %s",
+              res, trend);
+    free(tm);
+    return RF_OK;
+}
+
+/* Local polynomial estimates road (and actuator) -> every output over the
+ * windows' band (x->est), for the sweep's fundamentals. */
+static rf_status sweep_estimates(extractor *x)
+{
+    const rf_timeseries *ts = x->ts;
+    const double *u[2] = {ts->zr, ts->act};
+    double lo = INFINITY, hi = 0, df = 1 / (x->dt * (double)ts->n);
+    size_t i, c, ni = ts->act ? 2 : 1;
+    rf_status st;
+    for (i = 0; i < x->nwin; i++) {
+        lo = fmin(lo, x->win[i].f_hz);
+        hi = fmax(hi, x->win[i].f_hz);
+    }
+    lo = fmax(lo - df, (RF_EST_HALF_WIDTH + 1) * df);
+    hi = fmin(hi + df, 0.5 / x->dt);
+    x->swept = 1;
+    if (!(hi > lo)) return RF_OK;   /* every window below the lowest bin: rows dropped */
+    x->est_stride = (size_t)((hi - lo) / df) + 3;
+    if (x->est_stride > SIZE_MAX / sizeof *x->est / ts->nout) return out_of_memory(x);
+    x->est = malloc(x->est_stride * ts->nout * sizeof *x->est);
+    if (!x->est) return out_of_memory(x);
+    for (c = 0; c < ts->nout; c++) {
+        st = rf_estimate_lpm(u, ni, ts->y[c], ts->n, x->dt, lo, hi, x->est + c * x->est_stride,
+                             x->est_stride, &x->nest[c]);
+        if (st == RF_ENOMEM) return out_of_memory(x);
+        if (st != RF_OK) x->nest[c] = 0;   /* no bin in the band: rows dropped */
+    }
+    return RF_OK;
+}
+
 /* Step 2: the analysis windows (stepped segments or sweep windows). */
 static rf_status find_windows(extractor *x)
 {
@@ -702,7 +928,13 @@ static rf_status find_windows(extractor *x)
     rf_status st;
     x->win = malloc(x->ncr * sizeof *x->win);
     if (!x->win) return out_of_memory(x);
-    if (mode == RF_SINES_AUTO) mode = classify(x->lf, x->ncr - 1, x->sig_f);
+    if (mode == RF_SINES_AUTO && (st = detect(x, &mode, NULL, 0)) != RF_OK) return st;
+    if (mode == RF_SINES_BROADBAND) {
+        rf_errorf(x->err, x->errlen, "%s: the road is broadband (random or multisine): no sine "
+                  "test points to tabulate; estimate its frequency response instead",
+                  x->ts->source);
+        return RF_EPARSE;
+    }
     x->nwin = 0;
     st = mode == RF_SINES_STEPPED ? stepped(x) : sweep(x);
     if (st != RF_OK) return st;
@@ -711,7 +943,7 @@ static rf_status find_windows(extractor *x)
                   "transition)", x->ts->source);
         return RF_EPARSE;
     }
-    return RF_OK;
+    return mode == RF_SINES_SWEEP ? sweep_estimates(x) : RF_OK;
 }
 
 /* Step 3: fit every window; its rows in x->rows. */
@@ -789,6 +1021,36 @@ static rf_status check_repeats(extractor *x)
     return RF_OK;
 }
 
+const char *rf_sines_mode_name(rf_sines_mode m)
+{
+    switch (m) {
+    case RF_SINES_AUTO: return "auto";
+    case RF_SINES_STEPPED: return "stepped";
+    case RF_SINES_SWEEP: return "sweep";
+    case RF_SINES_BROADBAND: return "broadband";
+    }
+    return NULL;
+}
+
+rf_status rf_sines_detect(const rf_timeseries *ts, rf_sines_mode *mode, char *why,
+                          size_t whylen, char *err, size_t errlen)
+{
+    extractor x;
+    rf_sines_options o = rf_sines_options_default();
+    rf_status st;
+    if (why && whylen) why[0] = '\0';
+    if (!ts || !mode || ts->n < RF_TS_MIN_SAMPLES || !ts->t || !ts->zr) return RF_EINVAL;
+    memset(&x, 0, sizeof x);
+    x.ts = ts;
+    x.o = &o;
+    x.err = err;
+    x.errlen = errlen;
+    if ((st = find_cycles(&x)) == RF_OK) st = detect(&x, mode, why, whylen);
+    free(x.cr);
+    free(x.lf);
+    return st;
+}
+
 rf_status rf_sines_extract(const rf_timeseries *ts, const rf_system *s,
                            const rf_sines_options *opt, rf_measured *out, char *err,
                            size_t errlen, char *warn, size_t warnlen)
@@ -825,6 +1087,7 @@ rf_status rf_sines_extract(const rf_timeseries *ts, const rf_system *s,
     free(x.cr);
     free(x.lf);
     free(x.win);
+    free(x.est);
     free(x.rows);
     free(x.lev);
     return st;
