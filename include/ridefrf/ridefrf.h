@@ -36,5 +36,6 @@
 #include "ridefrf/timeseries.h"
 #include "ridefrf/update.h"
 #include "ridefrf/weighting.h"
+#include "ridefrf/welch.h"
 
 #endif

@@ -32,7 +32,7 @@
 #ifndef RIDEFRF_WELCH_H
 #define RIDEFRF_WELCH_H
 
-#include <complex.h>
+#include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/status.h"
 
@@ -48,7 +48,7 @@ typedef enum { RF_WELCH_H1 = 0, RF_WELCH_H2 } rf_welch_kind;
 
 typedef struct {
     double f_hz;
-    double complex h[2];   /* per input (h[1] NaN with one input) */
+    rf_complex h[2];       /* per input (h[1] NaN with one input) */
     double coherence;      /* ordinary γ² (one input) or multiple γ²_y:x, in [0, 1] */
     double partial[2];     /* partial coherence per input (one input: = coherence) */
     double rel_err[2];     /* random error of |h[i]| (above) */
