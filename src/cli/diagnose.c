@@ -214,8 +214,10 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
         rf_json_string(&j, name);
         if (mode_note[len] == ' ' && mode_note[len + 1] == '(') {
             char why[600];
+            size_t wl;
             snprintf(why, sizeof why, "%s", mode_note + len + 2);
-            why[strcspn(why, "\0") - (strlen(why) && why[strlen(why) - 1] == ')')] = '\0';
+            wl = strlen(why);
+            if (wl && why[wl - 1] == ')') why[wl - 1] = '\0';   /* the closing parenthesis */
             rf_json_key(&j, "extract_why");
             rf_json_string(&j, why);
         }
