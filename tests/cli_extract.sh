@@ -136,6 +136,9 @@ expect_error "too noisy: the road zr" extract $q "$tmp/noisy" --mode stepped
 expect_error "too noisy: the road zr" diagnose $q "$tmp/noisy" --mode stepped
 # so noisy that no sine is seen: broadband, the frequency response instead
 "$bin" extract $q "$tmp/noisy" | grep -q '^# mode: broadband (the road is no sine' && ok || bad "60 % noise: broadband"
+# diagnose sends a broadband record to model updating (where --table does not apply)
+expect_error "--table only apply to MEASURED tables" diagnose $q "$tmp/noisy" --table "$tmp/tb"
+expect_error "--table only apply to MEASURED tables" diagnose $q "$tmp/ts" --mode broadband --table "$tmp/tb"
 expect_error "--estimator 'h3': lpm, h1 or h2" extract $q "$tmp/ts" --estimator h3
 expect_error "--mode 'stepwise': auto, stepped, sweep or broadband" extract $q "$tmp/ts" --mode stepwise
 expect_error "--settle 'x'" extract $q "$tmp/ts" --settle x
