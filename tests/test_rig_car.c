@@ -1,0 +1,208 @@
+/* Tests for the four-poster rig (src/rig/rig_car.c): without effects against
+ * the exact linear FRF (full car with anti-roll bars and tire damping, every
+ * output, heave, roll, warp and a wheel alone); with each effect at the
+ * front corner of a decoupled half car (iy = ms·a·b: the front is a quarter
+ * car of sprung mass ms·b/(a+b)) against the independent quarter-car rig
+ * (src/rig/rig.c); a corner effect leaves the far corner linear; bad input. */
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "check.h"
+#include "vehicle.h"
+#include "ridefrf/frf.h"
+#include "ridefrf/rig_car.h"
+
+#define PI 3.14159265358979323846
+
+static rf_model full_car(void)
+{
+    rf_model m;
+    memset(&m, 0, sizeof m);
+    m.kind = RF_FULL;
+    set_key(&m, RF_K_MS, 1385); set_key(&m, RF_K_IX, 512); set_key(&m, RF_K_IY, 2140);
+    set_key(&m, RF_K_A, 1.185); set_key(&m, RF_K_B, 1.515); set_key(&m, RF_K_TF, 1.55);
+    set_key(&m, RF_K_TR, 1.53); set_key(&m, RF_K_MUF, 42); set_key(&m, RF_K_MUR, 38);
+    set_key(&m, RF_K_KSF, 27400); set_key(&m, RF_K_KSR, 23100); set_key(&m, RF_K_CSF, 2150);
+    set_key(&m, RF_K_CSR, 1880); set_key(&m, RF_K_KTF, 212000); set_key(&m, RF_K_KTR, 205000);
+    set_key(&m, RF_K_CTF, 95); set_key(&m, RF_K_KARBF, 9100); set_key(&m, RF_K_KARBR, 4300);
+    return m;
+}
+
+static void test_linear(void)
+{
+    rf_model m = full_car();
+    rf_system s;
+    rf_frf *w;
+    static const double signs[4][4] = {{1, 1, 1, 1}, {1, -1, 1, -1}, {1, -1, -1, 1}, {0, 0, 1, 0}};
+    static const double freqs[] = {0.61, 1.93, 11.7};
+    rf_rig_harmonics h[RF_MAX_OUTPUT];
+    size_t p, i, o, no;
+    rf_rig_options opt = rf_rig_options_default();
+    CHECK(rf_system_assemble(&m, &s) == RF_OK);
+    no = rf_system_output_count(&s);
+    w = rf_frf_alloc(&s);
+    for (p = 0; p < 4; p++)
+        for (i = 0; i < 3; i++) {
+            double complex x[RF_MAX_DOF * RF_MAX_WHEEL];
+            double big = 0;
+            CHECK(rf_rig_car_point(&m, NULL, 0, &opt, freqs[i], 0.004, signs[p], h) == RF_OK);
+            for (o = 0; o < no; o++) {
+                rf_output out;
+                rf_input in;
+                double complex H = 0, hw;
+                int q;
+                rf_system_output(&s, o, &out);
+                for (q = 0; q < 4; q++) {
+                    if (signs[p][q] == 0) continue;
+                    rf_system_input(&s, s.wheel[q], 0, &in);
+                    rf_frf_eval(w, &in, &out, 1, freqs[i], &hw);
+                    H += signs[p][q] * hw;
+                }
+                H *= 0.004;
+                big = fmax(big, cabs(H));
+                /* outputs the pattern does not move (roll under heave) are round-off */
+                if (cabs(H) < 1e-9) { CHECK(h[o].amp < 1e-9); continue; }
+                CHECK_CLOSE(h[o].amp, cabs(H), 1e-12, 2e-4);
+                CHECK_CLOSE(remainder(h[o].phase_deg - carg(H) * 180 / PI, 360.0), 0, 0.02, 0);
+                CHECK(h[o].h2_amp < 1e-6 * cabs(H) + 1e-15 && fabs(h[o].mean) < 1e-6 * cabs(H) + 1e-15);
+            }
+            (void)x;
+            CHECK(big > 0);
+        }
+    rf_frf_free(w);
+}
+
+/* A half car whose front and rear are decoupled, and its front as a quarter car. */
+static void decoupled(rf_model *half, rf_model *quarter)
+{
+    double ms = 612, a = 1.07, b = 1.38;
+    memset(half, 0, sizeof *half);
+    half->kind = RF_HALF;
+    set_key(half, RF_K_MS, ms); set_key(half, RF_K_IY, ms * a * b); set_key(half, RF_K_A, a);
+    set_key(half, RF_K_B, b); set_key(half, RF_K_MUF, 39); set_key(half, RF_K_MUR, 35);
+    set_key(half, RF_K_KSF, 18700); set_key(half, RF_K_KSR, 16900); set_key(half, RF_K_CSF, 1230);
+    set_key(half, RF_K_CSR, 1100); set_key(half, RF_K_KTF, 183000); set_key(half, RF_K_KTR, 178000);
+    *quarter = quarter_car(ms * b / (a + b), 39, 18700, 1230, 183000, 0);
+}
+
+static void test_vs_quarter(void)
+{
+    rf_model h, q;
+    rf_rig_options opt = rf_rig_options_default();
+    static const double sign[RF_MAX_WHEEL] = {1, 0};
+    struct {
+        rf_corner_kind kind;
+        double p0, p1, f, A;
+    } cases[] = {
+        {RF_CORNER_FRICTION_SUSP, 55, 0, 1.37, 0.004},
+        {RF_CORNER_FRICTION_SUSP, 55, 0, 6.1, 0.003},
+        {RF_CORNER_FRICTION_BODY, 48, 0, 0.83, 0.006},
+        {RF_CORNER_FRICTION_BODY, 48, 0, 2.9, 0.004},
+        {RF_CORNER_DAMPER_ASYM, 610, 2170, 1.9, 0.005},
+        {RF_CORNER_DAMPER_TOPMOUNT, 9.3e4, 0, 9.7, 0.003},
+        {RF_CORNER_TIRE_LIFTOFF, NAN, 0, 11.3, 0.012},
+        {RF_CORNER_TIRE_STIFFENING, 4.1e9, 0, 10.4, 0.006},
+    };
+    size_t c;
+    decoupled(&h, &q);
+    for (c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        rf_corner_effect fx = {cases[c].kind, 0, {cases[c].p0, cases[c].p1}};
+        rf_rig_effects qe = rf_rig_effects_none();
+        rf_rig_harmonics hh[RF_MAX_OUTPUT], qh[RF_RIG_NOUT];
+        rf_system s;
+        static const char *const names[] = {"zu_f", "zu_f_acc", "travel_f", "tire_force_f"};
+        static const int qi[] = {RF_RIG_ZU, RF_RIG_ZU_ACC, RF_RIG_TRAVEL, RF_RIG_TIRE_FORCE};
+        rf_status s1, s2;
+        int k;
+        switch (cases[c].kind) {
+        case RF_CORNER_FRICTION_SUSP: qe.friction_susp_n = cases[c].p0; break;
+        case RF_CORNER_FRICTION_BODY: qe.friction_body_n = cases[c].p0; break;
+        case RF_CORNER_DAMPER_ASYM: qe.c_comp = cases[c].p0; qe.c_reb = cases[c].p1; break;
+        case RF_CORNER_DAMPER_TOPMOUNT: qe.kb = cases[c].p0; break;
+        case RF_CORNER_TIRE_LIFTOFF: qe.static_load_n = (q.v[RF_K_MS] + q.v[RF_K_MU]) * RF_G; break;
+        default: qe.k3 = cases[c].p0; break;
+        }
+        s1 = rf_rig_car_point(&h, &fx, 1, &opt, cases[c].f, cases[c].A, sign, hh);
+        s2 = rf_rig_point(&q, &qe, &opt, cases[c].f, cases[c].A, qh);
+        CHECK(s1 == RF_OK && s2 == RF_OK);
+        rf_system_assemble(&h, &s);
+        for (k = 0; k < 4; k++) {
+            rf_output o;
+            size_t idx = 0, i;
+            for (i = 0; i < rf_system_output_count(&s); i++) {
+                rf_system_output(&s, i, &o);
+                if (strcmp(o.name, names[k]) == 0) idx = i;
+            }
+            const rf_rig_harmonics *a = &hh[idx], *b = &qh[qi[k]];
+            int ok = CHECK_CLOSE(a->amp, b->amp, 0, 2e-3);
+            ok &= CHECK_CLOSE(remainder(a->phase_deg - b->phase_deg, 360.0), 0, 0.2, 0);
+            ok &= CHECK_CLOSE(a->h2_amp, b->h2_amp, 2e-3 * b->amp, 0.02);
+            ok &= CHECK_CLOSE(a->h3_amp, b->h3_amp, 2e-3 * b->amp, 0.02);
+            ok &= CHECK_CLOSE(a->mean, b->mean, 2e-3 * b->amp, 0.02);
+            if (!ok)
+                fprintf(stderr, "  case %zu %s %s: car %g %g %g %g %g, quarter %g %g %g %g %g\n", c,
+                        rf_corner_kind_name(cases[c].kind), names[k], a->amp, a->phase_deg,
+                        a->mean, a->h2_amp, a->h3_amp, b->amp, b->phase_deg, b->mean, b->h2_amp,
+                        b->h3_amp);
+        }
+    }
+}
+
+/* Friction at the front of the decoupled half car, the rear pad alone:
+ * the rear stays linear (the frictional front body point does not move). */
+static void test_far_corner(void)
+{
+    rf_model h, q;
+    rf_system s;
+    rf_frf *w;
+    rf_rig_harmonics out[RF_MAX_OUTPUT];
+    rf_corner_effect fx = {RF_CORNER_FRICTION_SUSP, 0, {70, 0}};
+    static const double rear[RF_MAX_WHEEL] = {0, 1};
+    rf_input in;
+    size_t o;
+    decoupled(&h, &q);
+    rf_system_assemble(&h, &s);
+    w = rf_frf_alloc(&s);
+    rf_system_input(&s, "r", 0, &in);
+    CHECK(rf_rig_car_point(&h, &fx, 1, NULL, 1.7, 0.005, rear, out) == RF_OK);
+    for (o = 0; o < rf_system_output_count(&s); o++) {
+        rf_output op;
+        double complex H;
+        rf_system_output(&s, o, &op);
+        rf_frf_eval(w, &in, &op, 1, 1.7, &H);
+        CHECK_CLOSE(out[o].amp, 0.005 * cabs(H), 1e-12, 2e-4);
+        CHECK(out[o].h2_amp <= 1e-6 * out[o].amp + 1e-12);
+    }
+    rf_frf_free(w);
+}
+
+static void test_bad(void)
+{
+    rf_model h, q;
+    rf_rig_harmonics out[RF_MAX_OUTPUT];
+    static const double sign[RF_MAX_WHEEL] = {1, 1};
+    rf_corner_effect bad_wheel = {RF_CORNER_FRICTION_SUSP, 2, {10, 0}};
+    rf_corner_effect neg = {RF_CORNER_FRICTION_BODY, 0, {-1, 0}};
+    rf_corner_effect kb0 = {RF_CORNER_DAMPER_TOPMOUNT, 1, {0, 0}};
+    rf_corner_effect two[2] = {{RF_CORNER_DAMPER_ASYM, 1, {500, 900}}, {RF_CORNER_DAMPER_ASYM, 1, {600, 900}}};
+    decoupled(&h, &q);
+    CHECK(rf_rig_car_point(&q, NULL, 0, NULL, 1, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, &bad_wheel, 1, NULL, 1, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, &neg, 1, NULL, 1, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, &kb0, 1, NULL, 1, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, two, 2, NULL, 1, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, NULL, 0, NULL, 2000, 0.003, sign, out) == RF_EINVAL);
+    CHECK(rf_rig_car_point(&h, NULL, 0, NULL, 1, -0.003, sign, out) == RF_EINVAL);
+    CHECK(strcmp(rf_corner_kind_name(RF_CORNER_TIRE_LIFTOFF), "tire_liftoff") == 0);
+    CHECK(rf_corner_kind_name(RF_CORNER_KIND_COUNT) == NULL);
+}
+
+int main(void)
+{
+    test_linear();
+    test_vs_quarter();
+    test_far_corner();
+    test_bad();
+    return check_summary();
+}
