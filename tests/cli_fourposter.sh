@@ -69,5 +69,30 @@ expect_error "dup.tsv:2: duplicated test point (f_hz 1, road_amp_m 0.003, same o
 printf '1 heave 0.003 z_acc 1 0\n2 heave 0.003 z_acc 1 0\n' >"$tmp/few.tsv"
 expect_error "2 rows; the fit needs at least 4" diagnose $c/model.car "$tmp/few.tsv"
 
+# the four-poster rig: its tables are what diagnose reads, and its truth comes back
+"$bin" rig $c/model.car --effect param_ksr:ksr=17600 --noise 0.01,0.5 --grid log:0.5:20:20 >"$tmp/rig.tsv" 2>"$tmp/e" && ok || bad "rig run: $(cat "$tmp/e")"
+grep -q '^# f_hz input road_amp_m output amp phase_deg mean h2_amp h3_amp$' "$tmp/rig.tsv" && ok || bad "rig header"
+[ "$(awk '!/^#/ {print $2}' "$tmp/rig.tsv" | sort -u | tr '\n' ' ')" = "heave pitch roll warp " ] && ok || bad "rig patterns"
+grep -q '^# dropped .* rows whose output the pattern does not move' "$tmp/rig.tsv" && ok || bad "rig drops unmoved outputs"
+! awk '!/^#/ && $2 == "heave" && $4 == "roll_acc"' "$tmp/rig.tsv" | grep -q . && ok || bad "no roll under heave"
+"$bin" diagnose $c/model.car "$tmp/rig.tsv" --json >"$tmp/rj" && ok || bad "diagnose the rig's table"
+if command -v python3 >/dev/null 2>&1; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["effect"]=="param_ksr" and abs(d["params"]["ksr"]-17600)<880, d["params"]' "$tmp/rj" && ok || bad "rig -> diagnose: ksr"
+fi
+h=examples/hatchback_half.car
+"$bin" rig $h --inputs f,pitch --outputs travel_f,tire_force_r --effect friction_susp_f:F=40 --grid log:1:5:3 --amps 0.004 >"$tmp/h.tsv" && ok || bad "half-car rig"
+[ "$(grep -vc "^#" "$tmp/h.tsv")" -eq 12 ] && ok || bad "half-car rows: 2 inputs x 2 outputs x 3 frequencies"
+"$bin" rig $h --inputs heave --outputs travel_f --grid log:1:5:3 --amps 0.004 --format csv >"$tmp/h.csv" && ok || bad "half-car csv"
+head -1 "$tmp/h.csv" | grep -q '^f_hz,input,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp$' && ok || bad "csv header"
+expect_error "--effect friction_susp_fl: 'fl' is not a corner of a half car (corners: f, r)" rig $h --effect friction_susp_fl:F=40
+expect_error "--effect 'frictoin_susp_f': unknown effect for a half car" rig $h --effect frictoin_susp_f:F=40
+expect_error "--effect friction_susp_f needs F=V" rig $h --effect friction_susp_f
+expect_error "--effect damper_topmount_r: unknown parameter 'k' (it takes kb)" rig $h --effect damper_topmount_r:k=5
+expect_error "--inputs: 'roll' is not a pad or pattern of this half car" rig $h --inputs heave,roll
+expect_error "--outputs: 'roll_acc' is not an output of this half car" rig $h --outputs z_acc,roll_acc
+expect_error "--timeseries: quarter-car rig only (this is a half car)" rig $h --timeseries "$tmp/x.ts"
+expect_error "--inputs: pads of half and full cars" rig tests/data/cases/none/model.car --inputs heave
+expect_error "(after --effect)" rig $h --effect param_ms:ms=-3
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -25,6 +25,7 @@
 #include "ridefrf/profile.h"
 #include "ridefrf/records.h"
 #include "ridefrf/rig.h"
+#include "ridefrf/rig_car.h"
 #include "ridefrf/road.h"
 #include "ridefrf/simulate.h"
 #include "ridefrf/sines.h"

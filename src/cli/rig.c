@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
+#include "rig_cli.h"
 #include "ridefrf/effects.h"
 #include "ridefrf/grid.h"
 #include "ridefrf/rig.h"
@@ -15,13 +16,9 @@
 static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs", "--outputs",
                                        "--noise", "--seed", "--damper-table", "--timeseries",
                                        "--ts-cycles", "--ts-rate", "--ts-noise", "--format",
-                                       "--series", "--release", "--help", NULL};
+                                       "--series", "--release", "--inputs", "--help", NULL};
 
-/* Harmonic and mean noise floor with --noise: complex Gaussian of RMS
- * 0.1 % of the fundamental on h2 and h3, N(0, 0.1 %) on the mean, as in the
- * practice cases (tests/data/cases/README.md). */
-#define RIG_NOISE_FLOOR 1e-3
-#define RIG_MAX_LIST 4096
+#define RIG_MAX_LIST CLI_RIG_MAX_LIST
 #define RIG_MAX_EFFECTS 16
 /* --timeseries: settled cycles written per (f, A) point (the rig's measured
  * block, so the MEASURED rows come from the same cycles) — enough for
@@ -40,9 +37,19 @@ static const char *const out_names[RF_RIG_NOUT] = {"zs", "zu", "zs_acc", "zu_acc
 
 static void rig_help(void)
 {
-    printf("usage: ridefrf rig MODEL [options]   (quarter car)\n"
+    printf("usage: ridefrf rig MODEL [options]\n"
            "       ridefrf rig MODEL --series FILE [--release ZS[,ZU]] [--effect ...]\n"
-           "           [--outputs ...] [--noise REL[,IN_REL]] [--seed N]\n\n"
+           "           [--outputs ...] [--noise REL[,IN_REL]] [--seed N]   (quarter car)\n\n"
+           "Half and full cars: a four-poster rig, pads zr_w = sign_w A sin(2 pi f t)\n"
+           "in the patterns of --inputs (default heave,pitch,roll,warp; half car\n"
+           "heave,pitch; or wheels alone), effects at one corner C (fl fr rl rr; f r):\n"
+           "friction_susp_C:F=, friction_body_C:F=, damper_asym_C:c_comp=,c_reb=,\n"
+           "damper_topmount_C:kb=, tire_liftoff_C[:static_load=], tire_stiffening_C:k3=,\n"
+           "per axle tire_damping_f|r:ct=, param_KEY:KEY=; a four-poster MEASURED table\n"
+           "(# f_hz input road_amp_m output amp phase_deg mean h2_amp h3_amp); default\n"
+           "amplitudes 0.003,0.006, outputs the body accelerations, two wheels' and every\n"
+           "corner's travel. --damper-table, --timeseries, --series: quarter car only.\n\n");
+    printf("Quarter car:\n"
            "Virtual test rig: time-domain simulation of the quarter car on a road\n"
            "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
            "the fundamental (amp, phase_deg), the mean drift and the 2nd/3rd harmonic\n"
@@ -119,13 +126,7 @@ static void rig_help(void)
 
 /* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
 
-typedef struct {
-    uint64_t s;
-    int have;
-    double spare;
-} rng;
-
-static double rng_uniform(rng *r)
+static double rng_uniform(cli_rng *r)
 {
     uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -134,7 +135,7 @@ static double rng_uniform(rng *r)
     return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);  /* (0, 1) */
 }
 
-static double rng_normal(rng *r)
+double cli_rng_normal(cli_rng *r)
 {
     double u, v;
     if (r->have) {
@@ -148,10 +149,25 @@ static double rng_normal(rng *r)
     return sqrt(-2 * log(u)) * cos(6.28318530717958647692 * v);
 }
 
+void cli_rig_noise(cli_rng *gen, rf_rig_harmonics *h, double rel, double phase_deg)
+{
+    double fl = RIG_NOISE_FLOOR * h->amp, s2 = sqrt(0.5);
+    double h2r = h->h2_amp + fl * s2 * cli_rng_normal(gen), h2i = fl * s2 * cli_rng_normal(gen);
+    double h3r = h->h3_amp + fl * s2 * cli_rng_normal(gen), h3i = fl * s2 * cli_rng_normal(gen);
+    h->mean += fl * cli_rng_normal(gen);
+    h->h2_amp = hypot(h2r, h2i);
+    h->h3_amp = hypot(h3r, h3i);
+    h->amp *= 1 + rel * cli_rng_normal(gen);
+    h->phase_deg += phase_deg * cli_rng_normal(gen);
+    h->phase_deg = fmod(h->phase_deg, 360.0);
+    if (h->phase_deg > 180) h->phase_deg -= 360;
+    if (h->phase_deg <= -180) h->phase_deg += 360;
+}
+
 /* ---- parsing ------------------------------------------------------------ */
 
-static int parse_list(const char *verb, const char *opt, const char *text, double *v,
-                      size_t *n, size_t max, int positive)
+int cli_rig_list(const char *verb, const char *opt, const char *text, double *v,
+                 size_t *n, size_t max, int positive)
 {
     const char *p = text;
     *n = 0;
@@ -268,13 +284,13 @@ static void ts_sample(void *ctx, double t, double zr, const double y[RF_RIG_NOUT
 /* One row of the time series, with noise of RMS rel times each signal's
  * fundamental amplitude (zr: the road amplitude). */
 static void ts_row(FILE *f, int csv, double t, double zr, const double *y,
-                   const rf_rig_harmonics *h, double road_amp, double rel, rng *g)
+                   const rf_rig_harmonics *h, double road_amp, double rel, cli_rng *g)
 {
     int q;
     cli_put_num(f, t, csv, 1);
-    cli_put_num(f, zr + (rel > 0 ? rel * road_amp * rng_normal(g) : 0), csv, 0);
+    cli_put_num(f, zr + (rel > 0 ? rel * road_amp * cli_rng_normal(g) : 0), csv, 0);
     for (q = 0; q < RF_RIG_NOUT; q++)
-        cli_put_num(f, y[q] + (rel > 0 ? rel * h[q].amp * rng_normal(g) : 0), csv, 0);
+        cli_put_num(f, y[q] + (rel > 0 ? rel * h[q].amp * cli_rng_normal(g) : 0), csv, 0);
     fputc('\n', f);
 }
 
@@ -283,7 +299,7 @@ static void ts_row(FILE *f, int csv, double t, double zr, const double *y,
  * the block taken as periodic (it is a steady state over whole cycles). */
 static void ts_write_point(FILE *f, int csv, const ts_block *b, double f_hz, double amp,
                            double cycles, double t_off, double rate,
-                           const rf_rig_harmonics *h, double rel, rng *g)
+                           const rf_rig_harmonics *h, double rel, cli_rng *g)
 {
     size_t k, M = b->n;
     if (rate <= 0) {
@@ -362,18 +378,18 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     char err[512];
     size_t k, q, nn = 0;
     int r;
-    rng gen;
+    cli_rng gen;
     rf_status st;
     memset(&rec, 0, sizeof rec);
     if (noise_text) {
-        if ((r = parse_list("rig", "--noise", noise_text, rel, &nn, 2, 0)) != 0) return r;
+        if ((r = cli_rig_list("rig", "--noise", noise_text, rel, &nn, 2, 0)) != 0) return r;
         if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
             return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", noise_text);
     }
     if (release) {
         double v[2];
         size_t nv;
-        if ((r = parse_list("rig", "--release", release, v, &nv, 2, 0)) != 0) return r;
+        if ((r = cli_rig_list("rig", "--release", release, v, &nv, 2, 0)) != 0) return r;
         rec.zs0 = v[0];
         rec.zu0 = nv > 1 ? v[1] : m->v[RF_K_KS] * v[0] / (m->v[RF_K_KS] + m->v[RF_K_KT]);
         if (!(fabs(rec.zs0) <= 10 && fabs(rec.zu0) <= 10))
@@ -438,13 +454,13 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     }
     for (k = 0; k < ts.n; k++) {
         cli_put_num(stdout, ts.t[k], c->csv, 1);
-        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * rng_normal(&gen) : 0), c->csv, 0);
+        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * cli_rng_normal(&gen) : 0), c->csv, 0);
         if (ts.act)
-            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * rng_normal(&gen) : 0),
+            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * cli_rng_normal(&gen) : 0),
                         c->csv, 0);
         for (q = 0; q < nout; q++) {
             size_t o = (size_t)outsel[q];
-            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * rng_normal(&gen) : 0),
+            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * cli_rng_normal(&gen) : 0),
                         c->csv, 0);
         }
         putchar('\n');
@@ -459,8 +475,8 @@ int cli_rig(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "rig"};
     cli_common c = {0};
-    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = NULL,
-               *outputs = NULL, *noise_text = NULL,
+    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = NULL, *outputs = NULL,
+               *inputs = NULL, *noise_text = NULL,
                *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *ts_cycles_text = NULL,
                *ts_rate_text = NULL, *ts_noise_text = NULL, *series = NULL, *release = NULL, *v;
     const char *effects_text[RIG_MAX_EFFECTS];
@@ -474,7 +490,7 @@ int cli_rig(int argc, char **argv)
     FILE *tsf = NULL;
     ts_block blk = {NULL, 0, 0, 0};
     rf_rig_options ropt = rf_rig_options_default();
-    rng tsgen;
+    cli_rng tsgen;
     int outsel[RF_RIG_NOUT], r;
     rf_model m, base;
     rf_system s;
@@ -483,7 +499,7 @@ int cli_rig(int argc, char **argv)
     static rf_damper_table table;
     rf_rig_harmonics *res;
     char err[512];
-    rng gen;
+    cli_rng gen;
 
     while (a.i < argc) {
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { rig_help(); return 0; }
@@ -506,12 +522,26 @@ int cli_rig(int argc, char **argv)
             (r = cli_opt(&a, "--ts-noise", 1, &ts_noise_text)) ||
             (r = cli_opt(&a, "--series", 1, &series)) ||
             (r = cli_opt(&a, "--release", 1, &release)) ||
+            (r = cli_opt(&a, "--inputs", 1, &inputs)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
         return cli_unknown(&a, rig_opts);
     }
+    if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
+    if (m.kind != RF_QUARTER) {   /* the four-poster rig */
+        cli_rig_args ra = {effects_text, ne, grid_spec, freqs_text, amps_text, outputs, inputs,
+                           noise_text, seed_text};
+        const char *qonly = table_path ? "--damper-table" : ts_path ? "--timeseries"
+                          : ts_cycles_text ? "--ts-cycles" : ts_rate_text ? "--ts-rate"
+                          : ts_noise_text ? "--ts-noise" : series ? "--series"
+                          : release ? "--release" : NULL;
+        if (qonly) return cli_fail("rig", "%s: quarter-car rig only (this is a %s car)", qonly,
+                                   rf_model_kind_name(m.kind));
+        return cli_rig_car(&c, &m, &ra);
+    }
+    if (inputs) return cli_fail("rig", "--inputs: pads of half and full cars; a quarter car has one");
 
     /* everything is checked before the first point is simulated */
     for (i = 0; i < ne; i++)
@@ -525,7 +555,7 @@ int cli_rig(int argc, char **argv)
     if (!amps_text) amps_text = "0.002,0.004,0.007";
     if (grid_spec && freqs_text) return cli_fail("rig", "give --grid or --freqs, not both");
     if (freqs_text) {
-        if ((r = parse_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
+        if ((r = cli_rig_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
     } else {
         if (!grid_spec) grid_spec = "log:0.5:20:30";
         if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("rig", "%s", err);
@@ -538,7 +568,7 @@ int cli_rig(int argc, char **argv)
         if (!(flist[i] >= RF_RIG_F_MIN_HZ && flist[i] <= RF_RIG_F_MAX_HZ))
             return cli_fail("rig", "frequency %.12g Hz outside the rig's range %g to %g Hz",
                             flist[i], RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ);
-    if ((r = parse_list("rig", "--amps", amps_text, amps, &namps, RIG_MAX_LIST, 1)) != 0) return r;
+    if ((r = cli_rig_list("rig", "--amps", amps_text, amps, &namps, RIG_MAX_LIST, 1)) != 0) return r;
     {
         const char *p = outputs;
         while (*p) {
@@ -560,7 +590,7 @@ int cli_rig(int argc, char **argv)
     }
     if (noise_text && !series) {
         size_t nn;
-        if ((r = parse_list("rig", "--noise", noise_text, noise, &nn, 2, 0)) != 0) return r;
+        if ((r = cli_rig_list("rig", "--noise", noise_text, noise, &nn, 2, 0)) != 0) return r;
         noise_rel = noise[0];
         noise_ph = nn > 1 ? noise[1] : 0;
         if (!(noise_rel >= 0 && noise_ph >= 0))
@@ -596,10 +626,6 @@ int cli_rig(int argc, char **argv)
                             "(fewer points, --ts-cycles or --ts-rate)", dur * ts_rate, dur,
                             ts_rate, RIG_TS_MAX_SAMPLES);
     }
-    if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
-    if (m.kind != RF_QUARTER)
-        return cli_fail("rig", "%s: the rig is a quarter car (model = %s)", c.model_path,
-                        rf_model_kind_name(m.kind));
     if (rf_model_has_seat(&m))
         return cli_fail("rig", "%s: the rig simulates the quarter car without a seat "
                         "(remove seat_m, seat_k, seat_c)", c.model_path);
@@ -749,19 +775,7 @@ int cli_rig(int argc, char **argv)
                     ndropped++;
                     continue;
                 }
-                if (noise_text) {
-                    double fl = RIG_NOISE_FLOOR * h.amp, s2 = sqrt(0.5);
-                    double h2r = h.h2_amp + fl * s2 * rng_normal(&gen), h2i = fl * s2 * rng_normal(&gen);
-                    double h3r = h.h3_amp + fl * s2 * rng_normal(&gen), h3i = fl * s2 * rng_normal(&gen);
-                    h.mean += fl * rng_normal(&gen);
-                    h.h2_amp = hypot(h2r, h2i);
-                    h.h3_amp = hypot(h3r, h3i);
-                    h.amp *= 1 + noise_rel * rng_normal(&gen);
-                    h.phase_deg += noise_ph * rng_normal(&gen);
-                    h.phase_deg = fmod(h.phase_deg, 360.0);
-                    if (h.phase_deg > 180) h.phase_deg -= 360;
-                    if (h.phase_deg <= -180) h.phase_deg += 360;
-                }
+                if (noise_text) cli_rig_noise(&gen, &h, noise_rel, noise_ph);
                 cli_put_num(stdout, flist[i], c.csv, 1);
                 cli_put_num(stdout, amps[j], c.csv, 0);
                 printf(c.csv ? ",%s" : " %s", out_names[outsel[q]]);

@@ -199,7 +199,8 @@ static void rk4(const car *c, double t, const double *y, double h, double *out)
 /* The smallest event function at (t, y) and its element (ne when none). */
 static double min_event(const car *c, double t, const double *y, size_t *which)
 {
-    double dy[RC_MAX_STATE], fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS], m = INFINITY;
+    double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS] = {0}, lam[RF_RIG_CAR_MAX_EFFECTS] = {0};
+    double m = INFINITY;
     size_t k;
     rhs(c, t, y, dy, fe, lam);
     *which = c->ne;
@@ -260,7 +261,7 @@ static void switch_mode(car *c, size_t k, double t, double *y)
 /* One grid step from t by h, with events located inside it. */
 static size_t step(car *c, double t, double *y, double h)
 {
-    double y1[RC_MAX_STATE], left = h;
+    double y1[RC_MAX_STATE] = {0}, left = h;
     size_t nev = 0, which;
     while (left > 0) {
         rk4(c, t, y, left, y1);
