@@ -122,5 +122,13 @@ if [ -f examples/hegazy2013/measured.tsv ]; then
             "ttl='Hegazy and Sharaf (2013): measured RMS (as fundamentals) against hegazy2013_rig.car'"
 fi
 
+# a full car on a four-poster rig: the practice sedan whose rear springs are
+# 20 % softer than its model (independent data, tests/data/cases/fourposter_ksr)
+echo "four-poster (practice sedan, rear springs 20 % soft):"
+fp=tests/data/cases/fourposter_ksr
+tab fourposter_ksr_report.txt diagnose $fp/model.car $fp/measured.tsv \
+    --table "$data/fourposter_ksr.tab" &&
+    png fourposter fourposter_ksr.tab fourposter_ksr_travel_rl.png "output='travel_rl'"
+
 echo "plots.sh: $made PNGs in $out"
 [ "$fail" -eq 0 ]

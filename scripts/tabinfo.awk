@@ -11,6 +11,8 @@
 #                                            (none for unit 1)
 #   awk -v what=diag   -f tabinfo.awk FILE   diagnose --table: 'output amp'
 #                                            per block, from '# index N: ...'
+#   awk -v what=fpdiag -f tabinfo.awk FILE   the same with the block's input
+#                                            (four-poster): 'output amp input'
 #   awk -v what=meta -v key=model -f ...     the text after '# model: ';
 #                                            with -v wrap=N folded at spaces
 #                                            into lines of at most N characters
@@ -101,13 +103,16 @@ NF == 0 { next }
         if (what == "cols" && !done_cols) { print com[ncom]; done_cols = 1 }
         t = (ncom >= 2) ? com[ncom - 1] : ""
         if (what == "titles") printf "\"%s\" ", withunits(short(t))
-        if (what == "diag" && match(t, /^index [0-9]+: output /)) {
+        if ((what == "diag" || what == "fpdiag") && match(t, /^index [0-9]+: output /)) {
             rest = substr(t, RLENGTH + 1)
             sub(/, road_amp_m /, " ", rest)
+            # four-poster tables name the block's input: kept by fpdiag only
+            if (what == "fpdiag") { if (!sub(/, input /, " ", rest)) rest = rest " -" }
+            else sub(/, input .*/, "", rest)
             printf "%s ", rest
         }
     }
 }
 END {
     if (what == "overrides" && ov != "") print ov
-    if (what == "titles" || what == "diag") printf "\n" }
+    if (what == "titles" || what == "diag" || what == "fpdiag") printf "\n" }

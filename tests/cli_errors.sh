@@ -270,7 +270,7 @@ expect_error "--freqs: '0' is not a number > 0" rig $q --freqs 0
 expect_error "--amps: '-1' is not a number > 0" rig $q --amps -1
 expect_error "--outputs: unknown output 'travle' (did you mean 'travel'?)" rig $q --freqs 2 --outputs travle
 expect_error "unknown" rig $q --freqs 2 --effect frictoin_body:F=5
-expect_error "--damper-table: quarter-car rig only (this is a half car)" rig $h --freqs 2 --damper-table x.tab
+expect_error "--damper-table: quarter car only (this is a half car)" rig $h --freqs 2 --damper-table x.tab
 expect_error "give --grid or --freqs, not both" rig $q --freqs 2 --grid log:1:2:3
 expect_error "--seed '-1': must be a non-negative integer" $R --seed -1
 printf -- '-1 -2000\n0 0\n1\n' >"$t/t_one.txt"

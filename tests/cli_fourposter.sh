@@ -90,7 +90,7 @@ expect_error "--effect friction_susp_f needs F=V" rig $h --effect friction_susp_
 expect_error "--effect damper_topmount_r: unknown parameter 'k' (it takes kb)" rig $h --effect damper_topmount_r:k=5
 expect_error "--inputs: 'roll' is not a pad or pattern of this half car" rig $h --inputs heave,roll
 expect_error "--outputs: 'roll_acc' is not an output of this half car" rig $h --outputs z_acc,roll_acc
-expect_error "--timeseries: quarter-car rig only (this is a half car)" rig $h --timeseries "$tmp/x.ts"
+expect_error "--timeseries: quarter car only (this is a half car)" rig $h --timeseries "$tmp/x.ts"
 expect_error "--inputs: pads of half and full cars" rig tests/data/cases/none/model.car --inputs heave
 expect_error "(after --effect)" rig $h --effect param_ms:ms=-3
 

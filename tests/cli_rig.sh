@@ -71,7 +71,7 @@ expect_error "need --timeseries" rig $q --ts-cycles 5
 expect_error "--seed" rig $q --seed -3
 expect_error "--noise" rig $q --noise 0.01,-1
 expect_error "unknown option '--amp' (did you mean '--amps'?)" rig $q --amp 0.1
-expect_error "--timeseries: quarter-car rig only (this is a half car)" rig examples/rmit_half.car --timeseries "$tmp/x.ts"
+expect_error "--timeseries: quarter car only (this is a half car)" rig examples/rmit_half.car --timeseries "$tmp/x.ts"
 expect_error "no MODEL" rig
 printf '0 0\n0.1\n' >"$tmp/t1.tsv"
 expect_error "$tmp/t1.tsv:2:" rig $q --damper-table "$tmp/t1.tsv"

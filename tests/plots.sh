@@ -35,7 +35,7 @@ expected="$expected hegazy2013_fig2a_zs.png hegazy2013_fig2b_zu.png hegazy2013_f
     hegazy2013_fig3b_mu.png faheem2006_fig5.png dualdamping2011_fig10a_ms.png dualdamping2011_fig10b_mu.png
     dualdamping2011_fig11a_ks.png dualdamping2011_fig11b_cs.png dualdamping2011_fig11b_cs_ct0.png
     tiwari2020_frf_25kmh.png tiwari2020_comfort_iso_C.png hegazy2013_rig_cs950.png
-    hegazy2013_rig_cs700.png diagnose_friction_body.png"
+    hegazy2013_rig_cs700.png diagnose_friction_body.png fourposter_ksr_travel_rl.png"
 [ -f examples/hegazy2013/measured.tsv ] && expected="$expected diagnose_hegazy2013_measured.png"
 
 # be32 FILE OFFSET: the big-endian 32-bit unsigned integer at OFFSET
@@ -92,6 +92,9 @@ expect() {
             mark=$(echo "$ea" | sed -n 's/.*mark=\([0-9.e+-]*\).*/\1/p')
             [ -n "$mark" ] && awk -v v="$mark" 'BEGIN { printf "%.4g km/h\n", 3.6 * v }' ;;
         diagnose) sed -n 's/^# index [0-9]*: output \([^,]*\),.*/\1/p' "$et" | sort -u ;;
+        fourposter)   # a panel per input of the chosen output: 'X under P'
+            o=$(echo "$ea" | sed -n "s/.*output='\([^']*\)'.*/\1/p")
+            sed -n "s/^# index [0-9]*: output $o, road_amp_m [^,]*, input \(.*\)/$o under \1/p" "$et" | sort -u ;;
     esac
 }
 

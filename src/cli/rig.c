@@ -537,7 +537,7 @@ int cli_rig(int argc, char **argv)
                           : ts_cycles_text ? "--ts-cycles" : ts_rate_text ? "--ts-rate"
                           : ts_noise_text ? "--ts-noise" : series ? "--series"
                           : release ? "--release" : NULL;
-        if (qonly) return cli_fail("rig", "%s: quarter-car rig only (this is a %s car)", qonly,
+        if (qonly) return cli_fail("rig", "%s: quarter car only (this is a %s car)", qonly,
                                    rf_model_kind_name(m.kind));
         return cli_rig_car(&c, &m, &ra);
     }
