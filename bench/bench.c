@@ -254,11 +254,13 @@ static double diag_run(char *const *args)
 }
 
 /* The diagnosis lines: two 30 s, 500 Hz chirp records and a held-out one of
- * the lab rig (target 30 s), a compound stepped-sine case (target 60 s), and
- * a full car on a four-poster rig (4 patterns x 30 frequencies x 2 pad
- * amplitudes x 9 outputs, less the outputs a symmetric car does not move
- * under a pattern: 1795 rows; target 60 s); the ratio is target / time, so
- * >= 1 meets it. */
+ * the lab rig (target 30 s), a compound stepped-sine case (target 60 s) at
+ * 1 and at 2 threads, the faster of two runs each, and a full car on a
+ * four-poster rig (4 patterns x 30 frequencies x 2 pad amplitudes x 9
+ * outputs, less the outputs a symmetric car does not move under a pattern:
+ * 1795 rows; target 60 s); the ratio is target / time, so >= 1 meets it.
+ * Then the speed-up of 2 threads over 1 on the compound case (target 1.7,
+ * the ratio its value over the target). */
 static void diag_bench(const char *bin)
 {
     char b[512], c1[] = "tests/data/cases/labrig_chirp/model.car",
@@ -267,13 +269,22 @@ static void diag_bench(const char *bin)
          c2[] = "tests/data/cases/compound_friction_cs/model.car",
          m2[] = "tests/data/cases/compound_friction_cs/measured.tsv", verb[] = "diagnose",
          c3[] = "tests/data/cases/fourposter_ksr/model.car",
-         m3[] = "tests/data/cases/fourposter_ksr/measured.tsv";
-    char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *cmp[] = {b, verb, c2, m2, NULL};
-    char *fp[] = {b, verb, c3, m3, NULL};
-    double t;
+         m3[] = "tests/data/cases/fourposter_ksr/measured.tsv", jopt[] = "-j",
+         jn[2][2] = {"1", "2"};
+    char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *fp[] = {b, verb, c3, m3, NULL};
+    double t, tj[2] = {INFINITY, INFINITY};
+    int j, rep;
     snprintf(b, sizeof b, "%s", bin);
     if ((t = diag_run(rec)) > 0) report("diagnose_records", 3, t, "s", 30.0 / t, -1);
-    if ((t = diag_run(cmp)) > 0) report("diagnose_compound", 360, t, "s", 60.0 / t, -1);
+    for (j = 0; j < 2; j++) {
+        char *cmp[] = {b, verb, c2, m2, jopt, jn[j], NULL};
+        for (rep = 0; rep < 2; rep++)
+            if ((t = diag_run(cmp)) > 0 && t < tj[j]) tj[j] = t;
+        if (isfinite(tj[j]))
+            report(j ? "diagnose_compound_j2" : "diagnose_compound_j1", 360, tj[j], "s", 60.0 / tj[j], -1);
+    }
+    if (isfinite(tj[0]) && isfinite(tj[1]))
+        report("diagnose_speedup_j2", 360, tj[0] / tj[1], "x", tj[0] / tj[1] / 1.7, -1);
     if ((t = diag_run(fp)) > 0) report("diagnose_fourposter", 1795, t, "s", 60.0 / t, -1);
 }
 

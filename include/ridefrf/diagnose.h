@@ -92,7 +92,12 @@ typedef struct {
     const rf_effect *candidates;  /* NULL: every effect */
     size_t ncandidates;
     rf_rig_options rig;
-    /* called after each candidate (may be NULL), e.g. for progress */
+    /* threads for the rig runs of the fits: 0 = the number of cores, 1 =
+     * the caller's only; the diagnosis is the same for every value */
+    unsigned nthreads;
+    /* called after each candidate, the refit of the chosen one and each
+     * step of the compound stage, on the caller's thread (may be NULL), e.g.
+     * for progress; done == total at the end */
     void (*progress)(void *ctx, size_t done, size_t total, const char *effect);
     void *ctx;
 } rf_diag_options;

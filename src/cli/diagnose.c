@@ -15,13 +15,13 @@
 static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--holdout",
                                         "--holdout-table", "--holdout-series", "--mode",
                                         "--settle", "--min-cycles", "--max-road-noise",
-                                        "--max-amp-uncert", "--window", "--help", NULL};
+                                        "--max-amp-uncert", "--window", "-j", "--help", NULL};
 #define DIAG_MAX_DATA 64
 
 static void diag_help(void)
 {
     printf("usage: ridefrf diagnose MODEL DATA [DATA ...] [--json] [--table FILE]\n"
-           "                        [--candidates e1,e2,...] [--mode M] [-s key=value]\n"
+           "                        [--candidates e1,e2,...] [--mode M] [-j N] [-s key=value]\n"
            "                        [extraction options of `ridefrf extract`]\n"
            "                        [--holdout DATA] [--holdout-table FILE]\n"
            "                        [--holdout-series FILE]\n\n"
@@ -74,6 +74,9 @@ static void diag_help(void)
            "  --table FILE      measured, bare and fitted amplitudes and phases per row,\n"
            "                    one gnuplot index per (output, amplitude): see\n"
            "                    scripts/diagnose.gp\n"
+           "  -j N              run the virtual rig on N threads (default:\n"
+           "                    $RIDEFRF_THREADS, else the number of cores); the output\n"
+           "                    is the same byte for byte for every N\n"
            "  --candidates L    only these effects (default: all; half and full cars:\n"
            "                    the names above), quarter car:", RF_DIAG_MIN_ROWS,
            RF_DIAG_FEW_ROWS);
@@ -428,7 +431,7 @@ int cli_diagnose(int argc, char **argv)
     cli_args a = {argc, 1, argv, "diagnose"};
     cli_common c = {0};
     const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v, *holdout = NULL,
-               *htable = NULL, *hseries = NULL, *data[DIAG_MAX_DATA];
+               *htable = NULL, *hseries = NULL, *jobs_text = NULL, *data[DIAG_MAX_DATA];
     size_t ndata = 0;
     cli_extract_options xo = cli_extract_defaults();
     rf_effect cands[RF_EFFECT_COUNT];
@@ -449,7 +452,7 @@ int cli_diagnose(int argc, char **argv)
             (r = cli_opt(&a, "--holdout", 1, &holdout)) ||
             (r = cli_opt(&a, "--holdout-table", 1, &htable)) ||
             (r = cli_opt(&a, "--holdout-series", 1, &hseries)) ||
-            (r = cli_extract_arg(&a, &xo, 0))) {
+            (r = cli_opt(&a, "-j", 1, &jobs_text)) || (r = cli_extract_arg(&a, &xo, 0))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
@@ -466,6 +469,7 @@ int cli_diagnose(int argc, char **argv)
         }
         return cli_unknown(&a, diag_opts);
     }
+    if ((r = cli_threads("diagnose", jobs_text, &opt.nthreads)) != 0) return r;
     if ((r = cli_load("diagnose", &c, &m, &s)) != 0) return r;
     if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
     if (records_route(data, ndata, holdout || htable || hseries, &xo, &s, &r)) {

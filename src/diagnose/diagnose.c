@@ -5,6 +5,7 @@
 #include "ridefrf/diagnose.h"
 #include "ridefrf/modal.h"
 #include "diagnose/diag_util.h"
+#include "ridefrf/parallel.h"
 #include "internal.h"
 
 /* Scatter of a harmonic amplitude in log units once above the noise floor:
@@ -39,6 +40,9 @@
 /* Second effects screened by describing functions and then fitted exactly
  * with the chosen one (the rest are dropped at the screening). */
 #define DIAG_COMPOUND_EXACT 2
+/* Progress steps: each candidate, the refit of the chosen one, each exact
+ * pair fit of the compound stage, its end. */
+#define DIAG_STEPS(ncand) ((ncand) + 2 + DIAG_COMPOUND_EXACT)
 /* A second effect is sought only while the chosen one leaves a held-out
  * loss above this many times its number of terms (each term is one squared
  * residual in units of the scatter: 1 on average for noise alone). */
@@ -86,6 +90,8 @@ typedef struct {
     size_t nfixed;
     int df_only;                  /* fits use describing functions throughout (screening) */
     size_t nterms_held;
+    rf_parallel *pool;            /* threads for the rig runs of a prediction (NULL: this one) */
+    rf_status *pt_st;             /* npt: status of each point's last prediction */
 } diag;
 
 /* Row sets: the fit rows, the held-out rows, all. */
@@ -105,41 +111,58 @@ static int in_set(const diag *d, size_t i, int set)
     return pt_in(d, d->row_pt[i], set);
 }
 
+/* One prediction of every point that rows of set need: the effect e at p
+ * after the fixed terms t[0..nfixed), exactly or by describing functions. */
+typedef struct {
+    const diag *d;
+    const rf_effect_term *t;   /* the fixed terms and e, when there are fixed terms */
+    size_t nt;
+    rf_effect e;
+    const double *p;
+    int set, df;
+} predict_job;
+
+/* Point k of a prediction (a job of rf_parallel_run: points are
+ * independent, each written to its own slot of pred and pt_st). */
+static int predict_point(void *ctx, size_t k, unsigned thread)
+{
+    const predict_job *j = ctx;
+    const diag *d = j->d;
+    rf_rig_harmonics *h = &d->pred[k * RF_RIG_NOUT];
+    rf_status st;
+    (void)thread;
+    if (!pt_in(d, k, j->set)) return 0;
+    if (j->nt) st = rf_effect_predict_terms(j->t, j->nt, d->m, d->rig, j->df, d->pt_f[k], d->pt_a[k], h);
+    else if (j->df) st = rf_effect_predict_df(j->e, j->p, d->m, d->pt_f[k], d->pt_a[k], h);
+    else st = rf_effect_predict(j->e, j->p, d->m, d->rig, d->pt_f[k], d->pt_a[k], h);
+    /* a rig that never settles (sustained stick-slip or bouncing that is
+     * not periodic) still reports its last cycles: the loss judges them */
+    d->pt_st[k] = st == RF_ENOCONV ? RF_OK : st;
+    return d->pt_st[k] != RF_OK;
+}
+
 /* Predict every point that rows of set need: exactly (linear effects in
  * the frequency domain, nonlinear ones by the rig) or, with df, by
- * describing functions. */
+ * describing functions. Rig runs go to the pool's threads; the cheap
+ * frequency-domain and describing-function points stay on this one. */
 static rf_status predict_with(diag *d, rf_effect e, const double *p, int set, int df)
 {
-    size_t k;
+    rf_effect_term t[RF_DIAG_MAX_EFFECTS + 1];
+    predict_job j = {d, t, 0, e, p, set, df};
+    int rig = !df && !rf_effect_is_linear(e);
+    size_t i, k;
     if (d->nfixed) {   /* the fixed terms, then this one */
-        rf_effect_term t[RF_DIAG_MAX_EFFECTS + 1];
-        size_t n = d->nfixed, i;
-        memcpy(t, d->fixed, n * sizeof *t);
+        memcpy(t, d->fixed, d->nfixed * sizeof *t);
+        j.nt = d->nfixed;
         if (e != RF_EFFECT_NONE) {
-            t[n].effect = e;
-            for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) t[n].p[i] = i < rf_effect_nparams(e) ? p[i] : NAN;
-            n++;
+            t[j.nt].effect = e;
+            for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) t[j.nt].p[i] = i < rf_effect_nparams(e) ? p[i] : NAN;
+            j.nt++;
         }
-        for (k = 0; k < d->npt; k++) {
-            rf_status st;
-            if (!pt_in(d, k, set)) continue;
-            st = rf_effect_predict_terms(t, n, d->m, d->rig, df, d->pt_f[k], d->pt_a[k],
-                                         &d->pred[k * RF_RIG_NOUT]);
-            if (st != RF_OK && st != RF_ENOCONV) return st;
-        }
-        return RF_OK;
+        for (i = 0; i < d->nfixed; i++) rig |= !df && !rf_effect_is_linear(d->fixed[i].effect);
     }
-    for (k = 0; k < d->npt; k++) {
-        if (!pt_in(d, k, set)) continue;
-        rf_status st = df ? rf_effect_predict_df(e, p, d->m, d->pt_f[k], d->pt_a[k],
-                                                 &d->pred[k * RF_RIG_NOUT])
-                          : rf_effect_predict(e, p, d->m, d->rig, d->pt_f[k], d->pt_a[k],
-                                              &d->pred[k * RF_RIG_NOUT]);
-        /* a rig that never settles (sustained stick-slip or bouncing that is
-         * not periodic) still reports its last cycles: the loss judges them */
-        if (st != RF_OK && st != RF_ENOCONV) return st;
-    }
-    return RF_OK;
+    k = rf_parallel_run(rig ? d->pool : NULL, d->npt, predict_point, &j);
+    return k < d->npt ? d->pt_st[k] : RF_OK;
 }
 
 static rf_status predict(diag *d, rf_effect e, const double *p, int set)
@@ -661,7 +684,7 @@ out:
  * kept only when its held-out score beats the single effect's by more than
  * the parsimony margin. */
 static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, size_t ncand,
-                          const double *band_lo, double scale)
+                          const double *band_lo, double scale, const rf_diag_options *opt)
 {
     rf_diag_candidate *c0 = &out->cand[0];
     rf_effect e1 = c0->effect;
@@ -726,6 +749,8 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
             memcpy(b2, p2, sizeof b2);
             out->final_heldout_gap_after_db = gap_db(d, SET_HELD, band_lo, -1);
         }
+        if (opt->progress)
+            opt->progress(opt->ctx, ncand + 2 + k, DIAG_STEPS(ncand), rf_effect_name(top[k]));
     }
     if (st == RF_OK && best != RF_EFFECT_NONE) {   /* refit the pair on every row */
         fit_pair(d, e1, b1, best, b2, SET_ALL, &ab, &st);
@@ -777,11 +802,15 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
     d.row_pt = malloc(n * sizeof *d.row_pt);
     d.pt_held = malloc(n);
     d.pred = malloc(n * RF_RIG_NOUT * sizeof *d.pred);
+    d.pt_st = malloc(n * sizeof *d.pt_st);
     work = malloc(5 * n * sizeof *work);
     order = series_order(meas);
     st = RF_ENOMEM;
-    if (!d.pt_f || !d.pt_a || !d.row_pt || !d.pt_held || !d.pred || !work || !order)
+    if (!d.pt_f || !d.pt_a || !d.row_pt || !d.pt_held || !d.pred || !d.pt_st || !work || !order)
         goto done;
+    /* without threads (none wanted, or none to be had) on this one: the
+     * result is the same */
+    if (opt->nthreads != 1) d.pool = rf_parallel_alloc(opt->nthreads);
     if ((st = make_points(&d)) != RF_OK) goto done;
     out->heldout_amp_m = hold_out(&d);
     out->n_rows = n;
@@ -817,7 +846,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         cd->heldout_gap_after_db = gap_db(&d, SET_HELD, band_lo, -1);
         summarize(&d, cd, cd->train_params, band_lo);
         for (i = 0; i < RF_EFFECT_MAX_PARAMS; i++) cd->sigma[i] = NAN;
-        if (opt->progress) opt->progress(opt->ctx, c + 1, ncand + 1, rf_effect_name(e));
+        if (opt->progress) opt->progress(opt->ctx, c + 1, DIAG_STEPS(ncand), rf_effect_name(e));
     }
     /* rank: held-out loss in units of the best held-out reduced loss, plus
      * penalties per parameter and for claiming an effect */
@@ -860,9 +889,11 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         summarize(&d, cd, cd->params, band_lo);
         scale = fmax(1.0, Lall / (double)count_terms(&d, SET_ALL));
         uncertainty(&d, cd->effect, cd->params, Lall, scale, cd->sigma);
-        if (opt->progress) opt->progress(opt->ctx, ncand + 1, ncand + 1, rf_effect_name(cd->effect));
+        if (opt->progress) opt->progress(opt->ctx, ncand + 1, DIAG_STEPS(ncand), rf_effect_name(cd->effect));
     }
-    if ((st = compound(&d, out, cands, ncand, band_lo, scale_held)) != RF_OK) goto done;
+    if ((st = compound(&d, out, cands, ncand, band_lo, scale_held, opt)) != RF_OK) goto done;
+    if (opt->progress)
+        opt->progress(opt->ctx, DIAG_STEPS(ncand), DIAG_STEPS(ncand), rf_effect_name(out->cand[0].effect));
     st = RF_OK;
 done:
     free(d.pt_f);
@@ -870,6 +901,8 @@ done:
     free(d.row_pt);
     free(d.pt_held);
     free(d.pred);
+    free(d.pt_st);
+    rf_parallel_free(d.pool);
     free(work);
     free(order);
     return st;

@@ -1,0 +1,54 @@
+#!/bin/sh
+# diagnose -j N: the rig runs of the fits on N threads, the report (text,
+# --table and --json) byte-identical to one thread on every practice case,
+# the compound one included; progress only on a terminal; -j errors. Kept
+# out of cli_diagnose.sh, which CI also runs under valgrind: these are full
+# diagnoses with the virtual rig (seconds each natively).
+. tests/lib.sh
+limit=300
+cases=tests/data/cases
+
+# same "J..." DIAGNOSE-ARGS...: stdout (and the --table file, always
+# $tmp/t) of -j 1 and of each -j J equal byte for byte, nothing on stderr;
+# J "env" is RIDEFRF_THREADS=2 without -j
+same() {
+    js=$1; shift
+    rm -f "$tmp/t"
+    "$bin" diagnose "$@" -j 1 >"$tmp/s1" 2>"$tmp/e1" || { bad "-j 1: $* -> $(cat "$tmp/e1")"; return; }
+    [ -e "$tmp/t" ] && mv "$tmp/t" "$tmp/t1" || printf '' >"$tmp/t1"
+    for j in $js; do
+        if [ "$j" = env ]; then RIDEFRF_THREADS=2 "$bin" diagnose "$@" >"$tmp/sj" 2>"$tmp/ej"
+        else "$bin" diagnose "$@" -j "$j" >"$tmp/sj" 2>"$tmp/ej"; fi ||
+            { bad "-j $j: $* -> $(cat "$tmp/ej")"; continue; }
+        [ -e "$tmp/t" ] || printf '' >"$tmp/t"
+        cmp -s "$tmp/s1" "$tmp/sj" && cmp -s "$tmp/t1" "$tmp/t" && [ ! -s "$tmp/e1" ] &&
+            [ ! -s "$tmp/ej" ] && ok || bad "-j $j differs from -j 1: $*"
+    done
+}
+# the compound case in full (text with --table, and JSON): the pair is found
+c=$cases/compound_friction_cs
+same 2 $c/model.car $c/measured.tsv --table "$tmp/t"
+grep -q '^  effects: friction_body F = .*; param_cs cs = ' "$tmp/s1" && ok || bad "compound: no pair found"
+same env $c/model.car $c/measured.tsv --json
+# a single effect and the bare model
+c=$cases/friction_body
+same "2 3" $c/model.car $c/measured.tsv --table "$tmp/t"
+for name in tire_damping none; do same 2 $cases/$name/model.car $cases/$name/measured.tsv --json; done
+
+# progress on a terminal (util-linux script gives stderr one), none in a pipe
+c=$cases/tire_damping
+if command -v script >/dev/null 2>&1; then
+    timeout 120 script -qefc "$bin diagnose $c/model.car $c/measured.tsv -j 2 >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    grep -q 'ridefrf diagnose: 13/17 param_kt' "$tmp/tty" && grep -q 'ridefrf diagnose: 17/17' "$tmp/tty" &&
+        ok || bad "no progress on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"
+else
+    bad "script (util-linux) missing: progress on a terminal not checked"
+fi
+
+expect_error "-j '0': must be a whole number from 1 to 256" diagnose $c/model.car $c/measured.tsv -j 0
+expect_error "-j 'x': must be a whole number" diagnose $c/model.car $c/measured.tsv -j x
+RIDEFRF_THREADS=many expect_error "RIDEFRF_THREADS 'many': must be a whole number" diagnose $c/model.car $c/measured.tsv
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
