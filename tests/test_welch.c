@@ -215,6 +215,16 @@ static void test_two_inputs(void)
     }
     if (!CHECK(inside >= 98 * m / 100)) fprintf(stderr, "%zu of %zu inside\n", inside, m);
     CHECK_CLOSE(median(conds, nb), (1 + rho) / (1 - rho), 0, 0.1);
+    /* the inputs' units do not count: u2 in mN instead of N */
+    {
+        rf_welch_bin b0 = bins[100];
+        for (k = 0; k < NS; k++) u2[k] *= 1e3;
+        CHECK(rf_welch_frf(in, 2, y, NS, DT, SEG, RF_WELCH_H1, 0.1, 200, bins, SEG / 2, &nb) == RF_OK);
+        CHECK_CLOSE(bins[100].cond, b0.cond, 0, 1e-9);
+        CHECK_CLOSE(cabs(bins[100].h[1] * 1e3 - b0.h[1]), 0, 1e-9 * cabs(b0.h[1]), 0);
+        CHECK_CLOSE(bins[100].partial[1], b0.partial[1], 0, 1e-9);
+        for (k = 0; k < NS; k++) u2[k] *= 1e-3;
+    }
     /* collinear: no separation (NaN), condition infinite or huge */
     for (k = 0; k < NS; k++) u2[k] = -2 * u1[k];
     CHECK(rf_welch_frf(in, 2, y, NS, DT, SEG, RF_WELCH_H1, 0.1, 200, bins, SEG / 2, &nb) == RF_OK);

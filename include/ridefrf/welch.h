@@ -21,9 +21,11 @@
  * γ²_y:x = 1 − G_nn / G_yy with G_nn = G_yy − Σ_i H_i G_iy (the part of y no
  * input explains); the partial coherence of input i, the other removed
  * (B&P eq. 7.115): γ²_iy·j = |G_iy·j|² / (G_ii·j G_yy·j) with
- * G_ab·j = G_ab − G_aj G_jb / G_jj; the condition number of G_uu (ratio of
- * its eigenvalues; 1 for uncorrelated inputs of equal power, ∞ for
- * collinear inputs, which no estimator can separate). Random error of |H_i|
+ * G_ab·j = G_ab − G_aj G_jb / G_jj; the condition number of G_uu scaled to
+ * unit diagonal, (1 + |ρ|)/(1 − |ρ|) with ρ = G_12/√(G_11 G_22) (the inputs'
+ * units do not count; 1 for uncorrelated inputs, ∞ for collinear inputs,
+ * which no estimator can separate; the local polynomial estimate's `cond`
+ * is the same quantity). Random error of |H_i|
  * from the least squares: var H_i = σ² [G_uu⁻¹]_ii = σ² / G_ii·j with
  * σ² = G_nn / (n_d − 2), of which half is along |H_i|:
  * √(G_nn / (2 (n_d − 2) G_ii·j)) / |H_i| (with one input this is the
@@ -52,7 +54,7 @@ typedef struct {
     double coherence;      /* ordinary γ² (one input) or multiple γ²_y:x, in [0, 1] */
     double partial[2];     /* partial coherence per input (one input: = coherence) */
     double rel_err[2];     /* random error of |h[i]| (above) */
-    double cond;           /* condition of G_uu (1 with one input) */
+    double cond;           /* condition of the scaled G_uu (1 with one input) */
 } rf_welch_bin;
 
 /* The default segment length for ns samples: the largest power of two

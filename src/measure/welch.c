@@ -85,15 +85,15 @@ rf_status rf_welch_frf(const double *const *u, size_t ni, const double *y, size_
             o->coherence = o->partial[0] = g2;
             o->rel_err[0] = g2 > 0 ? sqrt((1 - g2) / (2 * (double)nd * g2)) : INFINITY;
         } else {
-            double g11 = creal(q->g[0][0]), g22 = creal(q->g[1][1]), det, tr, disc, l1, l2, gnn;
+            double g11 = creal(q->g[0][0]), g22 = creal(q->g[1][1]), det, gnn;
             double complex g12 = q->g[0][1], g1y = q->g[0][2], g2y = q->g[1][2];
             if (!(g11 > 0) || !(g22 > 0) || !(gyy > 0)) continue;
             det = g11 * g22 - creal(g12 * conj(g12));
-            tr = g11 + g22;
-            disc = sqrt(fmax(0.25 * tr * tr - det, 0));
-            l1 = 0.5 * tr + disc;
-            l2 = 0.5 * tr - disc;
-            o->cond = l2 > 0 ? l1 / l2 : INFINITY;
+            {   /* of G_uu scaled to unit diagonal (the inputs' units do not count):
+                 * eigenvalues 1 ± |ρ|, ρ = G_12 / √(G_11 G_22) */
+                double rho = fmin(cabs(g12) / sqrt(g11 * g22), 1);
+                o->cond = rho < 1 ? (1 + rho) / (1 - rho) : INFINITY;
+            }
             if (!(det > 1e-14 * g11 * g22)) continue;   /* collinear: no separation */
             /* Y ≈ H1 U1 + H2 U2: normal equations G_uu h = G_uy (G_ij = Σ conj(U_i) U_j) */
             o->h[0] = (g22 * g1y - g12 * g2y) / det;
