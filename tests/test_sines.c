@@ -358,9 +358,8 @@ static void test_detect(void)
     CHECK(strstr(err, "rand: the road is broadband") != NULL);
     rf_timeseries_free(&ts);
     free(b.p);
-    /* random phases (a Schroeder multisine is locally a chirp repeating each
-     * period: read as steps or a sweep; sines.h) */
-    for (k = 1; k < 2; k++) {
+    /* Schroeder phases (locally a chirp, repeated each period) and random */
+    for (k = 0; k < 2; k++) {
         double rph[40];
         size_t i;
         for (i = 0; i < 40; i++) rph[i] = 2 * PI * unif();

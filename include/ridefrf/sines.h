@@ -87,9 +87,10 @@
  *     of ln f, which a smooth curve does not leave). A 1.7 % jitter of the
  *     cycle periods (a noisy road) hides no sweep of 0.3 Hz/s at 10 Hz;
  *   - else broadband when fewer than half of the cycles keep the previous
- *     cycle's frequency within the step tolerance of stepped sines. A
- *     multisine with Schroeder phases is locally a sine sweeping over and
- *     over within each period and may pass for steps: give the mode.
+ *     cycle's frequency within the step tolerance of stepped sines, or when
+ *     runs of 7 cycles drift in at least 40 % of their places while the long
+ *     runs hold steps: the frequency sweeps over and over (a periodic chirp;
+ *     a multisine with Schroeder phases, which is locally such a sine);
  *   - else stepped. An output whose
  * fundamental is too noisy (relative standard error of amp above
  * max_amp_uncert) loses that row with a warning. */

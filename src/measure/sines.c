@@ -44,6 +44,9 @@
 /* Neither drifting nor stepped: fewer than this share of the cycles keep
  * the previous cycle's frequency (within the step tolerance). */
 #define SN_HELD_FRACTION 0.5
+/* Short runs (2 SN_TREND_MIN_HALF + 1 cycles) drifting in at least this
+ * share: a sweep repeated (plateaus of a stepped record hold still or step). */
+#define SN_REPEAT_DRIFT 0.4
 #define SN_SWEEP_FRACTION 0.8
 #define SN_ONE_WAY 0.9
 /* Cap of the crossing hysteresis: a fraction of the median |zr − mean|
@@ -611,12 +614,57 @@ static rf_sines_mode classify_short(const double *lf, size_t ncyc, double sig_f)
     return RF_SINES_SWEEP;
 }
 
-/* Stepped or sweep from the runs of 2H + 1 cycles (sines.h): ln f of cycle
- * i is lf[i] at its middle time tm[i]. */
+/* The runs of 2h + 1 cycles (sines.h): each fitted by a quadratic in time
+ * to ln f; counts those that drift up, down and hold a step; returns the
+ * number of runs. */
+static size_t trend_runs(const double *lf, const double *tm, size_t ncyc, size_t h,
+                         double sigma, size_t *up, size_t *down, size_t *nstep)
+{
+    size_t i, j, nrun = 0;
+    *up = *down = *nstep = 0;
+    for (i = h; i + h < ncyc; i++) {
+        /* least squares lf ≈ a + b τ + c τ², τ = (tm − tm[i]) / span, by the
+         * normal equations (3x3, Cholesky) */
+        double g[9] = {0}, r[3] = {0}, gc[9], x[3], e1[3] = {0, 1, 0};
+        double span = tm[i + h] - tm[i - h], ss = 0, rr, se, lmin = lf[i], lmax = lf[i];
+        size_t a, b;
+        if (!(span > 0)) continue;
+        for (j = i - h; j <= i + h; j++) {
+            double tau = (tm[j] - tm[i]) / span, ph[3] = {1, tau, tau * tau};
+            lmin = fmin(lmin, lf[j]);
+            lmax = fmax(lmax, lf[j]);
+            for (a = 0; a < 3; a++) {
+                r[a] += ph[a] * lf[j];
+                for (b = 0; b < 3; b++) g[a * 3 + b] += ph[a] * ph[b];
+            }
+        }
+        memcpy(gc, g, sizeof gc);
+        memcpy(x, r, sizeof x);
+        if (!chol_solve(gc, x, 3)) continue;
+        for (j = i - h; j <= i + h; j++) {
+            double tau = (tm[j] - tm[i]) / span, e = lf[j] - (x[0] + x[1] * tau + x[2] * tau * tau);
+            ss += e * e;
+        }
+        rr = sqrt(ss / (double)(2 * h + 1 - 3));
+        memcpy(gc, g, sizeof gc);   /* var b = σ² [G⁻¹]_11 */
+        if (!chol_solve(gc, e1, 3)) continue;
+        se = sigma * sqrt(e1[1]);
+        nrun++;
+        if (rr > RF_SINES_TREND_RESID * sigma && rr > SN_STEP_SHARE * (lmax - lmin)) (*nstep)++;
+        else if (fabs(x[1]) > RF_SINES_TREND_Z * se) {
+            if (x[1] > 0) (*up)++;
+            else (*down)++;
+        }
+    }
+    return nrun;
+}
+
+/* Stepped, sweep or broadband from the runs (sines.h): ln f of cycle i is
+ * lf[i] at its middle time tm[i]. */
 static rf_sines_mode classify(const double *lf, const double *tm, size_t ncyc, double sig_f,
                               double dt, char *why, size_t whylen)
 {
-    size_t h = RF_SINES_TREND_HALF, i, j, nrun = 0, up = 0, down = 0, nstep = 0, held = 0;
+    size_t h = RF_SINES_TREND_HALF, i, nrun, up, down, nstep, held = 0;
     double sigma = fmax(sig_f, SN_SWEEP_MIN_STEP);
     if (ncyc < 2 * h + 1) h = (ncyc - 1) / 2;
     if (h < SN_TREND_MIN_HALF) {
@@ -626,47 +674,7 @@ static rf_sines_mode classify(const double *lf, const double *tm, size_t ncyc, d
                                       : "too few to show a drift");
         return m;
     }
-    for (i = h; i + h < ncyc; i++) {
-        /* least squares lf ≈ a + b τ + c τ², τ = (tm − tm[i]) / span, by the
-         * normal equations (3x3, Cholesky) */
-        double g[9] = {0}, r[3] = {0}, span = tm[i + h] - tm[i - h], ss = 0, rr, se;
-        double lmin = lf[i], lmax = lf[i];
-        size_t a, b;
-        if (!(span > 0)) continue;
-        for (j = i - h; j <= i + h; j++) {
-            lmin = fmin(lmin, lf[j]);
-            lmax = fmax(lmax, lf[j]);
-            double tau = (tm[j] - tm[i]) / span, ph[3] = {1, tau, tau * tau};
-            for (a = 0; a < 3; a++) {
-                r[a] += ph[a] * lf[j];
-                for (b = 0; b < 3; b++) g[a * 3 + b] += ph[a] * ph[b];
-            }
-        }
-        {
-            double gc[9];
-            double x[3];
-            memcpy(gc, g, sizeof gc);
-            memcpy(x, r, sizeof x);
-            if (!chol_solve(gc, x, 3)) continue;
-            for (j = i - h; j <= i + h; j++) {
-                double tau = (tm[j] - tm[i]) / span, e = lf[j] - (x[0] + x[1] * tau + x[2] * tau * tau);
-                ss += e * e;
-            }
-            rr = sqrt(ss / (double)(2 * h + 1 - 3));
-            {   /* var b = σ² [G⁻¹]_11 */
-                double e1[3] = {0, 1, 0};
-                memcpy(gc, g, sizeof gc);
-                if (!chol_solve(gc, e1, 3)) continue;
-                se = sigma * sqrt(e1[1]);
-            }
-            nrun++;
-            if (rr > RF_SINES_TREND_RESID * sigma && rr > SN_STEP_SHARE * (lmax - lmin)) nstep++;
-            else if (fabs(x[1]) > RF_SINES_TREND_Z * se) {
-                if (x[1] > 0) up++;
-                else down++;
-            }
-        }
-    }
+    nrun = trend_runs(lf, tm, ncyc, h, sigma, &up, &down, &nstep);
     if (nrun == 0) return RF_SINES_STEPPED;
     for (i = 0; i + 1 < ncyc; i++)   /* the step tolerance of stepped() */
         held += fabs(lf[i + 1] - lf[i]) <=
@@ -679,6 +687,17 @@ static rf_sines_mode classify(const double *lf, const double *tm, size_t ncyc, d
         (double)(up > down ? up : down) >= SN_ONE_WAY * (double)(up + down))
         return RF_SINES_SWEEP;
     if ((double)held < SN_HELD_FRACTION * (double)(ncyc - 1)) return RF_SINES_BROADBAND;
+    if (h > SN_TREND_MIN_HALF) {
+        /* short runs that drift where long ones hold steps: a sweep over and
+         * over (a periodic chirp, a Schroeder multisine), no test points */
+        size_t u2, d2, s2, n2 = trend_runs(lf, tm, ncyc, SN_TREND_MIN_HALF, sigma, &u2, &d2, &s2);
+        if (n2 && (double)(u2 + d2) >= SN_REPEAT_DRIFT * (double)n2) {
+            rf_errorf(why, whylen, "the frequency sweeps over and over: of %zu runs of %d "
+                      "cycles %zu drift, of %zu runs of %zu cycles %zu hold a step", n2,
+                      2 * SN_TREND_MIN_HALF + 1, u2 + d2, nrun, 2 * h + 1, nstep);
+            return RF_SINES_BROADBAND;
+        }
+    }
     return RF_SINES_STEPPED;
 }
 
