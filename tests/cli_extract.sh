@@ -83,7 +83,7 @@ compare "$tmp/meas5" "$tmp/ext5" 1e-6 1e-3 1e-6 1e-6 && ok || bad "one point on 
 # a lab rig's chirps (an independent simulator's data: ks 1600, kt 3400, the
 # actuator force recorded with the wrong sign, a distorted road plate):
 # detected as a sweep, no rate limit, the road path separated from the
-# actuator's; every row within 1 dB (RMS 0.3 dB) of the true response
+# actuator's; every row within 0.6 dB (RMS 0.2 dB) of the true response
 c=tests/data/cases/labrig_chirp
 "$bin" extract $c/model.car $c/rec_a.ts >"$tmp/lab" 2>/dev/null && ok || bad "labrig chirp extracted"
 grep -q '^# mode: sweep (' "$tmp/lab" && ok || bad "labrig read as a sweep"
@@ -100,7 +100,7 @@ awk 'function abs(x) { return x < 0 ? -x : x }
     /^#/ { next }
     { h = ($3 == "zs" ? Z[$1] : U[$1]); if (h == "") { e = 1; next }
       d = 20 * log($4 / $2 / h) / log(10); s += d * d; n++; if (abs(d) > m) m = abs(d) }
-    END { if (e || n < 40 || m > 1 || sqrt(s / n) > 0.3) { print n, m, sqrt(s / n) > "/dev/stderr"; exit 1 } }' \
+    END { if (e || n < 40 || m > 0.6 || sqrt(s / n) > 0.2) { print n, m, sqrt(s / n) > "/dev/stderr"; exit 1 } }' \
     "$tmp/labx" "$tmp/lab" && ok || bad "labrig sweep rows vs the true response"
 # the frequency-response tables: two inputs, coherence, condition number
 "$bin" extract $c/model.car $c/rec_a.ts --estimator h1 >"$tmp/h1" && ok || bad "h1 table"
@@ -139,7 +139,7 @@ expect_error "too noisy: the road zr" diagnose $q "$tmp/noisy" --mode stepped
 # diagnose sends a broadband record to model updating (where --table does not apply)
 expect_error "--table only apply to MEASURED tables" diagnose $q "$tmp/noisy" --table "$tmp/tb"
 expect_error "--table only apply to MEASURED tables" diagnose $q "$tmp/ts" --mode broadband --table "$tmp/tb"
-expect_error "--estimator 'h3': lpm, h1 or h2" extract $q "$tmp/ts" --estimator h3
+expect_error "--estimator 'h3': lrm, lpm, h1 or h2" extract $q "$tmp/ts" --estimator h3
 expect_error "--mode 'stepwise': auto, stepped, sweep or broadband" extract $q "$tmp/ts" --mode stepwise
 expect_error "--settle 'x'" extract $q "$tmp/ts" --settle x
 expect_error "--settle '1.5': must be a number from 0 to 0.95" extract $q "$tmp/ts" --settle 1.5

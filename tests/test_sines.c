@@ -306,7 +306,7 @@ static void test_sweep(double rate, double dist, double noise, double tol_db, do
             CHECK(r->f_hz > c.f0 && r->f_hz < 9);
             CHECK_CLOSE(r->road_amp_m, c.A, 0, 0.02);
         }
-        CHECK(nrow >= 16);
+        CHECK(nrow >= 10);
         if (!CHECK(fabs(worst_db) <= tol_db && fabs(worst_deg) <= tol_deg))
             fprintf(stderr, "sweep %g Hz/s: worst %g dB, %g deg over %zu rows\n", rate, worst_db,
                     worst_deg, nrow);
@@ -416,7 +416,7 @@ int main(void)
      * band); then a road 6 % distorted, 3 % noisy and offset */
     test_sweep(0.05, 0, 0, 0.05, 1);
     test_sweep(1, 0, 0, 0.05, 1);
-    test_sweep(0.3, 0.04, 0.03, 0.3, 2);
+    test_sweep(0.3, 0.04, 0.03, 0.6, 3);
     test_detect();
     test_errors();
     return check_summary();

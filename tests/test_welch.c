@@ -12,66 +12,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdint.h>
 #include "check.h"
 #include "ridefrf/welch.h"
-
-#define PI 3.14159265358979323846
-
-/* Deterministic Gaussian noise (splitmix64, Box-Muller). */
-static uint64_t rng_s = 4242;
-static double unif(void)
-{
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * PI * unif()); }
 
 #define NS 262144
 #define SEG 4096
 #define DT 0.002
 #define ND ((NS - SEG) / (SEG / 2) + 1)   /* segments averaged */
 
-typedef struct {
-    double b[3], a[3];   /* a[0] = 1 */
-} biquad;
-
-/* A resonance at f0 (Hz) with pole radius r, unit gain at 0 Hz. */
-static biquad resonator(double f0, double r)
-{
-    biquad q;
-    double w = 2 * PI * f0 * DT;
-    q.a[0] = 1;
-    q.a[1] = -2 * r * cos(w);
-    q.a[2] = r * r;
-    q.b[0] = 0.5 * (1 + q.a[1] + q.a[2]);
-    q.b[1] = 0.5 * (1 + q.a[1] + q.a[2]);
-    q.b[2] = 0;
-    return q;
-}
-
-static double complex bq_h(const biquad *q, double f)
-{
-    double complex z1 = cexp(-I * 2 * PI * f * DT), z2 = z1 * z1;
-    return (q->b[0] + q->b[1] * z1 + q->b[2] * z2) / (q->a[0] + q->a[1] * z1 + q->a[2] * z2);
-}
-
-static void bq_run(const biquad *q, const double *u, double *y, size_t n, int add)
-{
-    double u1 = 0, u2 = 0, y1 = 0, y2 = 0;
-    size_t k;
-    for (k = 0; k < n; k++) {
-        double v = q->b[0] * u[k] + q->b[1] * u1 + q->b[2] * u2 - q->a[1] * y1 - q->a[2] * y2;
-        u2 = u1;
-        u1 = u[k];
-        y2 = y1;
-        y1 = v;
-        y[k] = add ? y[k] + v : v;
-    }
-}
+#include "resonator.h"
 
 static double u1[NS], u2[NS], um[NS], y[NS], yn[NS];
 static rf_welch_bin bins[SEG / 2];

@@ -28,6 +28,15 @@ extern "C" {
 
 #define RF_EST_HALF_WIDTH 6   /* bins either side: 13 equations */
 #define RF_EST_DEGREE 2       /* polynomial degree of H and T */
+/* The local rational method (McKelvey and Guérin, "Non-parametric
+ * frequency response estimation using a local rational model", IFAC
+ * SYSID 2012): the same window with H_i = N_i(r)/D(r) and T = T(r)/D(r),
+ * N_i and T of degree RF_EST_DEGREE, D = 1 + d_1 r + d_2 r² (a resonance
+ * inside the window, which no quadratic follows), fitted by Levy's
+ * linearisation Y·D = Σ N_i U_i + T; H_i(k) = N_i(0). RF_EST_LRM_HALF_WIDTH
+ * bins either side: 17 equations for 8 unknowns with one input, 11 with two. */
+#define RF_EST_LRM_HALF_WIDTH 8
+#define RF_EST_LRM_DEN 2
 /* Input power below this fraction of the largest (−20 dB) is outside the
  * band a record excites. */
 #define RF_EST_BAND_FLOOR 1e-2
@@ -50,6 +59,12 @@ rf_status rf_estimate_band(const double *const *u, size_t ni, size_t ns, double 
  * u[0..ni), ni = 1 or 2, into out (max entries; *nbins set). RF_EINVAL for
  * bad arguments or a band with no bin, RF_ERANGE when more than max bins. */
 rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, size_t ns,
+                          double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
+                          size_t max, size_t *nbins);
+
+/* The same with the local rational method (above; the residual, errors and
+ * coherence are those of the linearised fit). Same codes. */
+rf_status rf_estimate_lrm(const double *const *u, size_t ni, const double *y, size_t ns,
                           double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
                           size_t max, size_t *nbins);
 

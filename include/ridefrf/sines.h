@@ -36,8 +36,10 @@
  *      frequency and rate df/dt), and the same least squares runs on
  *      {1, sin kφ(t), cos kφ(t)} for the road's amplitude, each output's
  *      mean and harmonics (quasi-steady). The fundamentals (amp, phase_deg)
- *      are not quasi-steady: they are the local polynomial estimate of the
- *      frequency response (ridefrf/estimate.h) on the DFT of the whole
+ *      are not quasi-steady: they are the local rational estimate of the
+ *      frequency response (rf_estimate_lrm: exact at a resonance sharper
+ *      than its window, where the local polynomial one is biased by a dB
+ *      and more on a lab rig's chirp) on the DFT of the whole
  *      record, from the measured road (and the `actuator` column as a
  *      second input, whose part is so separated), interpolated linearly
  *      between the two DFT bins around the window's frequency, times the
@@ -47,8 +49,10 @@
  *      the estimate is the row's amplitude uncertainty. The first
  *      settle_cycles cycles are dropped; leftover cycles that do not fill a
  *      window are unused; a window below the estimate's lowest bin
- *      ((RF_EST_HALF_WIDTH + 1) / record length) loses its rows with a
- *      warning.
+ *      ((RF_EST_LRM_HALF_WIDTH + 1) / record length), or within
+ *      RF_EST_LRM_HALF_WIDTH bins of the sweep's lowest or highest window
+ *      frequency (the estimate there would lean on bins the sweep never
+ *      reached), loses its rows with a warning.
  *   4. Per window: road_amp_m = the fitted road amplitude, f_hz the frequency;
  *      for each output amp and phase_deg of the fundamental relative to the
  *      road's (response = amp·sin(2πft + phase) when zr = A sin 2πft,

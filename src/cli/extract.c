@@ -50,10 +50,10 @@ static void extract_help(void)
            "distorted plate) are measured, not noise.\n"
            "Sine sweep, any rate: windows of a few cycles give the local frequency, the\n"
            "road amplitude, mean and harmonics; amp and phase_deg come from the local\n"
-           "polynomial estimate of the frequency response on the whole record's DFT\n"
+           "rational estimate of the frequency response on the whole record's DFT\n"
            "(no quasi-steady assumption; an actuator column is separated as a second\n"
            "input).\n"
-           "Broadband (random, multisine): the frequency response table below (lpm).\n\n",
+           "Broadband (random, multisine): the frequency response table below (lrm).\n\n",
            RF_SINES_HARMONICS);
     printf("  --mode auto|stepped|sweep|broadband\n"
            "  --settle FRAC[,CYCLES]  settle part dropped from each segment: the larger\n"
@@ -68,10 +68,12 @@ static void extract_help(void)
            "                          amplitude (default %g): above, that row is dropped\n"
            "                          with a warning\n"
            "  --window N              cycles per sweep window (default %g)\n"
-           "  --estimator lpm|h1|h2   write the frequency response of every output to\n"
-           "                          each input instead: lpm = local polynomial method\n"
-           "                          on the record's DFT (no window bias, transient\n"
-           "                          modelled); h1, h2 = Welch, Hann, 50%% overlap (h2:\n"
+           "  --estimator lrm|lpm|h1|h2  write the frequency response of every output\n"
+           "                          to each input instead: lrm, lpm = local rational\n"
+           "                          or polynomial method on the record's DFT (no\n"
+           "                          window, transient modelled; lrm also follows a\n"
+           "                          resonance sharper than its 17 bins); h1, h2 =\n"
+           "                          Welch, Hann, 50%% overlap (h2:\n"
            "                          one input only). Columns: f_hz input output amp\n"
            "                          phase_deg coherence partial_coherence rel_err cond\n"
            "                          (amp per metre of road or per newton of actuator;\n"
@@ -176,11 +178,12 @@ int cli_extract_arg(cli_args *a, cli_extract_options *o, int with_estimator)
     if (!with_estimator) return 0;
     if ((r = cli_opt(a, "--estimator", 1, &v)) != 0) {
         if (r < 0) return -1;
-        if (strcmp(v, "lpm") == 0) o->estimator = CLI_EST_LPM;
+        if (strcmp(v, "lrm") == 0) o->estimator = CLI_EST_LRM;
+        else if (strcmp(v, "lpm") == 0) o->estimator = CLI_EST_LPM;
         else if (strcmp(v, "h1") == 0) o->estimator = CLI_EST_H1;
         else if (strcmp(v, "h2") == 0) o->estimator = CLI_EST_H2;
         else {
-            cli_fail(verb, "--estimator '%s': lpm, h1 or h2", v);
+            cli_fail(verb, "--estimator '%s': lrm, lpm, h1 or h2", v);
             return -1;
         }
         return 1;
@@ -273,7 +276,7 @@ rf_status cli_measured_load(const char *verb, const char *path, const rf_system 
 
 /* ---- the frequency-response table (--estimator, broadband roads) ------- */
 
-static const char *const est_names[] = {"none", "lpm", "h1", "h2"};
+static const char *const est_names[] = {"none", "lpm", "h1", "h2", "lrm"};
 
 /* One estimate per (output, bin): h, coherence, partial, rel_err, cond of
  * either estimator in one layout. */
@@ -290,10 +293,11 @@ static rf_status estimate_output(const cli_extract_options *o, const rf_timeseri
     size_t ni = ts->act ? 2 : 1, i;
     double dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
     rf_status st;
-    if (o->estimator == CLI_EST_LPM) {
+    if (o->estimator == CLI_EST_LPM || o->estimator == CLI_EST_LRM) {
         rf_est_bin *b = malloc(max * sizeof *b);
         if (!b) return RF_ENOMEM;
-        st = rf_estimate_lpm(u, ni, ts->y[c], ts->n, dt, lo, hi, b, max, n);
+        st = (o->estimator == CLI_EST_LRM ? rf_estimate_lrm : rf_estimate_lpm)(
+            u, ni, ts->y[c], ts->n, dt, lo, hi, b, max, n);
         for (i = 0; st == RF_OK && i < *n; i++) {
             rows[i].f_hz = b[i].f_hz;
             rows[i].h[0] = b[i].h[0];
@@ -339,7 +343,8 @@ static int write_estimate(const cli_common *c, const cli_extract_options *o,
     if (o->estimator == CLI_EST_H2 && ts->act)
         return cli_fail("extract", "%s: --estimator h2 needs one input; the record has an "
                         "actuator column too (use h1 or lpm)", ts->source);
-    if (o->estimator != CLI_EST_LPM) {
+    int local = o->estimator == CLI_EST_LPM || o->estimator == CLI_EST_LRM;
+    if (!local) {
         seg = o->segment ? o->segment : rf_welch_segment(ts->n);
         if (seg == 0 || ts->n < seg || (ts->n - seg) / (seg / 2) + 1 < RF_WELCH_MIN_AVG)
             return cli_fail("extract", "%s: %zu samples are too few for %s (segments of %zu "
@@ -350,7 +355,7 @@ static int write_estimate(const cli_common *c, const cli_extract_options *o,
     if (isnan(lo) && rf_estimate_band(u, ni, ts->n, dt, &lo, &hi) != RF_OK)
         return cli_fail("extract", "%s: the inputs carry no power to estimate from",
                         ts->source);
-    max = o->estimator == CLI_EST_LPM ? ts->n / 2 + 1 : seg / 2 + 1;
+    max = local ? ts->n / 2 + 1 : seg / 2 + 1;
     if (max > SIZE_MAX / sizeof *rows / ts->nout) return cli_fail("extract", "out of memory");
     rows = malloc(max * ts->nout * sizeof *rows);
     if (!rows) return cli_fail("extract", "out of memory");
@@ -371,13 +376,17 @@ static int write_estimate(const cli_common *c, const cli_extract_options *o,
             printf("# estimator: lpm (local polynomial method on the record's DFT, %d bins "
                    "either side, degree %d); band %.6g-%.6g Hz\n", RF_EST_HALF_WIDTH,
                    RF_EST_DEGREE, lo, hi);
+        else if (o->estimator == CLI_EST_LRM)
+            printf("# estimator: lrm (local rational method on the record's DFT, %d bins "
+                   "either side, numerators of degree %d, denominator of degree %d); band "
+                   "%.6g-%.6g Hz\n", RF_EST_LRM_HALF_WIDTH, RF_EST_DEGREE, RF_EST_LRM_DEN, lo, hi);
         else
             printf("# estimator: %s (Welch, Hann, 50%% overlap, segments of %zu samples = "
                    "%.6g s, %zu averaged); band %.6g-%.6g Hz\n", est_names[o->estimator], seg,
                    (double)seg * dt, (ts->n - seg) / (seg / 2) + 1, lo, hi);
         printf("# inputs: road (m)%s; amp per unit input (SI units of the output per m or "
                "per N), phase_deg (-180, 180]\n", ts->act ? ", actuator (N, as recorded)" : "");
-        printf("# coherence: %s; partial_coherence per input (nan for lpm); rel_err: "
+        printf("# coherence: %s; partial_coherence per input (nan for lrm, lpm); rel_err: "
                "standard error of amp / amp; cond: condition number of the inputs' "
                "cross-spectral matrix\n", ni == 2 ? "multiple" : "ordinary");
     } else {
@@ -453,7 +462,7 @@ int cli_extract(int argc, char **argv)
     }
     snprintf(note, sizeof note, "%s (%s)", rf_sines_mode_name(so.mode), why);
     if (o.estimator != CLI_EST_NONE || so.mode == RF_SINES_BROADBAND) {
-        if (o.estimator == CLI_EST_NONE) o.estimator = CLI_EST_LPM;
+        if (o.estimator == CLI_EST_NONE) o.estimator = CLI_EST_LRM;
         r = write_estimate(&c, &o, &s, &ts, note);
         rf_timeseries_free(&ts);
         return r;
@@ -472,7 +481,7 @@ int cli_extract(int argc, char **argv)
                "least squares with harmonics 0..%d\n", so.settle_frac, so.settle_cycles,
                so.min_cycles, RF_SINES_HARMONICS);
         if (so.mode == RF_SINES_SWEEP)
-            printf("# sweep: amp, phase_deg from the local polynomial estimate on the record's "
+            printf("# sweep: amp, phase_deg from the local rational estimate on the record's "
                    "DFT%s; mean, h2_amp, h3_amp from windows of %g cycles\n",
                    ts.act ? " (actuator separated)" : "", so.sweep_window_cycles);
         printf("# amp: fundamental amplitude (SI units of the output); phase_deg: relative to "

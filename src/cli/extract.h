@@ -8,7 +8,7 @@
 #include "ridefrf/sines.h"
 #include "ridefrf/system.h"
 
-enum { CLI_EST_NONE = 0, CLI_EST_LPM, CLI_EST_H1, CLI_EST_H2 };
+enum { CLI_EST_NONE = 0, CLI_EST_LPM, CLI_EST_H1, CLI_EST_H2, CLI_EST_LRM };
 
 typedef struct {
     rf_sines_options sines;        /* --mode, --settle, --min-cycles, ... */

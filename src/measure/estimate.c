@@ -9,7 +9,10 @@
 /* Segment length of the band search's averaged spectra. */
 #define BAND_SEGMENT 256
 #define NPOLY (RF_EST_DEGREE + 1)
-#define NWIN (2 * RF_EST_HALF_WIDTH + 1)
+/* Largest window and unknowns of either method (two inputs). */
+#define MAXWIN (2 * (RF_EST_LRM_HALF_WIDTH > RF_EST_HALF_WIDTH ? RF_EST_LRM_HALF_WIDTH \
+                                                            : RF_EST_HALF_WIDTH) + 1)
+#define MAXQ (3 * NPOLY + RF_EST_LRM_DEN)
 
 /* X(k) = Σ x[n] e^{−j2πkn/N} for bins k0 .. k0 + nk − 1 (rotating phasors,
  * renormalised every 1024 samples so that the rounding does not grow). */
@@ -68,16 +71,18 @@ rf_status rf_estimate_band(const double *const *u, size_t ni, size_t ns, double 
     return RF_OK;
 }
 
-rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, size_t ns,
-                          double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
-                          size_t max, size_t *nbins)
+/* The local fit at every bin of [f_lo, f_hi]: hw bins either side, nden
+ * denominator coefficients (0: the local polynomial method). */
+static rf_status local_fit(const double *const *u, size_t ni, const double *y, size_t ns,
+                           double dt_s, double f_lo_hz, double f_hi_hz, size_t hw, size_t nden,
+                           rf_est_bin *out, size_t max, size_t *nbins)
 {
     double df;
-    size_t k_lo, k_hi, k0, nk, k, i, r, c;
-    double complex *U[2] = {NULL, NULL}, *Y = NULL;
-    size_t q = (ni + 1) * NPOLY;
+    size_t k_lo, k_hi, k0, nk, k, i, r, c, nwin = 2 * hw + 1;
+    rf_complex *U[2] = {NULL, NULL}, *Y = NULL;
+    size_t q = (ni + 1) * NPOLY + nden;
     rf_status st = RF_OK;
-    if (!u || ni == 0 || ni > 2 || !y || !out || !nbins || !(dt_s > 0) || ns < 4 * NWIN ||
+    if (!u || ni == 0 || ni > 2 || !y || !out || !nbins || !(dt_s > 0) || ns < 4 * nwin ||
         !(f_lo_hz > 0) || !(f_hi_hz >= f_lo_hz))
         return RF_EINVAL;
     for (i = 0; i < ni; i++)
@@ -85,12 +90,12 @@ rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, si
     df = 1.0 / ((double)ns * dt_s);
     k_lo = (size_t)ceil(f_lo_hz / df);
     k_hi = (size_t)floor(f_hi_hz / df);
-    if (k_hi >= ns / 2 - RF_EST_HALF_WIDTH) k_hi = ns / 2 - RF_EST_HALF_WIDTH - 1;
-    if (k_lo < RF_EST_HALF_WIDTH + 1) k_lo = RF_EST_HALF_WIDTH + 1;
+    if (k_hi >= ns / 2 - hw) k_hi = ns / 2 - hw - 1;
+    if (k_lo < hw + 1) k_lo = hw + 1;
     if (k_hi < k_lo) return RF_EINVAL;
     if (k_hi - k_lo + 1 > max) return RF_ERANGE;
-    k0 = k_lo - RF_EST_HALF_WIDTH;
-    nk = k_hi - k_lo + 1 + 2 * RF_EST_HALF_WIDTH;
+    k0 = k_lo - hw;
+    nk = k_hi - k_lo + 1 + 2 * hw;
     Y = malloc(nk * sizeof *Y);
     for (i = 0; i < ni; i++) U[i] = malloc(nk * sizeof *U[i]);
     if (!Y || !U[0] || (ni > 1 && !U[1])) { st = RF_ENOMEM; goto out; }
@@ -98,35 +103,38 @@ rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, si
     for (i = 0; i < ni; i++) dft_bins(u[i], ns, k0, nk, U[i]);
     *nbins = 0;
     for (k = k_lo; k <= k_hi; k++) {
-        double complex K[NWIN][3 * NPOLY], G[3 * NPOLY * 3 * NPOLY], b[3 * NPOLY];
-        double scale[3 * NPOLY], e2 = 0, y2 = 0;
-        size_t perm[3 * NPOLY], j = k - k0;
+        rf_complex K[MAXWIN][MAXQ], G[MAXQ * MAXQ], b[MAXQ];
+        double scale[MAXQ], e2 = 0, y2 = 0;
+        size_t perm[MAXQ], j = k - k0;
         rf_est_bin *o = &out[(*nbins)++];
         o->f_hz = (double)k * df;
         o->h[0] = o->h[1] = CMPLX(NAN, NAN);
         o->coherence = 0;
         o->cond = 1;
-        for (r = 0; r < NWIN; r++) {
-            double x = ((double)r - RF_EST_HALF_WIDTH) / RF_EST_HALF_WIDTH, xp = 1;
+        for (r = 0; r < nwin; r++) {
+            double x = ((double)r - (double)hw) / (double)hw, xp = 1;
             size_t s2;
             for (s2 = 0; s2 < NPOLY; s2++, xp *= x) {
-                for (i = 0; i < ni; i++) K[r][i * NPOLY + s2] = xp * U[i][j - RF_EST_HALF_WIDTH + r];
+                for (i = 0; i < ni; i++) K[r][i * NPOLY + s2] = xp * U[i][j - hw + r];
                 K[r][ni * NPOLY + s2] = xp;
             }
+            /* Levy's linearisation of Y·(1 + Σ d_s x^s) = N(x)·U + T(x) */
+            for (s2 = 0, xp = x; s2 < nden; s2++, xp *= x)
+                K[r][(ni + 1) * NPOLY + s2] = -xp * Y[j - hw + r];
         }
         for (c = 0; c < q; c++) {
-            double s = 0;
-            for (r = 0; r < NWIN; r++) s += creal(K[r][c] * conj(K[r][c]));
-            scale[c] = s > 0 ? 1 / sqrt(s) : 0;
+            double sum = 0;
+            for (r = 0; r < nwin; r++) sum += creal(K[r][c] * conj(K[r][c]));
+            scale[c] = sum > 0 ? 1 / sqrt(sum) : 0;
         }
         for (c = 0; c < q; c++) {
-            double complex s = 0;
+            rf_complex sum = 0;
             size_t d;
-            for (r = 0; r < NWIN; r++) s += conj(K[r][c]) * Y[j - RF_EST_HALF_WIDTH + r];
-            b[c] = s * scale[c];
+            for (r = 0; r < nwin; r++) sum += conj(K[r][c]) * Y[j - hw + r];
+            b[c] = sum * scale[c];
             for (d = 0; d < q; d++) {
-                double complex g = 0;
-                for (r = 0; r < NWIN; r++) g += conj(K[r][c]) * K[r][d];
+                rf_complex g = 0;
+                for (r = 0; r < nwin; r++) g += conj(K[r][c]) * K[r][d];
                 G[c * q + d] = g * scale[c] * scale[d];
             }
         }
@@ -134,28 +142,28 @@ rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, si
         if (rf_linalg_lu_decomp(q, G, perm, NULL) != RF_OK) continue;
         rf_linalg_lu_solve(q, G, perm, 1, b);
         for (c = 0; c < q; c++) b[c] *= scale[c];
-        for (r = 0; r < NWIN; r++) {
-            double complex yr = Y[j - RF_EST_HALF_WIDTH + r], m = 0;
-            for (c = 0; c < q; c++) m += K[r][c] * b[c];
-            e2 += creal((yr - m) * conj(yr - m));
+        for (r = 0; r < nwin; r++) {
+            rf_complex yr = Y[j - hw + r], mdl = 0;
+            for (c = 0; c < q; c++) mdl += K[r][c] * b[c];
+            e2 += creal((yr - mdl) * conj(yr - mdl));
             y2 += creal(yr * conj(yr));
         }
         for (i = 0; i < ni; i++) {   /* var h_i = σ² [(KᴴK)⁻¹]_ii, σ² = e2/(m − q) */
-            double complex e[3 * NPOLY] = {0};
+            rf_complex e[MAXQ] = {0};
             e[i * NPOLY] = 1.0;
             rf_linalg_lu_solve(q, G, perm, 1, e);
-            o->h[i] = b[i * NPOLY];
-            o->rel_err[i] = sqrt(fabs(creal(e[i * NPOLY])) * e2 / (double)(NWIN - q)) *
+            o->h[i] = b[i * NPOLY];   /* at x = 0 the denominator is 1 */
+            o->rel_err[i] = sqrt(fabs(creal(e[i * NPOLY])) * e2 / (double)(nwin - q)) *
                             scale[i * NPOLY] / cabs(o->h[i]);
         }
         /* noise per bin e2/(m − q), output power y2/m */
-        o->coherence = y2 > 0 ? 1 - (e2 / (double)(NWIN - q)) / (y2 / NWIN) : 0;
+        o->coherence = y2 > 0 ? 1 - (e2 / (double)(nwin - q)) / (y2 / (double)nwin) : 0;
         if (o->coherence < 0) o->coherence = 0;
         if (ni == 2) {
-            double complex x12 = 0;
+            rf_complex x12 = 0;
             double p1 = 0, p2 = 0, rho;
-            for (r = 0; r < NWIN; r++) {
-                double complex a = U[0][j - RF_EST_HALF_WIDTH + r], d = U[1][j - RF_EST_HALF_WIDTH + r];
+            for (r = 0; r < nwin; r++) {
+                rf_complex a = U[0][j - hw + r], d = U[1][j - hw + r];
                 p1 += creal(a * conj(a));
                 p2 += creal(d * conj(d));
                 x12 += a * conj(d);
@@ -169,4 +177,20 @@ out:
     free(U[0]);
     free(U[1]);
     return st;
+}
+
+rf_status rf_estimate_lpm(const double *const *u, size_t ni, const double *y, size_t ns,
+                          double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
+                          size_t max, size_t *nbins)
+{
+    return local_fit(u, ni, y, ns, dt_s, f_lo_hz, f_hi_hz, RF_EST_HALF_WIDTH, 0, out, max,
+                     nbins);
+}
+
+rf_status rf_estimate_lrm(const double *const *u, size_t ni, const double *y, size_t ns,
+                          double dt_s, double f_lo_hz, double f_hi_hz, rf_est_bin *out,
+                          size_t max, size_t *nbins)
+{
+    return local_fit(u, ni, y, ns, dt_s, f_lo_hz, f_hi_hz, RF_EST_LRM_HALF_WIDTH,
+                     RF_EST_LRM_DEN, out, max, nbins);
 }

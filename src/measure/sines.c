@@ -350,6 +350,7 @@ typedef struct {
     rf_est_bin *est;
     size_t nest[RF_TS_MAX_OUT], est_stride;
     int swept;
+    double swept_lo, swept_hi;   /* rows outside: too near the sweep's ends */
     /* fit_windows */
     rf_meas_row *rows;
     size_t nrows;
@@ -424,6 +425,15 @@ static rf_status analyse(extractor *x, window *wd)
         rf_meas_row *r;
         if (x->swept) {
             double complex h;
+            if (wd->f_hz < x->swept_lo || wd->f_hz > x->swept_hi) {
+                rf_output o;
+                if (rf_system_output(x->s, ts->out[c], &o) != RF_OK)
+                    snprintf(o.name, sizeof o.name, "?");
+                warnf(&x->wb, SN_WHERE "column '%s': row dropped at %.6g Hz: too near the "
+                      "sweep's end (the estimate needs the %d DFT bins either side excited)",
+                      SN_WHERE_ARGS(x, wd), o.name, wd->f_hz, RF_EST_LRM_HALF_WIDTH);
+                continue;
+            }
             if (!sweep_response(x, c, wd->f_hz, &h, &se)) {
                 rf_output o;
                 if (rf_system_output(x->s, ts->out[c], &o) != RF_OK)
@@ -910,7 +920,7 @@ static rf_status detect(extractor *x, rf_sines_mode *mode, char *why, size_t why
     return RF_OK;
 }
 
-/* Local polynomial estimates road (and actuator) -> every output over the
+/* Local rational estimates road (and actuator) -> every output over the
  * windows' band (x->est), for the sweep's fundamentals. */
 static rf_status sweep_estimates(extractor *x)
 {
@@ -923,7 +933,10 @@ static rf_status sweep_estimates(extractor *x)
         lo = fmin(lo, x->win[i].f_hz);
         hi = fmax(hi, x->win[i].f_hz);
     }
-    lo = fmax(lo - df, (RF_EST_HALF_WIDTH + 1) * df);
+    /* the estimate at f needs the sweep on the bins either side of f */
+    x->swept_lo = lo + RF_EST_LRM_HALF_WIDTH * df;
+    x->swept_hi = hi - RF_EST_LRM_HALF_WIDTH * df;
+    lo = fmax(lo - df, (RF_EST_LRM_HALF_WIDTH + 1) * df);
     hi = fmin(hi + df, 0.5 / x->dt);
     x->swept = 1;
     if (!(hi > lo)) return RF_OK;   /* every window below the lowest bin: rows dropped */
@@ -932,7 +945,7 @@ static rf_status sweep_estimates(extractor *x)
     x->est = malloc(x->est_stride * ts->nout * sizeof *x->est);
     if (!x->est) return out_of_memory(x);
     for (c = 0; c < ts->nout; c++) {
-        st = rf_estimate_lpm(u, ni, ts->y[c], ts->n, x->dt, lo, hi, x->est + c * x->est_stride,
+        st = rf_estimate_lrm(u, ni, ts->y[c], ts->n, x->dt, lo, hi, x->est + c * x->est_stride,
                              x->est_stride, &x->nest[c]);
         if (st == RF_ENOMEM) return out_of_memory(x);
         if (st != RF_OK) x->nest[c] = 0;   /* no bin in the band: rows dropped */
