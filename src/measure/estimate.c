@@ -104,7 +104,7 @@ static rf_status local_fit(const double *const *u, size_t ni, const double *y, s
     *nbins = 0;
     for (k = k_lo; k <= k_hi; k++) {
         rf_complex K[MAXWIN][MAXQ], G[MAXQ * MAXQ], b[MAXQ];
-        double scale[MAXQ], e2 = 0, y2 = 0;
+        double scale[MAXQ] = {0}, e2 = 0, y2 = 0;
         size_t perm[MAXQ], j = k - k0;
         rf_est_bin *o = &out[(*nbins)++];
         o->f_hz = (double)k * df;
