@@ -515,6 +515,127 @@ static void test_errors(void)
     rf_comfort_free(w);
 }
 
+
+/* rf_comfort_psd_at: on the quarter car equal to the closed forms times the
+ * ISO PSD; over the band its trapezoid integral (in ln f, on a grid of its
+ * own) equals each RMS² of rf_comfort_eval, on every seed vehicle and on
+ * the sedan with a seat and a body point on independent tracks. */
+static double psd_key(const rf_comfort_psd *p, int k)
+{
+    const double v[] = {p->acc, p->acc_wk, p->travel, p->tire_force, p->wheel_acc,
+                        p->pitch_acc_we, p->roll_acc_we, p->point_acc, p->point_acc_wk,
+                        p->seat_acc, p->seat_acc_wk};
+    return v[k];
+}
+#define PSD_KEYS 11
+
+static void check_psd_integral(const char *path, const char *const *sets, size_t nsets,
+                               double coherence, int at, double speed, int cls)
+{
+    rf_model m;
+    rf_system s;
+    rf_comfort_options o;
+    rf_comfort *w;
+    rf_comfort_result res;
+    rf_road road;
+    double sum[PSD_KEYS] = {0}, prev[PSD_KEYS] = {0}, want[PSD_KEYS];
+    const size_t n = 1u << 17;
+    size_t i, j, bad = 0;
+    char err[256];
+    if (!load(path, &m, &s)) { CHECK(0); return; }
+    for (i = 0; i < nsets; i++) CHECK(rf_model_set(&m, sets[i], err, sizeof err) == RF_OK);
+    CHECK(rf_model_validate(&m, path, err, sizeof err) == RF_OK);
+    CHECK(rf_system_assemble(&m, &s) == RF_OK);
+    rf_comfort_options_init(&o);
+    o.track_coherence = coherence;
+    o.at = at;
+    o.at_x_m = at ? 0.4 : 0;
+    o.at_y_m = at && m.kind == RF_FULL ? 0.35 : 0;
+    w = rf_comfort_alloc_opts(&s, &o);
+    CHECK(w != NULL);
+    if (!w) return;
+    memset(&road, 0, sizeof road);
+    road.kind = RF_ROAD_ISO8608;
+    road.iso_class = cls;
+    CHECK(rf_comfort_eval(w, &road, speed, 0, &res) == RF_OK);
+    {
+        const double r[PSD_KEYS] = {res.rms_acc, res.rms_acc_wk, res.rms_travel,
+                                    res.rms_tire_force, res.rms_wheel_acc, res.rms_pitch_acc_we,
+                                    res.rms_roll_acc_we, res.point_rms_acc, res.point_rms_acc_wk,
+                                    res.seat_rms_acc, res.seat_rms_acc_wk};
+        for (j = 0; j < PSD_KEYS; j++) want[j] = r[j] * r[j];
+    }
+    for (i = 0; i <= n; i++) {   /* trapezoid in u = ln f */
+        double u0 = log(RF_COMFORT_F_LO_HZ), u1 = log(RF_COMFORT_F_HI_HZ);
+        double f = i == n ? RF_COMFORT_F_HI_HZ : exp(u0 + (u1 - u0) * (double)i / (double)n);
+        rf_comfort_psd p;
+        if (rf_comfort_psd_at(w, &road, speed, f, &p) != RF_OK) bad++;
+        for (j = 0; j < PSD_KEYS; j++) {
+            double g = psd_key(&p, (int)j) * f;
+            if (i) sum[j] += 0.5 * (g + prev[j]) * (u1 - u0) / (double)n;
+            prev[j] = g;
+        }
+    }
+    CHECK(bad == 0);
+    for (j = 0; j < PSD_KEYS; j++) {
+        double rel = want[j] > 0 ? fabs(sum[j] - want[j]) / want[j] : fabs(sum[j]);
+        CHECK(rel < 2e-4);
+        if (!(rel < 2e-4))
+            fprintf(stderr, "  %s: psd key %zu integrates to %.12g, comfort gives %.12g\n",
+                    path, j, sum[j], want[j]);
+    }
+    rf_comfort_free(w);
+}
+
+static void test_psd(void)
+{
+    static const char *const seat[] = {"seat_m=60", "seat_k=38000", "seat_c=900",
+                                       "seat_x=-0.1", "seat_y=0.37"};
+    static const char *const seat_half[] = {"seat_m=60", "seat_k=38000", "seat_c=900",
+                                            "seat_x=-0.35"};
+    rf_model m;
+    rf_system s;
+    rf_comfort *w;
+    rf_road road;
+    rf_comfort_psd p;
+    size_t k;
+    /* quarter car: |T|² Gd from the closed forms */
+    if (!load(models[1], &m, &s)) { CHECK(0); return; }
+    w = rf_comfort_alloc(&s);
+    memset(&road, 0, sizeof road);
+    road.kind = RF_ROAD_ISO8608;
+    road.iso_class = 2;
+    for (k = 0; k < 7; k++) {
+        const double fs[] = {0.5, 0.9, 1.37, 3.3, 9.8, 31.0, 80.0};
+        double f = fs[k], gd = rf_road_iso8608_psd_hz(2, 12.5, f), wk;
+        rf_closed c = rf_closed_quarter(&m, f);
+        CHECK(rf_comfort_psd_at(w, &road, 12.5, f, &p) == RF_OK);
+        wk = rf_weighting_gain(RF_WEIGHT_WK, f);
+        CHECK_CLOSE(p.road, gd, 0, 1e-12);
+        CHECK_CLOSE(p.acc, cabs(c.ts_acc) * cabs(c.ts_acc) * gd, 0, 1e-9);
+        CHECK_CLOSE(p.acc_wk, wk * wk * cabs(c.ts_acc) * cabs(c.ts_acc) * gd, 0, 1e-9);
+        CHECK_CLOSE(p.travel, cabs(c.travel) * cabs(c.travel) * gd, 0, 1e-9);
+        CHECK_CLOSE(p.tire_force, cabs(c.tire_force) * cabs(c.tire_force) * gd, 0, 1e-9);
+        CHECK_CLOSE(p.wheel_acc, cabs(c.tu_acc) * cabs(c.tu_acc) * gd, 0, 1e-9);
+        CHECK(p.seat_acc == 0 && p.point_acc == 0 && p.pitch_acc_we == 0);
+    }
+    /* refused: outside the band, a sine road, NULL */
+    CHECK(rf_comfort_psd_at(w, &road, 12.5, 0.49, &p) == RF_EINVAL);
+    CHECK(rf_comfort_psd_at(w, &road, 12.5, 80.1, &p) == RF_EINVAL);
+    CHECK(rf_comfort_psd_at(w, &road, 0, 1, &p) == RF_EINVAL);
+    CHECK(rf_comfort_psd_at(w, NULL, 12.5, 1, &p) == RF_EINVAL);
+    road.kind = RF_ROAD_SINE;
+    road.amp_m = 0.01;
+    road.wavelength_m = 2;
+    CHECK(rf_comfort_psd_at(w, &road, 12.5, 1, &p) == RF_EINVAL);
+    rf_comfort_free(w);
+    /* the integrals */
+    for (k = 0; k < NMODELS; k++) check_psd_integral(models[k], NULL, 0, 1, 0, 13.9, 2);
+    check_psd_integral("examples/hatchback_half.car", seat_half, 4, 1, 1, 8.3, 3);
+    check_psd_integral("examples/sedan_full.car", seat, 5, 0, 1, 22.2, 1);
+    check_psd_integral("examples/sedan_full.car", seat, 5, 0.6, 1, 16.7, 3);
+}
+
 int main(void)
 {
     test_classifiers();
@@ -525,5 +646,6 @@ int main(void)
     test_iso_trapezoid();
     test_doubling();
     test_errors();
+    test_psd();
     return check_summary();
 }

@@ -209,6 +209,29 @@ rf_comfort *rf_comfort_alloc_opts(const rf_system *s, const rf_comfort_options *
 rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
                           size_t n_intervals, rf_comfort_result *res);
 
+/* One-sided PSDs at f_hz of what rf_comfort_eval integrates, on the random
+ * road r (ISO 8608 or profile) at speed_mps: the integrands, so that
+ * ∫ acc_wk df over f_lo_hz..f_hi_hz is rms_acc_wk², and so on. Keys a
+ * workspace does not have (no seat, no --at, roll of a half car) are 0. */
+typedef struct {
+    double road;              /* the road under the left wheels, m²/Hz (mean
+                                 of two tracks for a quarter or half car) */
+    double acc, acc_wk;       /* body vertical acceleration at the CG, (m/s²)²/Hz */
+    double travel;            /* suspension travel, first corner, m²/Hz */
+    double tire_force;        /* dynamic tire force, first corner, N²/Hz */
+    double wheel_acc;         /* wheel acceleration, first corner, (m/s²)²/Hz */
+    double pitch_acc_we, roll_acc_we; /* We weighted, (rad/s²)²/Hz */
+    double point_acc, point_acc_wk;   /* the body point (options' at) */
+    double seat_acc, seat_acc_wk;     /* the seat DOF */
+} rf_comfort_psd;
+
+/* The PSDs at f_hz, inside the band rf_comfort_eval integrates (0.5-80 Hz,
+ * cut to a profile's band times V). RF_EINVAL for NULL, a sine road (a line
+ * spectrum), a bad road or speed (as rf_comfort_eval) or f_hz outside the
+ * band; otherwise rf_frf_eval's status. Never prints. */
+rf_status rf_comfort_psd_at(rf_comfort *w, const rf_road *r, double speed_mps, double f_hz,
+                            rf_comfort_psd *p);
+
 #ifdef __cplusplus
 }
 #endif

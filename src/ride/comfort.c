@@ -406,57 +406,107 @@ static void extended(const rf_comfort *w, const double *s_in, rf_comfort_result 
     (void)w;
 }
 
+/* The road's spectra at speed_mps (*c) and, for random roads, the band
+ * integrated (0.5-80 Hz cut to a profile's band times V). RF_EINVAL for
+ * what rf_comfort_eval refuses (but n_intervals). */
+static rf_status prepare(rf_comfort *w, const rf_road *r, double speed_mps, psd_ctx *c,
+                         double *f_lo, double *f_hi)
+{
+    int full = w->s.nw == 4;
+
+    if (!isfinite(speed_mps) || !(speed_mps > 0)) return RF_EINVAL;
+    memset(c, 0, sizeof *c);
+    c->road = r;
+    c->speed = speed_mps;
+    c->coh_amp = sqrt(w->opt.track_coherence);
+    *f_lo = RF_COMFORT_F_LO_HZ;
+    *f_hi = RF_COMFORT_F_HI_HZ;
+    if (r->kind == RF_ROAD_SINE) {
+        if (!isfinite(r->amp_m) || !(r->amp_m > 0) || !isfinite(r->wavelength_m) ||
+            !(r->wavelength_m > 0))
+            return RF_EINVAL;
+    } else if (r->kind == RF_ROAD_ISO8608) {
+        if (r->iso_class < 0 || r->iso_class > RF_ROAD_ISO8608_NCLASS) return RF_EINVAL;
+        c->two = full && w->opt.track_coherence != 1;
+    } else if (r->kind == RF_ROAD_PROFILE) {
+        double n_lo, n_hi;
+        size_t ntr = rf_spectrum_tracks(r->spectrum);
+        if (!r->spectrum || ntr == 0) return RF_EINVAL;
+        if (ntr == 2 && w->opt.track_coherence != 1) return RF_EINVAL;
+        rf_spectrum_band(r->spectrum, &n_lo, &n_hi);
+        if (n_lo * speed_mps > *f_lo) *f_lo = n_lo * speed_mps;
+        if (n_hi * speed_mps < *f_hi) *f_hi = n_hi * speed_mps;
+        if (!(*f_lo < *f_hi)) return RF_EINVAL;
+        c->two = full && (ntr == 2 || w->opt.track_coherence != 1);
+        c->mean_tracks = !full && ntr == 2;
+    } else {
+        return RF_EINVAL;
+    }
+    if (rf_system_input(&w->s, "road", speed_mps, &c->in[0]) != RF_OK) return RF_EINVAL;
+    if (c->two) {   /* left track: fl, rl; right track: fr, rr */
+        size_t q;
+        c->in[1] = c->in[0];
+        for (q = 0; q < w->s.nw; q++) {
+            if (w->s.wheel_y[q] > 0) c->in[1].active[q] = 0;
+            else c->in[0].active[q] = 0;
+        }
+    }
+    return RF_OK;
+}
+
+rf_status rf_comfort_psd_at(rf_comfort *w, const rf_road *r, double speed_mps, double f_hz,
+                            rf_comfort_psd *p)
+{
+    double g[OUT_COUNT], gs[OUT_COUNT], f_lo, f_hi, gll, grr;
+    double complex glr;
+    psd_ctx c;
+    rf_status st;
+    size_t i;
+
+    if (!w || !r || !p || r->kind == RF_ROAD_SINE) return RF_EINVAL;
+    if ((st = prepare(w, r, speed_mps, &c, &f_lo, &f_hi)) != RF_OK) return st;
+    if (!(f_hz >= f_lo && f_hz <= f_hi)) return RF_EINVAL;
+    st = spectra_at(w, &c, f_hz, g, gs);
+    memset(p, 0, sizeof *p);
+    {
+        const struct { int k; double *dst; } map[] = {
+            {INT_ACC, &p->acc}, {INT_WK, &p->acc_wk}, {INT_TRAVEL, &p->travel},
+            {INT_TIRE, &p->tire_force}, {INT_WHEEL_ACC, &p->wheel_acc},
+            {INT_PITCH_WE, &p->pitch_acc_we}, {INT_ROLL_WE, &p->roll_acc_we},
+            {INT_POINT, &p->point_acc}, {INT_POINT_WK, &p->point_acc_wk},
+            {INT_SEAT, &p->seat_acc}, {INT_SEAT_WK, &p->seat_acc_wk},
+        };
+        for (i = 0; i < sizeof map / sizeof map[0]; i++) {
+            int o = w->idx[int_def[map[i].k].out];
+            double v;
+            if (o < 0) continue;
+            /* tracks that cancel exactly: rounding noise is 0 */
+            v = c.two && fabs(g[o]) <= RF_COMFORT_NEGLIGIBLE * gs[o] ? 0.0 : g[o] / f_hz;
+            if (int_def[map[i].k].weight >= 0) {
+                double wg = rf_weighting_gain((rf_weight)int_def[map[i].k].weight, f_hz);
+                v *= wg * wg;
+            }
+            *map[i].dst = v;
+        }
+    }
+    road_psd(&c, f_hz, &gll, &grr, &glr);
+    p->road = c.mean_tracks ? 0.25 * (gll + grr + 2.0 * creal(glr)) : gll;
+    return st;
+}
+
 rf_status rf_comfort_eval(rf_comfort *w, const rf_road *r, double speed_mps,
                           size_t n_intervals, rf_comfort_result *res)
 {
     rf_comfort_result out;
     rf_status st;
     psd_ctx c;
-    double f_lo = RF_COMFORT_F_LO_HZ, f_hi = RF_COMFORT_F_HI_HZ;
-    int full = w ? w->s.nw == 4 : 0;
+    double f_lo, f_hi;
 
-    if (!w || !r || !res || !isfinite(speed_mps) || !(speed_mps > 0)) return RF_EINVAL;
-    memset(&c, 0, sizeof c);
-    c.road = r;
-    c.speed = speed_mps;
-    c.coh_amp = sqrt(w->opt.track_coherence);
-    if (r->kind == RF_ROAD_SINE) {
-        if (!isfinite(r->amp_m) || !(r->amp_m > 0) || !isfinite(r->wavelength_m) ||
-            !(r->wavelength_m > 0))
-            return RF_EINVAL;
-    } else if (r->kind == RF_ROAD_ISO8608 || r->kind == RF_ROAD_PROFILE) {
-        if (r->kind == RF_ROAD_ISO8608 &&
-            (r->iso_class < 0 || r->iso_class > RF_ROAD_ISO8608_NCLASS))
-            return RF_EINVAL;
-        if (n_intervals != 0 &&
-            (n_intervals % 4 != 0 || n_intervals > RF_COMFORT_N_MAX))
-            return RF_EINVAL;
-        if (r->kind == RF_ROAD_PROFILE) {
-            double n_lo, n_hi;
-            size_t ntr = rf_spectrum_tracks(r->spectrum);
-            if (!r->spectrum || ntr == 0) return RF_EINVAL;
-            if (ntr == 2 && w->opt.track_coherence != 1) return RF_EINVAL;
-            rf_spectrum_band(r->spectrum, &n_lo, &n_hi);
-            if (n_lo * speed_mps > f_lo) f_lo = n_lo * speed_mps;
-            if (n_hi * speed_mps < f_hi) f_hi = n_hi * speed_mps;
-            if (!(f_lo < f_hi)) return RF_EINVAL;
-            c.two = full && (ntr == 2 || w->opt.track_coherence != 1);
-            c.mean_tracks = !full && ntr == 2;
-        } else {
-            c.two = full && w->opt.track_coherence != 1;
-        }
-    } else {
+    if (!w || !r || !res) return RF_EINVAL;
+    if (r->kind != RF_ROAD_SINE && n_intervals != 0 &&
+        (n_intervals % 4 != 0 || n_intervals > RF_COMFORT_N_MAX))
         return RF_EINVAL;
-    }
-    if (rf_system_input(&w->s, "road", speed_mps, &c.in[0]) != RF_OK) return RF_EINVAL;
-    if (c.two) {   /* left track: fl, rl; right track: fr, rr */
-        size_t q;
-        c.in[1] = c.in[0];
-        for (q = 0; q < w->s.nw; q++) {
-            if (w->s.wheel_y[q] > 0) c.in[1].active[q] = 0;
-            else c.in[0].active[q] = 0;
-        }
-    }
+    if ((st = prepare(w, r, speed_mps, &c, &f_lo, &f_hi)) != RF_OK) return st;
     memset(&out, 0, sizeof out);
 
     if (r->kind == RF_ROAD_SINE) {
