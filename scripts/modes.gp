@@ -1,11 +1,11 @@
 # Modal frequencies from `ridefrf modes MODEL [--shapes]`: one bar per mode,
 # natural frequency fn_hz (log axis, top) and damping ratio zeta (middle),
 # each bar labelled with its value; with --shapes (bottom) every DOF's part
-# in every mode: the shape's real part relative to the dominant DOF
-# (amp cos(phase - phase of the dominant), largest amplitude 1), a disc as
-# large as it is, red in phase with the dominant DOF, blue in antiphase, so
-# that wheel hop (both wheels of an axle in phase) and tramp (in antiphase)
-# differ at a glance.
+# in every mode: its share of the mode's kinetic energy (X_ke, a disc as
+# large as it is, labelled in %), red where the DOF moves in phase with the
+# dominant DOF, blue in antiphase (the sign of cos(phase - phase of the
+# dominant)), so that wheel hop (both wheels of an axle in phase) and tramp
+# (in antiphase) differ at a glance.
 #   gnuplot -e "in='modes.dat'; out='modes.png'" scripts/modes.gp
 # Optional: ttl='title' (default: the table's model line).
 if (!exists("in") || !exists("out")) { print "usage: gnuplot -e \"in='modes.dat'; out='modes.png'\" modes.gp"; exit status 2 }
@@ -25,11 +25,11 @@ do for [i = 1:words(cols)] {
     w = word(cols, i)
     if (strlen(w) > 4 && w[strlen(w) - 3:strlen(w)] eq "_amp") { dofs = dofs . (dofs eq "" ? "" : " ") . w[1:strlen(w) - 4] }
 }
-nd = (c_dom > 0) ? words(dofs) : 0
+nd = (c_dom > 0 && col(word(dofs, 1) . "_ke") > 0) ? words(dofs) : 0
 dof(j) = word(dofs, j)
-# the real part of DOF j's shape relative to the dominant DOF's phase
-rel(j) = column(col(dof(j) . "_amp")) * \
-    cos(pi / 180 * (column(col(dof(j) . "_phase_deg")) - column(col(strcol(c_dom) . "_phase_deg"))))
+ke(j) = column(col(dof(j) . "_ke"))
+# +1 where DOF j moves in phase with the dominant DOF, -1 in antiphase
+inphase(j) = cos(pi / 180 * (column(col(dof(j) . "_phase_deg")) - column(col(strcol(c_dom) . "_phase_deg")))) >= 0 ? 1 : -1
 xlab(i) = sprintf("%d", i)
 
 pw = 900; ph = nd > 0 ? 720 + 34 * nd : 750; fs = 11
@@ -72,12 +72,12 @@ if (nd > 0) {
     unset grid
     set grid xtics
     set ylabel "DOF"
-    set xlabel "mode: each DOF's part (real, relative to the dominant DOF; largest 1; red in phase, blue antiphase)"
+    set xlabel "mode: each DOF's share of the kinetic energy (red: in phase with the dominant DOF, blue: antiphase)"
     set key off
     set bmargin 3.5
-    plot for [j = 1:nd] in using c_m:(j):(2.4 * abs(rel(j)) + 0.01):(rel(j) >= 0 ? 0xd62728 : 0x1f77b4) \
+    plot for [j = 1:nd] in using c_m:(j):(3.0 * sqrt(ke(j)) + 0.01):(inphase(j) > 0 ? 0xd62728 : 0x1f77b4) \
              with points pt 7 ps variable lc rgb variable notitle, \
-         for [j = 1:nd] in using c_m:(j):(abs(rel(j)) >= 0.005 ? sprintf("%+.2f", rel(j)) : "") \
-             with labels offset 2.6,0 font ",9" notitle
+         for [j = 1:nd] in using c_m:(j):(ke(j) >= 0.005 ? sprintf("%s%.0f%%", inphase(j) > 0 ? "+" : "-", 100 * ke(j)) : "") \
+             with labels offset 2.8,0 font ",9" notitle
 }
 unset multiplot

@@ -213,4 +213,34 @@ expect_error "profile:FILE needs a file name" comfort $f --road profile: --speed
 expect_error "outside 0.5-80 Hz" comfort $f --road profile:"$tmp/p1.txt" --speed 0.01
 expect_error "the profile's two tracks give their own coherence" comfort $f --road profile:"$tmp/p2.txt" --speed 20 --track-coherence 0.5
 
+# --- comfort --psd: the integrands; their integral is the comfort key -------
+# (the table's own cumulative column and an awk trapezoid of the PSD column
+# both end within 0.1 % of the key; the keys are Simpson on an adaptive grid)
+seat="-s seat_m=60 -s seat_k=38000 -s seat_c=900 -s seat_x=-0.1 -s seat_y=0.37"
+for args in "$h --road iso8608:C --speed 13.9" "$q --road iso8608:B --speed 25" \
+            "$f --road iso8608:D --speed 8 --at 0.5,0.4 --track-coherence 0.3 $seat" \
+            "$f --road profile:$tmp/p2.txt --speed 20 $seat"; do
+    # shellcheck disable=SC2086
+    "$bin" comfort $args --psd >"$tmp/psd" 2>/dev/null && "$bin" comfort $args >"$tmp/keys" 2>/dev/null || bad "--psd runs: $args"
+    for k in acc_wk point_acc_wk seat_acc_wk; do
+        want=$(sed -n "s/^$([ $k = acc_wk ] && echo rms_acc_wk || echo ${k%_acc_wk}_rms_acc_wk): //p" "$tmp/keys")
+        [ -n "$want" ] || continue
+        awk -v k="$k" -v want="$want" '/^# f_hz / { for (i = 2; i <= NF; i++) { if ($i == k "_psd") c = i - 1; if ($i == k "_cum_rms") cc = i - 1 } next }
+            /^#/ { next }
+            { if (n++) s += 0.5 * ($c + pc) * ($1 - pf); pc = $c; pf = $1; last = $cc }
+            END { r1 = sqrt(s) / want - 1; r2 = last / want - 1; exit !(c && cc && r1 * r1 < 1e-6 && r2 * r2 < 1e-6 && n == 600) }' "$tmp/psd" &&
+            ok || bad "--psd $k integrates to the key $want: $args"
+    done
+done
+grep -q '^# mode 1: fn_hz .* dominant z$' "$tmp/psd" && ok || bad "--psd mode lines"
+"$bin" comfort $q --road iso8608:C --speed 10 --psd --grid lin:1:2:3 --format csv >"$tmp/psd"
+[ "$(wc -l <"$tmp/psd")" -eq 4 ] && head -1 "$tmp/psd" | grep -qx 'f_hz,road_psd,acc_psd,acc_wk_psd,acc_wk_cum_rms,travel_psd,tire_force_psd,wheel_acc_psd' &&
+    ok || bad "--psd --grid --format csv"
+expect_error "--psd needs one speed" comfort $q --road iso8608:C --speed 5:10:2 --psd
+expect_error "--psd: a sine road has a line spectrum" comfort $q --road sine:amp=0.01,wavelength=3 --speed 5 --psd
+expect_error "--grid goes with --psd" comfort $q --road iso8608:C --speed 5 --grid log:1:10:5
+expect_error "--grid 'log:0.1:10:5': outside the band 0.5-80 Hz" comfort $q --road iso8608:C --speed 5 --psd --grid log:0.1:10:5
+expect_error "--psd writes a table" comfort $q --road iso8608:C --speed 5 --psd --json
+expect_error "unknown option '--psdd' (did you mean '--psd'?)" comfort $q --road iso8608:C --speed 5 --psdd
+
 summary

@@ -6,6 +6,15 @@
 q=examples/rmit_quarter.car; h=examples/hatchback_half.car; f=examples/sedan_full.car
 for m in examples/*.car; do expect_ok modes "$m"; expect_ok frf "$m" --speed 12.5; done
 for v in frf modes transmissibility; do expect_ok $v --help; done
+# modes --shapes: X_ke is m_jj |x_j|^2 over the sum, from the amplitudes
+# (rmit_quarter: ms 329 kg, mu 31 kg, as the file gives them)
+"$bin" modes $q --shapes --format csv | awk -F, -v ms="$(sed -n 's/^ms *= *\([0-9.]*\).*/\1/p' $q)" \
+    -v mu="$(sed -n 's/^mu *= *\([0-9.]*\).*/\1/p' $q)" 'NR > 1 {
+        es = ms * $5 * $5; eu = mu * $7 * $7
+        if ((es - eu > 0) != ($9 == "zs") || ($10 - es / (es + eu))^2 > 1e-20 || ($11 - eu / (es + eu))^2 > 1e-20) bad = 1; n++ }
+    END { exit bad || n != 2 }' && ok || bad "modes --shapes: X_ke shares"
+"$bin" modes examples/sedan_full.car --shapes | awk '!/^#/ { s = 0; for (i = NF - 6; i <= NF; i++) s += $i; if ((s - 1)^2 > 1e-20) bad = 1 } END { exit bad }' &&
+    ok || bad "modes --shapes: X_ke sum to 1"
 expect_ok --version
 
 # transmissibility equals frf --outputs zs,zu to 1e-9 relative

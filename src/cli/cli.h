@@ -4,6 +4,7 @@
 
 #include <complex.h>
 #include <stdio.h>
+#include "ridefrf/modal.h"
 #include "ridefrf/model.h"
 #include "ridefrf/system.h"
 
@@ -66,6 +67,10 @@ int cli_speed_ok(double v);
  * returns the end, so that a row goes out in one fwrite. */
 void cli_put_num(FILE *f, double x, int csv, int first);
 char *cli_fmt_num(char *p, double x, int csv, int first);
+/* Each DOF's share of a mode's kinetic energy, m_jj |x_j|² over the sum
+ * (amplitudes in m and rad do not compare; energies do), into share[]
+ * (s->n entries); returns the dominant DOF, the one with the largest. */
+size_t cli_mode_energy(const rf_system *s, const rf_mode *md, double *share);
 /* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
 void cli_put_magphase(FILE *f, double complex h, int csv);
 char *cli_fmt_magphase(char *p, double complex h, int csv);

@@ -5,6 +5,8 @@
 #include <string.h>
 #include "cli.h"
 #include "ridefrf/comfort.h"
+#include "ridefrf/fmt.h"
+#include "ridefrf/grid.h"
 #include "ridefrf/json.h"
 #include "ridefrf/profile.h"
 #include "ridefrf/road.h"
@@ -19,7 +21,10 @@
 #define CLI_COMFORT_FIT_POOR 0.7
 
 static const char *const comfort_opts[] = {"--road", "--speed", "--json", "--format",
-                                           "--help", "--at", "--track-coherence", NULL};
+                                           "--help", "--at", "--track-coherence", "--psd",
+                                           "--grid", NULL};
+/* --psd: points of the default grid, geometric over the band */
+#define CLI_COMFORT_PSD_POINTS 600
 
 static void comfort_help(void)
 {
@@ -46,9 +51,18 @@ static void comfort_help(void)
            "                          with the road's PSD G each and magnitude-squared\n"
            "                          coherence C (cross-spectrum sqrt(C) G, real);\n"
            "                          0 = independent, 1 = identical (default)\n"
+           "  --psd                   random roads, one speed: instead of the keys, the\n"
+           "                          table of the PSDs they integrate, per frequency:\n"
+           "                          road, CG acceleration (and Wk weighted), travel,\n"
+           "                          tire force, wheel, pitch/roll (We), point and seat\n"
+           "                          (Wk), and the cumulative Wk RMS from the band's\n"
+           "                          lower end; '# mode' lines name the modes\n"
+           "  --grid SPEC             with --psd: log:F1:F2:N or lin:F1:F2:N inside the\n"
+           "                          band (default log over the band, %d points)\n"
            "  -s key=value            override a model key (repeatable)\n\n"
            "Half and full cars: one road under every wheel, rear axle delayed by\n"
-           "(a+b)/V; full car: left and right tracks identical (fully coherent).\n\n");
+           "(a+b)/V; full car: left and right tracks identical (fully coherent).\n\n",
+           CLI_COMFORT_PSD_POINTS);
     printf("Keys (one speed: 'key: value' lines, numbers to 12 significant digits):\n"
            "  speed_mps             m/s (extension)\n"
            "  rms_acc               body vertical acceleration at the CG, m/s^2\n"
@@ -323,12 +337,12 @@ static void put_row(const layout *l, double v, const rf_comfort_result *r, int c
     putchar('\n');
 }
 
-static void put_header(const layout *l, const cli_common *c, const rf_model *m,
-                       const rf_system *s, const rf_road *road, const char *road_spec,
-                       const rf_comfort_result *r)
+/* The header lines that say what was driven on what: model, overrides,
+ * road, input, tracks. */
+static void put_describe(const layout *l, const cli_common *c, const rf_model *m,
+                         const rf_system *s, const rf_road *road, const char *road_spec)
 {
     int i;
-    printf("# ridefrf %s comfort\n", RF_VERSION);
     printf("# model: %s (%s car)\n", c->model_path, rf_model_kind_name(m->kind));
     for (i = 0; i < c->nsets; i++) printf("# override: %s\n", c->sets[i]);
     if (road->kind == RF_ROAD_SINE)
@@ -359,6 +373,14 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
     else if (l->full)
         printf("# full car: left and right tracks with the road's PSD G each and "
                "magnitude-squared coherence %.12g (cross-spectrum sqrt(C) G)\n", l->coherence);
+}
+
+static void put_header(const layout *l, const cli_common *c, const rf_model *m,
+                       const rf_system *s, const rf_road *road, const char *road_spec,
+                       const rf_comfort_result *r)
+{
+    printf("# ridefrf %s comfort\n", RF_VERSION);
+    put_describe(l, c, m, s, road, road_spec);
     printf("# outputs: rms_acc from %s (Wk weighted for rms_acc_wk); rms_travel from %s; "
            "rms_tire_force_ratio = RMS %s / static load %.12g N; rms_wheel_acc from %s\n",
            r->acc_output, r->travel_output, r->tire_output, r->static_load_n,
@@ -411,6 +433,86 @@ static void put_columns(const layout *l, const rf_comfort_result *r, int csv)
     putchar('\n');
 }
 
+/* comfort --psd: the PSD table at one speed on grid g (inside the band of
+ * *r, checked by the caller). Returns rf_comfort_psd_at's worst status. */
+static rf_status put_psd(rf_comfort *w, const layout *l, const cli_common *c,
+                         const rf_model *m, const rf_system *s, const rf_road *road,
+                         const char *road_spec, double v, const rf_grid *g,
+                         const rf_comfort_result *r)
+{
+    rf_mode md[RF_MAX_MODE];
+    size_t nm = 0, i, j;
+    double prev[3] = {0}, sum[3] = {0}, fprev = 0;
+    rf_status worst = RF_OK;
+    char row[16 * (RF_FMT_G_MAX + 1)], *p;
+    const char sep = c->csv ? ',' : ' ';
+
+    if (!c->csv) {
+        printf("# ridefrf %s comfort --psd\n", RF_VERSION);
+        put_describe(l, c, m, s, road, road_spec);
+        printf("# speed: %.12g m/s; band %.12g-%.12g Hz (as the comfort keys: rms_acc_wk "
+               "%.12g m/s^2", v, r->f_lo_hz, r->f_hi_hz, r->rms_acc_wk);
+        if (r->has_point) printf(", point_rms_acc_wk %.12g", r->point_rms_acc_wk);
+        if (r->has_seat) printf(", seat_rms_acc_wk %.12g", r->seat_rms_acc_wk);
+        printf("); *_cum_rms: sqrt of the trapezoid integral of the PSD from the grid's "
+               "first point, on this grid\n");
+        if (rf_modal_analyze(s, 1, md, &nm) == RF_OK)
+            for (i = 0; i < nm; i++) {
+                double share[RF_MAX_DOF];
+                size_t dom = cli_mode_energy(s, &md[i], share);
+                printf("# mode %zu: fn_hz %.12g zeta %.12g dominant %s\n", i + 1, md[i].fn_hz,
+                       md[i].zeta, s->dof[dom]);
+            }
+        printf("# units: f_hz Hz; road_psd m^2/Hz; acc_psd, acc_wk_psd, wheel_acc_psd, "
+               "point_*_psd, seat_*_psd (m/s^2)^2/Hz; travel_psd m^2/Hz; tire_force_psd "
+               "N^2/Hz; pitch_acc_we_psd, roll_acc_we_psd (rad/s^2)^2/Hz; *_cum_rms m/s^2\n");
+        printf("# ");
+    }
+    printf("f_hz%croad_psd%cacc_psd%cacc_wk_psd%cacc_wk_cum_rms%ctravel_psd%ctire_force_psd"
+           "%cwheel_acc_psd", sep, sep, sep, sep, sep, sep, sep);
+    if (r->has_rotation) printf("%cpitch_acc_we_psd%croll_acc_we_psd", sep, sep);
+    if (r->has_point) printf("%cpoint_acc_psd%cpoint_acc_wk_psd%cpoint_acc_wk_cum_rms", sep, sep, sep);
+    if (r->has_seat) printf("%cseat_acc_psd%cseat_acc_wk_psd%cseat_acc_wk_cum_rms", sep, sep, sep);
+    putchar('\n');
+    for (i = 0; i < g->n; i++) {
+        double f = rf_grid_at(g, i);
+        rf_comfort_psd q;
+        rf_status st = rf_comfort_psd_at(w, road, v, f, &q);
+        const double wk[3] = {q.acc_wk, q.point_acc_wk, q.seat_acc_wk};
+        if (st != RF_OK && (worst == RF_OK || st == RF_ESINGULAR)) worst = st;
+        for (j = 0; j < 3; j++) {   /* trapezoid in f */
+            if (i) sum[j] += 0.5 * (wk[j] + prev[j]) * (f - fprev);
+            prev[j] = wk[j];
+        }
+        fprev = f;
+        p = cli_fmt_num(row, f, c->csv, 1);
+        p = cli_fmt_num(p, q.road, c->csv, 0);
+        p = cli_fmt_num(p, q.acc, c->csv, 0);
+        p = cli_fmt_num(p, q.acc_wk, c->csv, 0);
+        p = cli_fmt_num(p, sqrt(sum[0]), c->csv, 0);
+        p = cli_fmt_num(p, q.travel, c->csv, 0);
+        p = cli_fmt_num(p, q.tire_force, c->csv, 0);
+        p = cli_fmt_num(p, q.wheel_acc, c->csv, 0);
+        if (r->has_rotation) {
+            p = cli_fmt_num(p, q.pitch_acc_we, c->csv, 0);
+            p = cli_fmt_num(p, q.roll_acc_we, c->csv, 0);
+        }
+        if (r->has_point) {
+            p = cli_fmt_num(p, q.point_acc, c->csv, 0);
+            p = cli_fmt_num(p, q.point_acc_wk, c->csv, 0);
+            p = cli_fmt_num(p, sqrt(sum[1]), c->csv, 0);
+        }
+        if (r->has_seat) {
+            p = cli_fmt_num(p, q.seat_acc, c->csv, 0);
+            p = cli_fmt_num(p, q.seat_acc_wk, c->csv, 0);
+            p = cli_fmt_num(p, sqrt(sum[2]), c->csv, 0);
+        }
+        *p++ = '\n';
+        fwrite(row, 1, (size_t)(p - row), stdout);
+    }
+    return worst;
+}
+
 /* --at X[,Y] into *x, *y; 0 after printing an error. */
 static int parse_at(const char *text, const rf_model *m, double *x, double *y)
 {
@@ -448,6 +550,9 @@ int cli_comfort(int argc, char **argv)
     cli_args a = {argc, 1, argv, "comfort"};
     cli_common c = {0};
     const char *road_spec = NULL, *speed_text = NULL, *v, *at_text = NULL, *coh_text = NULL;
+    const char *grid_text = NULL;
+    rf_grid grid;
+    int psd = 0;
     rf_comfort_options opt;
     rf_spectrum *spec = NULL;
     rf_spectrum_iso_fit fit;
@@ -467,10 +572,12 @@ int cli_comfort(int argc, char **argv)
     while (a.i < argc) {
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { comfort_help(); return 0; }
         if ((r = cli_opt(&a, "--json", 0, &v)) > 0) { json = 1; continue; }
+        if ((r = cli_opt(&a, "--psd", 0, &v)) > 0) { psd = 1; continue; }
         if ((r = cli_opt(&a, "--road", 1, &road_spec)) ||
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
             (r = cli_opt(&a, "--at", 1, &at_text)) ||
             (r = cli_opt(&a, "--track-coherence", 1, &coh_text)) ||
+            (r = cli_opt(&a, "--grid", 1, &grid_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -486,6 +593,16 @@ int cli_comfort(int argc, char **argv)
     if ((nspeed = parse_speeds(speed_text, speeds, &sweep)) == 0) return CLI_EXIT_USAGE;
     if (json && c.csv)
         return cli_fail("comfort", "--json and --format csv exclude each other");
+    if (grid_text && !psd) return cli_fail("comfort", "--grid goes with --psd (the PSD table)");
+    if (psd && json) return cli_fail("comfort", "--psd writes a table; --json does not apply");
+    if (psd && sweep)
+        return cli_fail("comfort", "--psd needs one speed (got '%s'): the table is per "
+                        "frequency at that speed", speed_text);
+    if (psd && road.kind == RF_ROAD_SINE)
+        return cli_fail("comfort", "--psd: a sine road has a line spectrum (one frequency, "
+                        "V/L); --psd needs an iso8608 or profile road");
+    if (grid_text && rf_grid_parse(grid_text, &grid, err, sizeof err) != RF_OK)
+        return cli_fail("comfort", "%s", err);
     if ((r = cli_load("comfort", &c, &m, &s)) != 0) return r;
 
     memset(&l, 0, sizeof l);
@@ -570,6 +687,33 @@ int cli_comfort(int argc, char **argv)
     }
     l.sine = road.kind == RF_ROAD_SINE;
     l.full = m.kind == RF_FULL;
+    if (psd) {
+        rf_comfort_result res;
+        rf_status st = rf_comfort_eval(w, &road, speeds[0], 0, &res);
+        if (st == RF_OK || st == RF_ENOCONV || st == RF_EILLCOND) {
+            if (!grid_text) {
+                grid.log = 1;
+                grid.fmin_hz = res.f_lo_hz;
+                grid.fmax_hz = res.f_hi_hz;
+                grid.n = CLI_COMFORT_PSD_POINTS;
+            } else if (grid.fmin_hz < res.f_lo_hz || grid.fmax_hz > res.f_hi_hz) {
+                rf_comfort_free(w);
+                rf_spectrum_free(spec);
+                return cli_fail("comfort", "--grid '%s': outside the band %.12g-%.12g Hz "
+                                "the comfort keys integrate at %.12g m/s", grid_text,
+                                res.f_lo_hz, res.f_hi_hz, speeds[0]);
+            }
+            st = put_psd(w, &l, &c, &m, &s, &road, road_spec, speeds[0], &grid, &res);
+        }
+        rf_comfort_free(w);
+        rf_spectrum_free(spec);
+        if (st == RF_EINVAL) return cli_fail("comfort", "invalid road or speed");
+        if (fflush(stdout) != 0) return cli_fail("comfort", "write error on stdout");
+        if (st != RF_OK)
+            fprintf(stderr, "ridefrf comfort: warning: --psd: %s (undamped resonance? values "
+                    "may be nan)\n", rf_strerror(st));
+        return 0;
+    }
     if (c.csv) sweep = 1;   /* CSV is always the table form */
     rf_json_init(&j, stdout);
     if (json && sweep) rf_json_begin_array(&j);

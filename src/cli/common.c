@@ -218,3 +218,16 @@ int cli_threads(const char *verb, const char *jobs_text, unsigned *nthreads)
     *nthreads = (unsigned)n;
     return 0;
 }
+
+size_t cli_mode_energy(const rf_system *s, const rf_mode *md, double *share)
+{
+    size_t j, dom = 0;
+    double sum = 0;
+    for (j = 0; j < s->n; j++) {
+        share[j] = s->m[j * s->n + j] * cabs(md->shape[j]) * cabs(md->shape[j]);
+        sum += share[j];
+        if (share[j] > share[dom]) dom = j;
+    }
+    for (j = 0; j < s->n; j++) share[j] = sum > 0 ? share[j] / sum : 0;
+    return dom;
+}

@@ -14,7 +14,8 @@ static void modes_help(void)
            "  fn_hz = |lambda|/2pi   fd_hz = |Im lambda|/2pi   zeta = -Re lambda/|lambda|\n"
            "An overdamped real pole is its own row with fd_hz = 0 and zeta = 1.\n"
            "  --shapes   add, per DOF, the mode-shape amplitude (largest = 1) and phase\n"
-           "             in degrees, and the dominant DOF (largest kinetic energy)\n\n"
+           "             in degrees, the dominant DOF (largest kinetic energy) and\n"
+           "             each DOF's share X_ke of the kinetic energy m_jj |x_j|^2\n\n"
            "Limits: model values finite and within 1e15, masses, inertias, lengths\n"
            "and stiffnesses > 0, damping >= 0 (else exit 2 naming file, line, key).\n");
 }
@@ -46,11 +47,13 @@ int cli_modes(int argc, char **argv)
     const char sep = c.csv ? ',' : ' ';
     if (!c.csv) printf("# ridefrf %s modes\n# model: %s (%s car)\n# units: fn_hz Hz; fd_hz Hz; zeta 1%s\n# ",
                        RF_VERSION, c.model_path, rf_model_kind_name(m.kind),
-                       shapes ? "; X_amp 1 (largest = 1); X_phase_deg deg" : "");
+                       shapes ? "; X_amp 1 (largest = 1); X_phase_deg deg; X_ke 1 (share of the "
+                       "mode's kinetic energy)" : "");
     printf("mode%cfn_hz%cfd_hz%czeta", sep, sep, sep);
     if (shapes) {
         for (j = 0; j < s.n; j++) printf("%c%s_amp%c%s_phase_deg", sep, s.dof[j], sep, s.dof[j]);
         printf("%cdominant", sep);
+        for (j = 0; j < s.n; j++) printf("%c%s_ke", sep, s.dof[j]);
     }
     printf("\n");
     for (i = 0; i < nm; i++) {
@@ -59,16 +62,11 @@ int cli_modes(int argc, char **argv)
         cli_put_num(stdout, md[i].fd_hz, c.csv, 0);
         cli_put_num(stdout, md[i].zeta, c.csv, 0);
         if (shapes) {
-            /* dominant: the DOF with the largest share of the kinetic
-             * energy m_jj |x_j|^2 (amplitudes in m and rad do not compare) */
-            size_t dom = 0;
-            double e, best = -1;
-            for (j = 0; j < s.n; j++) {
-                cli_put_magphase(stdout, md[i].shape[j], c.csv);
-                e = s.m[j * s.n + j] * cabs(md[i].shape[j]) * cabs(md[i].shape[j]);
-                if (e > best) { best = e; dom = j; }
-            }
+            double share[RF_MAX_DOF];
+            size_t dom = cli_mode_energy(&s, &md[i], share);
+            for (j = 0; j < s.n; j++) cli_put_magphase(stdout, md[i].shape[j], c.csv);
             printf("%c%s", sep, s.dof[dom]);
+            for (j = 0; j < s.n; j++) cli_put_num(stdout, share[j], c.csv, 0);
         }
         printf("\n");
     }
