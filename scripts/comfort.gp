@@ -41,11 +41,12 @@ set grid xtics ytics
 set key outside right top
 set autoscale xfix
 set link x2 via x * 3.6 inverse x / 3.6
-# km/h ticks on round numbers: the smallest step of 1, 2, 5 x 10^k giving at most 10
+# km/h ticks on round numbers: the smallest step of 1, 2, 5, 10 x 10^k giving at most 10
 stats in using c_v nooutput
 kmh_span = 3.6 * (STATS_max - STATS_min)
 kmh_step = 10 ** floor(log10(kmh_span / 10))
-kmh_step = kmh_span / kmh_step <= 10 ? kmh_step : kmh_span / (2 * kmh_step) <= 10 ? 2 * kmh_step : 5 * kmh_step
+kmh_step = kmh_span / kmh_step <= 10 ? kmh_step : kmh_span / (2 * kmh_step) <= 10 ? 2 * kmh_step : \
+           kmh_span / (5 * kmh_step) <= 10 ? 5 * kmh_step : 10 * kmh_step
 set x2tics kmh_step
 set mx2tics
 set x2label "speed, km/h"

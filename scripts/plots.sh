@@ -106,6 +106,17 @@ for cs in 950 700; do
         png comfort "hegazy2013_rig_cs$cs.dat" "hegazy2013_rig_cs$cs.png" "pts='$data/hegazy2013_rig_paper.dat'"
 done
 
+echo "driver's seat (examples/*_seat.car) on ISO 8608 class C and on the measured profile examples/road_class_c.txt:"
+tab comfort_psd_sedan_seat_iso_C.dat comfort examples/sedan_full_seat.car --road iso8608:C --speed 20 \
+    --at -0.1,0.37 --psd && png psd comfort_psd_sedan_seat_iso_C.dat comfort_psd_sedan_seat_iso_C.png
+tab comfort_psd_hatchback_seat_profile.dat comfort examples/hatchback_half_seat.car \
+    --road profile:examples/road_class_c.txt --speed 20 --at -0.35 --psd &&
+    png psd comfort_psd_hatchback_seat_profile.dat comfort_psd_hatchback_seat_profile.png
+tab comfort_seat_sedan_iso_C.dat comfort examples/sedan_full_seat.car --road iso8608:C --speed 5:35:16 \
+    --at -0.1,0.37 && png seat comfort_seat_sedan_iso_C.dat comfort_seat_sedan_iso_C.png
+tab comfort_seat_sedan_profile.dat comfort examples/sedan_full_seat.car --road profile:examples/road_class_c.txt \
+    --speed 10:35:11 --at -0.1,0.37 && png seat comfort_seat_sedan_profile.dat comfort_seat_sedan_profile.png
+
 echo "diagnose (virtual rig with body friction F = 40 N, 1 % noise):"
 tab diagnose_measured.dat rig examples/hegazy2013_rig.car --effect friction_body:F=40 \
     --amps 0.01,0.02,0.03 --noise 0.01,0.5 --grid log:0.5:20:20 &&

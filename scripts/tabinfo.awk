@@ -20,6 +20,12 @@
 #                                            by ', '
 #   awk -v what=unit -v col=zs_mag -f ...    that column's unit from '# units:'
 #                                            (m/s^2 written m/s²)
+#   awk -v what=modeshare -v col=acc_wk_psd -f ...   comfort --psd: per
+#                                            '# mode N: fn_hz F zeta Z dominant D'
+#                                            line with F inside the table's range
+#                                            (zeta < 1), 'N F D SHARE': the share
+#                                            of the column's integral over f (the
+#                                            RMS²) nearest that mode on a log axis
 # Works on one file; prints nothing for what it does not find.
 
 function short(s,    out, n) {
@@ -59,6 +65,9 @@ function pretty(u) {
     return u
 }
 BEGIN { ncom = 0; indata = 0; done_cols = 0 }
+/^# mode [0-9]+: fn_hz / {
+    if ($8 + 0 < 1) { nmode++; mnum[nmode] = $3; sub(/:$/, "", mnum[nmode]); mfn[nmode] = $5 + 0; mdom[nmode] = $9 }
+}
 /^#/ {
     line = $0
     sub(/^# ?/, "", line)
@@ -98,6 +107,20 @@ BEGIN { ncom = 0; indata = 0; done_cols = 0 }
 }
 NF == 0 { next }
 {
+    if (what == "modeshare") {
+        if (!scol) { nc = split(com[ncom], cn, " "); for (i = 1; i <= nc; i++) if (cn[i] == col) scol = i }
+        if (scol) {
+            f = $1 + 0; g = $scol + 0
+            if (nrow++) {
+                # the interval's RMS² goes to the mode nearest its midpoint (log f)
+                fm = sqrt(f * fprev); best = 0
+                for (i = 1; i <= nmode; i++)
+                    if (!best || (log(fm / mfn[i]))^2 < (log(fm / mfn[best]))^2) best = i
+                part[best] += 0.5 * (g + gprev) * (f - fprev); total += 0.5 * (g + gprev) * (f - fprev)
+            } else flo = f
+            fprev = f; gprev = g; fhi = f
+        }
+    }
     if (!indata) {
         indata = 1
         if (what == "cols" && !done_cols) { print com[ncom]; done_cols = 1 }
@@ -114,5 +137,8 @@ NF == 0 { next }
     }
 }
 END {
+    if (what == "modeshare" && total > 0)
+        for (i = 1; i <= nmode; i++)
+            if (mfn[i] >= flo && mfn[i] <= fhi) printf "%s %.6g %s %.6g\n", mnum[i], mfn[i], mdom[i], part[i] / total
     if (what == "overrides" && ov != "") print ov
     if (what == "titles" || what == "diag" || what == "fpdiag") printf "\n" }

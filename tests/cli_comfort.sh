@@ -243,4 +243,18 @@ expect_error "--grid 'log:0.1:10:5': outside the band 0.5-80 Hz" comfort $q --ro
 expect_error "--psd writes a table" comfort $q --road iso8608:C --speed 5 --psd --json
 expect_error "unknown option '--psdd' (did you mean '--psd'?)" comfort $q --road iso8608:C --speed 5 --psdd
 
+# --- examples/road_class_c.txt is what scripts/road_profile.awk makes -------
+# (its 'made by' line is the generator's defaults; the first 2 m again from a
+# short run, data rows alike byte for byte), and it fits class C, two tracks
+p=examples/road_class_c.txt
+grep -qx '# made by: awk -v gd=0.000256 -v len=1640 -v dx=0.1 -v nmin=0.01 -v nmax=4.9 -v nc=0.15 -v ppd=200 -v seed=8608 -f scripts/road_profile.awk' $p &&
+    awk -f scripts/road_profile.awk | sed -n 4p | grep -q '^# made by: .* -v len=1640 ' && ok || bad "road_class_c.txt: generator and defaults"
+awk -v len=2 -f scripts/road_profile.awk | grep -v '^#' >"$tmp/short"
+grep -v '^#' $p | head -21 | cmp -s - "$tmp/short" && [ "$(wc -l <"$tmp/short")" -eq 21 ] && ok || bad "road_class_c.txt: rows as the generator makes them"
+[ "$(grep -vc '^#' $p)" -eq 16401 ] && ok || bad "road_class_c.txt: 1640 m every 0.1 m"
+"$bin" comfort examples/sedan_full_seat.car --road profile:$p --speed 20 >"$tmp/out" 2>"$tmp/err"
+grep -qx 'iso8608_class: C' "$tmp/out" && grep -qx 'tracks: measured' "$tmp/out" &&
+    awk -F': ' '$1 == "iso8608_gd_n0" { exit !($2 > 0.95 * 256e-6 && $2 < 1.05 * 256e-6) }' "$tmp/out" &&
+    grep -q '^seat_rms_acc_wk: ' "$tmp/out" && ok || bad "road_class_c.txt: class C, Gd(n0) within 5 %, seat keys"
+
 summary

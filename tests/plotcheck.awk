@@ -63,9 +63,9 @@ function attr(line, name,    i, r) {
     pending = "g"
     next
 }
-pending == "g" && /<text>/ {
+pending == "g" && /<text[ >]/ {
     s = $0
-    sub(/^[ \t]*<text>/, "", s); sub(/<\/text>.*$/, "", s)
+    sub(/^[ \t]*<text[^>]*>/, "", s); sub(/<\/text>.*$/, "", s)
     s = unesc(s)
     pending = ""
     if (s ~ /^[ \t]*$/) next

@@ -35,7 +35,8 @@ expected="$expected hegazy2013_fig2a_zs.png hegazy2013_fig2b_zu.png hegazy2013_f
     hegazy2013_fig3b_mu.png faheem2006_fig5.png dualdamping2011_fig10a_ms.png dualdamping2011_fig10b_mu.png
     dualdamping2011_fig11a_ks.png dualdamping2011_fig11b_cs.png dualdamping2011_fig11b_cs_ct0.png
     tiwari2020_frf_25kmh.png tiwari2020_comfort_iso_C.png hegazy2013_rig_cs950.png
-    hegazy2013_rig_cs700.png diagnose_friction_body.png fourposter_ksr_travel_rl.png"
+    hegazy2013_rig_cs700.png diagnose_friction_body.png fourposter_ksr_travel_rl.png comfort_psd_sedan_seat_iso_C.png
+    comfort_psd_hatchback_seat_profile.png comfort_seat_sedan_iso_C.png comfort_seat_sedan_profile.png"
 [ -f examples/hegazy2013/measured.tsv ] && expected="$expected diagnose_hegazy2013_measured.png"
 
 # be32 FILE OFFSET: the big-endian 32-bit unsigned integer at OFFSET
@@ -95,6 +96,13 @@ expect() {
         fourposter)   # a panel per input of the chosen output: 'X under P'
             o=$(echo "$ea" | sed -n "s/.*output='\([^']*\)'.*/\1/p")
             sed -n "s/^# index [0-9]*: output $o, road_amp_m [^,]*, input \(.*\)/$o under \1/p" "$et" | sort -u ;;
+        psd)
+            # every mode inside the table's band, by number and dominant DOF
+            echo "PSD, (m/s²)²/Hz"; echo "cumulative Wk RMS, m/s²"
+            awk '/^# mode [0-9]+: / { n[++m] = $3; f[m] = $5; d[m] = $9; z[m] = $7 }
+                 !/^#/ && NF { if (!lo) lo = $1; hi = $1 }
+                 END { for (i = 1; i <= m; i++) if (f[i] >= lo && f[i] <= hi && z[i] < 1) { sub(/:$/, "", n[i]); print n[i] "  " d[i] "  " } }' "$et" ;;
+        seat) echo "speed, m/s"; echo "speed, km/h"; echo "seat (seat_rms_acc_wk)"; echo "SEAT" ;;
     esac
 }
 
@@ -162,7 +170,7 @@ else
         "$dir/data/hegazy2013_fig2.dat" "output='zu'" "expected text 'cs = 339.4 N s/m'"
     must_fail "one tick label" diagnose diagnose.gp 's/^if (f_hi \/ f_lo < 10) {/if (0) {/' \
         "$dir/data/diagnose_hegazy2013.tab" "" "1 tick labels"
-    must_fail "modes without each DOF" modes modes.gp 's/^nd = (c_dom > 0) ? words(dofs) : 0/nd = 0/' \
+    must_fail "modes without each DOF" modes modes.gp 's/^nd = (c_dom > 0 \&\& .*/nd = 0/' \
         "$dir/data/modes_sedan_full.dat" "" "expected text 'zu_fr'"
 fi
 echo "$pass passed, $fail failed"
