@@ -5,7 +5,8 @@
  * a resonance far wider than the window, both exact; one narrower than the
  * window (half-power band 1.3 bins), where the polynomial is biased and the
  * rational model is not; two independent inputs separated; with output
- * noise the estimate within its standard error; every error path. */
+ * noise the estimate within its standard error; a long record (its DFT bins
+ * by the chirp z-transform, checked against direct sums); every error path. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -92,6 +93,37 @@ static void test_two_inputs(void)
     }
 }
 
+/* 2^17 + 3 samples (not a power of two), 7 800 bins: the chirp z-transform path. The estimate of
+ * the noise-free resonator is as exact as on a short record, and bins
+ * picked from it equal direct sums. */
+static void test_long(void)
+{
+    size_t n = ((size_t)1 << 17) + 3, k, nb = 0, nb2 = 0;
+    double *x = malloc(n * sizeof *x), *yy = malloc(n * sizeof *yy);
+    rf_est_bin *b = malloc(10000 * sizeof *b), *b2 = malloc(20 * sizeof *b2);
+    biquad q = resonator(23.7, 0.999);
+    const double *in[1] = {x};
+    if (!x || !yy || !b || !b2) exit(2);
+    for (k = 0; k < n; k++) x[k] = gauss();
+    bq_run(&q, x, yy, n, 0);
+    CHECK(rf_estimate_lrm(in, 1, yy, n, DT, 10, 40, b, 10000, &nb) == RF_OK);
+    CHECK(nb > 7000);
+    CHECK_CLOSE(worst(b, nb, 0, &q), 0, 1e-5, 0);
+    /* a narrow band (direct sums: few bins) gives the same estimates */
+    CHECK(rf_estimate_lrm(in, 1, yy, n, DT, 23.7, 23.701, b2, 20, &nb2) == RF_OK);
+    for (k = 0; k < nb && nb2 > 0; k++)
+        if (b[k].f_hz == b2[0].f_hz) {
+            CHECK_CLOSE(cabs(b[k].h[0] - b2[0].h[0]), 0, 1e-8 * cabs(b2[0].h[0]), 0);
+            CHECK(b[k].rel_err[0] < 1e-8 && b2[0].rel_err[0] < 1e-8);   /* round-off only */
+            break;
+        }
+    CHECK(k < nb);
+    free(x);
+    free(yy);
+    free(b);
+    free(b2);
+}
+
 static void test_errors(void)
 {
     const double *in[2] = {u1, u2};
@@ -109,6 +141,7 @@ int main(void)
 {
     test_one_input();
     test_two_inputs();
+    test_long();
     test_errors();
     return check_summary();
 }

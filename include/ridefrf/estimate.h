@@ -14,7 +14,9 @@
  * matrix. Unlike a windowed H1 (Welch) there is no window bias at a sharp
  * resonance, the transient is modelled instead of smeared, and two
  * correlated inputs are separated as long as they are not collinear over
- * the window. */
+ * the window. The DFT bins of the band are direct sums for short records and
+ * a chirp z-transform (one FFT convolution, exact to rounding) for long ones
+ * (FFTs of at most 2^23 points: records up to about 4·10^6 samples). */
 #ifndef RIDEFRF_ESTIMATE_H
 #define RIDEFRF_ESTIMATE_H
 

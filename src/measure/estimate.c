@@ -1,8 +1,10 @@
-/* ridefrf — local polynomial FRF estimates (method in estimate.h). */
+/* ridefrf — local polynomial and local rational FRF estimates (method in
+ * estimate.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "ridefrf/estimate.h"
+#include "ridefrf/fft.h"
 #include "ridefrf/linalg.h"
 #include "internal.h"
 
@@ -13,10 +15,15 @@
 #define MAXWIN (2 * (RF_EST_LRM_HALF_WIDTH > RF_EST_HALF_WIDTH ? RF_EST_LRM_HALF_WIDTH \
                                                             : RF_EST_HALF_WIDTH) + 1)
 #define MAXQ (3 * NPOLY + RF_EST_LRM_DEN)
+/* Bins by direct sums up to this many multiply-adds (a few tens of ms),
+ * beyond by the chirp z-transform, whose FFTs are at most CZT_MAX_FFT long
+ * (2^23: two buffers of 128 MiB; longer records go back to direct sums). */
+#define DFT_DIRECT_MAX 1.6e7
+#define CZT_MAX_FFT ((size_t)1 << 23)
 
 /* X(k) = Σ x[n] e^{−j2πkn/N} for bins k0 .. k0 + nk − 1 (rotating phasors,
  * renormalised every 1024 samples so that the rounding does not grow). */
-static void dft_bins(const double *x, size_t ns, size_t k0, size_t nk, double complex *out)
+static void dft_direct(const double *x, size_t ns, size_t k0, size_t nk, double complex *out)
 {
     size_t k, n;
     for (k = 0; k < nk; k++) {
@@ -32,6 +39,53 @@ static void dft_bins(const double *x, size_t ns, size_t k0, size_t nk, double co
         }
         out[k] = acc;
     }
+}
+
+/* e^{jπ m²/N}, the phase reduced exactly (m² mod 2N in integers). */
+static double complex chirp(long long m, size_t ns)
+{
+    unsigned long long mm = (unsigned long long)(m < 0 ? -m : m), n2 = 2ull * ns;
+    double a;
+    if (n2 == 0) return 1;
+    a = RF_PI * (double)((mm % n2) * (mm % n2) % n2) / (double)ns;
+    return CMPLX(cos(a), sin(a));
+}
+
+/* The same bins by the chirp z-transform (Bluestein 1970; Rabiner, Schafer and
+ * Rader 1969): 2kn = k² + n² − (k − n)², so X(k0 + p) = c*(k0 + p) ·
+ * (a ∗ b)(N − 1 + p) with a_n = x_n c*(n), b_i = c(k0 − N + 1 + i), c(m) =
+ * e^{jπ m²/N}: one convolution by power-of-two FFTs of M >= 2N + nk − 2.
+ * 0 when M would exceed CZT_MAX_FFT or memory is short (then direct). */
+static int dft_czt(const double *x, size_t ns, size_t k0, size_t nk, double complex *out)
+{
+    size_t m = 1, i, need = 2 * ns + nk - 2;
+    double complex *a, *b;
+    while (m < need) m *= 2;
+    if (m > CZT_MAX_FFT) return 0;
+    a = calloc(m, sizeof *a);
+    b = calloc(m, sizeof *b);
+    if (!a || !b) {
+        free(a);
+        free(b);
+        return 0;
+    }
+    for (i = 0; i < ns; i++) a[i] = x[i] * conj(chirp((long long)i, ns));
+    for (i = 0; i < ns + nk - 1; i++) b[i] = chirp((long long)k0 - (long long)ns + 1 + (long long)i, ns);
+    rf_fft(a, m, 0);
+    rf_fft(b, m, 0);
+    for (i = 0; i < m; i++) a[i] *= b[i];
+    rf_fft(a, m, 1);
+    for (i = 0; i < nk; i++)
+        out[i] = conj(chirp((long long)(k0 + i), ns)) * a[ns - 1 + i] / (double)m;
+    free(a);
+    free(b);
+    return 1;
+}
+
+static void dft_bins(const double *x, size_t ns, size_t k0, size_t nk, double complex *out)
+{
+    if ((double)ns * (double)nk > DFT_DIRECT_MAX && dft_czt(x, ns, k0, nk, out)) return;
+    dft_direct(x, ns, k0, nk, out);
 }
 
 rf_status rf_estimate_band(const double *const *u, size_t ni, size_t ns, double dt_s,
