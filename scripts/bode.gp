@@ -61,7 +61,8 @@ if (wrapped) {
     plot for [i = 1:nout] in using 1:(column(2 * i + 1)) with points pt 7 ps 0.3 title name(i)
 } else {
     set ylabel "phase, deg"
-    set ytics (ph_span <= 360 ? 45 : ph_span <= 720 ? 90 : 180)
+    ph_step = ph_span <= 360 ? 45 : ph_span <= 720 ? 90 : 180
+    set ytics ph_step
     set autoscale y
     plot for [i = 1:nout] in using 1:(unwrap(column(2 * i + 1))) with lines lw 2 title name(i)
 }

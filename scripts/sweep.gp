@@ -61,7 +61,8 @@ if (db) {
         if (STATS_min < ph_lo) { ph_lo = STATS_min }
         if (STATS_max > ph_hi) { ph_hi = STATS_max }
     }
-    set ytics ((ph_hi - ph_lo) <= 360 ? 45 : (ph_hi - ph_lo) <= 720 ? 90 : 180)
+    ph_step = (ph_hi - ph_lo) <= 360 ? 45 : (ph_hi - ph_lo) <= 720 ? 90 : 180
+    set ytics ph_step
     plot for [b = 0:nb - 1] in index b using 1:(unwrap(column(mc + 1))) with lines lw 2 title word(titles, b + 1)
     unset multiplot
 } else {

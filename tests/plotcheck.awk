@@ -4,8 +4,9 @@
 #   - a text (title, label, legend entry, tick label) that runs off the
 #     image (width estimated as CW x font size per character, a little less
 #     than the 0.69 measured for Sans, so only real overruns count);
-#   - an axis (tick labels along one border of one panel) with fewer than
-#     MINT or more than MAXT labels, or labels that overlap their neighbours;
+#   - a panel without y tick labels; an axis (tick labels along one border
+#     of one panel) with fewer than MINT or more than MAXT labels, or labels
+#     that overlap their neighbours;
 #   - a y or y2 axis without a rotated label beside it, an x axis without a
 #     label below it (unless another x axis of the same column is below:
 #     stacked panels share it), an x2 axis without one above;
@@ -16,7 +17,7 @@
 # line of its label's <g transform="translate(x,y)">; other texts have none.
 # An axis whose labels are names, or the whole numbers 1, 2, ... (categories
 # such as mode numbers), may have fewer than MINT labels.
-BEGIN { CW = 0.6; MINT = 3; MAXT = 15; W = 0; H = 0; nt = 0; nax = 0; pending = ""; panel = 0; plotted = 0 }
+BEGIN { CW = 0.6; MINT = 3; MAXT = 15; W = 0; H = 0; nt = 0; nax = 0; pending = ""; npl = 0 }
 function unesc(s) {
     gsub(/&lt;/, "<", s); gsub(/&gt;/, ">", s); gsub(/&quot;/, "\"", s)
     gsub(/&apos;/, "'", s); gsub(/&amp;/, "\\&", s)
@@ -74,17 +75,22 @@ pending == "g" && /<text[ >]/ {
     ttext[nt] = s; ttick[nt] = gtick
     if (gtick != "") {
         # the labels of one border of one panel are one axis; gnuplot draws
-        # a panel's axes before its plots, so a tick after a plot is the
-        # next panel's
-        if (plotted) { panel++; plotted = 0 }
+        # a panel's axes before its plots, so a tick belongs to the panel
+        # after the plots seen so far
+        panel = npl + 1
         key = panel SUBSEP gtick
+        if (kind_of(gtick) ~ /^y/) yaxis[panel] = 1
         if (!(key in axid)) { nax++; axid[key] = nax; axkey[nax] = gtick; axn[nax] = 0 }
         a = axid[key]
         axn[a]++; axt[a, axn[a]] = nt
     }
     next
 }
-/<g id="gnuplot_plot_/ { plotted = 1 }
+# plot groups are gnuplot_plot_<n><panel letter>: a new letter, a new panel
+/<g id="gnuplot_plot_[0-9]+[a-z]*"/ {
+    id = $0; sub(/.*<g id="gnuplot_plot_[0-9]+/, "", id); sub(/".*/, "", id)
+    if (!(id in seenpl)) { seenpl[id] = 1; npl++ }
+}
 { pending = "" }
 function extent(i,    w) {
     w = clen(ttext[i]) * CW * tfs[i]
@@ -102,6 +108,8 @@ END {
             printf "FAIL text runs off the image: '%s' (%d characters at %g,%g; image %gx%g)\n", ttext[i], clen(ttext[i]), tx[i], ty[i], W, H
         if (ttick[i] != "" && ty[i] < top) top = ty[i]
     }
+    # every panel has a y axis with tick labels
+    for (p = 1; p <= npl; p++) if (!(p in yaxis)) printf "FAIL panel %d of %d: no y axis tick labels\n", p, npl
     # a title: some horizontal text above every tick label
     ok = 0
     for (i = 1; i <= nt; i++) if (ttick[i] == "" && !trot[i] && ty[i] < top) ok = 1
@@ -155,3 +163,4 @@ END {
     }
 }
 function abs(v) { return v < 0 ? -v : v }
+function kind_of(key,    k) { split(key, k, SUBSEP); return k[1] }

@@ -160,6 +160,8 @@ else
         "$frf" "" "tick labels (want 3 to 15)"
     must_fail "phase ticks overlap" bode bode.gp 's/^    set ytics 90$/    set ytics 10/' \
         "$frf" "" "overlap"
+    must_fail "phase without tick labels" bode bode.gp 's/^    set ytics ph_step$/    set ytics (ph_step)/' \
+        "$dir/data/frf_sedan_full.dat" "" "no y axis tick labels"
     must_fail "no phase axis label" bode bode.gp 's/^    set ylabel "phase (wrapped), deg"/    unset ylabel/' \
         "$frf" "" "no axis label"
     must_fail "title wider than the image" comfort comfort.gp 's/-v wrap=%d/-v wrap=%d0/' \
