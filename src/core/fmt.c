@@ -400,6 +400,41 @@ static int digits8_len(uint64_t w)
 
 static const uint64_t ascii_zeros = 0x3030303030303030ull;
 
+#if defined(FMT_REG_LAYOUT) && defined(__SSE2__)
+#include <emmintrin.h>
+#define FMT_SSE2_DIGITS 1
+/* The 12 digits of q < 10^12 in ASCII, first in the lowest byte of w[0],
+ * then four '0's, and the count of significant digits (q >= 10^11: the
+ * first is not zero). Three groups of 4 digits (scalar divisions by 10^4)
+ * spread over 16-bit lanes, 4 lanes a group; each lane divides its group by
+ * 10^3, 10^2, 10, 1 with two high multiplies (floor(floor(4y·c/2^16)·t/2^16),
+ * checked for every y < 10^4), and a digit is that quotient less 10 times
+ * its left neighbour's (W. Muła's SSE2 conversion). */
+static FMT_INLINE int digits12_sse2(uint64_t q, uint64_t *w)
+{
+    const __m128i c = _mm_setr_epi16(8389, 5243, 13108, -32768, 8389, 5243, 13108, -32768);
+    const __m128i t = _mm_setr_epi16(128, 2048, 8192, -32768, 128, 2048, 8192, -32768);
+    const __m128i ten = _mm_set1_epi16(10);
+    uint64_t h = q / 10000u, l = q - h * 10000u, a = h / 10000u, b = h - a * 10000u;
+    __m128i v = _mm_cvtsi64_si128((long long)(a | b << 16 | l << 32)), lo, hi;
+    unsigned nz;
+    v = _mm_slli_epi16(v, 2);
+    v = _mm_unpacklo_epi16(v, v);    /* a a b b l l 0 0 */
+    lo = _mm_unpacklo_epi32(v, v);   /* a a a a b b b b */
+    hi = _mm_unpackhi_epi32(v, v);   /* l l l l 0 0 0 0 */
+    lo = _mm_mulhi_epu16(_mm_mulhi_epu16(lo, c), t);
+    hi = _mm_mulhi_epu16(_mm_mulhi_epu16(hi, c), t);
+    lo = _mm_sub_epi16(lo, _mm_slli_epi64(_mm_mullo_epi16(lo, ten), 16));
+    hi = _mm_sub_epi16(hi, _mm_slli_epi64(_mm_mullo_epi16(hi, ten), 16));
+    v = _mm_packus_epi16(lo, hi);
+    nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())) & 0xfffu;
+    v = _mm_add_epi8(v, _mm_set1_epi8('0'));
+    w[0] = (uint64_t)_mm_cvtsi128_si64(v);
+    w[1] = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
+    return 32 - __builtin_clz(nz);
+}
+#endif
+
 /* rf_fmt_g for 1 <= prec <= 17; inlined into rf_fmt_g twice, once with
  * prec the constant 12 of the tables. */
 static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
@@ -433,7 +468,14 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     if (!digits_fast(m << (63 - (b - e)), b, prec, &q, &E))
         q = digits_exact(m, e, b, prec, &E);
 
-    /* the digits: 16 (or 17 at prec 17), first in the lowest byte of w[0] */
+    /* the digits: 16 (or 17 at prec 17), first in the lowest byte of w[0];
+     * nd of them significant (%g drops trailing zeros) */
+#if defined(FMT_SSE2_DIGITS)
+    if (prec <= 12) {
+        nd = digits12_sse2(q * pow10_u64[12 - prec], w);
+    } else
+#endif
+    {
     if (prec > 8 && prec <= 12) {   /* 8 + 4 digits (the tables' 12) */
         uint64_t hi = q / pow10_u64[prec - 8];
         w[0] = digits8((uint32_t)hi);
@@ -448,13 +490,13 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
         w[0] = digits8((uint32_t)(q / 100000000u));
         w[1] = digits8((uint32_t)(q % 100000000u));
     }
-    /* significant digits: %g drops trailing zeros (w[0] != 0 below prec
-     * 17, where q >= 10^(prec−1)) */
+    /* w[0] != 0 below prec 17, where q >= 10^(prec−1) */
     nd = w[1] ? 8 + digits8_len(w[1]) : w[0] ? digits8_len(w[0]) : 0;
     nd += prec == 17;
     if (nd == 0) nd = 1;
     w[0] += ascii_zeros;
     w[1] += ascii_zeros;
+    }
     is_exp = (unsigned)(E + 4) >= (unsigned)(prec + 4);
     fixed = is_exp - 1;               /* masks: all ones for the fixed forms, */
     neg = -(E < 0);                   /* for a negative exponent */
@@ -471,10 +513,15 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
          * forwarding. */
         __extension__ typedef unsigned __int128 u128;
         u128 d = (u128)w[1] << 64 | w[0];
+        uint64_t h;
         d = d << (8 * z) | (u128)(ascii_zeros & ((1ull << (8 * z)) - 1));
-        memcpy(p, &d, 16);
+        h = (uint64_t)(d >> 64);   /* stored as two words: a 16-byte load of */
+        memcpy(p, &d, 8);          /* them would stall on store forwarding */
+        memcpy(p + 8, &h, 8);
         d = (d >> (8 * k)) << 8 | '.';   /* k <= 12 */
-        memcpy(p + k, &d, 16);
+        h = (uint64_t)(d >> 64);
+        memcpy(p + k, &d, 8);
+        memcpy(p + k + 8, &h, 8);
         p += len;
         memcpy(p, fmt_exp_text[E + 324], 8);   /* "e+XX", "e-XXX"; length in byte 7 */
         p += fmt_exp_text[E + 324][7] & ~fixed;
