@@ -506,22 +506,21 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     len = k + ((len + 1) & -(len > 0));
 #if defined(FMT_REG_LAYOUT)
     if (prec <= 12) {
-        /* The layout below in a register: D = the 16 digit bytes shifted
+        /* The layout below in registers: D = the 16 digit bytes shifted
          * up by z bytes of '0' (12 + 4 <= 16 fit), written at p, then
-         * '.' and D from byte k on written at p + k. Reading the digits
-         * back from memory with unaligned loads would stall on store
-         * forwarding. */
+         * '.' and D from byte k on (D from byte k − 1, its first byte
+         * replaced) written at p + k. Reading the digits back from memory
+         * with unaligned loads would stall on store forwarding. */
         __extension__ typedef unsigned __int128 u128;
-        u128 d = (u128)w[1] << 64 | w[0];
-        uint64_t h;
-        d = d << (8 * z) | (u128)(ascii_zeros & ((1ull << (8 * z)) - 1));
-        h = (uint64_t)(d >> 64);   /* stored as two words: a 16-byte load of */
-        memcpy(p, &d, 8);          /* them would stall on store forwarding */
-        memcpy(p + 8, &h, 8);
-        d = (d >> (8 * k)) << 8 | '.';   /* k <= 12 */
-        h = (uint64_t)(d >> 64);
-        memcpy(p + k, &d, 8);
-        memcpy(p + k + 8, &h, 8);
+        unsigned zb = 8u * (unsigned)z, r = 8u * (unsigned)(k - 1);   /* z <= 4, k <= 12 */
+        uint64_t d0 = w[0] << zb | (ascii_zeros & ((1ull << zb) - 1)),
+                 d1 = w[1] << zb | (w[0] >> 1 >> (63 - zb));
+        u128 dr = ((u128)d1 << 64 | d0) >> r;
+        uint64_t t0 = ((uint64_t)dr & ~0xffull) | '.', t1 = (uint64_t)(dr >> 64);
+        memcpy(p, &d0, 8);   /* as 8-byte words: a 16-byte load of them */
+        memcpy(p + 8, &d1, 8);   /* would stall on store forwarding */
+        memcpy(p + k, &t0, 8);
+        memcpy(p + k + 8, &t1, 8);
         p += len;
         memcpy(p, fmt_exp_text[E + 324], 8);   /* "e+XX", "e-XXX"; length in byte 7 */
         p += fmt_exp_text[E + 324][7] & ~fixed;
