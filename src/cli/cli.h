@@ -4,6 +4,7 @@
 
 #include <complex.h>
 #include <stdio.h>
+#include "ridefrf/fmt.h"
 #include "ridefrf/modal.h"
 #include "ridefrf/model.h"
 #include "ridefrf/system.h"
@@ -93,6 +94,9 @@ void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const r
                       size_t nout);
 void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv);
 void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv);
+/* The same row at p (room for CLI_FRF_ROW_MAX bytes); returns its end. */
+#define CLI_FRF_ROW_MAX ((1 + 2 * CLI_MAX_OUT) * (RF_FMT_G_MAX + 1) + 1)
+char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout, int csv);
 
 /* Threads for a verb's parallel work: -j N when given (jobs_text), else
  * $RIDEFRF_THREADS, else the number of cores; 1..RF_PARALLEL_MAX_THREADS.

@@ -186,7 +186,17 @@ int cli_frf(int argc, char **argv)
             }
             fwrite(rec, sizeof rec[0], (size_t)(p - rec), stdout);
         } else {
-            for (k = 0; k < nb; k++) cli_frf_row(stdout, f[k], h + k * nout, nout, c.csv);
+            /* the block's rows into one buffer, written when another might not fit */
+            static char text[BLOCK * 64 + CLI_FRF_ROW_MAX];
+            char *p = text;
+            for (k = 0; k < nb; k++) {
+                p = cli_frf_fmt_row(p, f[k], h + k * nout, nout, c.csv);
+                if (p - text > BLOCK * 64) {
+                    fwrite(text, 1, (size_t)(p - text), stdout);
+                    p = text;
+                }
+            }
+            fwrite(text, 1, (size_t)(p - text), stdout);
         }
         i += nb;
     }
@@ -254,17 +264,22 @@ void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv)
     fputc('\n', out);
 }
 
-void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv)
+char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout, int csv)
 {
-    /* the whole row in one buffer, one fwrite: nothing allocated */
     double v[1 + 2 * CLI_MAX_OUT];
-    char row[(1 + 2 * CLI_MAX_OUT) * (RF_FMT_G_MAX + 1) + 1], *p;
     size_t i, n = 1;
     if (nout > CLI_MAX_OUT) nout = CLI_MAX_OUT;
     v[0] = f_hz;
     for (i = 0; i < nout; i++, n += 2) cli_magphase(h[i], &v[n], &v[n + 1]);
     for (i = 0; i < n; i++) v[i] = v[i] == 0 ? 0.0 : v[i];   /* no "-0" */
-    p = rf_fmt_g_row(row, v, n, 12, csv ? ',' : ' ');
+    p = rf_fmt_g_row(p, v, n, 12, csv ? ',' : ' ');
     *p++ = '\n';
-    fwrite(row, 1, (size_t)(p - row), out);
+    return p;
+}
+
+void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv)
+{
+    /* the whole row in one buffer, one fwrite: nothing allocated */
+    char row[CLI_FRF_ROW_MAX];
+    fwrite(row, 1, (size_t)(cli_frf_fmt_row(row, f_hz, h, nout, csv) - row), out);
 }
