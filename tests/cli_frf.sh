@@ -80,6 +80,21 @@ expect_error "not an input of this full model" frf $f --input force:zs
 expect_error "unknown output 'zz' for this model (did you mean 'z'?)" frf $h --input f --outputs z,zz
 expect_error "trailing comma" frf $q --outputs zs,
 expect_error "--format 'json': expected 'table' or 'csv'" frf $q --format json
+expect_error "-j '0': must be a whole number from 1 to 256" frf $q -j 0
+RIDEFRF_THREADS=two expect_error "RIDEFRF_THREADS 'two': must be a whole number" frf $q
+
+# -j N: blocks of 512 rows computed and formatted on N threads, the output
+# byte-identical to one thread (table, csv, binary, a shard; 2 to 9 blocks)
+for args in "$f --input fl --grid log:0.1:100:4600" "$h --input road --speed 12 --grid lin:0.5:30:1025 --format csv" \
+            "$f --input fr --grid log:1:50:3000 --format binary" "$q --grid log:0.1:100:5000 --shard 2/3"; do
+    # shellcheck disable=SC2086
+    $wrap "$bin" frf $args -j 1 >"$tmp/j1" 2>"$tmp/e1" || bad "-j 1: $args"
+    for j in 2 3; do
+        # shellcheck disable=SC2086
+        $wrap "$bin" frf $args -j $j >"$tmp/jn" 2>"$tmp/en" && cmp -s "$tmp/j1" "$tmp/jn" &&
+            cmp -s "$tmp/e1" "$tmp/en" && ok || bad "frf -j $j differs from -j 1: $args"
+    done
+done
 expect_error "must be > 0 (got -5) (after -s overrides)" modes $q -s ms=-5
 expect_error "closed forms exist for the quarter car only" transmissibility $h
 expect_error "unexpected argument" modes $q $h

@@ -94,8 +94,9 @@ void cli_frf_describe(FILE *out, const cli_common *c, const rf_model *m, const r
                       size_t nout);
 void cli_frf_columns(FILE *out, const rf_output *outs, size_t nout, int csv);
 void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, int csv);
-/* The same row at p (room for CLI_FRF_ROW_MAX bytes); returns its end. */
-#define CLI_FRF_ROW_MAX ((1 + 2 * CLI_MAX_OUT) * (RF_FMT_G_MAX + 1) + 1)
+/* The same row at p (room for CLI_FRF_ROW_BYTES(nout) bytes); returns its end. */
+#define CLI_FRF_ROW_BYTES(nout) ((1 + 2 * (nout)) * (RF_FMT_G_MAX + 1) + 1)
+#define CLI_FRF_ROW_MAX CLI_FRF_ROW_BYTES(CLI_MAX_OUT)
 char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout, int csv);
 
 /* Threads for a verb's parallel work: -j N when given (jobs_text), else

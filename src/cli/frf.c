@@ -6,11 +6,12 @@
 #include "ridefrf/fmt.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/grid.h"
+#include "ridefrf/parallel.h"
 #include "ridefrf/sweep.h"
 #include "ridefrf/text.h"
 
 static const char *const frf_opts[] = {"--grid", "--outputs", "--input", "--speed",
-                                       "--format", "--shard", "--help", NULL};
+                                       "--format", "--shard", "-j", "--help", NULL};
 
 static void frf_help(void)
 {
@@ -38,7 +39,10 @@ static void frf_help(void)
            "  -s key=value            override a model key (repeatable)\n"
            "  --shard i/n             only rows of shard i (1..n) of the grid; shards\n"
            "                          concatenated in order equal the whole table\n"
-           "                          (only shard 1 prints the header)\n\n"
+           "                          (only shard 1 prints the header)\n"
+           "  -j N                    compute and format blocks of 512 rows on N threads\n"
+           "                          (default: $RIDEFRF_THREADS, else the number of\n"
+           "                          cores); the output is the same byte for byte\n\n"
            "Columns: f_hz, then X_mag X_phase_deg per output; magnitudes per metre\n"
            "of road (or per newton for force inputs), phase in degrees (-180, 180].\n"
            "Limits: N from 2 to 1e8; --speed from 0.001 to 1000 m/s; model values\n"
@@ -100,21 +104,122 @@ static void frf_binary_note(FILE *out, const rf_output *outs, size_t nout, size_
             1 + 2 * nout);
 }
 
+/* Frequencies go through the batch path in blocks; a run of
+ * FRF_BLOCKS_PER_THREAD blocks per thread is computed and formatted at a
+ * time, each block into its own buffer, then written in order: the output
+ * is the same for every number of threads, and memory does not grow with
+ * the grid. */
+enum { FRF_BLOCK = 512, FRF_BLOCKS_PER_THREAD = 2 };
+
+typedef struct {
+    const rf_grid *g;
+    const rf_input *in;
+    const rf_output *outs;
+    size_t nout, begin, end, first;   /* rows begin..end; this run's first block */
+    int binary, csv;
+    rf_frf **w;                       /* a workspace per thread */
+    char *text;                       /* a buffer of cap bytes per block of the run */
+    size_t cap, *len, *nsing;         /* per block of the run */
+    double *f;                        /* FRF_BLOCK frequencies per thread */
+    double complex *h;                /* FRF_BLOCK * nout responses per thread */
+} frf_run;
+
+/* Block first + index of the run: its rows, table text or float64 records,
+ * into its buffer. */
+static int frf_block(void *ctx, size_t index, unsigned thread)
+{
+    const frf_run *x = ctx;
+    size_t i0 = x->begin + (x->first + index) * FRF_BLOCK, k, j, nb, ns = 0;
+    double *f = x->f + (size_t)thread * FRF_BLOCK;
+    double complex *h = x->h + (size_t)thread * FRF_BLOCK * x->nout;
+    char *out = x->text + index * x->cap, *p = out;
+    rf_status st[FRF_BLOCK];
+    if (i0 >= x->end) {   /* past the last block */
+        x->len[index] = x->nsing[index] = 0;
+        return 0;
+    }
+    nb = x->end - i0 < FRF_BLOCK ? x->end - i0 : FRF_BLOCK;
+    for (k = 0; k < nb; k++) f[k] = rf_grid_at(x->g, i0 + k);
+    rf_frf_batch_eval(x->w[thread], x->in, x->outs, x->nout, f, nb, h, st);
+    for (k = 0; k < nb; k++) ns += st[k] != RF_OK;
+    if (x->binary) {   /* the table's numbers, unrounded */
+        double rec[1 + 2 * CLI_MAX_OUT];
+        for (k = 0; k < nb; k++, p += sizeof(double) * (1 + 2 * x->nout)) {
+            rec[0] = f[k];
+            for (j = 0; j < x->nout; j++) cli_magphase(h[k * x->nout + j], &rec[1 + 2 * j], &rec[2 + 2 * j]);
+            memcpy(p, rec, sizeof(double) * (1 + 2 * x->nout));
+        }
+    } else {
+        for (k = 0; k < nb; k++) p = cli_frf_fmt_row(p, f[k], h + k * x->nout, x->nout, x->csv);
+    }
+    x->len[index] = (size_t)(p - out);
+    x->nsing[index] = ns;
+    return 0;
+}
+
+/* Rows begin..end of grid g to stdout on nthreads threads; *nsing gets the
+ * number of singular frequencies. 0, or the exit status after a message. */
+static int frf_rows(const rf_system *s, const rf_grid *g, const rf_input *in,
+                    const rf_output *outs, size_t nout, size_t begin, size_t end, int binary,
+                    int csv, unsigned nthreads, size_t *nsing)
+{
+    size_t nblocks = (end - begin + FRF_BLOCK - 1) / FRF_BLOCK, nrun, t, k;
+    frf_run x = {g, in, outs, nout, begin, end, 0, binary, csv, NULL, NULL, 0, NULL, NULL, NULL, NULL};
+    rf_parallel *pool = NULL;
+    int r = 0;
+    if (nthreads > 1 && nblocks > 1 && !(pool = rf_parallel_alloc(nthreads)))
+        return cli_fail("frf", "cannot start %u threads", nthreads);
+    nthreads = rf_parallel_threads(pool);
+    nrun = (size_t)nthreads * FRF_BLOCKS_PER_THREAD;
+    x.cap = FRF_BLOCK * (binary ? sizeof(double) * (1 + 2 * nout) : CLI_FRF_ROW_BYTES(nout));
+    x.w = calloc(nthreads, sizeof *x.w);
+    x.text = malloc(nrun * x.cap);
+    x.len = calloc(nrun, sizeof *x.len);
+    x.nsing = calloc(nrun, sizeof *x.nsing);
+    x.f = malloc((size_t)nthreads * FRF_BLOCK * sizeof *x.f);
+    x.h = malloc((size_t)nthreads * FRF_BLOCK * (nout ? nout : 1) * sizeof *x.h);
+    for (t = 0; x.w && t < nthreads; t++)
+        if (!(x.w[t] = rf_frf_alloc(s))) break;
+    if (!x.w || t < nthreads || !x.text || !x.len || !x.nsing || !x.f || !x.h) {
+        r = cli_fail("frf", "out of memory");
+        goto out;
+    }
+    *nsing = 0;
+    for (x.first = 0; x.first < nblocks; x.first += nrun) {
+        rf_parallel_run(pool, nrun, frf_block, &x);
+        for (k = 0; k < nrun; k++) {
+            fwrite(x.text + k * x.cap, 1, x.len[k], stdout);
+            *nsing += x.nsing[k];
+        }
+    }
+out:
+    for (t = 0; x.w && t < nthreads; t++) rf_frf_free(x.w[t]);
+    free(x.w);
+    free(x.text);
+    free(x.len);
+    free(x.nsing);
+    free(x.f);
+    free(x.h);
+    rf_parallel_free(pool);
+    return r;
+}
+
 int cli_frf(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "frf"};
     cli_common c = {0};
     const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
-               *speed_text = NULL, *shard_text = NULL, *format = NULL, *v;
+               *speed_text = NULL, *shard_text = NULL, *format = NULL, *jobs_text = NULL, *v;
     double speed = 0;
     rf_model m;
     rf_system s;
     rf_grid g;
     rf_input in;
     rf_output outs[CLI_MAX_OUT];
-    size_t nout = 0, i, nsing = 0, shard = 1, nshard = 1, begin, end;
+    size_t nout = 0, nsing = 0, shard = 1, nshard = 1, begin, end;
     char err[256];
     int r, binary = 0;
+    unsigned nthreads = 1;
 
     while (a.i < argc) {
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { frf_help(); return 0; }
@@ -124,6 +229,7 @@ int cli_frf(int argc, char **argv)
             (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
             (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
             (r = cli_opt(&a, "--format", 1, &format)) ||
+            (r = cli_opt(&a, "-j", 1, &jobs_text)) ||
             (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
@@ -139,6 +245,7 @@ int cli_frf(int argc, char **argv)
     if (binary && isatty(STDOUT_FILENO))
         return cli_fail("frf", "--format binary: stdout is a terminal; redirect it to a file");
     if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("frf", "%s", err);
+    if ((r = cli_threads("frf", jobs_text, &nthreads)) != 0) return r;
     if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
         return cli_fail("frf", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
                         speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
@@ -153,8 +260,6 @@ int cli_frf(int argc, char **argv)
         for (nout = 0; nout < s.n; nout++) rf_system_output(&s, nout, &outs[nout]);
     }
 
-    rf_frf *w = rf_frf_alloc(&s);
-    if (!w) return cli_fail("frf", "out of memory");
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     rf_sweep_shard(g.n, shard, nshard, &begin, &end);
@@ -167,40 +272,8 @@ int cli_frf(int argc, char **argv)
         }
         if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);
     }
-    for (i = begin; i < end;) {   /* blocks of frequencies through the batch path */
-        enum { BLOCK = 512 };
-        static double f[BLOCK];
-        static double complex h[BLOCK * CLI_MAX_OUT];
-        static rf_status st[BLOCK];
-        static double rec[BLOCK * (1 + 2 * CLI_MAX_OUT)];
-        size_t k, j, nb = end - i < BLOCK ? end - i : BLOCK;
-        for (k = 0; k < nb; k++) f[k] = rf_grid_at(&g, i + k);
-        rf_frf_batch_eval(w, &in, outs, nout, f, nb, h, st);
-        for (k = 0; k < nb; k++)
-            if (st[k] != RF_OK) nsing++;
-        if (binary) {   /* the table's numbers, unrounded, one fwrite per block */
-            double *p = rec;
-            for (k = 0; k < nb; k++) {
-                *p++ = f[k];
-                for (j = 0; j < nout; j++, p += 2) cli_magphase(h[k * nout + j], p, p + 1);
-            }
-            fwrite(rec, sizeof rec[0], (size_t)(p - rec), stdout);
-        } else {
-            /* the block's rows into one buffer, written when another might not fit */
-            static char text[BLOCK * 64 + CLI_FRF_ROW_MAX];
-            char *p = text;
-            for (k = 0; k < nb; k++) {
-                p = cli_frf_fmt_row(p, f[k], h + k * nout, nout, c.csv);
-                if (p - text > BLOCK * 64) {
-                    fwrite(text, 1, (size_t)(p - text), stdout);
-                    p = text;
-                }
-            }
-            fwrite(text, 1, (size_t)(p - text), stdout);
-        }
-        i += nb;
-    }
-    rf_frf_free(w);
+    if ((r = frf_rows(&s, &g, &in, outs, nout, begin, end, binary, c.csv, nthreads, &nsing)) != 0)
+        return r;
     if (fflush(stdout) != 0) return cli_fail("frf", "write error on stdout");
     if (nsing)
         fprintf(stderr, "ridefrf frf: warning: %zu of %zu frequencies hit a singular or "
