@@ -219,7 +219,7 @@ static long table_run(const char *bin, const char *model, const char *format, si
         if (!freopen("/dev/null", "w", stdout)) _exit(127);
         if (strcmp(format, "binary") == 0 && !freopen("/dev/null", "w", stderr)) _exit(127);
         execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, "--format", format,
-              (char *)NULL);
+              "-j", "1", (char *)NULL);
         _exit(127);
     }
     if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) ||
@@ -355,7 +355,7 @@ static double table_cpu(const char *bin, const char *model, const char *format, 
         if (pid == 0) {
             if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
             execl(bin, bin, "frf", model, "--input", "fl", "--grid", grid, "--format", format,
-                  (char *)NULL);
+                  "-j", "1", (char *)NULL);
             _exit(127);
         }
         if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) ||
