@@ -75,6 +75,25 @@ static void check_pair(const rf_diagnosis *d, const char *name, rf_effect e1, do
     CHECK(d->final_heldout_gap_after_db <= 2 * scatter_db);
 }
 
+/* The reason for unsure follows its definition (diagnose.h), recomputed
+ * here from the ranked candidates. */
+static void check_why(const rf_diagnosis *d, size_t namps)
+{
+    const rf_diag_candidate *b = &d->cand[0];
+    int other = 0;
+    size_t c;
+    for (c = 1; c < d->ncand; c++)   /* the margin: the runner-up rule's, as printed */
+        if (d->cand[c].effect != RF_EFFECT_NONE && b->effect != RF_EFFECT_NONE &&
+            rf_effect_is_linear(d->cand[c].effect) != rf_effect_is_linear(b->effect) &&
+            d->cand[c].score <= b->score + RF_DIAG_PARSIMONY)
+            other = 1;
+    CHECK(d->unsure == (d->why != RF_DIAG_WHY_NONE));
+    CHECK(strlen(rf_diag_why_text(d->why)) > 0 || d->why == RF_DIAG_WHY_NONE);
+    if (d->why == RF_DIAG_WHY_NONE) CHECK(!b->at_bound && !(namps == 1 && other));
+    if (d->why == RF_DIAG_WHY_AT_BOUND) CHECK(b->at_bound);
+    if (d->why == RF_DIAG_WHY_ONE_AMPLITUDE) CHECK(namps == 1 && other && !b->at_bound);
+}
+
 /* Practice case: effect and first parameter from truth.json. */
 static void practice(const char *name)
 {
@@ -130,17 +149,17 @@ typedef struct {
  * a noise floor of 0.1% of the fundamental; rows below a channel floor of
  * 1e-4 of the output's largest amplitude are dropped. */
 static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, size_t nt,
-                        const double *amps, unsigned long long seed);
+                        const double *amps, size_t namps, unsigned long long seed);
 
 static void blind(const char *name, vehicle v, rf_effect e, double p0, double p1,
                   const double *amps, unsigned long long seed)
 {
     rf_effect_term t = {e, {p0, p1}};
-    blind_terms(name, v, &t, e == RF_EFFECT_NONE ? 0 : 1, amps, seed);
+    blind_terms(name, v, &t, e == RF_EFFECT_NONE ? 0 : 1, amps, 3, seed);
 }
 
 static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, size_t nt,
-                        const double *amps, unsigned long long seed)
+                        const double *amps, size_t namps, unsigned long long seed)
 {
     static const int outs[4] = {RF_RIG_ZS_ACC, RF_RIG_ZU_ACC, RF_RIG_TRAVEL, RF_RIG_TIRE_FORCE};
     rf_model m;
@@ -158,7 +177,7 @@ static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, si
     meas.rows = calloc(360, sizeof *meas.rows);
     meas.n = 0;
     meas.has = 0xffu;
-    for (ia = 0; ia < 3; ia++)
+    for (ia = 0; ia < namps; ia++)
         for (i = 0; i < 30; i++) {
             double f = 0.5 * pow(40.0, (double)i / 29.0);
             rf_rig_harmonics h[RF_RIG_NOUT];
@@ -185,6 +204,7 @@ static void blind_terms(const char *name, vehicle v, const rf_effect_term *t, si
     meas.n = k;
     rf_diag_options opt = rf_diag_options_default();
     CHECK(rf_diagnose(&m, &meas, &opt, &d) == RF_OK);
+    check_why(&d, namps);
     if (nt == 2) check_pair(&d, name, t[0].effect, t[0].p[0], t[1].effect, t[1].p[0]);
     else check_effect(&d, name, nt ? t[0].effect : RF_EFFECT_NONE, nt ? t[0].p : NULL);
     rf_measured_free(&meas);
@@ -215,7 +235,13 @@ int main(void)
     {   /* compound: suspension friction and a softer tire at once */
         const rf_effect_term pair[2] = {{RF_EFFECT_FRICTION_SUSP, {18, 0}},
                                         {RF_EFFECT_PARAM_KT, {128000, 0}}};
-        blind_terms("friction_susp + param_kt v2", v2, pair, 2, a2, 18);
+        blind_terms("friction_susp + param_kt v2", v2, pair, 2, a2, 3, 18);
+    }
+    {   /* one road amplitude: where the frequency shape and the harmonics
+         * decide, the diagnosis is right and sure (not ONE_AMPLITUDE) */
+        const rf_effect_term fb = {RF_EFFECT_FRICTION_BODY, {25, 0}};
+        const double one[1] = {0.004};
+        blind_terms("friction_body v1, one amplitude", v1, &fb, 1, one, 1, 19);
     }
     return check_summary();
 }

@@ -59,6 +59,25 @@ typedef struct {
     int at_bound;             /* a parameter ended on its search bound */
 } rf_diag_candidate;
 
+/* Candidates whose ranking scores (held-out loss in units of the best
+ * reduced loss, plus a cost per parameter) differ by less than this are
+ * indistinguishable on the data. */
+#define RF_DIAG_PARSIMONY 8.0
+
+/* Why a diagnosis is unsure (RF_DIAG_WHY_NONE: it is not), in the order
+ * they are tested. */
+typedef enum {
+    RF_DIAG_WHY_NONE = 0,
+    RF_DIAG_WHY_FEW_ROWS,   /* fewer than RF_DIAG_FEW_ROWS rows */
+    RF_DIAG_WHY_RUNNER_UP,  /* a no simpler runner-up scores within the margin */
+    RF_DIAG_WHY_AT_BOUND,   /* the chosen effect's parameter sits at a search limit */
+    RF_DIAG_WHY_ONE_AMPLITUDE /* one road amplitude, and a cause of the other kind
+                                 (linear vs nonlinear) scores within the margin */
+} rf_diag_why;
+
+/* One sentence for each reason ("" for RF_DIAG_WHY_NONE). */
+const char *rf_diag_why_text(rf_diag_why w);
+
 typedef struct {
     double gap_before_db, heldout_gap_before_db;
     double band_gap_before_db[RF_BAND_COUNT];
@@ -78,8 +97,8 @@ typedef struct {
     size_t n_rows, n_heldout;
     size_t ncand;
     rf_diag_candidate cand[RF_EFFECT_COUNT];  /* ranked, best first */
-    int unsure;                   /* another explanation fits as well, or
-                                     fewer than RF_DIAG_FEW_ROWS rows */
+    int unsure;                   /* see why */
+    rf_diag_why why;              /* the first reason that applies */
     /* the final model: the chosen effect (refitted), and a second one when
      * the pair predicts the held-out rows better than the parsimony margin */
     size_t neffects;

@@ -168,9 +168,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
     rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
     if (d->unsure) {
         rf_json_key(&j, "why");
-        rf_json_string(&j, d->n_rows < RF_DIAG_FEW_ROWS
-                               ? "too few rows to estimate the scatter and separate the candidates"
-                               : "the runner-up explains the data as well, within the scatter");
+        rf_json_string(&j, rf_diag_why_text(d->why));
     }
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
@@ -290,14 +288,15 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
                "nonlinear causes\n");
     printf("\neffect: %s", rf_effect_name(best->effect));
     print_params(best, 1);
-    if (d->n_rows < RF_DIAG_FEW_ROWS)
+    if (d->why == RF_DIAG_WHY_FEW_ROWS)
         printf("   (UNSURE: only %zu rows; at least %d are needed to estimate the scatter and "
                "separate the candidates)\n", d->n_rows, RF_DIAG_FEW_ROWS);
     else if (d->unsure)
-        printf("   (UNSURE: the runner-up explains the data as well, within the scatter)\n");
+        printf("   (UNSURE: %s)\n", rf_diag_why_text(d->why));
     else
         printf("\n");
-    if (best->at_bound) printf("  note: a parameter ended on its search bound\n");
+    if (best->at_bound && d->why != RF_DIAG_WHY_AT_BOUND)
+        printf("  note: a parameter ended on its search bound\n");
     if (d->neffects > 1) {
         printf("compound: with a second effect the held-out rows are predicted better than the "
                "parsimony margin:\n  effects:");

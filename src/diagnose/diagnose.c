@@ -20,13 +20,12 @@
  * (−120 dB): a locked element must not make the loss infinite. */
 #define DIAG_AMP_TINY 1e-6
 /* Ranking: held-out loss (in units of the best candidate's reduced loss)
- * plus DIAG_PARAM_COST per parameter. Candidates within DIAG_PARSIMONY of the
+ * plus DIAG_PARAM_COST per parameter. Candidates within RF_DIAG_PARSIMONY of the
  * best score are indistinguishable on this data: the simplest of them is
  * chosen (fewest parameters, then linear before nonlinear), so `none` wins
  * when nothing beats it clearly, and a wrong linear parameter is not taken
  * for a nonlinearity that reduces to it. */
 #define DIAG_PARAM_COST 2.0
-#define DIAG_PARSIMONY 8.0
 /* Coarse log-spaced grid for each parameter, then golden-section (1-D) or
  * Nelder–Mead (2-D) refinement to DIAG_TOL_LOG in ln(parameter). */
 #define DIAG_GRID_1D 13
@@ -626,6 +625,48 @@ static void amplitude_dependence(const diag *d, const size_t *order, rf_diagnosi
     out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
 }
 
+static int one_amplitude(const rf_measured *m)
+{
+    size_t i;
+    for (i = 1; i < m->n; i++)
+        if (m->rows[i].road_amp_m != m->rows[0].road_amp_m) return 0;
+    return 1;
+}
+
+/* Does a candidate of the other kind (linear vs nonlinear) score within the
+ * parsimony margin of the chosen one? With one road amplitude a nonlinear
+ * effect acts as an amplitude-specific linear change, and only the harmonics
+ * or the frequency shape can tell them apart. */
+static int other_kind_explains(const rf_diagnosis *out)
+{
+    const rf_diag_candidate *best = &out->cand[0];
+    size_t c;
+    if (best->effect == RF_EFFECT_NONE) return 0;
+    for (c = 1; c < out->ncand; c++) {
+        const rf_diag_candidate *o = &out->cand[c];
+        if (o->effect != RF_EFFECT_NONE &&
+            rf_effect_is_linear(o->effect) != rf_effect_is_linear(best->effect) &&
+            o->score <= best->score + RF_DIAG_PARSIMONY)
+            return 1;
+    }
+    return 0;
+}
+
+const char *rf_diag_why_text(rf_diag_why w)
+{
+    switch (w) {
+    case RF_DIAG_WHY_NONE: return "";
+    case RF_DIAG_WHY_FEW_ROWS: return "too few rows to estimate the scatter and separate the candidates";
+    case RF_DIAG_WHY_RUNNER_UP: return "the runner-up explains the data as well, within the scatter";
+    case RF_DIAG_WHY_AT_BOUND: return "the chosen effect's parameter sits at a search limit: not a finding";
+    case RF_DIAG_WHY_ONE_AMPLITUDE:
+        return "one road amplitude only: a cause of the other kind (linear or nonlinear) "
+               "explains the data as well, within the scatter; a second amplitude or the "
+               "harmonics would separate them";
+    }
+    return "";
+}
+
 /* Parameters and all-rows gaps of a candidate from the current predictions. */
 static void summarize(const diag *d, rf_diag_candidate *cd, const double *p,
                       const double *band_lo)
@@ -690,7 +731,7 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
     rf_effect e1 = c0->effect;
     size_t c, k, np1 = rf_effect_nparams(e1);
     rf_effect top[DIAG_COMPOUND_EXACT];
-    double topL[DIAG_COMPOUND_EXACT], best_score = c0->score - DIAG_PARSIMONY;
+    double topL[DIAG_COMPOUND_EXACT], best_score = c0->score - RF_DIAG_PARSIMONY;
     double p1[RF_EFFECT_MAX_PARAMS], p2[RF_EFFECT_MAX_PARAMS] = {0}, b1[RF_EFFECT_MAX_PARAMS] = {0};
     double b2[RF_EFFECT_MAX_PARAMS] = {0};
     rf_effect best = RF_EFFECT_NONE;
@@ -865,18 +906,18 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         /* parsimony among the indistinguishable: move the simplest first */
         {
             size_t pick = 0;
-            for (c = 1; c < ncand && out->cand[c].score <= out->cand[0].score + DIAG_PARSIMONY; c++)
+            for (c = 1; c < ncand && out->cand[c].score <= out->cand[0].score + RF_DIAG_PARSIMONY; c++)
                 if (simpler(out->cand[c].effect, out->cand[pick].effect)) pick = c;
             rf_diag_candidate chosen = out->cand[pick];
             memmove(&out->cand[1], &out->cand[0], pick * sizeof out->cand[0]);
             out->cand[0] = chosen;
         }
         /* unsure: another explanation no more complex fits as well */
-        out->unsure = n < RF_DIAG_FEW_ROWS;
-        for (c = 1; c < ncand; c++)
-            if (out->cand[c].score <= out->cand[0].score + DIAG_PARSIMONY &&
+        out->why = n < RF_DIAG_FEW_ROWS ? RF_DIAG_WHY_FEW_ROWS : RF_DIAG_WHY_NONE;
+        for (c = 1; c < ncand && !out->why; c++)
+            if (out->cand[c].score <= out->cand[0].score + RF_DIAG_PARSIMONY &&
                 !simpler(out->cand[0].effect, out->cand[c].effect))
-                out->unsure = 1;
+                out->why = RF_DIAG_WHY_RUNNER_UP;
     }
     /* the chosen effect, refitted on every row, with its uncertainty */
     {
@@ -889,6 +930,10 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         summarize(&d, cd, cd->params, band_lo);
         scale = fmax(1.0, Lall / (double)count_terms(&d, SET_ALL));
         uncertainty(&d, cd->effect, cd->params, Lall, scale, cd->sigma);
+        if (!out->why && cd->at_bound) out->why = RF_DIAG_WHY_AT_BOUND;
+        if (!out->why && one_amplitude(meas) && other_kind_explains(out))
+            out->why = RF_DIAG_WHY_ONE_AMPLITUDE;
+        out->unsure = out->why != RF_DIAG_WHY_NONE;
         if (opt->progress) opt->progress(opt->ctx, ncand + 1, DIAG_STEPS(ncand), rf_effect_name(cd->effect));
     }
     if ((st = compound(&d, out, cands, ncand, band_lo, scale_held, opt)) != RF_OK) goto done;
