@@ -2,18 +2,13 @@
 #ifndef RIDEFRF_INTERNAL_H
 #define RIDEFRF_INTERNAL_H
 
-#include <complex.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include "core/cmplx.h"
 #include "ridefrf/status.h"
 
 #define RF_PI 3.14159265358979323846      /* π, not in C11 <math.h> */
 #define RF_TWO_PI 6.28318530717958647692   /* 2π */
-
-/* glibc with clang lacks CMPLX (C11 7.3.9.3). */
-#ifndef CMPLX
-#define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
-#endif
 
 /* snprintf into err (errlen may be 0, err may be NULL). */
 void rf_errorf(char *err, size_t errlen, const char *fmt, ...)

@@ -4,6 +4,7 @@
  * every effect must reduce to the linear closed form. */
 #include <math.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "check.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/describing.h"

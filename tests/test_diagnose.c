@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "check.h"
 #include "ridefrf/diagnose.h"
 

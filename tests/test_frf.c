@@ -2,6 +2,7 @@
  * symmetry, force inputs. */
 #include <math.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "check.h"
 #include "vehicle.h"
 #include "ridefrf/closed.h"

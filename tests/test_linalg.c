@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "check.h"
 #include "ridefrf/linalg.h"
 

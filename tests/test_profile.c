@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "ridefrf/comfort.h"
 #include "ridefrf/fft.h"
 #include "ridefrf/model.h"

@@ -49,6 +49,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 
 #include "check.h"
 #include "ridefrf/closed.h"

@@ -5,6 +5,7 @@
 #include <complex.h>
 #include <math.h>
 #include <string.h>
+#include "core/cmplx.h"   /* CMPLX under clang */
 #include "ridefrf/weighting.h"
 #include "check.h"
 

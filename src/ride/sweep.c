@@ -59,8 +59,8 @@ static int parse_number(const char *p, size_t n, double *out)
     return 1;
 }
 
-static int unknown_name(rf_model_kind kind, const char *name, size_t len,
-                        const char *spec, char *err, size_t errlen)
+static rf_status unknown_name(rf_model_kind kind, const char *name, size_t len,
+                              const char *spec, char *err, size_t errlen)
 {
     const char *cand[RF_KEY_COUNT + NDERIVED], *near;
     char q[SWEEP_QUOTE_MAX + 8];
