@@ -23,6 +23,9 @@ FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -pthread -D_POSIX_C_SOURCE=200809L -Iin
 FINAL_LDFLAGS = $(LDFLAGS) $(SAN) -pthread
 LIBS = -lm
 
+# MAJOR.MINOR.PATCH from the header, the one place it is written
+VERSION := $(shell sed -n 's/^\#define RIDEFRF_VERSION_STRING "\([0-9.]*\)".*/\1/p' include/ridefrf/version.h)
+
 LAYERS   = core vehicle engine ride rig measure diagnose
 LIB_SRC  = $(foreach l,$(LAYERS),$(wildcard src/$(l)/*.c))
 CLI_SRC  = $(wildcard src/cli/*.c)
@@ -89,7 +92,7 @@ install: $(BIN) $(LIB)
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/ridefrf
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libridefrf.a
 	install -m 644 include/ridefrf/*.h $(DESTDIR)$(PREFIX)/include/ridefrf/
-	sed -e 's|@PREFIX@|$(PREFIX)|g' ridefrf.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' ridefrf.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/ridefrf $(DESTDIR)$(PREFIX)/lib/libridefrf.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc

@@ -16,6 +16,19 @@ for v in frf modes transmissibility; do expect_ok $v --help; done
 "$bin" modes examples/sedan_full.car --shapes | awk '!/^#/ { s = 0; for (i = NF - 6; i <= NF; i++) s += $i; if ((s - 1)^2 > 1e-20) bad = 1 } END { exit bad }' &&
     ok || bad "modes --shapes: X_ke sum to 1"
 expect_ok --version
+# the version line is the header's RIDEFRF_VERSION_STRING
+v=$(sed -n 's/^#define RIDEFRF_VERSION_STRING "\(.*\)".*/\1/p' include/ridefrf/version.h)
+[ -n "$v" ] && [ "$("$bin" --version)" = "ridefrf $v" ] && ok || bad "--version: '$("$bin" --version)', header '$v'"
+# help lists the verbs as --help does; help VERB is VERB --help
+"$bin" --help >"$tmp/h1" && "$bin" help >"$tmp/verbs" && cmp -s "$tmp/h1" "$tmp/verbs" && ok || bad "help != --help"
+for verb in frf modes transmissibility comfort sweep compare diagnose rig extract; do
+    grep -q "^  $verb " "$tmp/verbs" && ok || bad "help does not list $verb"
+    "$bin" $verb --help >"$tmp/h1" 2>&1; r1=$?
+    "$bin" help $verb >"$tmp/h2" 2>&1; r2=$?
+    [ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ -s "$tmp/h1" ] && cmp -s "$tmp/h1" "$tmp/h2" && ok || bad "help $verb != $verb --help"
+done
+expect_error "unknown verb 'swep' (did you mean 'sweep'?)" help swep
+expect_error "ridefrf help: one verb at most, got 2 words" help frf modes
 
 # transmissibility equals frf --outputs zs,zu to 1e-9 relative
 "$bin" transmissibility $q --grid log:0.1:100:300 | grep -v '^#' >"$tmp/t"

@@ -36,6 +36,7 @@
 #include "ridefrf/text.h"
 #include "ridefrf/timeseries.h"
 #include "ridefrf/update.h"
+#include "ridefrf/version.h"
 #include "ridefrf/weighting.h"
 #include "ridefrf/welch.h"
 

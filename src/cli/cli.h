@@ -8,8 +8,8 @@
 #include "ridefrf/modal.h"
 #include "ridefrf/model.h"
 #include "ridefrf/system.h"
+#include "ridefrf/version.h"
 
-#define RF_VERSION "0.1.0"
 #define CLI_MAX_SETS 64
 #define CLI_EXIT_USAGE 2
 

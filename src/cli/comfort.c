@@ -379,7 +379,7 @@ static void put_header(const layout *l, const cli_common *c, const rf_model *m,
                        const rf_system *s, const rf_road *road, const char *road_spec,
                        const rf_comfort_result *r)
 {
-    printf("# ridefrf %s comfort\n", RF_VERSION);
+    printf("# ridefrf %s comfort\n", RIDEFRF_VERSION_STRING);
     put_describe(l, c, m, s, road, road_spec);
     printf("# outputs: rms_acc from %s (Wk weighted for rms_acc_wk); rms_travel from %s; "
            "rms_tire_force_ratio = RMS %s / static load %.12g N; rms_wheel_acc from %s\n",
@@ -448,7 +448,7 @@ static rf_status put_psd(rf_comfort *w, const layout *l, const cli_common *c,
     const char sep = c->csv ? ',' : ' ';
 
     if (!c->csv) {
-        printf("# ridefrf %s comfort --psd\n", RF_VERSION);
+        printf("# ridefrf %s comfort --psd\n", RIDEFRF_VERSION_STRING);
         put_describe(l, c, m, s, road, road_spec);
         printf("# speed: %.12g m/s; band %.12g-%.12g Hz (as the comfort keys: rms_acc_wk "
                "%.12g m/s^2", v, r->f_lo_hz, r->f_hi_hz, r->rms_acc_wk);

@@ -251,7 +251,7 @@ int cli_compare(int argc, char **argv)
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (!c.csv) {
-        printf("# ridefrf %s compare%s\n", RF_VERSION, table ? " --table" : "");
+        printf("# ridefrf %s compare%s\n", RIDEFRF_VERSION_STRING, table ? " --table" : "");
         describe_side("A", &sd[0]);
         describe_side("B", &sd[1]);
         printf("# grid: %s\n# outputs:", grid_spec);

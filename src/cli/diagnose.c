@@ -260,7 +260,7 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     rf_output o;
     int b;
     rf_system_output(s, d->gap_output, &o);
-    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RF_VERSION, model, meas_path);
+    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RIDEFRF_VERSION_STRING, model, meas_path);
     if (mode_note[0]) printf("# time series read as: %s\n", mode_note);
     printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
     if (isfinite(d->heldout_amp_m))
@@ -360,7 +360,7 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
     f = fopen(path, "w");
     if (!f) { rc = cli_fail("diagnose", "--table %s: cannot write", path); goto out; }
     fprintf(f, "# ridefrf %s diagnose table: effect %s\n# blocks: one per (output, road "
-            "amplitude), gnuplot index in the order below\n", RF_VERSION,
+            "amplitude), gnuplot index in the order below\n", RIDEFRF_VERSION_STRING,
             rf_effect_name(d->cand[0].effect));
     int block = 0;
     for (o = 0; o < rf_system_output_count(s); o++) {

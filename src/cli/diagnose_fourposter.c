@@ -159,7 +159,7 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
     rf_output o;
     size_t i, k;
     int b;
-    printf("# ridefrf %s diagnose (four-poster)\n# model: %s\n# measured: %s\n", RF_VERSION,
+    printf("# ridefrf %s diagnose (four-poster)\n# model: %s\n# measured: %s\n", RIDEFRF_VERSION_STRING,
            model, meas_path);
     printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
     if (isfinite(d->heldout_amp_m))
@@ -256,7 +256,7 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
     f = fopen(path, "w");
     if (!f) { rc = cli_fail("diagnose", "--table %s: cannot write", path); goto out; }
     fprintf(f, "# ridefrf %s diagnose table: effect %s\n# blocks: one per (output, input, road "
-            "amplitude), gnuplot index in the order below\n", RF_VERSION,
+            "amplitude), gnuplot index in the order below\n", RIDEFRF_VERSION_STRING,
             d->neffects ? d->effects[0].name : "none");
     memset(done, 0, n);
     for (o = 0; o < rf_system_output_count(s); o++)

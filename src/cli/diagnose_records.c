@@ -216,7 +216,7 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     rf_output o;
     size_t i;
     rf_system_output(s, d->gap_output, &o);
-    printf("# ridefrf %s diagnose (records of any excitation)\n# model: %s\n", RF_VERSION, model);
+    printf("# ridefrf %s diagnose (records of any excitation)\n# model: %s\n", RIDEFRF_VERSION_STRING, model);
     for (i = 0; i < n; i++)
         printf("# fit record: %s (%zu samples, %.6g s)\n", l[i].rec.name, l[i].rec.ns,
                l[i].rec.dt_s * (double)(l[i].rec.ns - 1));
@@ -286,7 +286,7 @@ static int write_holdout_table(const char *path, const rf_model *bare,
             "actuator's part separated)\n# units: amplitudes per metre of road; phases deg; "
             "meas = local polynomial estimate from the record\n"
             "# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
-            "fitted_phase_deg coherence\n", RF_VERSION, r->name);
+            "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
     for (i = 0; i < n; i++) {
         rf_output o;
         rf_system_output(s, r->out[rows[i].output], &o);
@@ -320,7 +320,7 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
         return cli_fail("diagnose", "--holdout-series %s: cannot write", path);
     }
     fprintf(f, "# ridefrf %s diagnose: the final model driven by %s's measured inputs (zr, "
-            "and actuator times %.12g) from rest\n# t", RF_VERSION, r->name, d->up.gain);
+            "and actuator times %.12g) from rest\n# t", RIDEFRF_VERSION_STRING, r->name, d->up.gain);
     for (i = 0; i < r->nout; i++) {
         rf_output o;
         rf_system_output(s, r->out[i], &o);

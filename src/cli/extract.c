@@ -370,7 +370,7 @@ static int write_estimate(const cli_common *c, const cli_extract_options *o,
     }
     if (!c->csv) {
         printf("# ridefrf %s extract: frequency response estimate\n# model: %s\n# time series: "
-               "%s\n", RF_VERSION, c->model_path, ts->source);
+               "%s\n", RIDEFRF_VERSION_STRING, c->model_path, ts->source);
         if (mode_note) printf("# mode: %s\n", mode_note);
         if (o->estimator == CLI_EST_LPM)
             printf("# estimator: lpm (local polynomial method on the record's DFT, %d bins "
@@ -474,7 +474,7 @@ int cli_extract(int argc, char **argv)
     rf_timeseries_free(&ts);
 
     if (!c.csv) {
-        printf("# ridefrf %s extract\n# model: %s\n# time series: %s\n", RF_VERSION,
+        printf("# ridefrf %s extract\n# model: %s\n# time series: %s\n", RIDEFRF_VERSION_STRING,
                c.model_path, ts_path);
         printf("# mode: %s\n", note);
         printf("# settle: %g of each segment, at least %g cycles; then >= %g whole cycles; "

@@ -267,7 +267,7 @@ int cli_frf(int argc, char **argv)
         frf_binary_note(stderr, outs, nout, end - begin);
     } else {
         if (!c.csv && shard == 1) {
-            printf("# ridefrf %s frf\n", RF_VERSION);
+            printf("# ridefrf %s frf\n", RIDEFRF_VERSION_STRING);
             cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
         }
         if (shard == 1) cli_frf_columns(stdout, outs, nout, c.csv);

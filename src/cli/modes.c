@@ -46,7 +46,7 @@ int cli_modes(int argc, char **argv)
     if (st != RF_OK) return cli_fail("modes", "%s: %s", c.model_path, rf_strerror(st));
     const char sep = c.csv ? ',' : ' ';
     if (!c.csv) printf("# ridefrf %s modes\n# model: %s (%s car)\n# units: fn_hz Hz; fd_hz Hz; zeta 1%s\n# ",
-                       RF_VERSION, c.model_path, rf_model_kind_name(m.kind),
+                       RIDEFRF_VERSION_STRING, c.model_path, rf_model_kind_name(m.kind),
                        shapes ? "; X_amp 1 (largest = 1); X_phase_deg deg; X_ke 1 (share of the "
                        "mode's kinetic energy)" : "");
     printf("mode%cfn_hz%cfd_hz%czeta", sep, sep, sep);

@@ -422,7 +422,7 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     gen.have = 0;
     if (!c->csv) {
         printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, road and "
-               "actuator force linear between samples\n", RF_VERSION, path, ts.n, 1.0 / dt);
+               "actuator force linear between samples\n", RIDEFRF_VERSION_STRING, path, ts.n, 1.0 / dt);
         printf("# model: %s (quarter car)\n", c->model_path);
         for (k = 0; k < (size_t)c->nsets; k++) printf("# override: %s\n", c->sets[k]);
         describe_truth(stdout, terms, ne, fx, table_path);
@@ -664,7 +664,7 @@ int cli_rig(int argc, char **argv)
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (!c.csv) {
-        printf("# ridefrf %s rig\n", RF_VERSION);
+        printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
         printf("# virtual quarter-car rig, stepped-sine road input zr = road_amp_m * sin(2 pi f t)\n");
         printf("# model: %s (quarter car)\n", c.model_path);
         for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
@@ -706,13 +706,13 @@ int cli_rig(int argc, char **argv)
             if (ts_rate <= 0) {
                 fprintf(tsf, "# ridefrf %s rig time series: %.12g settled cycles at f = %.12g Hz, "
                         "road_amp_m = %.12g; t from the block start (s), on the rig's grid\n",
-                        RF_VERSION, ts_cycles, flist[0], amps[0]);
+                        RIDEFRF_VERSION_STRING, ts_cycles, flist[0], amps[0]);
             } else {
                 double t0 = 0;
                 fprintf(tsf, "# ridefrf %s rig time series: %zu stepped-sine segments, each %.12g "
                         "settled cycles at steady state, road phase 0 at its start; t continuous;\n"
                         "# resampled at %.12g Hz (4-point Lagrange on the rig's grid)\n",
-                        RF_VERSION, nf * namps, ts_cycles, ts_rate);
+                        RIDEFRF_VERSION_STRING, nf * namps, ts_cycles, ts_rate);
                 for (j = 0; j < namps; j++)
                     for (i = 0; i < nf; i++) {
                         fprintf(tsf, "# segment %zu: t = %.12g s, f = %.12g Hz, road_amp_m = %.12g\n",

@@ -238,7 +238,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     gen.s = seed;
     gen.have = 0;
     if (!c->csv) {
-        printf("# ridefrf %s rig\n", RF_VERSION);
+        printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
         printf("# virtual four-poster rig: every wheel pad driven with amplitude road_amp_m in the "
                "pattern `input`, zr_w = sign_w road_amp_m sin(2 pi f t)\n");
         printf("# (heave + + + +, pitch + + - -, roll + - + -, warp + - - + for fl fr rl rr; half "

@@ -431,7 +431,7 @@ int cli_sweep(int argc, char **argv)
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (shard == 1) {
         if (!c.csv) {
-            printf("# ridefrf %s sweep%s\n", RF_VERSION, summary ? " --summary" : "");
+            printf("# ridefrf %s sweep%s\n", RIDEFRF_VERSION_STRING, summary ? " --summary" : "");
             cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
             describe_sweep(stdout, &sw);
             if (summary)

@@ -50,7 +50,7 @@ int cli_transmissibility(int argc, char **argv)
         printf("# ridefrf %s transmissibility (closed form)\n# model: %s (quarter car)\n"
                "# grid: %s\n# units: f_hz Hz; Ts_mag m/m; Tu_mag m/m; *_phase_deg deg\n"
                "# f_hz Ts_mag Ts_phase_deg Tu_mag Tu_phase_deg\n",
-               RF_VERSION, c.model_path, grid_spec);
+               RIDEFRF_VERSION_STRING, c.model_path, grid_spec);
     else
         printf("f_hz,Ts_mag,Ts_phase_deg,Tu_mag,Tu_phase_deg\n");
     for (i = 0; i < g.n; i++) {
