@@ -34,19 +34,28 @@ LIB_OBJ  = $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ  = $(CLI_SRC:%.c=$(BUILD)/%.o)
 TESTS    = $(TEST_SRC:tests/%.c=$(BUILD)/tests/%) $(BUILD)/tests/test_cxx
 LIB      = $(BUILD)/libridefrf.a
+# the shared library (ELF): real name, soname (MAJOR), link name
+SONAME   = libridefrf.so.$(firstword $(subst ., ,$(VERSION)))
+SHLIB    = $(BUILD)/libridefrf.so.$(VERSION)
 BIN      = $(BUILD)/ridefrf
 
 .PHONY: all test bench plots install uninstall clean check-layers
-all: $(BIN)
+all: $(BIN) $(SHLIB)
 
-# -MMD -MP: every object depends on the headers it includes.
+# -MMD -MP: every object depends on the headers it includes. -fPIC: the same
+# objects go into the static and the shared library.
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(FINAL_CFLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(FINAL_CFLAGS) -fPIC -MMD -MP -c $< -o $@
 
 $(LIB): $(LIB_OBJ)
 	@rm -f $@
 	$(AR) rcs $@ $^
+
+$(SHLIB): $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,$(SONAME) $(FINAL_LDFLAGS) -o $@ $^ $(LIBS)
+	ln -sf $(notdir $@) $(BUILD)/$(SONAME)
+	ln -sf $(SONAME) $(BUILD)/libridefrf.so
 
 $(BIN): $(CLI_OBJ) $(LIB)
 	$(CC) $(FINAL_LDFLAGS) -o $@ $(CLI_OBJ) $(LIB) $(LIBS)
@@ -54,6 +63,12 @@ $(BIN): $(CLI_OBJ) $(LIB)
 $(BUILD)/tests/%: tests/%.c $(LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(FINAL_CFLAGS) -MMD -MP -Itests $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
+
+# against the shared library, found beside the build's tests by the run path
+$(BUILD)/tests/test_shared: tests/test_shared.c $(SHLIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(FINAL_CFLAGS) -MMD -MP -Itests $(FINAL_LDFLAGS) -o $@ $< \
+	    -L$(BUILD) -lridefrf -Wl,-rpath,'$$ORIGIN/..' $(LIBS)
 
 # The public headers from C++ (CXX, g++ by default; clang++ with CC=clang):
 # always -Werror, so a header that is not clean C++11 fails the suite.
@@ -63,7 +78,7 @@ $(BUILD)/tests/test_cxx: tests/test_cxx.cpp $(LIB)
 	    -Itests -MMD -MP $(FINAL_LDFLAGS) -o $@ $< $(LIB) $(LIBS)
 
 # tests/headers.sh compiles each public header alone with $(CC) and $(CXX).
-test: $(BIN) $(TESTS)
+test: $(BIN) $(SHLIB) $(TESTS)
 	@CC="$(CC)" CXX="$(CXX)" bash tests/run.sh $(BUILD)
 
 # No layer includes a higher one (src/LAYER/ and include/ridefrf/; see
@@ -87,15 +102,19 @@ bench: $(BIN) $(BENCH)
 plots: $(BIN)
 	sh scripts/plots.sh $(BUILD)
 
-install: $(BIN) $(LIB)
+install: $(BIN) $(LIB) $(SHLIB)
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/ridefrf $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 755 $(BIN) $(DESTDIR)$(PREFIX)/bin/ridefrf
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libridefrf.a
+	install -m 755 $(SHLIB) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf $(notdir $(SHLIB)) $(DESTDIR)$(PREFIX)/lib/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(PREFIX)/lib/libridefrf.so
 	install -m 644 include/ridefrf/*.h $(DESTDIR)$(PREFIX)/include/ridefrf/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' ridefrf.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
 
 uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/ridefrf $(DESTDIR)$(PREFIX)/lib/libridefrf.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/ridefrf.pc
+	rm -f $(DESTDIR)$(PREFIX)/lib/$(notdir $(SHLIB)) $(DESTDIR)$(PREFIX)/lib/$(SONAME) $(DESTDIR)$(PREFIX)/lib/libridefrf.so
 	rm -rf $(DESTDIR)$(PREFIX)/include/ridefrf
 
 clean:

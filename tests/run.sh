@@ -8,7 +8,7 @@ jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 tests=()
-for t in "$build"/tests/test_diagnose "$build"/tests/test_* tests/cli_*.sh tests/headers.sh; do
+for t in "$build"/tests/test_diagnose "$build"/tests/test_* tests/cli_*.sh tests/headers.sh tests/shared.sh; do
     case "$t" in *.d) continue;; esac
     [ -e "$t" ] || continue
     case " ${tests[*]} " in *" $t "*) continue;; esac
