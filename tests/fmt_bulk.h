@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "check.h"
+#include "scratch.h"
 #include "ridefrf/fmt.h"
 
 #define FMT_BULK_DEFAULT 50000000L
@@ -34,7 +35,7 @@ static inline double bulk_from_bits(uint64_t b)
 
 static long bulk_count, bulk_bad;
 static FILE *bulk_log;
-static char bulk_log_path[64];
+static char bulk_log_path[512];
 
 static void bulk_one(double x, int prec)
 {
@@ -47,14 +48,7 @@ static void bulk_one(double x, int prec)
     if (bulk_bad < 10)
         fprintf(stderr, "FAIL: %%.%dg of %a (%.17g): printf '%s', rf_fmt_g '%s'\n", prec, x, x,
                 want, got);
-    if (!bulk_log) {
-        const char *dir = getenv("TMPDIR");
-        int fd;
-        snprintf(bulk_log_path, sizeof bulk_log_path, "%.30s/ridefrf-fmt-bulk-XXXXXX",
-                 dir && *dir ? dir : "/tmp");
-        fd = mkstemp(bulk_log_path);
-        if (fd >= 0) bulk_log = fdopen(fd, "w");
-    }
+    if (!bulk_log) bulk_log = scratch_open("fmt-bulk", bulk_log_path, sizeof bulk_log_path);
     if (bulk_log) fprintf(bulk_log, "%d %a %s %s\n", prec, x, want, got);
     bulk_bad++;
 }

@@ -7,6 +7,12 @@ build=${1:-build}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# files the tests leave in the tree (they must write under $TMPDIR only):
+# what git status adds during the run, outside the build directories
+tree_state() {
+    git status --porcelain --untracked-files=all 2>/dev/null | grep -v -E "^.. (build[^/]*|$build)/" | sort
+}
+git rev-parse --is-inside-work-tree >/dev/null 2>&1 && tree_before=$(tree_state) && have_git=1
 tests=()
 for t in "$build"/tests/test_diagnose "$build"/tests/test_* tests/cli_*.sh tests/headers.sh tests/shared.sh; do
     case "$t" in *.d) continue;; esac
@@ -41,6 +47,11 @@ for t in "${tests[@]}"; do
     printf '%-40s %s\n' "$(basename "$t")" "${line:-crashed (exit $rc)}"
     total_p=$((total_p + p)); total_f=$((total_f + f)); total_k=$((total_k + k))
 done
+if [ -n "$have_git" ]; then
+    new=$(comm -13 <(printf '%s\n' "$tree_before") <(tree_state) | grep -v '^$')
+    if [ -z "$new" ]; then total_p=$((total_p + 1))
+    else total_f=$((total_f + 1)); printf 'written into the tree (not under $TMPDIR):\n%s\n' "$new"; fi
+else total_k=$((total_k + 1)); echo "skipped: not a git work tree: files written into the tree not checked"; fi
 if [ "$total_k" -gt 0 ]; then echo "$total_p passed, $total_f failed, $total_k skipped"
 else echo "$total_p passed, $total_f failed"; fi
 [ "$total_f" -eq 0 ]

@@ -16,6 +16,7 @@
 #include "ridefrf/road.h"
 #include "ridefrf/weighting.h"
 #include "check.h"
+#include "scratch.h"
 
 #define PI 3.14159265358979323846
 #define G 9.80665
@@ -269,7 +270,7 @@ static int compare_trapezoid(const char *path, const char *set, int cls, double 
     CHECK_CLOSE(res.rms_tire_force_ratio, ref[2] / static_load(&m), 0, rel);
     CHECK(isnan(res.f_excitation_hz));
     if (!ok) {
-        FILE *d = fopen("test_comfort_fail.dat", "w");
+        FILE *d = scratch_dump("test_comfort_fail");
         if (d) {
             fprintf(d, "# %s %s class %d V %g: f_hz acc_integrand travel_integrand\n", path,
                     set ? set : "", cls, speed);

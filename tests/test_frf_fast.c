@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "check.h"
+#include "scratch.h"
 #include "vehicle.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/model.h"
@@ -88,17 +89,16 @@ static double crel(double complex got, double complex want)
 static void dump(const char *what, size_t ncol, const double complex *got,
                  const double complex *want, size_t col)
 {
-    char path[96];
+    char stem[96];
     FILE *f;
     size_t i;
-    snprintf(path, sizeof path, "test_frf_fast_%s.dat", what);
-    if (!(f = fopen(path, "w"))) return;
+    snprintf(stem, sizeof stem, "test_frf_fast_%s", what);
+    if (!(f = scratch_dump(stem))) return;
     fprintf(f, "# f_hz |got| |want| rel_err (column %zu)\n", col);
     for (i = 0; i < NF; i++)
         fprintf(f, "%.17g %.17g %.17g %.3g\n", freqs[i], cabs(got[i * ncol + col]),
                 cabs(want[i * ncol + col]), crel(got[i * ncol + col], want[i * ncol + col]));
     fclose(f);
-    fprintf(stderr, "wrote %s\n", path);
 }
 
 /* Worst entry-wise relative difference, for the record. */

@@ -5,6 +5,7 @@
 #include <string.h>
 #include "ridefrf/json.h"
 #include "check.h"
+#include "scratch.h"
 
 /* Run the writer on a temporary file and return what it wrote. */
 static const char *slurp(FILE *f)
@@ -20,7 +21,7 @@ static const char *slurp(FILE *f)
 
 static void test_document(void)
 {
-    FILE *f = tmpfile();
+    FILE *f = scratch_tmpfile();
     rf_json j;
     if (!CHECK(f != NULL)) return;
     rf_json_init(&j, f);
@@ -51,42 +52,42 @@ static void test_misuse(void)
     rf_json j;
     FILE *f;
     /* value in an object without a key */
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_begin_object(&j); rf_json_number(&j, 1); rf_json_end_object(&j);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
     /* key in an array; key at top level */
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_begin_array(&j); rf_json_key(&j, "k");
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_key(&j, "k");
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
     /* mismatched close, unclosed, key without value, two top-level values, empty */
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_begin_object(&j); rf_json_end_array(&j);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_begin_array(&j);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_begin_object(&j); rf_json_key(&j, "k"); rf_json_end_object(&j);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_number(&j, 1); rf_json_number(&j, 2);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f);
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     fclose(f);
     /* too deep */
-    f = tmpfile();
+    f = scratch_tmpfile();
     {
         int i;
         rf_json_init(&j, f);
@@ -100,7 +101,7 @@ static void test_misuse(void)
     CHECK(rf_json_finish(&j) == RF_EINVAL);
     CHECK(rf_json_finish(NULL) == RF_EINVAL);
     /* a bare top-level value is a document */
-    f = tmpfile();
+    f = scratch_tmpfile();
     rf_json_init(&j, f); rf_json_string(&j, "x");
     CHECK(rf_json_finish(&j) == RF_OK);
     CHECK(strcmp(slurp(f), "\"x\"\n") == 0);

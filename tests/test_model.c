@@ -3,9 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "check.h"
+#include "scratch.h"
 #include "ridefrf/model.h"
 
 static char err[512];
@@ -403,20 +403,15 @@ static void test_names(void)
 
 static void test_load(void)
 {
-    char path[64], dir[64];
+    char path[512], dir[64];
     FILE *f;
-    int fd;
 
     CHECK(rf_model_load("/nonexistent/ridefrf/car.txt", &mod, err, sizeof err)
           == RF_EIO);
     CHECK(has("/nonexistent/ridefrf/car.txt: cannot open: "));
     CHECK(has("No such file"));
 
-    snprintf(path, sizeof path, "/tmp/test_model_XXXXXX");
-    fd = mkstemp(path);
-    CHECK(fd >= 0);
-    if (fd < 0) return;
-    f = fdopen(fd, "wb");
+    f = scratch_open("model", path, sizeof path);
     CHECK(f != NULL);
     if (!f) return;
     fputs(half_txt, f);

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "check.h"
+#include "scratch.h"
 #include "vehicle.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/frf.h"
@@ -192,7 +193,7 @@ static int close_ca(double complex got, ldc want, double rel, long double abs_to
         fprintf(stderr, "  f = %.17g Hz: got %.17g%+.17gi want %.17Lg%+.17Lgi (rel %.3Lg)\n",
                 f_hz, creal(got), cimag(got), creall(want), cimagl(want), w > 0 ? e / w : e);
         if (!dat) {
-            dat = fopen("test_numerics.dat", "w");
+            dat = scratch_dump("test_numerics");
             if (dat) fprintf(dat, "# f_hz got_re got_im want_re want_im  (%s)\n", what);
         }
         if (dat)

@@ -12,7 +12,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include "core/cmplx.h"   /* CMPLX under clang */
 #include "ridefrf/comfort.h"
 #include "ridefrf/fft.h"
@@ -21,6 +20,7 @@
 #include "ridefrf/road.h"
 #include "ridefrf/spectrum.h"
 #include "check.h"
+#include "scratch.h"
 
 #ifndef CMPLX
 #define CMPLX(x, y) ((double complex)((double)(x) + _Complex_I * (double)(y)))
@@ -32,15 +32,6 @@ static double urand(void)   /* uniform in [0, 1), fixed seed */
 {
     rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
     return (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static FILE *temp_file(char *path, size_t n)
-{
-    const char *dir = getenv("TMPDIR");
-    int fd;
-    snprintf(path, n, "%s/ridefrf_profile_XXXXXX", dir && *dir ? dir : "/tmp");
-    fd = mkstemp(path);
-    return fd >= 0 ? fdopen(fd, "w") : NULL;
 }
 
 static void test_fft(void)
@@ -195,7 +186,7 @@ static void comfort_pair(const char *model, const rf_road *prof, int cls, double
 static void test_iso_profile(void)
 {
     char path[512];
-    FILE *f = temp_file(path, sizeof path);
+    FILE *f = scratch_open("profile", path, sizeof path);
     rf_profile_info info;
     rf_spectrum *sp;
     rf_spectrum_iso_fit fit;
@@ -249,7 +240,7 @@ static void test_iso_profile(void)
 static void test_two_tracks(void)
 {
     char path[512];
-    FILE *f = temp_file(path, sizeof path);
+    FILE *f = scratch_open("profile", path, sizeof path);
     rf_profile_info info;
     rf_spectrum *sp;
     rf_spectrum_iso_fit fit;
@@ -306,7 +297,7 @@ static void test_two_tracks(void)
 static void test_resample(void)
 {
     char path[512], err[512];
-    FILE *f = temp_file(path, sizeof path);
+    FILE *f = scratch_open("profile", path, sizeof path);
     rf_profile_info info;
     rf_spectrum *sp = NULL;
     const double a = 0.008, lw = 20.0;
@@ -353,7 +344,7 @@ static void test_errors(void)
     size_t i;
     for (i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         char path[512], err[512];
-        FILE *f = temp_file(path, sizeof path);
+        FILE *f = scratch_open("profile", path, sizeof path);
         rf_profile_info info;
         CHECK(f != NULL);
         if (!f) continue;
@@ -368,7 +359,7 @@ static void test_errors(void)
     }
     {   /* a gap of 5 mean steps, and too few points */
         char path[512], err[512];
-        FILE *f = temp_file(path, sizeof path);
+        FILE *f = scratch_open("profile", path, sizeof path);
         rf_profile_info info;
         size_t j;
         CHECK(f != NULL);

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 #include "check.h"
+#include "scratch.h"
 #include "ridefrf/closed.h"
 #include "ridefrf/rig.h"
 
@@ -85,8 +86,8 @@ static void compare_linear(const rf_model *m, const rf_rig_effects *e, const cha
                 worst_ph = fmax(worst_ph, dp);
                 if (d > tol_rel && !dat) {
                     char name[128];
-                    snprintf(name, sizeof name, "test_rig_%s.dat", what);
-                    dat = fopen(name, "w");
+                    snprintf(name, sizeof name, "test_rig_%s", what);
+                    dat = scratch_dump(name);
                     if (dat) fprintf(dat, "# f_hz road_amp_m output rig_amp ref_amp rig_phase ref_phase\n");
                 }
                 if (dat)

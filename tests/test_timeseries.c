@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include "check.h"
+#include "scratch.h"
 #include "synth.h"
 #include "ridefrf/timeseries.h"
 
@@ -150,13 +150,12 @@ static void test_load(void)
 {
     sbuf b = {0};
     rf_timeseries a, c;
-    char err[512], path[] = "/tmp/ridefrf_ts_XXXXXX";
+    char err[512], path[512];
     FILE *f;
-    int yes = -1, fd;
+    int yes = -1;
     size_t k;
     write_stepped(&b, segs, 2, 300.1, 0);
-    fd = mkstemp(path);
-    f = fd >= 0 ? fdopen(fd, "wb") : NULL;
+    f = scratch_open("ts", path, sizeof path);
     if (!f) { CHECK(0); free(b.p); return; }
     fwrite(b.p, 1, b.n, f);
     fclose(f);
