@@ -40,16 +40,19 @@ static double now(void)
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* ---- the baseline: dense LU with partial pivoting, one frequency ---- */
-static void base_dofs(const rf_system *s, double f_hz, double complex *x)
+/* ---- the baseline: dense LU with partial pivoting, one frequency ----
+ * x (n-by-nw row-major) receives every DOF's response to the first nw wheel
+ * inputs: nw = s->nw for the all-input cases, 1 for a single input (the
+ * first wheel), so that the baseline does the work the engine does. */
+static void base_dofs(const rf_system *s, size_t nw, double f_hz, double complex *x)
 {
-    size_t n = s->n, nw = s->nw, i, j, k, q;
+    size_t n = s->n, i, j, k, q;
     double om = TWO_PI * f_hz;
     double complex a[RF_MAX_DOF][RF_MAX_DOF], b[RF_MAX_DOF][RF_MAX_WHEEL];
     for (i = 0; i < n; i++) {
         for (j = 0; j < n; j++)
             a[i][j] = s->k[i * n + j] - om * om * s->m[i * n + j] + I * (om * s->c[i * n + j]);
-        for (q = 0; q < nw; q++) b[i][q] = s->kr[i * nw + q] + I * (om * s->cr[i * nw + q]);
+        for (q = 0; q < nw; q++) b[i][q] = s->kr[i * s->nw + q] + I * (om * s->cr[i * s->nw + q]);
     }
     for (k = 0; k < n; k++) {
         size_t p = k;
@@ -109,7 +112,8 @@ static void run_case(const char *name, int kind, const rf_model *m, const rf_sys
 {
     static double f[CHUNK];
     static double complex x[CHUNK * RF_MAX_DOF * RF_MAX_WHEEL], xb[CHUNK * RF_MAX_DOF * RF_MAX_WHEEL];
-    size_t nc = s->n * s->nw, i0, i, d, q;
+    /* a single input: the baseline solves for that one right-hand side */
+    size_t nrhs = kind == SISO ? 1 : s->nw, nc = s->n * nrhs, i0, i, d, q;
     double t_eng = 0, t_base = 0, diff = 0, t0;
     rf_frf *w = rf_frf_alloc(s);
     rf_input in;
@@ -136,7 +140,7 @@ static void run_case(const char *name, int kind, const rf_model *m, const rf_sys
         }
         for (r = 0; r < REPS; r++) {
             t0 = now();
-            for (i = 0; i < cnt; i++) base_dofs(s, f[i], xb + i * nc);
+            for (i = 0; i < cnt; i++) base_dofs(s, nrhs, f[i], xb + i * nc);
             t0 = now() - t0;
             if (t0 < best_base) best_base = t0;
         }
@@ -165,12 +169,14 @@ static void run_case(const char *name, int kind, const rf_model *m, const rf_sys
 }
 
 /* 1e4 damping ratios × 1e3 frequencies on the quarter car: body
- * transmissibility curves, workspace per curve, against the baseline. */
+ * transmissibility curves, workspace per curve, against the baseline (which
+ * solves the same 2-DOF system for the one road input, and keeps the curve;
+ * the comparison is outside both timers). */
 static void sweep_zeta(const rf_model *base)
 {
     enum { NZ = 10000, NFQ = 1000 };
     static double f[NFQ];
-    static double complex h[NFQ], xb[2];
+    static double complex h[NFQ], xb[NFQ][2];
     size_t i, z;
     double t_eng = 0, t_base = 0, diff = 0, t0;
     for (i = 0; i < NFQ; i++) f[i] = grid_at(i, NFQ);
@@ -192,13 +198,12 @@ static void sweep_zeta(const rf_model *base)
         t_eng += now() - t0;
         t0 = now();
         rf_system_assemble(&m, &s);
+        for (i = 0; i < NFQ; i++) base_dofs(&s, 1, f[i], xb[i]);
+        t_base += now() - t0;
         for (i = 0; i < NFQ; i++) {
-            double e;
-            base_dofs(&s, f[i], xb);
-            e = cabs(h[i] - xb[0]) / cabs(xb[0]);   /* compared inside: cheap */
+            double e = cabs(h[i] - xb[i][0]) / cabs(xb[i][0]);
             if (e > diff || e != e) diff = e;
         }
-        t_base += now() - t0;
     }
     report("sweep_zeta", (size_t)NZ, NZ / t_eng, "curves/s", t_base / t_eng, diff);
 }

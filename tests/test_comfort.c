@@ -36,7 +36,7 @@ static int load(const char *path, rf_model *m, rf_system *s)
     return rf_system_assemble(m, s) == RF_OK;
 }
 
-/* Names of the comfort outputs, written out per model kind (contract §2.4). */
+/* Names of the comfort outputs, written out per model kind (doc/interface.md §7). */
 static void names(rf_model_kind k, const char **acc, const char **travel,
                   const char **tire, const char **wheel)
 {
@@ -291,7 +291,7 @@ static void test_iso_trapezoid(void)
     compare_trapezoid(models[3], NULL, 1, 2.2, 200001, 1e-6);
     compare_trapezoid(models[4], NULL, 3, 17.3, 200001, 1e-6);
     /* a lightly damped rig (body zeta ~0.006, wheel hop ~0.003): needs the
-     * mode-resolved grid; 0.1 % is the contract's accuracy */
+     * mode-resolved grid; 0.1 % is the accuracy doc/interface.md §7 states */
     compare_trapezoid(models[0], "cs=20", 2, 6.9444444444, 400001, 1e-3);
 }
 

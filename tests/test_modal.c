@@ -69,7 +69,7 @@ static void test_damped_1dof(void)
     CHECK(real >= 2);
 }
 
-/* Seed 003 (ADAMS quarter car): undamped body and wheel-hop frequencies. */
+/* The ADAMS paper (doc/references.md: adamsride), its quarter car: undamped body and wheel-hop frequencies. */
 static void test_seed003(void)
 {
     rf_model m = quarter(250, 25, 20000, 0, 100000);  /* Table 1, undamped */

@@ -1,4 +1,4 @@
-/* Tests for src/vehicle/model.c: model files (contract §1), -s overrides, validation,
+/* Tests for src/vehicle/model.c: model files (doc/interface.md §2), -s overrides, validation,
  * nearest-key suggestions, and every error path on purpose. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -375,7 +375,7 @@ static void test_names(void)
     CHECK(!rf_model_key_required(RF_FULL, RF_K_KARBF));
     CHECK(rf_model_key_required(RF_FULL, RF_K_TR));
     CHECK(!rf_model_key_required(RF_HALF, RF_K_TR));
-    {   /* counts per kind from the contract tables: valid / required */
+    {   /* counts per kind from the tables of doc/interface.md §2: valid / required */
         int nv[3] = {0, 0, 0}, nr[3] = {0, 0, 0}, kd;
         for (kd = 0; kd < 3; kd++)
             for (k = 0; k < RF_KEY_COUNT; k++) {

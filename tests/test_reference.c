@@ -6,7 +6,7 @@
  * off those force balances by linearity and solved with our own Gaussian
  * elimination with complete pivoting in long double complex.
  *
- * Derivation (contract §1, geometry and signs).  Harmonic motion x(t) =
+ * Derivation (doc/interface.md §2.5, geometry and signs).  Harmonic motion x(t) =
  * Re(X e^{jωt}), s = jω, so x' -> sX, x'' -> s²X.
  *
  *   corner c at longitudinal offset x_c (front +a, rear −b) and lateral
@@ -33,7 +33,7 @@
  * Writing R(X; U, F) = inertia − forces, the equations are R = 0, linear in
  * X, U, F: D(s)·X = −R(0; U, F) with column j of D(s) = R(e_j; 0, 0).
  *
- * Outputs (contract §3): the DOFs, X_acc = −ω²X, travel_C = δ_C (geometric,
+ * Outputs (doc/interface.md §3.1): the DOFs, X_acc = −ω²X, travel_C = δ_C (geometric,
  * the bar adds no term), tire_force_C = T_C.  Inputs (§2.1): each wheel alone
  * (U = unit at that wheel), `road` (front wheels 1, rear wheels
  * exp(−jω(a+b)/V), left = right), and `force:X` (unit force/moment on DOF X,
@@ -74,7 +74,7 @@ typedef long double complex lcx;
 #define MODE_REL 1e-8
 
 /* ------------------------------------------------------------------ */
-/* The vehicle as the oracle sees it: contract parameters per corner.  */
+/* The vehicle as the oracle sees it: model-file parameters per corner.  */
 
 typedef struct {
     rf_model_kind kind;
@@ -83,12 +83,12 @@ typedef struct {
     long double x[NC], y[NC];    /* corner offsets from the CG */
     long double mu[NC], ks[NC], cs[NC], kt[NC], ct[NC];
     long double karb[2];         /* front, rear anti-roll bar (full car) */
-    char dof[NX][16];            /* DOF names, contract order */
+    char dof[NX][16];            /* DOF names, in the order of doc/interface.md §2 */
     char wheel[NC][8];           /* input name of each corner */
     char sfx[NC][8];             /* output suffix of each corner */
 } veh;
 
-/* A key's value with the contract's default (0) for absent optional keys. */
+/* A key's value with the default (0) of doc/interface.md §2 for absent optional keys. */
 static long double key(const rf_model *m, rf_key k)
 {
     return m->set[k] ? (long double)m->v[k] : 0.0L;
@@ -292,7 +292,7 @@ static int oracle_output_names(const veh *v, char names[NOUT][RF_NAME_MAX])
     return k;
 }
 
-/* Every output (contract order) for one excitation at f_hz; scale[k] is the
+/* Every output (in the order of doc/interface.md §3.1) for one excitation at f_hz; scale[k] is the
  * size of the response the output is built from (for the absolute floor). */
 static int oracle_eval(const veh *v, const excitation *ex, double speed,
                        double f_hz, lcx *y, long double *scale)
@@ -488,7 +488,7 @@ static void test_modes(const char *label, const veh *v, const rf_system *s)
         long double best = INFINITY, piv, pmax = 0, xmax = 0, rmax = 0;
         int bj = -1, k, l;
         snprintf(ctx, sizeof ctx, "%s mode %zu (fn %.6g Hz)", label, i, m->fn_hz);
-        /* internal consistency of the row, contract §2.2 */
+        /* internal consistency of the row, doc/interface.md §5 */
         CHECK(cimag(m->lambda) >= 0);
         CHECK_CLOSE(m->fn_hz, cabs(m->lambda) / (2 * PI_D), 0, 1e-12);
         if (m->fd_hz == 0) {
@@ -573,7 +573,7 @@ static void test_vehicle(const char *label, const rf_model *m, double speed, int
         rf_output o;
         if (rf_system_output(&s, (size_t)k, &o) == RF_OK) {
             if (!CHECK(strcmp(o.name, names[k]) == 0))
-                fprintf(stderr, "  output %d: library '%s', contract '%s'\n", k,
+                fprintf(stderr, "  output %d: library '%s', documented '%s'\n", k,
                         o.name, names[k]);
         } else {
             CHECK(0);
@@ -582,7 +582,7 @@ static void test_vehicle(const char *label, const rf_model *m, double speed, int
         if (!CHECK(st == RF_OK)) return;
         CHECK(strcmp(outs[k].name, names[k]) == 0);
     }
-    {   /* names outside the contract are refused */
+    {   /* names outside doc/interface.md §3.1 are refused */
         rf_output o;
         rf_input in;
         CHECK(rf_system_output_find(&s, "nosuch", &o) == RF_EINVAL);

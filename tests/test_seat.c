@@ -1,4 +1,4 @@
-/* Tests for comfort where people sit (contract §4.5): the seat DOF
+/* Tests for comfort where people sit (doc/interface.md §7.4): the seat DOF
  * (src/vehicle/system.c), body points, rotational We axes, vtv and track
  * coherence (src/ride/comfort.c).
  * References: a rigid cushion (seat = the body point below it); the point

@@ -338,7 +338,7 @@ int cli_compare(int argc, char **argv)
             }
 
         regions_ok = rf_compare_regions(&g, fb, fw, e);
-        printf("\n\n# Regions (seed 001 sect. 4.3), edges from the modes: fb = %.6g Hz, "
+        printf("\n\n# Regions (dual-damping paper 2011, sect. 4.3), edges from the modes: fb = %.6g Hz, "
                "fw = %.6g Hz (geometric means of A and B)\n", fb, fw);
         if (!regions_ok) {
             printf("# regions not available: no oscillatory body and wheel-hop modes "
