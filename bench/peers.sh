@@ -69,6 +69,7 @@ ${CC:-cc} -std=c11 -O2 -D_POSIX_C_SOURCE=200809L -Iinclude "$tmp/dump.c" "$build
 py=""
 for c in $(IFS=:; for d in $PATH; do ls "$d"/python3 "$d"/python3.[0-9]* 2>/dev/null; done) \
          /usr/bin/python3 /usr/local/bin/python3; do
+    case "$c" in *-config|*m) continue;; esac   # python3.11-config is no interpreter
     [ -x "$c" ] && "$c" -c 'import numpy' 2>/dev/null && { py=$c; break; }
 done
 if [ -n "$py" ]; then
@@ -106,7 +107,8 @@ if [ -n "$oct" ]; then
         tic; for i = 1:N, X(:,:,i) = (K - w(i)^2 * M + 1i * w(i) * C) \ (Kr + 1i * w(i) * Cr); end;
         t = min(t, toc);
       end
-      printf('peer: octave_backslash %d %.4g freq/s\n', N, N / t);"
+      printf('peer: octave_backslash %d %.4g freq/s\n', N, N / t);" 2>&1 |
+        grep -v 'ignoring const execution_exception'   # Octave 7.3's noise at exit
 else
     echo "peer: octave not installed, skipped"
 fi
