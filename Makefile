@@ -17,6 +17,12 @@ WARN += -Werror
 endif
 ifeq ($(SANITIZE),1)
 SAN = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+# clang's pointer-overflow check makes the batch kernels' straight-line
+# pointer arithmetic take minutes to compile (frf_batch.c: over 4 CPU minutes
+# per target clone, 27 s without it); ASan still checks every access there.
+ifneq ($(findstring clang,$(CC)),)
+$(BUILD)/src/engine/frf_batch.o: SAN += -fno-sanitize=pointer-overflow
+endif
 endif
 # -pthread: the work pool (src/core/parallel.c) runs on POSIX threads
 FINAL_CFLAGS  = $(WARN) $(CFLAGS) $(SAN) -pthread -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc

@@ -8,9 +8,11 @@ jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # files the tests leave in the tree (they must write under $TMPDIR only):
-# what git status adds during the run, outside the build directories
+# the untracked files that appear during the run outside the build
+# directories (edits to tracked files while it runs are the developer's)
 tree_state() {
-    git status --porcelain --untracked-files=all 2>/dev/null | grep -v -E "^.. (build[^/]*|$build)/" | sort
+    git status --porcelain --untracked-files=all 2>/dev/null | grep '^?? ' |
+        grep -v -E "^\?\? (build[^/]*|$build)/" | sort
 }
 git rev-parse --is-inside-work-tree >/dev/null 2>&1 && tree_before=$(tree_state) && have_git=1
 tests=()
