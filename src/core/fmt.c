@@ -14,8 +14,9 @@
  * fraction, off by less than 2 units of 2^−64. Where that error could
  * decide the rounding (the fraction within FAST_MARGIN units of one half,
  * which includes every exact tie), the exact path decides instead. The
- * digits come from multiply-and-shift on 64-bit words, and one branch-free
- * layout writes the three %g forms with fixed-size copies.
+ * digits come from multiply-and-shift in SSE2 lanes (up to 12 digits, on
+ * x86-64) or on 64-bit words, and one branch-free layout writes the three
+ * %g forms with fixed-size copies.
  *
  * Exact path: with s from e0, N has P or P + 1 digits; its integer part
  * and whether the fraction is zero, below, at or above one half are found
