@@ -49,10 +49,11 @@
  *      the estimate is the row's amplitude uncertainty. The first
  *      settle_cycles cycles are dropped; leftover cycles that do not fill a
  *      window are unused; a window below the estimate's lowest bin
- *      ((RF_EST_LRM_HALF_WIDTH + 1) / record length), or within
- *      RF_EST_LRM_HALF_WIDTH bins of the sweep's lowest or highest window
- *      frequency (the estimate there would lean on bins the sweep never
- *      reached), loses its rows with a warning.
+ *      ((RF_EST_LRM_HALF_WIDTH + 1) / record length), or within twice
+ *      RF_EST_LRM_HALF_WIDTH bins of the lowest or highest cycle frequency
+ *      of the road (the estimate there would lean on bins the sweep never
+ *      reached, and the record's start and end transients sit there), loses
+ *      its rows with a warning.
  *   4. Per window: road_amp_m = the fitted road amplitude, f_hz the frequency;
  *      for each output amp and phase_deg of the fundamental relative to the
  *      road's (response = amp·sin(2πft + phase) when zr = A sin 2πft,

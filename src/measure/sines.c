@@ -430,8 +430,8 @@ static rf_status analyse(extractor *x, window *wd)
                 if (rf_system_output(x->s, ts->out[c], &o) != RF_OK)
                     snprintf(o.name, sizeof o.name, "?");
                 warnf(&x->wb, SN_WHERE "column '%s': row dropped at %.6g Hz: too near the "
-                      "sweep's end (the estimate needs the %d DFT bins either side excited)",
-                      SN_WHERE_ARGS(x, wd), o.name, wd->f_hz, RF_EST_LRM_HALF_WIDTH);
+                      "sweep's end (the estimate needs %d DFT bins to either side excited)",
+                      SN_WHERE_ARGS(x, wd), o.name, wd->f_hz, 2 * RF_EST_LRM_HALF_WIDTH);
                 continue;
             }
             if (!sweep_response(x, c, wd->f_hz, &h, &se)) {
@@ -933,9 +933,19 @@ static rf_status sweep_estimates(extractor *x)
         lo = fmin(lo, x->win[i].f_hz);
         hi = fmax(hi, x->win[i].f_hz);
     }
-    /* the estimate at f needs the sweep on the bins either side of f */
-    x->swept_lo = lo + RF_EST_LRM_HALF_WIDTH * df;
-    x->swept_hi = hi - RF_EST_LRM_HALF_WIDTH * df;
+    /* the estimate at f needs the sweep on the bins either side of f: within
+     * the road's cycle frequencies (the windows start after the settle part) */
+    {
+        double cmin = INFINITY, cmax = 0;
+        for (i = 0; i + 1 < x->ncr; i++) {
+            cmin = fmin(cmin, exp(x->lf[i]));
+            cmax = fmax(cmax, exp(x->lf[i]));
+        }
+        /* twice the window: the record's end transient sits at the sweep's
+         * last frequencies, its start at the first */
+        x->swept_lo = cmin + 2 * RF_EST_LRM_HALF_WIDTH * df;
+        x->swept_hi = cmax - 2 * RF_EST_LRM_HALF_WIDTH * df;
+    }
     lo = fmax(lo - df, (RF_EST_LRM_HALF_WIDTH + 1) * df);
     hi = fmin(hi + df, 0.5 / x->dt);
     x->swept = 1;
