@@ -79,6 +79,10 @@ awk '/"F":/ {gsub(/,/, "", $2); if ($2 > 36 && $2 < 44) f = 1} END {exit !f}' "$
 "$bin" rig $q --freqs 2.385 --amps 0.004 --ts-cycles 4 --timeseries "$tmp/ts5" >"$tmp/meas5"
 "$bin" extract $q "$tmp/ts5" --settle 0,0 >"$tmp/ext5" && ok || bad "one point, settle 0"
 compare "$tmp/meas5" "$tmp/ext5" 1e-6 1e-3 1e-6 1e-6 && ok || bad "one point on the rig grid: 1e-6"
+# an actuator column in stepped sines: not separated, and said so
+awk '/^# t zr/ {print $0 " actuator"; next} /^#/ {print; next} {print $0, 0.1 * $2}' "$tmp/ts5" >"$tmp/ts5a"
+"$bin" extract $q "$tmp/ts5a" --settle 0,0 2>"$tmp/w5a" >/dev/null && ok || bad "stepped with an actuator column"
+grep -q "the actuator column is not separated from the road in stepped sines" "$tmp/w5a" && ok || bad "actuator in steps: warned"
 
 # a lab rig's chirps (an independent simulator's data: ks 1600, kt 3400, the
 # actuator force recorded with the wrong sign, a distorted road plate):

@@ -65,6 +65,9 @@
  *      so that rows of one level share road_amp_m exactly, as diagnose
  *      expects. Frequencies within freq_tol are merged likewise.
  *
+ * An actuator column is a second input only in sweeps (above); stepped
+ * sines hold both paths' sum at each frequency, said in a warning.
+ *
  * Quality: RF_EPARSE with "SOURCE: t = A-B s (line L): ..." when a segment is
  * too short, when the road is too noisy (RMS of zr minus its fitted offset,
  * fundamental and harmonics above max_road_noise times the fundamental's

@@ -978,6 +978,10 @@ static rf_status find_windows(extractor *x)
         return RF_EPARSE;
     }
     x->nwin = 0;
+    if (mode == RF_SINES_STEPPED && x->ts->act)
+        warnf(&x->wb, "%s: the actuator column is not separated from the road in stepped "
+              "sines (one frequency at a time: the rows hold both paths' sum; diagnose "
+              "reads such a record as a record)", x->ts->source);
     st = mode == RF_SINES_STEPPED ? stepped(x) : sweep(x);
     if (st != RF_OK) return st;
     if (x->nwin == 0) {
