@@ -354,5 +354,6 @@ void cli_frf_row(FILE *out, double f_hz, const double complex *h, size_t nout, i
 {
     /* the whole row in one buffer, one fwrite: nothing allocated */
     char row[CLI_FRF_ROW_MAX];
-    fwrite(row, 1, (size_t)(cli_frf_fmt_row(row, f_hz, h, nout, csv) - row), out);
+    const char *end = cli_frf_fmt_row(row, f_hz, h, nout, csv);
+    fwrite(row, 1, (size_t)(end - row), out);
 }
