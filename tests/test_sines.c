@@ -179,6 +179,8 @@ static void test_repeat(void)
 }
 
 /* ---- a quarter car simulated here, independent of the library ---------- */
+
+#define JIT_NOISE 0.3 /* road sample noise of the jittery chirp (test_detect) */
 #define QMS 329.0
 #define QMU 31.0
 #define QKS 23622.0
@@ -370,6 +372,20 @@ static void test_detect(void)
         if (!CHECK(md == RF_SINES_BROADBAND) || getenv("TS_VERBOSE"))
             fprintf(stderr, "multisine (%s phases) read as %s: %s\n", k ? "random" : "Schroeder",
                     rf_sines_mode_name(md), why);
+        rf_timeseries_free(&ts);
+        free(b.p);
+    }
+    /* a chirp 0.6-10 Hz at 0.3 Hz/s whose road carries 30 % sample noise: its
+     * cycle frequencies (on the moving average) jitter by 2 %, more than the
+     * lab rig's 1.7 %; the sweep is still seen */
+    {
+        chirp c = {0.6, 0.3, 0.0045, 0.04};
+        memset(&b, 0, sizeof b);
+        write_qc(&b, chirp_road, &c, (10 - c.f0) / c.rate, 500, c.A, JIT_NOISE, 0);
+        CHECK(rf_timeseries_parse(b.p, b.n, "jitter", &sys, &ts, err, sizeof err) == RF_OK);
+        CHECK(rf_sines_detect(&ts, &md, why, sizeof why, err, sizeof err) == RF_OK);
+        if (!CHECK(md == RF_SINES_SWEEP) || getenv("TS_VERBOSE"))
+            fprintf(stderr, "noisy chirp read as %s: %s\n", rf_sines_mode_name(md), why);
         rf_timeseries_free(&ts);
         free(b.p);
     }

@@ -59,6 +59,10 @@
  * gives L = 8), at most SN_SMOOTH_MAX samples and a 64th of the record. */
 #define SN_SMOOTH_TARGET 0.03
 #define SN_SMOOTH_MAX 4096
+/* ... and at most a sixth of the road's shortest cycles (their 10th
+ * percentile, from a first pass): the average keeps sinc(π/6) = 0.95 of a
+ * sine of that period. */
+#define SN_SMOOTH_CYCLE_DIV 6
 
 rf_sines_options rf_sines_options_default(void)
 {
@@ -814,6 +818,12 @@ static int options_valid(const rf_sines_options *o)
             o->mode == RF_SINES_SWEEP || o->mode == RF_SINES_BROADBAND);
 }
 
+static int cmp_size(const void *a, const void *b)
+{
+    size_t p = *(const size_t *)a, q = *(const size_t *)b;
+    return p < q ? -1 : p > q;
+}
+
 /* Centred moving average of len samples (fewer at the ends). */
 static void moving_average(const double *x, size_t n, size_t len, double *out)
 {
@@ -832,7 +842,8 @@ static void moving_average(const double *x, size_t n, size_t len, double *out)
 static rf_status find_cycles(extractor *x)
 {
     const rf_timeseries *ts = x->ts;
-    double *scratch, *smooth = NULL, mean = 0, sig, theta;
+    double *scratch, *smooth = NULL, mean = 0, sig, theta, med;
+    int pass;
     size_t i, nscr = ts->n < SN_NOISE_SAMPLE ? ts->n : SN_NOISE_SAMPLE;
     scratch = malloc(nscr * sizeof *scratch);
     x->cr = malloc((ts->n / 2 + 3) * sizeof *x->cr);
@@ -846,7 +857,6 @@ static rf_status find_cycles(extractor *x)
     {   /* the median |zr − mean|; smoothing against noise; the hysteresis, at
          * most SN_HYST_MAX_FRAC of the median (coarse sampling) */
         size_t m = 0, step = (ts->n + nscr - 1) / nscr, len = 1;
-        double med;
         for (i = 0; i < ts->n && m < nscr; i += step) scratch[m++] = fabs(ts->zr[i] - mean);
         qsort(scratch, m, sizeof *scratch, rf_cmp_double);
         med = scratch[m / 2];
@@ -854,20 +864,34 @@ static rf_status find_cycles(extractor *x)
             double l = ceil(pow(sig / (SN_SMOOTH_TARGET * med), 2));
             len = (size_t)fmin(fmin(l, SN_SMOOTH_MAX), (double)(ts->n / 64 + 1));
         }
-        if (len > 1) {
-            smooth = malloc(ts->n * sizeof *smooth);
-            if (!smooth) {
-                free(scratch);
-                return out_of_memory(x);
+        free(scratch);
+        x->dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
+        for (pass = 0; pass < 2; pass++) {
+            if (len > 1) {
+                if (!smooth && !(smooth = malloc(ts->n * sizeof *smooth))) return out_of_memory(x);
+                moving_average(ts->zr, ts->n, len, smooth);
             }
-            moving_average(ts->zr, ts->n, len, smooth);
-            sig /= sqrt((double)len);
+            theta = fmin(RF_SINES_HYST_SIGMA * sig / sqrt((double)len), SN_HYST_MAX_FRAC * med);
+            x->ncr = find_crossings(ts->t, len > 1 ? smooth : ts->zr, ts->n, mean, theta, x->cr);
+            /* a moving average longer than a sixth of the shortest cycles (their
+             * 10th percentile) eats the signal: once more, shorter */
+            if (pass == 0 && len > 1 && x->ncr >= 4) {
+                size_t *cl = malloc((x->ncr - 1) * sizeof *cl), p10;
+                if (!cl) {
+                    free(smooth);
+                    return out_of_memory(x);
+                }
+                for (i = 0; i + 1 < x->ncr; i++) cl[i] = x->cr[i + 1].k - x->cr[i].k;
+                qsort(cl, x->ncr - 1, sizeof *cl, cmp_size);
+                p10 = cl[(x->ncr - 1) / 10];
+                free(cl);
+                if (len <= p10 / SN_SMOOTH_CYCLE_DIV) break;
+                len = p10 / SN_SMOOTH_CYCLE_DIV > 1 ? p10 / SN_SMOOTH_CYCLE_DIV : 1;
+            } else {
+                break;
+            }
         }
-        theta = fmin(RF_SINES_HYST_SIGMA * sig, SN_HYST_MAX_FRAC * med);
     }
-    free(scratch);
-    x->dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
-    x->ncr = find_crossings(ts->t, smooth ? smooth : ts->zr, ts->n, mean, theta, x->cr);
     free(smooth);
     if (x->ncr < 3) {
         rf_errorf(x->err, x->errlen, "%s: t = %.6g-%.6g s: too short: the road zr completes %zu "
