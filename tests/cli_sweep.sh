@@ -87,6 +87,7 @@ cut -d, -f1 "$tmp/c2" >"$tmp/c3"
 
 # --- summary: peaks equal the frf table's maxima; modes equal 'modes' -------
 "$bin" sweep $q --param cs=1000,3000 --summary --grid $grid --outputs zs_acc,travel >"$tmp/m"
+grep -q 'blocks, one per' "$tmp/m" && bad "summary header speaks of blocks" || ok
 grep '^#' "$tmp/m" | tail -1 | grep -qx '# cs zs_acc_peak zs_acc_peak_f_hz travel_peak travel_peak_f_hz body_fn_hz body_zeta hop_fn_hz hop_zeta' && ok || bad "summary columns"
 row=$(grep '^3000 ' "$tmp/m")
 "$bin" frf $q -s cs=3000 --grid $grid --outputs zs_acc,travel | grep -v '^#' >"$tmp/f"

@@ -442,7 +442,7 @@ int cli_sweep(int argc, char **argv)
                 printf("# comfort keys as ridefrf comfort --road %s --speed %s (road input, "
                        "RMS in SI units); band, iso2631: labels with '_' for ' '\n",
                        road_text, speed_text);
-            else
+            else if (!summary)   /* summary rows are contiguous, one per point */
                 printf("# %zu blocks, one per %s, separated by two blank lines "
                        "(gnuplot index)\n", sw.npoints, sw.np == 1 ? "value" : "grid point");
         }
