@@ -15,34 +15,45 @@
  * and phases, predicted exactly, ranked by held-out loss plus 2 per
  * parameter with parsimony; a second effect when the pair predicts the
  * held-out rows clearly better. Candidates: `param_KEY` for every key of the
- * model (the seat's position excepted) and `tire_damping_f` / `_r` where the
- * model has no tire damping on that axle. A key the data barely depend on
- * (roll inertia or an anti-roll bar under heave and pitch alone) is listed
- * as undetermined instead of ranked. */
+ * model (the seat's position excepted), `tire_damping_f` / `_r` where the
+ * model has no tire damping on that axle and `damper_topmount_C` at each
+ * corner C (linear: exact in the frequency domain); when the residual
+ * depends on the pad amplitude (more than 3 times what the scatter gives),
+ * also the nonlinear effects at each corner, screened by describing
+ * functions and the best RF_FP_EXACT of them fitted with the four-poster rig
+ * (rig_car.h). A key the data barely depend on (roll inertia or an
+ * anti-roll bar under heave and pitch alone) is listed as undetermined
+ * instead of ranked. */
 #ifndef RIDEFRF_FOURPOSTER_H
 #define RIDEFRF_FOURPOSTER_H
 
 #include <stddef.h>
 #include "ridefrf/diagnose.h"
 #include "ridefrf/measured.h"
+#include "ridefrf/rig_car.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
 #define RF_FP_NAME_MAX 24
-#define RF_FP_MAX_CAND 32
+#define RF_FP_MAX_CAND 56
+/* Nonlinear corner candidates fitted with the rig after the screening. */
+#define RF_FP_EXACT 2
 #define RF_FP_MAX_EFFECTS 2
 /* Series (output, input) whose gaps are reported per band. */
 #define RF_FP_MAX_SERIES (RF_PAD_COUNT * RF_MAX_OUTPUT)
 
-/* An effect: none, or one model key set to a value (param_KEY; tire
- * damping missing on one axle, tire_damping_f / tire_damping_r, sets ctf /
- * ctr). */
+/* An effect: none, one model key set to a value (param_KEY; tire damping
+ * missing on one axle, tire_damping_f / tire_damping_r, sets ctf / ctr), or
+ * an effect at one corner (rig_car.h: friction_susp_fl, friction_body_rr,
+ * damper_topmount_f, tire_liftoff_rl, tire_stiffening_fr; one parameter). */
 typedef struct {
-    char name[RF_FP_NAME_MAX];    /* "none", "param_ksr", "tire_damping_r" */
-    int key;                      /* rf_key it sets, -1 for none */
-    const char *param;            /* its parameter's name ("ksr", "ct"), NULL for none */
+    char name[RF_FP_NAME_MAX];    /* "none", "param_ksr", "tire_damping_r", "friction_susp_fl" */
+    int key;                      /* rf_key it sets, -1 otherwise */
+    int corner;                   /* rf_corner_kind at one corner, -1 otherwise */
+    int wheel;                    /* that corner's wheel */
+    const char *param;            /* its parameter's name ("ksr", "ct", "F"), NULL for none */
 } rf_fp_effect;
 
 typedef struct {
@@ -91,7 +102,9 @@ typedef struct {
     size_t nundetermined;
     rf_fp_effect undetermined[RF_FP_MAX_CAND];
     int unsure;
-    char why[200];                                /* one sentence when unsure */
+    char why[240];                                /* one sentence when unsure */
+    size_t nscreened;             /* nonlinear corner candidates dropped at the
+                                     describing-function screening */
     /* the final model */
     size_t neffects;
     rf_fp_effect effects[RF_FP_MAX_EFFECTS];
@@ -103,7 +116,8 @@ typedef struct {
     rf_fp_series series[RF_FP_MAX_SERIES];
 } rf_fp_diagnosis;
 
-/* The candidates for model m (none first); returns their count. */
+/* The candidates for model m (none first, the linear ones, then the
+ * nonlinear corner effects); returns their count. */
 size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max);
 /* The candidate called name for model m; RF_EINVAL when m has none such. */
 rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_effect *out);

@@ -7,6 +7,7 @@
 #include <string.h>
 #include "ridefrf/fourposter.h"
 #include "ridefrf/frf.h"
+#include "ridefrf/linalg.h"
 #include "ridefrf/modal.h"
 #include "diagnose/diag_util.h"
 #include "internal.h"
@@ -50,6 +51,22 @@
 #define FP_ASSUMED_PHASE_DEG 0.5
 #define FP_MIN_AMP_REL 1e-4
 #define FP_MIN_PHASE_DEG 0.01
+/* Nonlinear corner effects: sought when the bare residual's change between
+ * the smallest and largest pad amplitude exceeds this many times what the
+ * scatter gives (a linear cause gives none); their coarse grid runs on
+ * describing functions, which may be off by a factor where an element
+ * sticks, so the exact fit with the rig searches FP_DF_REACH grid steps
+ * either side of their optimum. */
+#define FP_NONLINEAR_Z 3.0
+#define FP_DF_REACH 2.0
+#define FP_LOCAL_GRID 9
+/* Describing-function fixed point: iterations and tolerance on |S|. */
+#define FP_DF_ITER 60
+#define FP_DF_TOL 1e-7
+/* The rig inside the fit: steady to 1e-4 (the data carry ~1 % noise), a
+ * point that never settles reported after 40 s (as the quarter-car route). */
+#define FP_RIG_STEADY_TOL 1e-4
+#define FP_RIG_MAX_TIME_S 40.0
 
 /* ---- candidates ---------------------------------------------------------- */
 
@@ -65,6 +82,7 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
     if (!m || !out || max == 0) return 0;
     memset(&out[0], 0, sizeof out[0]);
     snprintf(out[n].name, sizeof out[n].name, "none");
+    out[n].corner = -1;
     out[n++].key = -1;
     for (k = 0; k < RF_KEY_COUNT && n < max; k++) {
         rf_fp_effect *e = &out[n];
@@ -74,6 +92,7 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
         if (seat && !rf_model_has_seat(m)) continue;
         memset(e, 0, sizeof *e);
         e->key = k;
+        e->corner = -1;
         if (tire_damping_key(k) && m->v[k] == 0) {
             snprintf(e->name, sizeof e->name, "tire_damping_%s", k == RF_K_CTF ? "f" : "r");
             e->param = "ct";
@@ -83,7 +102,38 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
         }
         n++;
     }
+    /* effects at one corner: the top mount (linear), then the nonlinear ones */
+    {
+        static const rf_corner_kind kinds[] = {
+            RF_CORNER_DAMPER_TOPMOUNT, RF_CORNER_FRICTION_SUSP, RF_CORNER_FRICTION_BODY,
+            RF_CORNER_TIRE_LIFTOFF, RF_CORNER_TIRE_STIFFENING};
+        static const char *const pn[] = {"kb", "F", "F", "static_load", "k3"};
+        rf_system s;
+        size_t i, w;
+        if (rf_system_assemble(m, &s) != RF_OK) return n;
+        for (i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
+            for (w = 0; w < s.nw && n < max; w++) {
+                rf_fp_effect *e = &out[n++];
+                memset(e, 0, sizeof *e);
+                e->key = -1;
+                e->corner = (int)kinds[i];
+                e->wheel = (int)w;
+                e->param = pn[i];
+                snprintf(e->name, sizeof e->name, "%s_%s", rf_corner_kind_name(kinds[i]), s.wheel[w]);
+            }
+    }
     return n;
+}
+
+static int is_none(const rf_fp_effect *e)
+{
+    return e->key < 0 && e->corner < 0;
+}
+
+/* An effect at one corner that makes the model nonlinear. */
+static int is_nonlinear(const rf_fp_effect *e)
+{
+    return e->corner >= 0 && e->corner != RF_CORNER_DAMPER_TOPMOUNT;
 }
 
 rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_effect *out)
@@ -99,11 +149,36 @@ rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_e
     return RF_EINVAL;
 }
 
+/* Corner effects: friction 0.05-30 % of the static load at that wheel,
+ * kb 0.3-3000 times the axle's spring, lift-off load 2-300 % of the static
+ * load, k3 = kt/d²·[1e-4, 1e4] with d the static tire deflection (the
+ * quarter-car route's ranges, at the corner). */
+static void corner_bounds(const rf_model *m, const rf_fp_effect *e, double *lo, double *hi)
+{
+    rf_system s;
+    double load, kt, ks, d;
+    int front;
+    rf_system_assemble(m, &s);
+    load = s.static_load[e->wheel];
+    front = s.wheel_x[e->wheel] > 0;
+    kt = m->v[front ? RF_K_KTF : RF_K_KTR];
+    ks = m->v[front ? RF_K_KSF : RF_K_KSR];
+    d = load / kt;
+    switch (e->corner) {
+    case RF_CORNER_DAMPER_TOPMOUNT: *lo = 0.3 * ks; *hi = 3000 * ks; break;
+    case RF_CORNER_TIRE_LIFTOFF: *lo = 0.02 * load; *hi = 3 * load; break;
+    case RF_CORNER_TIRE_STIFFENING: *lo = 1e-4 * kt / (d * d); *hi = 1e4 * kt / (d * d); break;
+    default: *lo = 5e-4 * load; *hi = 0.3 * load; break;
+    }
+}
+
 static void bounds(const rf_model *m, const rf_fp_effect *e, double *lo, double *hi)
 {
     const double *v = m->v;
     int k = e->key;
-    if (v[k] > 0) {
+    if (e->corner >= 0) {
+        corner_bounds(m, e, lo, hi);
+    } else if (v[k] > 0) {
         *lo = v[k] / FP_RANGE;
         *hi = v[k] * FP_RANGE;
     } else if (tire_damping_key(k)) {
@@ -250,7 +325,7 @@ static rf_status apply(const rf_model *base, const rf_fp_effect *e, const double
     size_t i;
     *m = *base;
     for (i = 0; i < n; i++) {
-        if (e[i].key < 0) continue;
+        if (e[i].key < 0) continue;   /* none, or a corner effect: not a key */
         if (e[i].key >= RF_KEY_COUNT || !rf_model_key_valid(base->kind, (rf_key)e[i].key))
             return RF_EINVAL;
         m->v[e[i].key] = v[i];
@@ -294,6 +369,13 @@ typedef struct {
     const rf_fp_effect *e;
     int set;
     rf_status st;
+    /* test points (input, f, A) for the corner effects' predictors */
+    size_t npt, *row_pt;
+    int *pt_in;
+    double *pt_f, *pt_a;
+    int df;                       /* corner effects by describing functions */
+    double refine_step;           /* golden-section half width around a start, ln */
+    rf_rig_options rig;
 } fp;
 
 static int in_set(const fp *d, size_t i, int set)
@@ -301,17 +383,215 @@ static int in_set(const fp *d, size_t i, int set)
     return set == SET_ALL || (set == SET_HELD) == (d->held[i] != 0);
 }
 
+/* Unique (input, f, A) test points of the rows; one rig run gives every
+ * output of a point. */
+static rf_status make_points(fp *d)
+{
+    size_t n = d->meas->n, i, k;
+    d->row_pt = malloc(n * sizeof *d->row_pt);
+    d->pt_in = malloc(n * sizeof *d->pt_in);
+    d->pt_f = malloc(2 * n * sizeof *d->pt_f);
+    if (!d->row_pt || !d->pt_in || !d->pt_f) return RF_ENOMEM;
+    d->pt_a = d->pt_f + n;
+    d->npt = 0;
+    for (i = 0; i < n; i++) {   /* rows of one point are usually adjacent: look back first */
+        const rf_meas_row *r = &d->meas->rows[i];
+        for (k = d->npt; k-- > 0;)
+            if (d->pt_in[k] == r->input && d->pt_f[k] == r->f_hz && d->pt_a[k] == r->road_amp_m) break;
+        if (k == (size_t)-1) {
+            k = d->npt++;
+            d->pt_in[k] = r->input;
+            d->pt_f[k] = r->f_hz;
+            d->pt_a[k] = r->road_amp_m;
+        }
+        d->row_pt[i] = k;
+    }
+    return RF_OK;
+}
+
+/* The relative coordinate of a corner effect: s = g·x (+ the pad for the tire). */
+static int corner_row(const rf_system *s, int corner, int wheel, double complex *g, int *tire)
+{
+    rf_output o;
+    char name[RF_NAME_MAX + 8];
+    size_t i;
+    memset(g, 0, RF_MAX_DOF * sizeof *g);
+    *tire = corner == RF_CORNER_TIRE_LIFTOFF || corner == RF_CORNER_TIRE_STIFFENING;
+    if (*tire) {
+        g[s->nbody + (size_t)wheel] = -1;
+        return 1;
+    }
+    snprintf(name, sizeof name, "travel_%s", s->wheel[wheel]);
+    if (rf_system_output_find(s, name, &o) != RF_OK) return 0;
+    for (i = 0; i < s->n; i++) g[i] = o.ck[i];
+    if (corner == RF_CORNER_FRICTION_BODY) g[s->nbody + (size_t)wheel] += 1;
+    return 1;
+}
+
+/* Describing-function gain of a corner element at |S| (its force F_e = N·S
+ * along −g, on top of the linear model): friction j·4F/(π|S|) (slipping
+ * all cycle), the top mount's series impedance minus the damper it
+ * replaces (exact), lift-off (kt + jωct)·(ρ − 1) with ρ = 1/2 +
+ * (asin r + r·sqrt(1 − r²))/π, r = L/(|kt + jωct|·|S|) < 1 the tire force's
+ * fundamental share in contact, a progressive tire ¾·k3·|S|². */
+static double complex df_gain(const rf_model *m, const rf_system *s, int corner, int wheel,
+                              double v, double w, double S)
+{
+    int front = s->wheel_x[wheel] > 0;
+    double cs = m->v[front ? RF_K_CSF : RF_K_CSR], kt = m->v[front ? RF_K_KTF : RF_K_KTR];
+    double ct = m->v[front ? RF_K_CTF : RF_K_CTR];
+    switch (corner) {
+    case RF_CORNER_FRICTION_SUSP:
+    case RF_CORNER_FRICTION_BODY: return I * 4 * v / (RF_PI * fmax(S, 1e-300));
+    case RF_CORNER_DAMPER_TOPMOUNT: {
+        double complex z = I * w * cs;
+        return z * v / (v + z) - z;
+    }
+    case RF_CORNER_TIRE_LIFTOFF: {
+        double complex kc = kt + I * w * ct;
+        double r = v / (cabs(kc) * fmax(S, 1e-300));
+        return r >= 1 ? 0 : kc * (0.5 + (asin(r) + r * sqrt(1 - r * r)) / RF_PI - 1);
+    }
+    default: return 0.75 * v * S * S;
+    }
+}
+
+/* Rows by describing functions (exact for the top mount): at each point the
+ * linear system with the elements' gains, iterated on their |S|. */
+static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const double *cv,
+                        size_t nce)
+{
+    rf_system s;
+    size_t k, i, j, q, n, nw, row;
+    double complex g[2][RF_MAX_DOF];
+    int tire[2];
+    rf_status st;
+    if ((st = rf_system_assemble(mm, &s)) != RF_OK) return st;
+    n = s.n;
+    nw = s.nw;
+    for (q = 0; q < nce; q++)
+        if (!corner_row(&s, ce[q].corner, ce[q].wheel, g[q], &tire[q])) return RF_EINVAL;
+    for (k = 0; k < d->npt; k++) {
+        double w = 2 * RF_PI * d->pt_f[k], sign[RF_MAX_WHEEL], S[2], Snew[2];
+        double complex A[RF_MAX_DOF * RF_MAX_DOF], b[RF_MAX_DOF], U[RF_MAX_WHEEL], X[RF_MAX_DOF];
+        double complex N[2] = {0, 0}, Sc[2] = {0, 0};
+        size_t perm[RF_MAX_DOF];
+        int it;
+        rf_pad_signs(&s, d->pt_in[k], sign);   /* every point: microseconds each */
+        for (j = 0; j < nw; j++) U[j] = sign[j] * d->pt_a[k];
+        S[0] = S[1] = -1;   /* first pass: the linear model */
+        for (it = 0; it < FP_DF_ITER; it++) {
+            for (i = 0; i < n; i++) {
+                b[i] = 0;
+                for (j = 0; j < n; j++)
+                    A[i * n + j] = s.k[i * n + j] - w * w * s.m[i * n + j] + I * w * s.c[i * n + j];
+                for (j = 0; j < nw; j++) b[i] += (s.kr[i * nw + j] + I * w * s.cr[i * nw + j]) * U[j];
+            }
+            for (q = 0; q < nce; q++) {
+                N[q] = S[q] < 0 ? (ce[q].corner == RF_CORNER_DAMPER_TOPMOUNT
+                                       ? df_gain(mm, &s, ce[q].corner, ce[q].wheel, cv[q], w, 1) : 0)
+                                : df_gain(mm, &s, ce[q].corner, ce[q].wheel, cv[q], w, S[q]);
+                for (i = 0; i < n; i++) {
+                    for (j = 0; j < n; j++) A[i * n + j] += N[q] * g[q][i] * g[q][j];
+                    if (tire[q]) b[i] -= N[q] * g[q][i] * U[ce[q].wheel];
+                }
+            }
+            if (rf_linalg_lu_decomp(n, A, perm, NULL) != RF_OK) return RF_EINVAL;
+            memcpy(X, b, n * sizeof *X);
+            rf_linalg_lu_solve(n, A, perm, 1, X);
+            {
+                int done = it > 0;
+                for (q = 0; q < nce; q++) {
+                    double complex z = 0;
+                    for (i = 0; i < n; i++) z += g[q][i] * X[i];
+                    if (tire[q]) z += U[ce[q].wheel];
+                    Sc[q] = z;
+                    Snew[q] = cabs(z);
+                    if (S[q] >= 0 && fabs(Snew[q] - S[q]) > FP_DF_TOL * fmax(Snew[q], 1e-300)) done = 0;
+                    /* geometric damping of the fixed point on |S| */
+                    S[q] = S[q] < 0 ? Snew[q] : sqrt(fmax(S[q], 1e-300) * fmax(Snew[q], 1e-300));
+                }
+                if (done || nce == 0) break;
+            }
+        }
+        for (row = 0; row < d->meas->n; row++) {
+            const rf_meas_row *r = &d->meas->rows[row];
+            rf_output o;
+            double complex y = 0, jw = I * w;
+            if (d->row_pt[row] != k) continue;
+            rf_system_output(&s, r->output, &o);
+            for (i = 0; i < n; i++) y += (o.ck[i] + jw * o.cc[i]) * X[i];
+            for (j = 0; j < nw; j++) y += (o.dk[j] + jw * o.dc[j]) * U[j];
+            if (o.deriv == 2) y *= -w * w;
+            for (q = 0; q < nce; q++)   /* the tire force as the pad feels it */
+                if (tire[q] && strncmp(o.name, "tire_force_", 11) == 0 &&
+                    strcmp(o.name + 11, s.wheel[ce[q].wheel]) == 0)
+                    y += N[q] * Sc[q];
+            d->amp[row] = cabs(y);
+            d->ph[row] = carg(y) * (180.0 / RF_PI);
+        }
+    }
+    return RF_OK;
+}
+
+/* Rows by the four-poster rig, at the points rows of d->set need. */
+static rf_status rig_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const double *cv,
+                         size_t nce)
+{
+    rf_system s;
+    rf_corner_effect fx[2];
+    rf_rig_harmonics h[RF_MAX_OUTPUT];
+    size_t k, i, q;
+    rf_status st;
+    if ((st = rf_system_assemble(mm, &s)) != RF_OK) return st;
+    for (q = 0; q < nce; q++) {
+        fx[q].kind = (rf_corner_kind)ce[q].corner;
+        fx[q].wheel = (size_t)ce[q].wheel;
+        fx[q].p[0] = cv[q];
+        fx[q].p[1] = NAN;
+    }
+    for (k = 0; k < d->npt; k++) {
+        double sign[RF_MAX_WHEEL];
+        int need = 0;
+        for (i = 0; i < d->meas->n; i++)
+            if (d->row_pt[i] == k && in_set(d, i, d->set)) { need = 1; break; }
+        if (!need) continue;
+        rf_pad_signs(&s, d->pt_in[k], sign);
+        st = rf_rig_car_point(mm, fx, nce, &d->rig, d->pt_f[k], d->pt_a[k], sign, h);
+        /* a point that never settles still reports its last cycles */
+        if (st != RF_OK && st != RF_ENOCONV) return st;
+        for (i = 0; i < d->meas->n; i++)
+            if (d->row_pt[i] == k) {
+                d->amp[i] = h[d->meas->rows[i].output].amp;
+                d->ph[i] = h[d->meas->rows[i].output].phase_deg;
+            }
+    }
+    return RF_OK;
+}
+
+/* The rows' prediction with the fixed term and e at v: the linear model by
+ * its FRF; corner effects by describing functions (d->df, and the linear top
+ * mount always) or by the rig. */
 static rf_status predict(fp *d, const rf_fp_effect *e, double v)
 {
-    rf_fp_effect t[2];
-    double tv[2];
-    size_t n = 0;
+    rf_fp_effect t[2], ce[2];
+    double tv[2] = {0, 0}, cv[2] = {0, 0};
+    size_t n = 0, nce = 0, i;
+    int nonlin = 0;
+    memset(t, 0, sizeof t);
     rf_model mm;
     rf_status st;
     if (d->nfixed) { t[n] = d->fixed; tv[n++] = d->fixed_value; }
-    if (e && e->key >= 0) { t[n] = *e; tv[n++] = v; }
+    if (e && !is_none(e)) { t[n] = *e; tv[n++] = v; }
+    for (i = 0; i < n; i++)
+        if (t[i].corner >= 0) {
+            ce[nce] = t[i];
+            cv[nce++] = tv[i];
+            nonlin |= is_nonlinear(&t[i]);
+        }
     if ((st = apply(d->m, t, tv, n, &mm)) != RF_OK) return st;
-    return predictor_run(&d->p, &mm, d->amp, d->ph);
+    if (nce == 0) return predictor_run(&d->p, &mm, d->amp, d->ph);
+    return d->df || !nonlin ? df_run(d, &mm, ce, cv, nce) : rig_run(d, &mm, ce, cv, nce);
 }
 
 static double loss(const fp *d, int set)
@@ -575,11 +855,12 @@ static double fit(fp *d, const rf_fp_candidate *c, int set, const double *start,
                   int *at_bound, double *spread)
 {
     double ulo = log(c->lo), uhi = log(c->hi), step = (uhi - ulo) / (FP_GRID - 1);
-    double best = 0, Lbest = HUGE_VAL, Lmax = -HUGE_VAL, u;
+    double best = 0, Lbest = HUGE_VAL, Lmax = -HUGE_VAL, u, reach = 1;
     size_t i;
+    int df = d->df;
     d->e = &c->effect;
     d->set = set;
-    if (c->effect.key < 0) {
+    if (is_none(&c->effect)) {
         *v = 0;
         *at_bound = 0;
         if (spread) *spread = 0;
@@ -587,8 +868,25 @@ static double fit(fp *d, const rf_fp_candidate *c, int set, const double *start,
     }
     if (start) {
         best = log(*start);
-        step = 0.25;   /* a refit on more rows moves the optimum little */
+        step = d->refine_step;   /* a refit on more rows moves the optimum little */
+        if (is_nonlinear(&c->effect) && !d->df) {
+            /* the rig's loss has steps where elements start to stick: a local
+             * grid first, so that the golden section starts in the right dip */
+            double b0 = best, h = 2 * step / (FP_LOCAL_GRID - 1);
+            for (i = 0; i < FP_LOCAL_GRID; i++) {
+                double L;
+                u = fmin(uhi, fmax(ulo, b0 - step + h * (double)i));
+                L = eval_u(d, u);
+                if (L < Lbest) { Lbest = L; best = u; }
+            }
+            step = h;
+        }
     } else {
+        /* the coarse grid of a nonlinear effect by describing functions */
+        if (is_nonlinear(&c->effect)) {
+            d->df = 1;
+            reach = FP_DF_REACH;
+        }
         for (i = 0; i < FP_GRID; i++) {
             double L;
             u = ulo + step * (double)i;
@@ -596,9 +894,12 @@ static double fit(fp *d, const rf_fp_candidate *c, int set, const double *start,
             if (L < Lbest) { Lbest = L; best = u; }
             if (L < HUGE_VAL) Lmax = fmax(Lmax, L);
         }
+        d->df = df;
+        if (df) reach = 1;   /* screening: the describing functions throughout */
     }
     if (spread) *spread = start ? HUGE_VAL : Lmax - Lbest;
-    Lbest = rf_diag_golden(eval_u, d, fmax(ulo, best - step), fmin(uhi, best + step), FP_TOL_LOG, &u);
+    Lbest = rf_diag_golden(eval_u, d, fmax(ulo, best - reach * step),
+                           fmin(uhi, best + reach * step), FP_TOL_LOG, &u);
     *v = exp(u);
     *at_bound = u - ulo < 2 * FP_TOL_LOG || uhi - u < 2 * FP_TOL_LOG;
     return Lbest;
@@ -626,7 +927,14 @@ static int by_score(const void *pa, const void *pb)
 
 static size_t nparams(const rf_fp_candidate *c)
 {
-    return c->effect.key < 0 ? 0 : 1;
+    return is_none(&c->effect) ? 0 : 1;
+}
+
+/* a is simpler than b: fewer parameters, then linear before nonlinear. */
+static int simpler(const rf_fp_candidate *a, const rf_fp_candidate *b)
+{
+    if (nparams(a) != nparams(b)) return nparams(a) < nparams(b);
+    return !is_nonlinear(&a->effect) && is_nonlinear(&b->effect);
 }
 
 typedef struct {
@@ -689,18 +997,23 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
     double best_score = c0->score - FP_PARSIMONY, b1 = 0, b2 = 0;
     size_t c, best = 0;
     int ab;
-    out->neffects = c0->effect.key < 0 ? 0 : 1;
+    out->neffects = is_none(&c0->effect) ? 0 : 1;
     out->effects[0] = c0->effect;
     out->effect_value[0] = c0->value;
     out->effects_at_bound = c0->at_bound;
     out->final_gap_after_db = c0->gap_after_db;
     out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
-    if (c0->effect.key < 0 || c0->loss_heldout <= FP_COMPOUND_MIN_REDUCED * (double)nterms_held)
+    /* pairs of linear effects (a nonlinear pair would need the rig throughout) */
+    if (is_none(&c0->effect) || is_nonlinear(&c0->effect) ||
+        c0->loss_heldout <= FP_COMPOUND_MIN_REDUCED * (double)nterms_held)
         return RF_OK;
     for (c = 1; c < out->ncand; c++) {
         rf_fp_candidate *c2 = &out->cand[c];
         double v1 = c0->train_value, v2 = 0, score;
-        if (c2->effect.key < 0 || c2->effect.key == c0->effect.key) continue;
+        if (is_none(&c2->effect) || is_nonlinear(&c2->effect) ||
+            strcmp(c2->effect.name, c0->effect.name) == 0 ||
+            (c2->effect.key >= 0 && c2->effect.key == c0->effect.key))
+            continue;
         fit_pair(d, c0, &v1, c2, &v2, SET_TRAIN, &ab);
         if (d->st != RF_OK) break;
         d->fixed_value = v1;
@@ -767,6 +1080,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     rf_fp_effect all[RF_FP_MAX_CAND];
     size_t n, c, nterms_held, i;
     double scale = 1, Lall;
+    int auto_cands = 0, nonlinear_ok;
     fp d;
     rf_status st;
     if (!m || !meas || !out || m->kind == RF_QUARTER || meas->n < RF_DIAG_MIN_ROWS ||
@@ -775,6 +1089,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     if (!cands) {
         ncand = rf_fourposter_candidates(m, all, RF_FP_MAX_CAND);
         cands = all;
+        auto_cands = 1;
     }
     memset(out, 0, sizeof *out);
     memset(&d, 0, sizeof d);
@@ -788,6 +1103,12 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     if (!d.amp || !d.held) goto done;
     d.ph = d.amp + n;
     memset(d.held, 0, n);
+    if ((st = make_points(&d)) != RF_OK) goto done;
+    d.set = SET_ALL;
+    d.refine_step = 0.25;
+    d.rig = rf_rig_options_default();
+    d.rig.steady_tol = FP_RIG_STEADY_TOL;
+    d.rig.max_time_s = FP_RIG_MAX_TIME_S;
     out->n_rows = n;
     out->heldout_amp_m = hold_out(&d);
     for (i = 0; i < n; i++) out->n_heldout += d.held[i];
@@ -812,20 +1133,29 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     series_gaps(&d, out, 0);
     nterms_held = count_terms(&d, SET_HELD);
 
-    /* each candidate on the train rows */
+    /* each candidate on the train rows; nonlinear corner effects screened by
+     * describing functions, and only when the residual depends on the pad
+     * amplitude (unless asked for by name) */
+    nonlinear_ok = !auto_cands || (isfinite(out->heldout_amp_m) &&
+                                   out->amp_dependence_z > FP_NONLINEAR_Z);
     for (c = 0; c < ncand; c++) {
         rf_fp_candidate *cd = &out->cand[out->ncand];
         double spread;
+        if (is_nonlinear(&cands[c]) && !nonlinear_ok) continue;
         memset(cd, 0, sizeof *cd);
         cd->effect = cands[c];
-        if (cd->effect.key >= 0) bounds(m, &cd->effect, &cd->lo, &cd->hi);
+        if (!is_none(&cd->effect)) bounds(m, &cd->effect, &cd->lo, &cd->hi);
+        d.df = is_nonlinear(&cd->effect);
         fit(&d, cd, SET_TRAIN, NULL, &cd->train_value, &cd->at_bound, &spread);
         if ((st = d.st) != RF_OK) goto done;
-        if (cd->effect.key >= 0 && spread < FP_UNDETERMINED) {
+        if (!is_none(&cd->effect) && spread < FP_UNDETERMINED) {
             out->undetermined[out->nundetermined++] = cd->effect;
+            d.df = 0;
             continue;
         }
+        d.set = SET_ALL;
         if ((st = predict(&d, &cd->effect, cd->train_value)) != RF_OK) goto done;
+        d.df = 0;
         cd->loss_heldout = loss(&d, SET_HELD);
         cd->heldout_gap_after_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
         cd->value = cd->train_value;
@@ -834,6 +1164,44 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
         for (i = 0; i < RF_BAND_COUNT; i++)
             cd->band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
         out->ncand++;
+    }
+    /* the best RF_FP_EXACT nonlinear ones refitted with the rig, from their
+     * describing-function optimum; the others leave the ranking */
+    {
+        unsigned char picked[RF_FP_MAX_CAND] = {0};
+        size_t k, w = 0;
+        for (k = 0; k < RF_FP_EXACT; k++) {
+            size_t b = out->ncand;
+            for (c = 0; c < out->ncand; c++)
+                if (is_nonlinear(&out->cand[c].effect) && !picked[c] &&
+                    (b == out->ncand || out->cand[c].loss_heldout < out->cand[b].loss_heldout))
+                    b = c;
+            if (b == out->ncand) break;
+            picked[b] = 1;
+        }
+        for (c = 0; c < out->ncand; c++) {
+            rf_fp_candidate cd = out->cand[c];
+            if (is_nonlinear(&cd.effect)) {
+                if (!picked[c]) {
+                    out->nscreened++;
+                    continue;
+                }
+                d.refine_step = FP_DF_REACH * (log(cd.hi) - log(cd.lo)) / (FP_GRID - 1);
+                fit(&d, &cd, SET_TRAIN, &cd.train_value, &cd.train_value, &cd.at_bound, NULL);
+                d.refine_step = 0.25;
+                if ((st = d.st) != RF_OK) goto done;
+                d.set = SET_ALL;
+                if ((st = predict(&d, &cd.effect, cd.train_value)) != RF_OK) goto done;
+                cd.loss_heldout = loss(&d, SET_HELD);
+                cd.heldout_gap_after_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
+                cd.value = cd.train_value;
+                cd.gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
+                for (i = 0; i < RF_BAND_COUNT; i++)
+                    cd.band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
+            }
+            out->cand[w++] = cd;
+        }
+        out->ncand = w;
     }
     if (out->ncand == 0) { st = RF_EINVAL; goto done; }
 
@@ -849,7 +1217,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                                  FP_PARAM_COST * (double)nparams(&out->cand[c]);
         qsort(out->cand, out->ncand, sizeof out->cand[0], by_score);
         for (c = 1; c < out->ncand && out->cand[c].score <= out->cand[0].score + FP_PARSIMONY; c++)
-            if (nparams(&out->cand[c]) < nparams(&out->cand[pick])) pick = c;
+            if (simpler(&out->cand[c], &out->cand[pick])) pick = c;
         chosen = out->cand[pick];
         memmove(&out->cand[1], &out->cand[0], pick * sizeof out->cand[0]);
         out->cand[0] = chosen;
@@ -859,17 +1227,28 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                      "too few rows to estimate the scatter and separate the candidates");
         for (c = 1; !out->unsure && c < out->ncand; c++)
             if (out->cand[c].score <= out->cand[0].score + FP_PARSIMONY &&
-                nparams(&out->cand[c]) <= nparams(&out->cand[0])) {
+                !simpler(&out->cand[0], &out->cand[c])) {
+                const rf_fp_effect *a = &out->cand[0].effect, *b = &out->cand[c].effect;
                 out->unsure = 1;
-                rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, within "
-                         "the scatter", out->cand[c].effect.name, out->cand[0].effect.name);
+                if (a->corner >= 0 && a->corner == b->corner &&
+                    d.p.s.wheel_x[a->wheel] == d.p.s.wheel_x[b->wheel])
+                    rf_errorf(out->why, sizeof out->why, "%s and %s (the other side of the "
+                              "axle) explain the data equally: a left-right symmetric car under "
+                              "these inputs and outputs cannot tell them apart; roll or warp rows, "
+                              "or outputs on both sides, would", a->name, b->name);
+                else
+                    rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, "
+                              "within the scatter", b->name, a->name);
             }
     }
     /* the chosen one on every row, with its uncertainty */
     {
         rf_fp_candidate *cd = &out->cand[0];
-        int has = cd->effect.key >= 0;
+        int has = !is_none(&cd->effect);
+        if (is_nonlinear(&cd->effect)) d.refine_step = 0.1;   /* the rig: each step costs */
         Lall = fit(&d, cd, SET_ALL, has ? &cd->train_value : NULL, &cd->value, &cd->at_bound, NULL);
+        d.refine_step = 0.25;
+        d.set = SET_ALL;
         if ((st = d.st) != RF_OK) goto done;
         if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
         cd->gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
@@ -883,6 +1262,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     }
     if ((st = compound(&d, out, scale, nterms_held)) != RF_OK) goto done;
     /* the final model's prediction, for the gaps per series */
+    d.set = SET_ALL;
     d.nfixed = out->neffects == 2;
     d.fixed = out->effects[0];
     d.fixed_value = out->effect_value[0];
@@ -897,5 +1277,8 @@ done:
     predictor_free(&d.p);
     free(d.amp);
     free(d.held);
+    free(d.row_pt);
+    free(d.pt_in);
+    free(d.pt_f);
     return st;
 }
