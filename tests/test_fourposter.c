@@ -4,7 +4,10 @@
  * multi-wheel input (a pad in antiphase is a pad delayed by half a period)
  * and against static limits; blind diagnoses of half and full cars whose
  * data come from the time-domain simulator (simulate.h, exact
- * discretisation, not the FRF the fit uses) with 1 % / 0.5 deg noise. */
+ * discretisation, not the FRF the fit uses) with 1 % / 0.5 deg noise;
+ * effects at one corner from the four-poster rig (the right corner and
+ * effect, the parameter to 5 %), and a corner the data cannot tell from
+ * its mirror said to be unsure. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,6 +17,7 @@
 #include "vehicle.h"
 #include "ridefrf/fourposter.h"
 #include "ridefrf/frf.h"
+#include "ridefrf/rig_car.h"
 #include "ridefrf/simulate.h"
 
 #define PI 3.14159265358979323846
@@ -379,11 +383,111 @@ static void test_blind(void)
     blind("half none", &h, &t, hp, 2, "none", 0, &d);
 }
 
+/* Stepped sines from the four-poster rig with an effect at one corner:
+ * nf frequencies 0.5-20 Hz, pads amps[0..2), the patterns and outputs
+ * given; 1 % / 0.5 deg noise on the fundamentals (the harmonics are not
+ * given: the fit reads fundamentals). */
+static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, const double *amps,
+                    const int *pats, size_t npat, const char *const *outs, size_t nout,
+                    rf_measured *meas)
+{
+    rf_system s;
+    size_t i, p, q, a, k, idx[RF_MAX_OUTPUT];
+    if (rf_system_assemble(m, &s) != RF_OK) return 0;
+    for (q = 0; q < nout; q++)
+        for (k = 0; k < rf_system_output_count(&s); k++) {
+            rf_output o;
+            rf_system_output(&s, k, &o);
+            if (strcmp(o.name, outs[q]) == 0) idx[q] = k;
+        }
+    meas->rows = calloc(2 * nf * npat * nout, sizeof *meas->rows);
+    meas->n = 0;
+    meas->has = (1u << RF_COL_F_HZ) | (1u << RF_COL_ROAD_AMP) | (1u << RF_COL_OUTPUT) |
+                (1u << RF_COL_AMP) | (1u << RF_COL_PHASE) | (1u << RF_COL_INPUT);
+    if (!meas->rows) return 0;
+    for (a = 0; a < 2; a++)
+        for (p = 0; p < npat; p++)
+            for (i = 0; i < nf; i++) {
+                double f = 0.5 * pow(40.0, (double)i / (double)(nf - 1)), g[RF_MAX_WHEEL];
+                rf_rig_harmonics h[RF_MAX_OUTPUT];
+                rf_status st;
+                rf_pad_signs(&s, pats[p], g);
+                st = rf_rig_car_point(m, fx, 1, NULL, f, amps[a], g, h);
+                if (st != RF_OK && st != RF_ENOCONV) return 0;
+                for (q = 0; q < nout; q++) {
+                    rf_meas_row *r = &meas->rows[meas->n];
+                    if (!(h[idx[q]].amp > 1e-9 * amps[a])) continue;   /* not moved */
+                    r->f_hz = f;
+                    r->input = pats[p];
+                    r->road_amp_m = amps[a];
+                    r->output = idx[q];
+                    r->amp = h[idx[q]].amp * (1 + 0.01 * gauss());
+                    r->phase_deg = h[idx[q]].phase_deg + 0.5 * gauss();
+                    r->mean = r->h2_amp = r->h3_amp = NAN;
+                    r->line = ++meas->n;
+                }
+            }
+    return 1;
+}
+
+/* Nonlinear effects at one corner, from the rig: the right corner and
+ * effect, the parameter to 5 %; and a symmetric car seen only through
+ * symmetric outputs under heave and pitch cannot tell left from right. */
+static void test_corner(void)
+{
+    static rf_fp_diagnosis d;
+    static const int hp[] = {RF_PAD_HEAVE, RF_PAD_PITCH};
+    static const double amps_f[2] = {0.003, 0.006}, amps_h[2] = {0.004, 0.009};
+    static const char *const sym[] = {"z_acc", "pitch_acc"};
+    rf_model m = full_car(), h = half_car();
+    rf_measured meas;
+    rf_corner_effect fr = {RF_CORNER_FRICTION_SUSP, 2, {64, 0}};   /* rl */
+    rf_corner_effect st = {RF_CORNER_TIRE_STIFFENING, 1, {1.5e9, 0}};   /* r */
+    rf_corner_effect fr2 = {RF_CORNER_FRICTION_SUSP, 2, {140, 0}};
+    rf_fp_effect lr[3];
+    if (CHECK(rig_data(&m, &fr, 8, amps_f, all4, 4, full_outs, 9, &meas)) &&
+        CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, &d) == RF_OK)) {
+        CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0);
+        CHECK_CLOSE(d.cand[0].value, 64, 0, 0.05);
+        CHECK(!d.unsure && d.amp_dependence_z > 3 && d.nscreened > 0);
+        CHECK(d.final_heldout_gap_after_db < 0.3 * d.heldout_gap_before_db);
+        if (getenv("FP_VERBOSE"))
+            fprintf(stderr, "friction_susp_rl: %s = %g, runner-up %s\n", d.cand[0].effect.name,
+                    d.cand[0].value, d.cand[1].effect.name);
+    }
+    rf_measured_free(&meas);
+    if (CHECK(rig_data(&h, &st, 8, amps_h, hp, 2, half_outs, 6, &meas)) &&
+        CHECK(rf_fourposter_diagnose(&h, &meas, NULL, 0, &d) == RF_OK)) {
+        CHECK(strcmp(d.cand[0].effect.name, "tire_stiffening_r") == 0);
+        CHECK_CLOSE(d.cand[0].value, 1.5e9, 0, 0.05);
+        if (getenv("FP_VERBOSE"))
+            fprintf(stderr, "tire_stiffening_r: %s = %g, z %g, runner-up %s\n",
+                    d.cand[0].effect.name, d.cand[0].value, d.amp_dependence_z, d.cand[1].effect.name);
+    }
+    rf_measured_free(&meas);
+    /* rl or rr: heave and pitch, body accelerations only (asked for by
+     * name: the body accelerations hardly depend on the pad amplitude, so the
+     * automatic search would not try nonlinear effects) */
+    if (CHECK(rig_data(&m, &fr2, 8, amps_f, hp, 2, sym, 2, &meas)) &&
+        CHECK(rf_fourposter_effect_find(&m, "none", &lr[0]) == RF_OK &&
+              rf_fourposter_effect_find(&m, "friction_susp_rl", &lr[1]) == RF_OK &&
+              rf_fourposter_effect_find(&m, "friction_susp_rr", &lr[2]) == RF_OK) &&
+        CHECK(rf_fourposter_diagnose(&m, &meas, lr, 3, &d) == RF_OK)) {
+        CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0 ||
+              strcmp(d.cand[0].effect.name, "friction_susp_rr") == 0);
+        CHECK(d.unsure && strstr(d.why, "other side of the axle") != NULL);
+        if (getenv("FP_VERBOSE"))
+            fprintf(stderr, "symmetric: %s, unsure: %s\n", d.cand[0].effect.name, d.why);
+    }
+    rf_measured_free(&meas);
+}
+
 int main(void)
 {
     test_signs();
     test_parse();
     test_predict();
     test_blind();
+    test_corner();
     return check_summary();
 }

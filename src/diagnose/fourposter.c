@@ -835,6 +835,29 @@ static void amplitude_dependence(const fp *d, rf_fp_diagnosis *out)
     out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
 }
 
+/* Whether the data cannot tell the left corner of an axle from the right:
+ * the car is left-right symmetric (any model without a seat off its centre
+ * line), every row drives a symmetric pattern (heave, pitch) and reads an
+ * output the mirror image leaves unchanged (bounce, pitch and their
+ * accelerations): then an effect at fl and its mirror at fr give the same
+ * rows. Roll or warp rows, single wheels, roll or any one-sided output
+ * break the tie. */
+static int mirror_blind(const fp *d)
+{
+    size_t i;
+    if (d->p.s.nw < 4 || d->m->v[RF_K_SEAT_Y] != 0) return 0;
+    for (i = 0; i < d->meas->n; i++) {
+        const rf_meas_row *r = &d->meas->rows[i];
+        rf_output o;
+        if (r->input != RF_PAD_HEAVE && r->input != RF_PAD_PITCH) return 0;
+        if (rf_system_output(&d->p.s, r->output, &o) != RF_OK) return 0;
+        if (strcmp(o.name, "z") != 0 && strcmp(o.name, "z_acc") != 0 &&
+            strcmp(o.name, "pitch") != 0 && strcmp(o.name, "pitch_acc") != 0)
+            return 0;
+    }
+    return 1;
+}
+
 /* ---- fitting ------------------------------------------------------------- */
 
 static double eval_u(void *ctx, double u)
@@ -1240,6 +1263,16 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                     rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, "
                               "within the scatter", b->name, a->name);
             }
+        /* a corner the data cannot tell from its mirror, whatever the fits say */
+        if (!out->unsure && out->cand[0].effect.corner >= 0 && mirror_blind(&d)) {
+            const rf_fp_effect *a = &out->cand[0].effect;
+            const char *side = d.p.s.wheel[a->wheel];
+            out->unsure = 1;
+            rf_errorf(out->why, sizeof out->why, "%s could as well sit on the other side of the "
+                      "axle (%c%c): a left-right symmetric car under heave and pitch, seen through "
+                      "bounce and pitch only, cannot tell them apart; roll or warp rows, or outputs "
+                      "on one side, would", a->name, side[0], side[1] == 'l' ? 'r' : 'l');
+        }
     }
     /* the chosen one on every row, with its uncertainty */
     {
