@@ -99,6 +99,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     rf_json_begin_array(&j);
     for (i = 0; i < d->nundetermined; i++) rf_json_string(&j, d->undetermined[i].name);
     rf_json_end_array(&j);
+    rf_json_key(&j, "screened"); rf_json_number(&j, (double)d->nscreened);
     rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
     rf_json_key(&j, "band_gap_after_db"); json_bands(&j, d->final_band_gap_db);
     rf_json_key(&j, "gaps");
@@ -210,6 +211,9 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
         for (i = 0; i < d->nundetermined; i++) printf(" %s", d->undetermined[i].name);
         printf("\n");
     }
+    if (d->nscreened)
+        printf("nonlinear effects at one corner: %zu screened out by describing functions, the "
+               "best fitted with the four-poster rig\n", d->nscreened);
     if (second) {
         printf("runner-up: %s", second->effect.name);
         if (second->effect.param) printf(" %s = %.6g", second->effect.param, second->value);
