@@ -17,6 +17,7 @@
 #include "ridefrf/cplx.h"
 #include <stddef.h>
 #include "ridefrf/diagnose.h"
+#include "ridefrf/nlrecords.h"
 #include "ridefrf/update.h"
 
 #ifdef __cplusplus
@@ -36,7 +37,10 @@ extern "C" {
 
 typedef struct {
     rf_update_result up;
-    rf_model fitted;
+    rf_nlrec_result nl;          /* the nonlinear effect sought on top (its fold
+                                    models are freed: nl.cand[i].fold is NULL) */
+    rf_model fitted;             /* the final model's linear part */
+    rf_rig_effects fx;           /* its nonlinear effect (none: linear) */
     double gap_before_db, gap_after_db;
     double heldout_gap_before_db, heldout_gap_after_db;
     size_t gap_output;           /* rf_system output index */
@@ -69,8 +73,11 @@ typedef struct {
 } rf_records_row;
 
 /* The rows for record r (every bin of its band, each column):
- * *rows malloc'd (caller frees), *n set. */
-rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const rf_record *r,
+ * *rows malloc'd (caller frees), *n set. With a nonlinear effect fx (NULL:
+ * none) the fitted column is the estimate from the rig's outputs driven by
+ * the record (actuator times gain), by the same estimator as meas. */
+rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
+                           const rf_rig_effects *fx, double gain, const rf_record *r,
                            rf_records_row **rows, size_t *n);
 
 #ifdef __cplusplus

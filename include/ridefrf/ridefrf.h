@@ -21,6 +21,7 @@
 #include "ridefrf/measured.h"
 #include "ridefrf/modal.h"
 #include "ridefrf/model.h"
+#include "ridefrf/nlrecords.h"
 #include "ridefrf/parallel.h"
 #include "ridefrf/profile.h"
 #include "ridefrf/records.h"

@@ -107,6 +107,12 @@ typedef struct {
 
 rf_update_options rf_update_options_default(void);
 
+/* The validation fold of sample k of record r (of ns samples) among nrec
+ * records: the record itself with two or more, else alternate eighths of
+ * the record (folds 0 and 1); and the number of folds. */
+size_t rf_update_fold(size_t nrec, size_t ns, size_t r, size_t k);
+size_t rf_update_nfolds(size_t nrec);
+
 /* Fit model m to the records. The fitted model (file values with the kept
  * terms) goes to *fitted. RF_EINVAL for bad arguments (no record, a record
  * without outputs or with fewer than 64 samples, records of another dt are

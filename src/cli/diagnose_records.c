@@ -1,6 +1,7 @@
 /* ridefrf diagnose on records of any excitation: several experiments, an
  * actuator force, a held-out record (the library work is records.c). */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include "cli.h"
@@ -98,6 +99,41 @@ static void json_effect(rf_json *j, const rf_update_param *p)
     rf_json_end_object(j);
 }
 
+/* The nonlinear effect as an entry of effects/ranking. */
+static void json_nl_effect(rf_json *j, const rf_nlrec_result *nl, int sigma)
+{
+    size_t i, np = rf_effect_nparams(nl->effect);
+    rf_json_begin_object(j);
+    rf_json_key(j, "effect"); rf_json_string(j, rf_effect_name(nl->effect));
+    rf_json_key(j, "params");
+    rf_json_begin_object(j);
+    for (i = 0; i < np; i++) {
+        rf_json_key(j, rf_effect_param_name(nl->effect, i));
+        rf_json_number(j, nl->p[i]);
+    }
+    rf_json_end_object(j);
+    if (sigma) {
+        rf_json_key(j, "params_sigma");
+        rf_json_begin_object(j);
+        for (i = 0; i < np; i++) {
+            rf_json_key(j, rf_effect_param_name(nl->effect, i));
+            rf_json_number(j, nl->sigma[i]);
+        }
+        rf_json_end_object(j);
+    }
+}
+
+/* Where the nonlinear effect goes among the linear terms (by importance):
+ * before term index nl_at; u->nterm when last; SIZE_MAX when there is none. */
+static size_t nl_position(const rf_records_diagnosis *d)
+{
+    size_t i;
+    if (d->nl.effect == RF_EFFECT_NONE) return SIZE_MAX;
+    for (i = 0; i < d->up.nterm; i++)
+        if (d->nl.importance >= d->up.p[d->up.term[i]].importance) return i;
+    return d->up.nterm;
+}
+
 static const char *state_name(rf_up_state st)
 {
     static const char *const n[] = {"not determined by the data", "not needed", "found",
@@ -118,7 +154,17 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     rf_json_key(&j, "method"); rf_json_string(&j, "records");
     cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
                   d->heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
-    if (u->nterm) {
+    if (nl_position(d) == 0) {
+        size_t k, np = rf_effect_nparams(d->nl.effect);
+        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(d->nl.effect));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        for (k = 0; k < np; k++) {
+            rf_json_key(&j, rf_effect_param_name(d->nl.effect, k));
+            rf_json_number(&j, d->nl.p[k]);
+        }
+        rf_json_end_object(&j);
+    } else if (u->nterm) {
         const rf_update_param *p = &u->p[u->term[0]];
         char nm[RF_NAME_MAX + 8];
         rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
@@ -132,14 +178,27 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     }
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
-    for (i = 0; i < u->nterm; i++)
-        if (u->p[u->term[i]].state == RF_UP_FOUND) json_effect(&j, &u->p[u->term[i]]);
+    for (i = 0; i <= u->nterm; i++) {
+        if (i == nl_position(d)) {
+            json_nl_effect(&j, &d->nl, 1);
+            rf_json_end_object(&j);
+        }
+        if (i < u->nterm && u->p[u->term[i]].state == RF_UP_FOUND) json_effect(&j, &u->p[u->term[i]]);
+    }
     rf_json_end_array(&j);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
-    for (i = 0; i < u->nterm; i++) {
-        const rf_update_param *p = &u->p[u->term[i]];
+    for (i = 0; i <= u->nterm; i++) {
+        const rf_update_param *p;
         char nm[RF_NAME_MAX + 8];
+        if (i == nl_position(d)) {
+            json_nl_effect(&j, &d->nl, 0);
+            rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
+            rf_json_key(&j, "importance"); rf_json_number(&j, d->nl.importance);
+            rf_json_end_object(&j);
+        }
+        if (i == u->nterm) break;
+        p = &u->p[u->term[i]];
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
         rf_json_key(&j, "params");
@@ -157,6 +216,8 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     rf_json_begin_array(&j);
     for (i = 0; i < u->nparam; i++)
         if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(&j, u->p[i].name);
+    for (i = 0; i < rf_effect_nparams(d->nl.effect); i++)
+        if (d->nl.at_bound[i]) rf_json_string(&j, rf_effect_param_name(d->nl.effect, i));
     rf_json_end_array(&j);
     rf_json_key(&j, "parameters");
     rf_json_begin_object(&j);
@@ -232,9 +293,20 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
            d->gap_before_db, 100 * d->nrmse_before);
     printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n\n", o.name,
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
-    printf("effects (most important first):%s\n", u->nterm ? "" : " none");
-    for (i = 0; i < u->nterm; i++) {
-        const rf_update_param *p = &u->p[u->term[i]];
+    printf("effects (most important first):%s\n",
+           u->nterm || d->nl.effect != RF_EFFECT_NONE ? "" : " none");
+    for (i = 0; i <= u->nterm; i++) {
+        const rf_update_param *p;
+        if (i == nl_position(d)) {
+            size_t k, np = rf_effect_nparams(d->nl.effect);
+            printf("  %s:", rf_effect_name(d->nl.effect));
+            for (k = 0; k < np; k++)
+                printf("%s %s = %.6g +/- %.2g%s", k ? "," : "", rf_effect_param_name(d->nl.effect, k),
+                       d->nl.p[k], d->nl.sigma[k], d->nl.at_bound[k] ? " AT A SEARCH LIMIT" : "");
+            printf("  (fitted through the rig on the records)\n");
+        }
+        if (i == u->nterm) break;
+        p = &u->p[u->term[i]];
         printf("  param_%s: %s = %.6g +/- %.2g (model file %.6g)%s\n", p->name, p->name,
                p->value, p->sigma, p->file_value,
                p->state == RF_UP_AT_BOUND ? "  AT A SEARCH LIMIT: not a finding" : "");
@@ -251,6 +323,17 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
             printf("  %s: kept at the model file's %.6g (freeing it does not lower the "
                    "cross-validated loss by %g %%)\n", p->name, p->file_value,
                    100 * RF_UPDATE_MIN_GAIN);
+    }
+    if (d->nl.sought) {
+        printf("nonlinear candidates (through the rig; cross-validated loss, linear fit %.4g):",
+               d->nl.val_lin);
+        for (i = 0; i < d->nl.ncand; i++) {
+            if (isfinite(d->nl.cand[i].val_loss))
+                printf(" %s %.4g", rf_effect_name(d->nl.cand[i].effect), d->nl.cand[i].val_loss);
+            else
+                printf(" %s (screened out)", rf_effect_name(d->nl.cand[i].effect));
+        }
+        printf("\n");
     }
     if (d->unsure) printf("UNSURE: %s\n", d->why);
     printf("\ngap after: %.4g dB RMS, NRMSE %.4g %%; cross-validated (each record predicted "
@@ -276,7 +359,7 @@ static int write_holdout_table(const char *path, const rf_model *bare,
     rf_records_row *rows;
     size_t n, i;
     FILE *f;
-    rf_status st = rf_records_table(bare, &d->fitted, r, &rows, &n);
+    rf_status st = rf_records_table(bare, &d->fitted, &d->fx, d->up.gain, r, &rows, &n);
     if (st != RF_OK) return cli_fail("diagnose", "--holdout-table: %s", rf_strerror(st));
     if (!(f = fopen(path, "w"))) {
         free(rows);
@@ -311,7 +394,8 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
     size_t i, k;
     rf_status st;
     if (!y) return cli_fail("diagnose", "out of memory");
-    if ((st = rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
+    if ((st = d->nl.effect != RF_EFFECT_NONE ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
+                                             : rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
         free(y);
         return cli_fail("diagnose", "--holdout-series: %s", rf_strerror(st));
     }

@@ -6,6 +6,7 @@
 #include "ridefrf/estimate.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/records.h"
+#include "ridefrf/rig.h"
 
 /* Records whose fit loss on held-out data exceeds the training loss by
  * this factor disagree (a repeat that the fitted model does not predict). */
@@ -84,6 +85,91 @@ static rf_status gap_sums(const rf_model *m, const rf_record *r, const est *e,
     return RF_OK;
 }
 
+static int has_effect(const rf_rig_effects *fx)
+{
+    rf_rig_effects none = rf_rig_effects_none();
+    return fx && !(fx->friction_body_n == none.friction_body_n &&
+                   fx->friction_susp_n == none.friction_susp_n && isnan(fx->c_comp) &&
+                   isnan(fx->c_reb) && isinf(fx->kb) && isnan(fx->static_load_n) &&
+                   fx->k3 == 0 && !fx->damper);
+}
+
+/* The estimate of the rig's response (model m, effects fx, gain) driven by
+ * record r, on the bins of r's own estimate. */
+static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, double gain,
+                              const rf_record *r, double lo, double hi, est *es)
+{
+    double *y = malloc(r->nout * r->ns * sizeof *y);
+    rf_record s = *r;
+    size_t j;
+    rf_status st;
+    memset(es, 0, sizeof *es);
+    if (!y) return RF_ENOMEM;
+    if ((st = rf_nlrec_predict(m, fx, gain, r, 0, y)) == RF_OK) {
+        for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
+        st = estimate(&s, lo, hi, es);
+    }
+    free(y);
+    return st;
+}
+
+/* gap_sums for a model with a nonlinear effect: the squared dB residual of
+ * the estimate from its simulated outputs against the measured one. */
+static rf_status gap_sums_nl(const rf_model *m, const rf_rig_effects *fx, double gain,
+                             const rf_record *r, const est *e, double lo, double hi,
+                             double *sum, double *count)
+{
+    est es;
+    size_t j, k;
+    rf_status st = sim_estimate(m, fx, gain, r, lo, hi, &es);
+    for (j = 0; st == RF_OK && j < r->nout; j++) {
+        if (es.nbin[j] != e->nbin[j]) { st = RF_EINVAL; break; }
+        for (k = 0; k < e->nbin[j]; k++) {
+            const rf_est_bin *b = &e->bin[j][k];
+            double d;
+            if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
+            d = 20 * log10(cabs(es.bin[j][k].h[0]) / cabs(b->h[0]));
+            if (!isfinite(d)) continue;
+            *sum += d * d;
+            *count += 1;
+        }
+    }
+    est_free(&es);
+    return st;
+}
+
+/* gap_sums of the final model (m, fx, gain). */
+static rf_status gap_final(const rf_model *m, const rf_rig_effects *fx, double gain,
+                           const rf_record *r, const est *e, const double *band_lo,
+                           double lo, double hi, double *sum, double *count)
+{
+    if (has_effect(fx)) return gap_sums_nl(m, fx, gain, r, e, lo, hi, sum, count);
+    return gap_sums(m, r, e, band_lo, sum, count, NULL, NULL);
+}
+
+/* NRMSE per output of the final model on record r. */
+static rf_status nrmse_final(const rf_model *m, const rf_rig_effects *fx, double gain,
+                             const rf_record *r, double *nrmse)
+{
+    double *y;
+    size_t j, k;
+    rf_status st;
+    if (!has_effect(fx)) return rf_update_nrmse(m, gain, r, nrmse);
+    if (!(y = malloc(r->nout * r->ns * sizeof *y))) return RF_ENOMEM;
+    if ((st = rf_nlrec_predict(m, fx, gain, r, 1, y)) == RF_OK)
+        for (j = 0; j < r->nout; j++) {
+            double e = 0, v = 0;
+            for (k = 0; k < r->ns; k++) {
+                double d = r->y[j][k] - y[j * r->ns + k];
+                e += d * d;
+                v += r->y[j][k] * r->y[j][k];
+            }
+            nrmse[j] = v > 0 ? sqrt(e / v) : NAN;
+        }
+    free(y);
+    return st;
+}
+
 static double rms_db(double sum, double count)
 {
     return count > 0 ? sqrt(sum / count) : NAN;
@@ -104,12 +190,13 @@ static double median_cond(const est *e, size_t n)
     return med;
 }
 
-static double rms_nrmse(const rf_model *m, double gain, const rf_record *rec, size_t nrec)
+static double rms_nrmse(const rf_model *m, const rf_rig_effects *fx, double gain,
+                        const rf_record *rec, size_t nrec)
 {
     double s = 0, nr[RF_UPDATE_MAX_OUT];
     size_t r, j, n = 0;
     for (r = 0; r < nrec; r++) {
-        if (rf_update_nrmse(m, gain, &rec[r], nr) != RF_OK) return NAN;
+        if (nrmse_final(m, fx, gain, &rec[r], nr) != RF_OK) return NAN;
         for (j = 0; j < rec[r].nout; j++) { s += nr[j] * nr[j]; n++; }
     }
     return n ? sqrt(s / (double)n) : NAN;
@@ -170,20 +257,36 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         out->gap_f_lo_hz = fmax(lo, band_lo[out->gap_band]);
         out->gap_f_hi_hz = fmin(hi, band_lo[out->gap_band + 1]);
     }
-    out->nrmse_before = rms_nrmse(m, 1.0, rec, nrec);
+    out->nrmse_before = rms_nrmse(m, NULL, 1.0, rec, nrec);
 
-    /* model updating, then the gaps of the final model */
+    /* model updating, a nonlinear effect on top, then the gaps of the final model */
+    out->fx = rf_rig_effects_none();
     if ((st = rf_update_fit(m, rec, nrec, NULL, &out->up, &out->fitted)) != RF_OK) goto done;
+    st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, NULL, &out->nl);
+    if (st != RF_OK) goto done;
+    if (out->nl.effect != RF_EFFECT_NONE) {
+        out->fitted = out->nl.fitted;
+        out->fx = out->nl.fx;
+    }
     for (r = 0; r < nrec; r++)
-        if ((st = gap_sums(&out->fitted, &rec[r], &e[r], band_lo, &s1, &c1, NULL, NULL)) != RF_OK)
+        if ((st = gap_final(&out->fitted, &out->fx, out->up.gain, &rec[r], &e[r], band_lo, lo,
+                            hi, &s1, &c1)) != RF_OK)
             goto done;
     out->gap_after_db = rms_db(s1, c1);
-    out->nrmse_after = rms_nrmse(&out->fitted, out->up.gain, rec, nrec);
+    out->nrmse_after = rms_nrmse(&out->fitted, &out->fx, out->up.gain, rec, nrec);
     for (t = 0; t < out->up.nparam; t++)
         if (out->up.p[t].state == RF_UP_FOUND || out->up.p[t].state == RF_UP_AGREES ||
             out->up.p[t].state == RF_UP_AT_BOUND)
             names[nnames++] = out->up.p[t].name;
-    if (nrec > 1) {   /* each record predicted by the model fitted without it */
+    if (nrec > 1 && out->nl.effect != RF_EFFECT_NONE) {   /* the fold fits of the effect */
+        double sh = 0, ch = 0;
+        const rf_nlrec_candidate *cb = &out->nl.cand[0];
+        for (r = 0; r < nrec && st == RF_OK; r++)
+            st = gap_final(&cb->fold[r].m, &cb->fold[r].fx, cb->fold[r].gain, &rec[r], &e[r],
+                           band_lo, lo, hi, &sh, &ch);
+        if (st != RF_OK) goto done;
+        out->heldout_gap_after_db = rms_db(sh, ch);
+    } else if (nrec > 1) {   /* each record predicted by the model fitted without it */
         rf_record *others = malloc((nrec - 1) * sizeof *others);
         double sh = 0, ch = 0;
         if (!others) { st = RF_ENOMEM; goto done; }
@@ -207,9 +310,11 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         out->has_holdout = 1;
         if ((st = estimate(holdout, lo, hi, &eh)) != RF_OK) goto done;
         if ((st = gap_sums(m, holdout, &eh, band_lo, &hb, &hc, NULL, NULL)) != RF_OK ||
-            (st = gap_sums(&out->fitted, holdout, &eh, band_lo, &ha, &hd, NULL, NULL)) != RF_OK ||
+            (st = gap_final(&out->fitted, &out->fx, out->up.gain, holdout, &eh, band_lo, lo, hi,
+                            &ha, &hd)) != RF_OK ||
             (st = rf_update_nrmse(m, 1.0, holdout, out->holdout_nrmse_before)) != RF_OK ||
-            (st = rf_update_nrmse(&out->fitted, out->up.gain, holdout, out->holdout_nrmse_after)) != RF_OK)
+            (st = nrmse_final(&out->fitted, &out->fx, out->up.gain, holdout,
+                              out->holdout_nrmse_after)) != RF_OK)
             goto done;
         out->holdout_gap_before_db = rms_db(hb, hc);
         out->holdout_gap_after_db = rms_db(ha, hd);
@@ -221,6 +326,13 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
             snprintf(why, sizeof why, "%s ended at its search limit (%.6g, %g times the file "
                      "value): not a finding", out->up.p[t].name, out->up.p[t].value,
                      RF_UPDATE_RANGE);
+            because(out, why);
+        }
+    for (t = 0; t < rf_effect_nparams(out->nl.effect); t++)
+        if (out->nl.at_bound[t]) {
+            snprintf(why, sizeof why, "%s: %s ended at its search limit (%.6g): not a finding",
+                     rf_effect_name(out->nl.effect), rf_effect_param_name(out->nl.effect, t),
+                     out->nl.p[t]);
             because(out, why);
         }
     if (!out->up.converged) because(out, "the fit did not converge");
@@ -238,23 +350,26 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         because(out, why);
     }
     if (out->up.loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
-        snprintf(why, sizeof why, "a gap remains that the model's linear parameters do not "
-                 "explain (NRMSE %.3g %%, sensor noise alone %.3g %%): an unmodelled effect",
-                 100 * out->nrmse_after,
+        snprintf(why, sizeof why, "a gap remains that %s (NRMSE %.3g %%, sensor noise alone "
+                 "%.3g %%): an unmodelled effect", out->nl.sought ?
+                 "neither the model's linear parameters nor one effect of the catalogue explain" :
+                 "the model's linear parameters do not explain", 100 * out->nrmse_after,
                  100 * sqrt(out->up.noise_loss / (double)(rec[0].nout * nrec)));
         because(out, why);
     }
 done:
+    rf_nlrec_free(&out->nl);
     for (r = 0; e && r < nrec; r++) est_free(&e[r]);
     free(e);
     est_free(&eh);
     return st;
 }
 
-rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const rf_record *r,
+rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
+                           const rf_rig_effects *fx, double gain, const rf_record *r,
                            rf_records_row **rows, size_t *n)
 {
-    est e;
+    est e, es;
     double lo, hi;
     const double *u[2];
     rf_system sb, sf;
@@ -265,8 +380,11 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const r
     if (!bare || !fitted || !r || !rows || !n) return RF_EINVAL;
     *rows = NULL;
     *n = 0;
+    memset(&e, 0, sizeof e);
+    memset(&es, 0, sizeof es);
     if ((st = rf_estimate_band(u, inputs(r, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
     if ((st = estimate(r, lo, hi, &e)) != RF_OK) goto done;
+    if (has_effect(fx) && (st = sim_estimate(fitted, fx, gain, r, lo, hi, &es)) != RF_OK) goto done;
     if (rf_system_assemble(bare, &sb) != RF_OK || rf_system_assemble(fitted, &sf) != RF_OK ||
         rf_system_input(&sb, "road", 0, &ib) != RF_OK || rf_system_input(&sf, "road", 0, &inf) != RF_OK) {
         st = RF_EINVAL;
@@ -290,13 +408,15 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted, const r
             q->coherence = b->coherence;
             q->rel_err = b->rel_err[0];
             rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
-            rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
+            if (has_effect(fx) && k < es.nbin[j]) q->fitted = es.bin[j][k].h[0];
+            else rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
         }
     }
 done:
     rf_frf_free(wb);
     rf_frf_free(wf);
     est_free(&e);
+    est_free(&es);
     if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
     return st;
 }

@@ -31,16 +31,25 @@ typedef struct {
     size_t nres;                    /* length of a training residual vector */
 } fitctx;
 
-/* Which validation set sample k of record r belongs to. */
+size_t rf_update_fold(size_t nrec, size_t ns, size_t r, size_t k)
+{
+    if (nrec > 1) return r;
+    return (k * SINGLE_BLOCKS / ns) % 2;
+}
+
+size_t rf_update_nfolds(size_t nrec)
+{
+    return nrec > 1 ? nrec : 2;
+}
+
 static size_t fold_of(const fitctx *c, size_t r, size_t k)
 {
-    if (c->nrec > 1) return r;
-    return (k * SINGLE_BLOCKS / c->rec[r].ns) % 2;
+    return rf_update_fold(c->nrec, c->rec[r].ns, r, k);
 }
 
 static size_t nfolds(const fitctx *c)
 {
-    return c->nrec > 1 ? c->nrec : 2;
+    return rf_update_nfolds(c->nrec);
 }
 
 rf_update_options rf_update_options_default(void)

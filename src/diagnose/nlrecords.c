@@ -1,0 +1,672 @@
+/* ridefrf — nonlinear effects fitted to records through the rig (method in
+ * nlrecords.h). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include "ridefrf/nlrecords.h"
+#include "ridefrf/parallel.h"
+#include "ridefrf/rig.h"
+
+#define NL_MAX_Q (RF_EFFECT_MAX_PARAMS + RF_UPDATE_MAX_PARAMS)
+#define NL_SCAN 8          /* log-spaced start values of the effect's first parameter */
+#define NL_LM_ITER 25      /* iterations of the joint fit on all data */
+#define NL_SCREEN_ITER 8   /* ... of the screening fit */
+#define NL_FOLD_ITER 8     /* ... of each fold's fit, from the all-data one */
+#define NL_FULL 2          /* candidates fitted jointly and cross-validated */
+#define NL_LM_TOL 1e-6     /* relative loss change that ends the iteration */
+#define NL_FD_STEP 1e-4    /* finite-difference step in the (log) fit variables */
+#define NL_ALL SIZE_MAX    /* the fold "every sample" */
+
+static const rf_effect cands[RF_NLREC_NCAND] = {
+    RF_EFFECT_FRICTION_BODY, RF_EFFECT_FRICTION_SUSP, RF_EFFECT_DAMPER_ASYM,
+    RF_EFFECT_DAMPER_TOPMOUNT, RF_EFFECT_TIRE_LIFTOFF, RF_EFFECT_TIRE_STIFFENING};
+
+typedef struct {
+    const rf_model *base, *lin;
+    const rf_record *rec;
+    size_t nrec, maxns;
+    int has_act;
+    double lin_gain;
+    size_t nkey;
+    int key[RF_UPDATE_MAX_PARAMS];       /* the linear fit's kept keys */
+} nlctx;
+
+/* One candidate's fit: parameters θ = (log effect parameters, keys (log of
+ * value / file value, or value / ref from 0), gain). */
+typedef struct {
+    const nlctx *c;
+    rf_effect e;
+    size_t ne, nk, q;
+    size_t qfree;                        /* the first qfree parameters are fitted */
+    int key[RF_UPDATE_MAX_PARAMS], klin[RF_UPDATE_MAX_PARAMS];
+    double kref[RF_UPDATE_MAX_PARAMS];
+    double lo[NL_MAX_Q], hi[NL_MAX_Q];
+    int drop_effect;                     /* simulate without the effect */
+    double *y;                           /* RF_RIG_NOUT x ns per record */
+    size_t *off;
+    double *act;                         /* scaled actuator force */
+} fit;
+
+static void model_of(const fit *f, const double *th, rf_model *m, rf_rig_effects *fx,
+                     double *gain)
+{
+    rf_model k = *f->c->lin;
+    double p[RF_EFFECT_MAX_PARAMS];
+    size_t i;
+    for (i = 0; i < f->nk; i++) {
+        k.v[f->key[i]] = f->klin[i] ? f->kref[i] * th[f->ne + i] : f->kref[i] * exp(th[f->ne + i]);
+        k.set[f->key[i]] = 1;
+    }
+    for (i = 0; i < f->ne; i++) p[i] = exp(th[i]);
+    if (f->drop_effect) {
+        *m = k;
+        *fx = rf_rig_effects_none();
+    } else {
+        rf_effect_apply(f->e, p, &k, m, fx);
+    }
+    *gain = f->c->has_act ? th[f->q - 1] : 1.0;
+}
+
+rf_status rf_nlrec_predict(const rf_model *m, const rf_rig_effects *fx, double gain,
+                           const rf_record *r, int remove_offsets, double *y)
+{
+    double *buf, *act = NULL;
+    rf_rig_record rr;
+    size_t j, k, ns;
+    rf_status st;
+    if (!m || !fx || !r || !y || r->ns < 2) return RF_EINVAL;
+    ns = r->ns;
+    buf = malloc(RF_RIG_NOUT * ns * sizeof *buf);
+    if (r->act) act = malloc(ns * sizeof *act);
+    if (!buf || (r->act && !act)) { free(buf); free(act); return RF_ENOMEM; }
+    for (k = 0; act && k < ns; k++) act[k] = gain * r->act[k];
+    memset(&rr, 0, sizeof rr);
+    rr.ns = ns;
+    rr.dt_s = r->dt_s;
+    rr.zr = r->u[0];
+    rr.act = act;
+    st = rf_rig_drive(m, fx, NULL, &rr, buf, NULL);
+    for (j = 0; st == RF_OK && j < r->nout; j++) {
+        double d = 0;
+        if (r->out[j] >= RF_RIG_NOUT) { st = RF_EINVAL; break; }
+        memcpy(&y[j * ns], &buf[r->out[j] * ns], ns * sizeof *y);
+        if (!remove_offsets) continue;
+        for (k = 0; k < ns; k++) d += r->y[j][k] - y[j * ns + k];
+        d /= (double)ns;
+        for (k = 0; k < ns; k++) y[j * ns + k] += d;
+    }
+    free(buf);
+    free(act);
+    return st;
+}
+
+static rf_status simulate(fit *f, const double *th)
+{
+    rf_model m;
+    rf_rig_effects fx;
+    double g;
+    size_t r, k;
+    rf_status st;
+    model_of(f, th, &m, &fx, &g);
+    if (rf_model_validate(&m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
+    for (r = 0; r < f->c->nrec; r++) {
+        const rf_record *R = &f->c->rec[r];
+        rf_rig_record rr;
+        for (k = 0; R->act && k < R->ns; k++) f->act[k] = g * R->act[k];
+        memset(&rr, 0, sizeof rr);
+        rr.ns = R->ns;
+        rr.dt_s = R->dt_s;
+        rr.zr = R->u[0];
+        rr.act = R->act ? f->act : NULL;
+        if ((st = rf_rig_drive(&m, &fx, NULL, &rr, f->y + f->off[r], NULL)) != RF_OK) return st;
+    }
+    return RF_OK;
+}
+
+static int in_set(const nlctx *c, size_t r, size_t k, size_t fold, int train)
+{
+    if (fold == NL_ALL) return 1;
+    return (rf_update_fold(c->nrec, c->rec[r].ns, r, k) == fold) != (train != 0);
+}
+
+static double rms(const double *y, size_t n)
+{
+    double s = 0;
+    size_t k;
+    for (k = 0; k < n; k++) s += y[k] * y[k];
+    return sqrt(s / (double)(n ? n : 1));
+}
+
+/* Loss over set (fold, train) and, when res is not NULL, the weighted
+ * residual vector (offsets removed); *n its length. */
+static double loss_of(const fit *f, size_t fold, int train, double *res, size_t *n)
+{
+    const nlctx *c = f->c;
+    double loss = 0;
+    size_t r, j, k, m = 0;
+    for (r = 0; r < c->nrec; r++)
+        for (j = 0; j < c->rec[r].nout; j++) {
+            const rf_record *R = &c->rec[r];
+            const double *y = R->y[j], *p = f->y + f->off[r] + R->out[j] * R->ns;
+            double cnt = 0, se = 0, see = 0, v = rms(y, R->ns), w, mean, sw;
+            for (k = 0; k < R->ns; k++)
+                if (in_set(c, r, k, fold, train)) {
+                    double e = y[k] - p[k];
+                    cnt += 1;
+                    se += e;
+                    see += e * e;
+                }
+            if (cnt == 0 || v == 0) continue;
+            w = 1.0 / (cnt * v * v);
+            mean = se / cnt;
+            loss += w * (see - se * mean);
+            if (!res) continue;
+            sw = sqrt(w);
+            for (k = 0; k < R->ns; k++)
+                if (in_set(c, r, k, fold, train)) res[m++] = sw * (y[k] - p[k] - mean);
+        }
+    if (n) *n = m;
+    return loss;
+}
+
+static size_t count_set(const nlctx *c, size_t fold)
+{
+    size_t r, k, n = 0;
+    for (r = 0; r < c->nrec; r++)
+        for (k = 0; k < c->rec[r].ns; k++)
+            if (in_set(c, r, k, fold, 1)) n += c->rec[r].nout;
+    return n;
+}
+
+/* Solve the symmetric q-by-q system A x = b by Gaussian elimination with
+ * partial pivoting (A, b destroyed); 0 when singular. */
+static int solve(size_t q, double *A, double *b)
+{
+    size_t i, j, k;
+    for (k = 0; k < q; k++) {
+        size_t piv = k;
+        for (i = k + 1; i < q; i++)
+            if (fabs(A[i * q + k]) > fabs(A[piv * q + k])) piv = i;
+        if (A[piv * q + k] == 0) return 0;
+        if (piv != k) {
+            for (j = 0; j < q; j++) { double t = A[k * q + j]; A[k * q + j] = A[piv * q + j]; A[piv * q + j] = t; }
+            { double t = b[k]; b[k] = b[piv]; b[piv] = t; }
+        }
+        for (i = k + 1; i < q; i++) {
+            double l = A[i * q + k] / A[k * q + k];
+            for (j = k; j < q; j++) A[i * q + j] -= l * A[k * q + j];
+            b[i] -= l * b[k];
+        }
+    }
+    for (k = q; k-- > 0;) {
+        double s = b[k];
+        for (j = k + 1; j < q; j++) s -= A[k * q + j] * b[j];
+        b[k] = s / A[k * q + k];
+    }
+    return 1;
+}
+
+static double fd_step(const fit *f, size_t i, const double *th)
+{
+    double h = NL_FD_STEP * (f->c->has_act && i == f->q - 1 ? fmax(1.0, fabs(th[i])) : 1.0);
+    return th[i] + h > f->hi[i] ? -h : h;
+}
+
+/* Jacobian (qfree columns of length n) and residual r0 of the training
+ * set at th. */
+static rf_status jacobian(fit *f, const double *th, size_t fold, double *J, double *r0, size_t n)
+{
+    double t2[NL_MAX_Q];
+    size_t i, k, m;
+    rf_status st;
+    for (i = 0; i < f->qfree; i++) {
+        double h = fd_step(f, i, th);
+        memcpy(t2, th, f->q * sizeof *th);
+        t2[i] += h;
+        if ((st = simulate(f, t2)) != RF_OK) return st;
+        loss_of(f, fold, 1, J + i * n, &m);
+        for (k = 0; k < n; k++) J[i * n + k] /= h;
+    }
+    if ((st = simulate(f, th)) != RF_OK) return st;
+    loss_of(f, fold, 1, r0, &m);
+    for (i = 0; i < f->qfree; i++)
+        for (k = 0; k < n; k++) J[i * n + k] -= r0[k] / fd_step(f, i, th);
+    return RF_OK;
+}
+
+/* Levenberg–Marquardt on the training set of fold over the first qfree
+ * parameters, at most maxit iterations; th in/out; the loss. */
+static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
+{
+    size_t n = count_set(f->c, fold), q = f->qfree, i, j, k, it;
+    double lambda = 1e-3, loss, *J, *r0;
+    *st = simulate(f, th);
+    if (*st != RF_OK) return INFINITY;
+    loss = loss_of(f, fold, 1, NULL, NULL);
+    J = malloc(n * q * sizeof *J);
+    r0 = malloc(n * sizeof *r0);
+    if (!J || !r0) { free(J); free(r0); *st = RF_ENOMEM; return INFINITY; }
+    for (it = 0; it < maxit; it++) {
+        double A[NL_MAX_Q * NL_MAX_Q], g[NL_MAX_Q];
+        int improved = 0, done = 0;
+        if ((*st = jacobian(f, th, fold, J, r0, n)) != RF_OK) break;
+        for (i = 0; i < q; i++) {
+            double s = 0;
+            for (k = 0; k < n; k++) s += J[i * n + k] * r0[k];
+            g[i] = -s;
+            for (j = 0; j <= i; j++) {
+                double t = 0;
+                for (k = 0; k < n; k++) t += J[i * n + k] * J[j * n + k];
+                A[i * q + j] = A[j * q + i] = t;
+            }
+        }
+        while (lambda < 1e10) {
+            double A2[NL_MAX_Q * NL_MAX_Q], d[NL_MAX_Q], t2[NL_MAX_Q], l2;
+            memcpy(A2, A, q * q * sizeof *A);
+            memcpy(d, g, q * sizeof *d);
+            for (i = 0; i < q; i++) A2[i * q + i] = A2[i * q + i] * (1 + lambda) + 1e-300;
+            if (!solve(q, A2, d)) { lambda *= 10; continue; }
+            for (i = 0; i < q; i++) t2[i] = fmin(fmax(th[i] + d[i], f->lo[i]), f->hi[i]);
+            if (simulate(f, t2) != RF_OK) { lambda *= 10; continue; }
+            l2 = loss_of(f, fold, 1, NULL, NULL);
+            if (l2 < loss) {
+                done = (loss - l2) < NL_LM_TOL * loss;
+                memcpy(th, t2, q * sizeof *th);
+                loss = l2;
+                lambda = fmax(lambda / 3, 1e-9);
+                improved = 1;
+                break;
+            }
+            lambda *= 10;
+        }
+        if (!improved || done) break;
+    }
+    free(J);
+    free(r0);
+    if (*st == RF_OK) *st = simulate(f, th);
+    return loss;
+}
+
+/* Start values: keys and gain at the linear fit, the effect's first
+ * parameter the best of a log-spaced scan over its range (damper_asym:
+ * both coefficients at the fitted cs, where the loss is the linear one). */
+static rf_status start(fit *f, double *th, size_t fold)
+{
+    size_t i;
+    double best = INFINITY, bv = 0;
+    rf_status st;
+    for (i = 0; i < f->nk; i++) th[f->ne + i] = f->klin[i] ? f->c->lin->v[f->key[i]] / f->kref[i]
+                                                           : log(f->c->lin->v[f->key[i]] / f->kref[i]);
+    if (f->c->has_act) th[f->q - 1] = f->c->lin_gain;
+    if (f->e == RF_EFFECT_DAMPER_ASYM) {
+        th[0] = th[1] = log(f->c->lin->v[RF_K_CS]);
+        return RF_OK;
+    }
+    for (i = 0; i < f->ne; i++) th[i] = 0.5 * (f->lo[i] + f->hi[i]);
+    for (i = 0; i < NL_SCAN; i++) {
+        double l;
+        th[0] = f->lo[0] + (f->hi[0] - f->lo[0]) * (double)i / (NL_SCAN - 1);
+        st = simulate(f, th);
+        if (st == RF_ENOMEM) return st;
+        if (st != RF_OK) continue;
+        l = loss_of(f, fold, 1, NULL, NULL);
+        if (l < best) { best = l; bv = th[0]; }
+    }
+    if (!isfinite(best)) return RF_EINVAL;
+    th[0] = bv;
+    return RF_OK;
+}
+
+static rf_status fit_init(fit *f, const nlctx *c, rf_effect e)
+{
+    double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS];
+    size_t i, r, tot = 0;
+    memset(f, 0, sizeof *f);
+    f->c = c;
+    f->e = e;
+    f->ne = rf_effect_nparams(e);
+    rf_effect_bounds(e, c->lin, lo, hi);
+    for (i = 0; i < f->ne; i++) {
+        f->lo[i] = log(lo[i]);
+        f->hi[i] = log(hi[i]);
+    }
+    for (i = 0; i < c->nkey; i++) {
+        int k = c->key[i];
+        double file = c->base->v[k];
+        if (e == RF_EFFECT_DAMPER_ASYM && k == RF_K_CS) continue;   /* replaced by the effect */
+        f->key[f->nk] = k;
+        if (file > 0) {
+            f->kref[f->nk] = file;
+            f->lo[f->ne + f->nk] = -log(RF_UPDATE_RANGE);
+            f->hi[f->ne + f->nk] = log(RF_UPDATE_RANGE);
+        } else {   /* from 0 (tire damping), in tenths of the damper */
+            f->klin[f->nk] = 1;
+            f->kref[f->nk] = 0.1 * c->base->v[RF_K_CS];
+            f->lo[f->ne + f->nk] = 0;
+            f->hi[f->ne + f->nk] = 10.0 * RF_UPDATE_RANGE;
+        }
+        f->nk++;
+    }
+    f->q = f->ne + f->nk + (c->has_act ? 1 : 0);
+    f->qfree = f->q;
+    if (c->has_act) {
+        f->lo[f->q - 1] = -RF_UPDATE_RANGE;
+        f->hi[f->q - 1] = RF_UPDATE_RANGE;
+    }
+    f->off = malloc(c->nrec * sizeof *f->off);
+    for (r = 0; f->off && r < c->nrec; r++) {
+        f->off[r] = tot;
+        tot += RF_RIG_NOUT * c->rec[r].ns;
+    }
+    f->y = malloc((tot ? tot : 1) * sizeof *f->y);
+    f->act = malloc(c->maxns * sizeof *f->act);
+    return f->off && f->y && f->act ? RF_OK : RF_ENOMEM;
+}
+
+static void fit_free(fit *f)
+{
+    free(f->y);
+    free(f->off);
+    free(f->act);
+}
+
+/* The candidates' work: screening (the effect's parameters alone, keys
+ * and gain at the linear fit, on all data), then for the best ones the
+ * joint fit on all data and the cross-validated loss. */
+typedef struct {
+    const nlctx *c;
+    rf_nlrec_candidate *out;
+    double *th;                 /* NL_MAX_Q per candidate: the all-data fit */
+    double *screen;             /* screening loss per candidate */
+    rf_status *st;
+} nl_jobs;
+
+static int screen_job(void *ctx, size_t index, unsigned thread)
+{
+    nl_jobs *j = ctx;
+    double *th = j->th + index * NL_MAX_Q;
+    fit f;
+    rf_status st;
+    (void)thread;
+    j->out[index].effect = cands[index];
+    j->out[index].val_loss = INFINITY;
+    j->screen[index] = INFINITY;
+    if ((st = fit_init(&f, j->c, cands[index])) == RF_OK &&
+        (st = start(&f, th, NL_ALL)) == RF_OK) {
+        f.qfree = f.ne;
+        j->screen[index] = lm(&f, th, NL_ALL, NL_SCREEN_ITER, &st);
+    }
+    if (st == RF_EINVAL) st = RF_OK;   /* the rig refused every start: not a candidate */
+    fit_free(&f);
+    j->st[index] = st;
+    return st == RF_OK ? 0 : 1;
+}
+
+static int full_job(void *ctx, size_t index, unsigned thread)
+{
+    nl_jobs *j = ctx;
+    rf_nlrec_candidate *o = &j->out[index];
+    double *th0 = j->th + index * NL_MAX_Q, th[NL_MAX_Q], total = 0;
+    size_t fold, nf = rf_update_nfolds(j->c->nrec), i;
+    fit f;
+    rf_status st;
+    (void)thread;
+    if ((st = fit_init(&f, j->c, cands[index])) != RF_OK) goto done;
+    lm(&f, th0, NL_ALL, NL_LM_ITER, &st);
+    if (st != RF_OK) goto done;
+    for (i = 0; i < f.ne; i++) o->p[i] = exp(th0[i]);
+    o->fold = calloc(nf, sizeof *o->fold);
+    if (!o->fold) { st = RF_ENOMEM; goto done; }
+    for (fold = 0; fold < nf; fold++) {
+        memcpy(th, th0, f.q * sizeof *th);
+        lm(&f, th, fold, NL_FOLD_ITER, &st);
+        if (st != RF_OK) break;
+        model_of(&f, th, &o->fold[fold].m, &o->fold[fold].fx, &o->fold[fold].gain);
+        total += loss_of(&f, fold, 0, NULL, NULL);
+    }
+    if (st == RF_OK) o->val_loss = total;
+done:
+    if (st == RF_EINVAL) st = RF_OK;
+    fit_free(&f);
+    j->st[index] = st;
+    return st == RF_OK ? 0 : 1;
+}
+
+/* The i-th of the candidates chosen for the joint fit. */
+typedef struct {
+    nl_jobs *j;
+    const size_t *order;
+} full_ctx;
+
+static int full_job_of(void *ctx, size_t index, unsigned thread)
+{
+    full_ctx *fc = ctx;
+    return full_job(fc->j, fc->order[index], thread);
+}
+
+static int candidate_cmp(const void *a, const void *b)
+{
+    const rf_nlrec_candidate *x = a, *y = b;
+    if (x->val_loss < y->val_loss) return -1;
+    if (x->val_loss > y->val_loss) return 1;
+    if (x->train_loss < y->train_loss) return -1;
+    if (x->train_loss > y->train_loss) return 1;
+    return (x->effect > y->effect) - (x->effect < y->effect);
+}
+
+static int up_index(const rf_update_result *up, int key)
+{
+    size_t i;
+    for (i = 0; i < up->nparam; i++)
+        if (up->p[i].key == key) return (int)i;
+    return -1;
+}
+
+static void set_state(rf_update_param *p, int at_bound, double ref)
+{
+    double d = fabs(p->value - p->file_value);
+    if (at_bound) p->state = RF_UP_AT_BOUND;
+    else if (d > RF_UPDATE_SIGNIFICANT * p->sigma && d > RF_UPDATE_MIN_CHANGE * fmax(fabs(p->file_value), ref))
+        p->state = RF_UP_FOUND;
+    else
+        p->state = RF_UP_AGREES;
+}
+
+/* The final fit of the kept effect on all data, standard errors, the
+ * linear parameters' new states and every term's importance. */
+static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
+                           rf_nlrec_result *out)
+{
+    size_t n = count_set(f->c, NL_ALL), q = f->q, i, t, k;
+    double th[NL_MAX_Q], *J = NULL, *r0 = NULL, A[NL_MAX_Q * NL_MAX_Q], cov[NL_MAX_Q * NL_MAX_Q];
+    double s2 = 0, r1 = 0, rho, infl, g;
+    rf_status st;
+    memcpy(th, th0, q * sizeof *th);
+    if ((st = simulate(f, th)) != RF_OK) return st;
+    out->loss_after = loss_of(f, NL_ALL, 1, NULL, NULL);
+    model_of(f, th, &out->fitted, &out->fx, &g);
+    out->gain = g;
+    J = malloc(n * q * sizeof *J);
+    r0 = malloc(n * sizeof *r0);
+    if (!J || !r0) { st = RF_ENOMEM; goto done; }
+    if ((st = jacobian(f, th, NL_ALL, J, r0, n)) != RF_OK) goto done;
+    for (k = 0; k < n; k++) {
+        s2 += r0[k] * r0[k];
+        if (k) r1 += r0[k] * r0[k - 1];
+    }
+    rho = s2 > 0 ? fmin(r1 / s2, 0.999) : 0;
+    infl = rho > 0 ? (1 + rho) / (1 - rho) : 1.0;
+    s2 = s2 / (double)(n > q ? n - q : 1) * infl;
+    for (i = 0; i < q; i++)
+        for (t = 0; t < q; t++) {
+            double v = 0;
+            for (k = 0; k < n; k++) v += J[i * n + k] * J[t * n + k];
+            A[i * q + t] = v;
+        }
+    for (i = 0; i < q; i++) {
+        double Ac[NL_MAX_Q * NL_MAX_Q], e[NL_MAX_Q] = {0};
+        memcpy(Ac, A, q * q * sizeof *A);
+        e[i] = 1;
+        if (solve(q, Ac, e))
+            for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
+        else
+            for (t = 0; t < q; t++) cov[t * q + i] = NAN;
+    }
+    for (i = 0; i < f->ne; i++) {
+        out->p[i] = exp(th[i]);
+        out->sigma[i] = out->p[i] * sqrt(cov[i * q + i]);
+        out->at_bound[i] = th[i] <= f->lo[i] + 1e-6 || th[i] >= f->hi[i] - 1e-6;
+    }
+    for (i = 0; i < f->nk; i++) {
+        size_t c = f->ne + i;
+        int pi = up_index(up, f->key[i]);
+        rf_update_param *p;
+        if (pi < 0) continue;
+        p = &up->p[pi];
+        p->value = out->fitted.v[f->key[i]];
+        p->sigma = sqrt(cov[c * q + c]) * (f->klin[i] ? f->kref[i] : p->value);
+        set_state(p, th[c] <= f->lo[c] + 1e-6 || th[c] >= f->hi[c] - 1e-6,
+                  f->klin[i] ? f->kref[i] : 0);
+    }
+    if (f->c->has_act) {
+        int pi = up_index(up, -1);
+        if (pi >= 0) {
+            rf_update_param *p = &up->p[pi];
+            p->value = g;
+            p->sigma = sqrt(cov[(q - 1) * q + q - 1]);
+            set_state(p, 0, 1.0);
+        }
+    }
+    /* importance: the loss with the term undone, the rest kept */
+    for (i = 0; i <= f->nk; i++) {
+        double t2[NL_MAX_Q], l;
+        memcpy(t2, th, q * sizeof *th);
+        if (i == f->nk) f->drop_effect = 1;
+        else t2[f->ne + i] = 0;   /* the file value */
+        st = simulate(f, t2);
+        f->drop_effect = 0;
+        if (st != RF_OK) goto done;
+        l = loss_of(f, NL_ALL, 1, NULL, NULL) - out->loss_after;
+        if (i == f->nk) out->importance = l;
+        else {
+            int pi = up_index(up, f->key[i]);
+            if (pi >= 0) up->p[pi].importance = l;
+        }
+    }
+    st = simulate(f, th);
+    /* terms: found (and at-bound) linear entries, most important first */
+    up->nterm = 0;
+    for (i = 0; i < up->nparam; i++)
+        if (up->p[i].state == RF_UP_FOUND || up->p[i].state == RF_UP_AT_BOUND)
+            up->term[up->nterm++] = i;
+    for (i = 1; i < up->nterm; i++)
+        for (t = i; t > 0 && up->p[up->term[t]].importance > up->p[up->term[t - 1]].importance; t--) {
+            size_t x = up->term[t]; up->term[t] = up->term[t - 1]; up->term[t - 1] = x;
+        }
+    up->loss_after = out->loss_after;
+    up->gain = g;
+done:
+    free(J);
+    free(r0);
+    return st;
+}
+
+void rf_nlrec_free(rf_nlrec_result *r)
+{
+    size_t i;
+    if (!r) return;
+    for (i = 0; i < RF_NLREC_NCAND; i++) {
+        free(r->cand[i].fold);
+        r->cand[i].fold = NULL;
+    }
+}
+
+rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_result *up,
+                       const rf_record *rec, size_t nrec, const rf_nlrec_options *opt,
+                       rf_nlrec_result *out)
+{
+    nlctx c;
+    rf_status st = RF_OK, sts[RF_NLREC_NCAND];
+    size_t r, i;
+    if (!out) return RF_EINVAL;
+    memset(out, 0, sizeof *out);
+    if (!m || !lin_fitted || !up || !rec || !nrec) return RF_EINVAL;
+    if (m->kind != RF_QUARTER || rf_model_has_seat(m)) return RF_EINVAL;
+    out->effect = RF_EFFECT_NONE;
+    out->fitted = *lin_fitted;
+    out->fx = rf_rig_effects_none();
+    out->gain = up->gain;
+    out->loss_after = up->loss_after;
+    out->val_lin = out->val_after = up->val_loss_after;
+    out->noise_val = up->noise_loss * (nrec > 1 ? 1.0 : (double)rf_update_nfolds(nrec));
+    if (!(out->val_lin > RF_NLREC_SEEK * out->noise_val)) return RF_OK;
+    out->sought = 1;
+    memset(&c, 0, sizeof c);
+    c.base = m;
+    c.lin = lin_fitted;
+    c.rec = rec;
+    c.nrec = nrec;
+    c.lin_gain = up->gain;
+    for (r = 0; r < nrec; r++) {
+        if (rec[r].ns < 2 || !rec[r].u[0]) return RF_EINVAL;
+        if (rec[r].act) c.has_act = 1;
+        if (rec[r].ns > c.maxns) c.maxns = rec[r].ns;
+    }
+    for (i = 0; i < up->nparam; i++)
+        if (up->p[i].key >= 0 && (up->p[i].state == RF_UP_FOUND || up->p[i].state == RF_UP_AGREES ||
+                                  up->p[i].state == RF_UP_AT_BOUND))
+            c.key[c.nkey++] = up->p[i].key;
+    {
+        double th[RF_NLREC_NCAND * NL_MAX_Q], screen[RF_NLREC_NCAND];
+        size_t order[RF_NLREC_NCAND], nfull = 0, best = RF_NLREC_NCAND, t;
+        nl_jobs jobs;
+        rf_parallel *pool;
+        memset(th, 0, sizeof th);
+        jobs.c = &c;
+        jobs.out = out->cand;
+        jobs.th = th;
+        jobs.screen = screen;
+        jobs.st = sts;
+        pool = rf_parallel_alloc(opt ? opt->threads : 0);
+        rf_parallel_run(pool, RF_NLREC_NCAND, screen_job, &jobs);
+        for (i = 0; i < RF_NLREC_NCAND; i++)
+            if (sts[i] != RF_OK) { rf_parallel_free(pool); return sts[i]; }
+        /* the best NL_FULL by screening loss that beat the linear fit */
+        for (i = 0; i < RF_NLREC_NCAND; i++) order[i] = i;
+        for (i = 1; i < RF_NLREC_NCAND; i++)
+            for (t = i; t > 0 && screen[order[t]] < screen[order[t - 1]]; t--) {
+                size_t x = order[t]; order[t] = order[t - 1]; order[t - 1] = x;
+            }
+        for (i = 0; i < NL_FULL; i++)
+            if (screen[order[i]] < (1 - RF_UPDATE_MIN_GAIN) * up->loss_after) nfull++;
+        {
+            full_ctx fc;
+            fc.j = &jobs;
+            fc.order = order;
+            rf_parallel_run(pool, nfull, full_job_of, &fc);
+        }
+        rf_parallel_free(pool);
+        for (i = 0; i < nfull; i++)
+            if (sts[order[i]] != RF_OK) return sts[order[i]];
+        for (i = 0; i < nfull; i++)
+            if (best == RF_NLREC_NCAND || out->cand[order[i]].val_loss < out->cand[best].val_loss)
+                best = order[i];
+        out->ncand = RF_NLREC_NCAND;
+        for (i = 0; i < RF_NLREC_NCAND; i++) out->cand[i].train_loss = screen[i];
+        if (best < RF_NLREC_NCAND &&
+            out->cand[best].val_loss < (1 - RF_UPDATE_MIN_GAIN) * out->val_lin &&
+            out->val_lin - out->cand[best].val_loss > RF_NLREC_NOISE_SHARE * out->noise_val) {
+            fit f;
+            if ((st = fit_init(&f, &c, cands[best])) == RF_OK) {
+                out->effect = cands[best];
+                out->val_after = out->cand[best].val_loss;
+                st = final_fit(&f, &th[best * NL_MAX_Q], up, out);
+            }
+            fit_free(&f);
+        }
+        /* candidates best first (the screened-out ones by screening loss, after) */
+        qsort(out->cand, out->ncand, sizeof *out->cand, candidate_cmp);
+    }
+    return st;
+}
