@@ -74,7 +74,9 @@ typedef struct {
 } rf_nlrec_options;
 
 /* Seek a nonlinear effect on top of the linear update up (rf_update_fit of
- * model m on the same records, giving lin_fitted). With an effect kept,
+ * model m on the same records, giving lin_fitted; not sought when its
+ * validation loss is within RF_NLREC_SEEK of the noise, nor when one of its
+ * parameters is at a search limit). With an effect kept,
  * the linear keys of up's terms are refitted with it and up->p[] (value,
  * sigma, state, importance) and up->term[] are updated; out->fitted and
  * out->gain are the final model either way. The records start at rest.

@@ -10,10 +10,11 @@
 
 #define NL_MAX_Q (RF_EFFECT_MAX_PARAMS + RF_UPDATE_MAX_PARAMS)
 #define NL_SCAN 8          /* log-spaced start values of the effect's first parameter */
-#define NL_LM_ITER 25      /* iterations of the joint fit on all data */
+#define NL_LM_ITER 12      /* iterations of the joint fit on all data */
 #define NL_SCREEN_ITER 8   /* ... of the screening fit */
-#define NL_FOLD_ITER 8     /* ... of each fold's fit, from the all-data one */
+#define NL_FOLD_ITER 4     /* ... of each fold's fit, from the all-data one */
 #define NL_FULL 2          /* candidates fitted jointly and cross-validated */
+#define NL_MAX_KEYS 3      /* linear keys added beside an effect */
 #define NL_LM_TOL 1e-6     /* relative loss change that ends the iteration */
 #define NL_FD_STEP 1e-4    /* finite-difference step in the (log) fit variables */
 #define NL_ALL SIZE_MAX    /* the fold "every sample" */
@@ -29,7 +30,7 @@ typedef struct {
     int has_act;
     double lin_gain;
     size_t nkey;
-    int key[RF_UPDATE_MAX_PARAMS];       /* the linear fit's kept keys */
+    int key[RF_UPDATE_MAX_PARAMS];       /* the keys the data determine */
 } nlctx;
 
 /* One candidate's fit: parameters θ = (log effect parameters, keys (log of
@@ -38,7 +39,8 @@ typedef struct {
     const nlctx *c;
     rf_effect e;
     size_t ne, nk, q;
-    size_t qfree;                        /* the first qfree parameters are fitted */
+    int on[RF_UPDATE_MAX_PARAMS];        /* key i is fitted (else at the file value) */
+    size_t nfree, free_ix[NL_MAX_Q];     /* the fitted parameters */
     int key[RF_UPDATE_MAX_PARAMS], klin[RF_UPDATE_MAX_PARAMS];
     double kref[RF_UPDATE_MAX_PARAMS];
     double lo[NL_MAX_Q], hi[NL_MAX_Q];
@@ -51,7 +53,7 @@ typedef struct {
 static void model_of(const fit *f, const double *th, rf_model *m, rf_rig_effects *fx,
                      double *gain)
 {
-    rf_model k = *f->c->lin;
+    rf_model k = *f->c->base;
     double p[RF_EFFECT_MAX_PARAMS];
     size_t i;
     for (i = 0; i < f->nk; i++) {
@@ -213,41 +215,52 @@ static double fd_step(const fit *f, size_t i, const double *th)
     return th[i] + h > f->hi[i] ? -h : h;
 }
 
-/* Jacobian (qfree columns of length n) and residual r0 of the training
- * set at th. */
+/* The fitted parameters: the effect's, the keys switched on, the gain. */
+static void set_free(fit *f)
+{
+    size_t i;
+    f->nfree = 0;
+    for (i = 0; i < f->ne; i++) f->free_ix[f->nfree++] = i;
+    for (i = 0; i < f->nk; i++)
+        if (f->on[i]) f->free_ix[f->nfree++] = f->ne + i;
+    if (f->c->has_act) f->free_ix[f->nfree++] = f->q - 1;
+}
+
+/* Jacobian (one column of length n per free parameter) and residual r0 of
+ * the training set at th. */
 static rf_status jacobian(fit *f, const double *th, size_t fold, double *J, double *r0, size_t n)
 {
     double t2[NL_MAX_Q];
     size_t i, k, m;
     rf_status st;
-    for (i = 0; i < f->qfree; i++) {
-        double h = fd_step(f, i, th);
+    for (i = 0; i < f->nfree; i++) {
+        double h = fd_step(f, f->free_ix[i], th);
         memcpy(t2, th, f->q * sizeof *th);
-        t2[i] += h;
+        t2[f->free_ix[i]] += h;
         if ((st = simulate(f, t2)) != RF_OK) return st;
         loss_of(f, fold, 1, J + i * n, &m);
         for (k = 0; k < n; k++) J[i * n + k] /= h;
     }
     if ((st = simulate(f, th)) != RF_OK) return st;
     loss_of(f, fold, 1, r0, &m);
-    for (i = 0; i < f->qfree; i++)
-        for (k = 0; k < n; k++) J[i * n + k] -= r0[k] / fd_step(f, i, th);
+    for (i = 0; i < f->nfree; i++)
+        for (k = 0; k < n; k++) J[i * n + k] -= r0[k] / fd_step(f, f->free_ix[i], th);
     return RF_OK;
 }
 
-/* Levenberg–Marquardt on the training set of fold over the first qfree
+/* Levenberg–Marquardt on the training set of fold over the free
  * parameters, at most maxit iterations; th in/out; the loss. */
 static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
 {
-    size_t n = count_set(f->c, fold), q = f->qfree, i, j, k, it;
+    size_t n = count_set(f->c, fold), q = f->nfree, i, j, k, it;
     double lambda = 1e-3, loss, *J, *r0;
     *st = simulate(f, th);
     if (*st != RF_OK) return INFINITY;
     loss = loss_of(f, fold, 1, NULL, NULL);
-    J = malloc(n * q * sizeof *J);
+    J = malloc(n * (q ? q : 1) * sizeof *J);
     r0 = malloc(n * sizeof *r0);
     if (!J || !r0) { free(J); free(r0); *st = RF_ENOMEM; return INFINITY; }
-    for (it = 0; it < maxit; it++) {
+    for (it = 0; it < maxit && q > 0; it++) {
         double A[NL_MAX_Q * NL_MAX_Q], g[NL_MAX_Q];
         int improved = 0, done = 0;
         if ((*st = jacobian(f, th, fold, J, r0, n)) != RF_OK) break;
@@ -267,12 +280,16 @@ static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
             memcpy(d, g, q * sizeof *d);
             for (i = 0; i < q; i++) A2[i * q + i] = A2[i * q + i] * (1 + lambda) + 1e-300;
             if (!solve(q, A2, d)) { lambda *= 10; continue; }
-            for (i = 0; i < q; i++) t2[i] = fmin(fmax(th[i] + d[i], f->lo[i]), f->hi[i]);
+            memcpy(t2, th, f->q * sizeof *th);
+            for (i = 0; i < q; i++) {
+                size_t x = f->free_ix[i];
+                t2[x] = fmin(fmax(th[x] + d[i], f->lo[x]), f->hi[x]);
+            }
             if (simulate(f, t2) != RF_OK) { lambda *= 10; continue; }
             l2 = loss_of(f, fold, 1, NULL, NULL);
             if (l2 < loss) {
                 done = (loss - l2) < NL_LM_TOL * loss;
-                memcpy(th, t2, q * sizeof *th);
+                memcpy(th, t2, f->q * sizeof *th);
                 loss = l2;
                 lambda = fmax(lambda / 3, 1e-9);
                 improved = 1;
@@ -296,11 +313,10 @@ static rf_status start(fit *f, double *th, size_t fold)
     size_t i;
     double best = INFINITY, bv = 0;
     rf_status st;
-    for (i = 0; i < f->nk; i++) th[f->ne + i] = f->klin[i] ? f->c->lin->v[f->key[i]] / f->kref[i]
-                                                           : log(f->c->lin->v[f->key[i]] / f->kref[i]);
+    for (i = 0; i < f->nk; i++) th[f->ne + i] = 0;   /* the file values */
     if (f->c->has_act) th[f->q - 1] = f->c->lin_gain;
     if (f->e == RF_EFFECT_DAMPER_ASYM) {
-        th[0] = th[1] = log(f->c->lin->v[RF_K_CS]);
+        th[0] = th[1] = log(f->c->lin->v[RF_K_CS]);   /* the linear fit's damper */
         return RF_OK;
     }
     for (i = 0; i < f->ne; i++) th[i] = 0.5 * (f->lo[i] + f->hi[i]);
@@ -349,7 +365,7 @@ static rf_status fit_init(fit *f, const nlctx *c, rf_effect e)
         f->nk++;
     }
     f->q = f->ne + f->nk + (c->has_act ? 1 : 0);
-    f->qfree = f->q;
+    set_free(f);
     if (c->has_act) {
         f->lo[f->q - 1] = -RF_UPDATE_RANGE;
         f->hi[f->q - 1] = RF_UPDATE_RANGE;
@@ -379,6 +395,7 @@ typedef struct {
     rf_nlrec_candidate *out;
     double *th;                 /* NL_MAX_Q per candidate: the all-data fit */
     double *screen;             /* screening loss per candidate */
+    int *on;                    /* RF_UPDATE_MAX_PARAMS per candidate: keys kept */
     rf_status *st;
 } nl_jobs;
 
@@ -394,7 +411,6 @@ static int screen_job(void *ctx, size_t index, unsigned thread)
     j->screen[index] = INFINITY;
     if ((st = fit_init(&f, j->c, cands[index])) == RF_OK &&
         (st = start(&f, th, NL_ALL)) == RF_OK) {
-        f.qfree = f.ne;
         j->screen[index] = lm(&f, th, NL_ALL, NL_SCREEN_ITER, &st);
     }
     if (st == RF_EINVAL) st = RF_OK;   /* the rig refused every start: not a candidate */
@@ -403,29 +419,112 @@ static int screen_job(void *ctx, size_t index, unsigned thread)
     return st == RF_OK ? 0 : 1;
 }
 
+/* Cross-validated loss of the free set, each fold's fit from th0 (the
+ * all-data fit); the fold models to fm when not NULL. */
+static double cv_of(fit *f, const double *th0, rf_nlrec_model *fm, rf_status *st)
+{
+    size_t fold, nf = rf_update_nfolds(f->c->nrec);
+    double total = 0, th[NL_MAX_Q];
+    for (fold = 0; fold < nf; fold++) {
+        memcpy(th, th0, f->q * sizeof *th);
+        lm(f, th, fold, NL_FOLD_ITER, st);
+        if (*st != RF_OK) return INFINITY;
+        if (fm) model_of(f, th, &fm[fold].m, &fm[fold].fx, &fm[fold].gain);
+        total += loss_of(f, fold, 0, NULL, NULL);
+    }
+    return total;
+}
+
+/* The two keys not yet fitted whose Jacobian columns promise the largest
+ * fall of the all-data loss at th (Gauss–Newton, each alone): b[0], b[1]
+ * (f->nk where there is none). */
+static void best_keys(fit *f, const double *th, size_t *b, rf_status *st)
+{
+    size_t n = count_set(f->c, NL_ALL), i, k, m;
+    double *r0 = malloc(n * sizeof *r0), *r1 = malloc(n * sizeof *r1), bs[2] = {0, 0};
+    b[0] = b[1] = f->nk;
+    if (!r0 || !r1) { free(r0); free(r1); *st = RF_ENOMEM; return; }
+    if ((*st = simulate(f, th)) == RF_OK) loss_of(f, NL_ALL, 1, r0, &m);
+    for (i = 0; *st == RF_OK && i < f->nk; i++) {
+        double t2[NL_MAX_Q], h, jr = 0, jj = 0;
+        if (f->on[i]) continue;
+        memcpy(t2, th, f->q * sizeof *th);
+        h = fd_step(f, f->ne + i, th);
+        t2[f->ne + i] += h;
+        if ((*st = simulate(f, t2)) != RF_OK) break;
+        loss_of(f, NL_ALL, 1, r1, &m);
+        for (k = 0; k < n; k++) {
+            double j = (r1[k] - r0[k]) / h;
+            jr += j * r0[k];
+            jj += j * j;
+        }
+        if (!(jj > 0)) continue;
+        if (jr * jr / jj > bs[0]) {
+            bs[1] = bs[0];
+            b[1] = b[0];
+            bs[0] = jr * jr / jj;
+            b[0] = i;
+        } else if (jr * jr / jj > bs[1]) {
+            bs[1] = jr * jr / jj;
+            b[1] = i;
+        }
+    }
+    free(r0);
+    free(r1);
+}
+
+/* One candidate: the effect fitted on all data from its screening, then
+ * keys added one at a time (the most promising) while the cross-validated
+ * loss falls by RF_UPDATE_MIN_GAIN. */
 static int full_job(void *ctx, size_t index, unsigned thread)
 {
     nl_jobs *j = ctx;
     rf_nlrec_candidate *o = &j->out[index];
-    double *th0 = j->th + index * NL_MAX_Q, th[NL_MAX_Q], total = 0;
-    size_t fold, nf = rf_update_nfolds(j->c->nrec), i;
+    double *th0 = j->th + index * NL_MAX_Q, th[NL_MAX_Q], cur;
+    size_t nadd, i;
     fit f;
     rf_status st;
     (void)thread;
     if ((st = fit_init(&f, j->c, cands[index])) != RF_OK) goto done;
     lm(&f, th0, NL_ALL, NL_LM_ITER, &st);
     if (st != RF_OK) goto done;
-    for (i = 0; i < f.ne; i++) o->p[i] = exp(th0[i]);
-    o->fold = calloc(nf, sizeof *o->fold);
-    if (!o->fold) { st = RF_ENOMEM; goto done; }
-    for (fold = 0; fold < nf; fold++) {
-        memcpy(th, th0, f.q * sizeof *th);
-        lm(&f, th, fold, NL_FOLD_ITER, &st);
+    cur = cv_of(&f, th0, NULL, &st);
+    for (nadd = 0; st == RF_OK && nadd < NL_MAX_KEYS; nadd++) {
+        size_t bk[2], b = f.nk, t;
+        double l, lt = INFINITY, tt[NL_MAX_Q];
+        best_keys(&f, th0, bk, &st);
+        for (t = 0; st == RF_OK && t < 2 && bk[t] < f.nk; t++) {   /* the better fit of the two */
+            double lk;
+            memcpy(tt, th0, f.q * sizeof *th);
+            f.on[bk[t]] = 1;
+            set_free(&f);
+            lk = lm(&f, tt, NL_ALL, NL_LM_ITER, &st);
+            f.on[bk[t]] = 0;
+            if (st == RF_OK && lk < lt) {
+                lt = lk;
+                b = bk[t];
+                memcpy(th, tt, f.q * sizeof *th);
+            }
+        }
+        if (st != RF_OK || b == f.nk) break;
+        f.on[b] = 1;
+        set_free(&f);
+        l = cv_of(&f, th, NULL, &st);
         if (st != RF_OK) break;
-        model_of(&f, th, &o->fold[fold].m, &o->fold[fold].fx, &o->fold[fold].gain);
-        total += loss_of(&f, fold, 0, NULL, NULL);
+        if (!(l < (1 - RF_UPDATE_MIN_GAIN) * cur)) {
+            f.on[b] = 0;
+            set_free(&f);
+            break;
+        }
+        cur = l;
+        memcpy(th0, th, f.q * sizeof *th);
     }
-    if (st == RF_OK) o->val_loss = total;
+    if (st != RF_OK) goto done;
+    for (i = 0; i < f.ne; i++) o->p[i] = exp(th0[i]);
+    for (i = 0; i < f.nk; i++) j->on[index * RF_UPDATE_MAX_PARAMS + i] = f.on[i];
+    o->fold = calloc(rf_update_nfolds(j->c->nrec), sizeof *o->fold);
+    if (!o->fold) { st = RF_ENOMEM; goto done; }
+    o->val_loss = cv_of(&f, th0, o->fold, &st);
 done:
     if (st == RF_EINVAL) st = RF_OK;
     fit_free(&f);
@@ -478,16 +577,19 @@ static void set_state(rf_update_param *p, int at_bound, double ref)
 static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
                            rf_nlrec_result *out)
 {
-    size_t n = count_set(f->c, NL_ALL), q = f->q, i, t, k;
+    size_t n = count_set(f->c, NL_ALL), q = f->nfree, i, t, k, pos[NL_MAX_Q];
     double th[NL_MAX_Q], *J = NULL, *r0 = NULL, A[NL_MAX_Q * NL_MAX_Q], cov[NL_MAX_Q * NL_MAX_Q];
     double s2 = 0, r1 = 0, rho, infl, g;
     rf_status st;
-    memcpy(th, th0, q * sizeof *th);
+    memcpy(th, th0, f->q * sizeof *th);
+    for (i = 0; i < f->q; i++) pos[i] = SIZE_MAX;
+    for (i = 0; i < q; i++) pos[f->free_ix[i]] = i;
+#define VAR(x) (pos[x] < q ? cov[pos[x] * q + pos[x]] : NAN)
     if ((st = simulate(f, th)) != RF_OK) return st;
     out->loss_after = loss_of(f, NL_ALL, 1, NULL, NULL);
     model_of(f, th, &out->fitted, &out->fx, &g);
     out->gain = g;
-    J = malloc(n * q * sizeof *J);
+    J = malloc(n * (q ? q : 1) * sizeof *J);
     r0 = malloc(n * sizeof *r0);
     if (!J || !r0) { st = RF_ENOMEM; goto done; }
     if ((st = jacobian(f, th, NL_ALL, J, r0, n)) != RF_OK) goto done;
@@ -515,7 +617,7 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
     }
     for (i = 0; i < f->ne; i++) {
         out->p[i] = exp(th[i]);
-        out->sigma[i] = out->p[i] * sqrt(cov[i * q + i]);
+        out->sigma[i] = out->p[i] * sqrt(VAR(i));
         out->at_bound[i] = th[i] <= f->lo[i] + 1e-6 || th[i] >= f->hi[i] - 1e-6;
     }
     for (i = 0; i < f->nk; i++) {
@@ -525,7 +627,13 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
         if (pi < 0) continue;
         p = &up->p[pi];
         p->value = out->fitted.v[f->key[i]];
-        p->sigma = sqrt(cov[c * q + c]) * (f->klin[i] ? f->kref[i] : p->value);
+        if (!f->on[i]) {   /* not needed beside the effect */
+            p->value = p->file_value;
+            p->sigma = NAN;
+            p->state = RF_UP_UNCHANGED;
+            continue;
+        }
+        p->sigma = sqrt(VAR(c)) * (f->klin[i] ? f->kref[i] : p->value);
         set_state(p, th[c] <= f->lo[c] + 1e-6 || th[c] >= f->hi[c] - 1e-6,
                   f->klin[i] ? f->kref[i] : 0);
     }
@@ -534,14 +642,16 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
         if (pi >= 0) {
             rf_update_param *p = &up->p[pi];
             p->value = g;
-            p->sigma = sqrt(cov[(q - 1) * q + q - 1]);
+            p->sigma = sqrt(VAR(f->q - 1));
             set_state(p, 0, 1.0);
         }
     }
+#undef VAR
     /* importance: the loss with the term undone, the rest kept */
     for (i = 0; i <= f->nk; i++) {
         double t2[NL_MAX_Q], l;
-        memcpy(t2, th, q * sizeof *th);
+        if (i < f->nk && !f->on[i]) continue;
+        memcpy(t2, th, f->q * sizeof *th);
         if (i == f->nk) f->drop_effect = 1;
         else t2[f->ne + i] = 0;   /* the file value */
         st = simulate(f, t2);
@@ -601,6 +711,7 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
     out->val_lin = out->val_after = up->val_loss_after;
     out->noise_val = up->noise_loss * (nrec > 1 ? 1.0 : (double)rf_update_nfolds(nrec));
     if (!(out->val_lin > RF_NLREC_SEEK * out->noise_val)) return RF_OK;
+
     out->sought = 1;
     memset(&c, 0, sizeof c);
     c.base = m;
@@ -614,15 +725,16 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
         if (rec[r].ns > c.maxns) c.maxns = rec[r].ns;
     }
     for (i = 0; i < up->nparam; i++)
-        if (up->p[i].key >= 0 && (up->p[i].state == RF_UP_FOUND || up->p[i].state == RF_UP_AGREES ||
-                                  up->p[i].state == RF_UP_AT_BOUND))
-            c.key[c.nkey++] = up->p[i].key;
+        if (up->p[i].key >= 0 && up->p[i].state != RF_UP_FIXED) c.key[c.nkey++] = up->p[i].key;
     {
         double th[RF_NLREC_NCAND * NL_MAX_Q], screen[RF_NLREC_NCAND];
+        int on[RF_NLREC_NCAND * RF_UPDATE_MAX_PARAMS];
         size_t order[RF_NLREC_NCAND], nfull = 0, best = RF_NLREC_NCAND, t;
         nl_jobs jobs;
         rf_parallel *pool;
         memset(th, 0, sizeof th);
+        memset(on, 0, sizeof on);
+        jobs.on = on;
         jobs.c = &c;
         jobs.out = out->cand;
         jobs.th = th;
@@ -639,7 +751,7 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
                 size_t x = order[t]; order[t] = order[t - 1]; order[t - 1] = x;
             }
         for (i = 0; i < NL_FULL; i++)
-            if (screen[order[i]] < (1 - RF_UPDATE_MIN_GAIN) * up->loss_after) nfull++;
+            if (screen[order[i]] < (1 - RF_UPDATE_MIN_GAIN) * up->loss_before) nfull++;
         {
             full_ctx fc;
             fc.j = &jobs;
@@ -659,6 +771,8 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
             out->val_lin - out->cand[best].val_loss > RF_NLREC_NOISE_SHARE * out->noise_val) {
             fit f;
             if ((st = fit_init(&f, &c, cands[best])) == RF_OK) {
+                for (i = 0; i < f.nk; i++) f.on[i] = on[best * RF_UPDATE_MAX_PARAMS + i];
+                set_free(&f);
                 out->effect = cands[best];
                 out->val_after = out->cand[best].val_loss;
                 st = final_fit(&f, &th[best * NL_MAX_Q], up, out);

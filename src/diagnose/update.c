@@ -457,15 +457,17 @@ static rf_status identifiable(fitctx *c, rf_update_param *all, size_t nall)
     for (j = 0; j < q; j++) {
         size_t best = q;
         double bn = -1;
+        int pass;
         if (j == 0 && c->has_act) best = c->np;   /* the gain goes first */
-        else
-            for (i = 0; i < c->np; i++) {
-                double s = 0;
-                if (used[i]) continue;
-                for (k = 0; k < n; k++) s += J[i * n + k] * J[i * n + k];
-                s = norm0[i] > 0 ? sqrt(s) / norm0[i] : 0;
-                if (s > bn) { bn = s; best = i; }
-            }
+        else   /* the body mass last: what a scale ambiguity leaves at the file value */
+            for (pass = 0; pass < 2 && !(bn >= RF_UPDATE_COLLINEAR); pass++)
+                for (i = 0; i < c->np; i++) {
+                    double s = 0;
+                    if (used[i] || (c->key[i] == RF_K_MS) != (pass == 1)) continue;
+                    for (k = 0; k < n; k++) s += J[i * n + k] * J[i * n + k];
+                    s = norm0[i] > 0 ? sqrt(s) / norm0[i] : 0;
+                    if (s > bn) { bn = s; best = i; }
+                }
         if (best == q) break;
         if (best < c->np && bn < RF_UPDATE_COLLINEAR) break;   /* the rest: not determined */
         used[best] = 1;
