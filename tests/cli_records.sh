@@ -62,4 +62,18 @@ expect_error "'nan' in the middle of the series" diagnose $c/model.car "$tmp/nan
 awk 'NR == 3 {print "# t zs zu actuator"; next} {print $1, $3, $4, $5}' $c/rec_a.ts >"$tmp/nozr.ts"
 expect_error "column 'zr': missing" diagnose $c/model.car "$tmp/nozr.ts" $c/rec_b.ts
 
+# a nonlinear effect through the rig driven by the records (rig --series makes
+# them here: this checks the plumbing; tests/test_nlrecords.c is the blind suite)
+q=examples/rmit_quarter.car
+for a in 0.006 0.01; do
+    awk -v a=$a 'BEGIN {print "# t zr"; for (k = 0; k < 2400; k++) {t = k / 200;
+         printf "%.6f %.9g\n", t, a * (t < 1 ? t : 1) * sin(6.2831853 * (0.5 * t + 0.6 * t * t))}}' >"$tmp/in$a.ts"
+    "$bin" rig $q --series "$tmp/in$a.ts" --effect friction_susp:F=200 --outputs zs_acc,travel --noise 0.005 >"$tmp/fr$a.ts"
+done
+"$bin" diagnose $q "$tmp/fr0.006.ts" "$tmp/fr0.01.ts" --json >"$tmp/nl.json" && ok || bad "nonlinear records run"
+grep -q '"effect": *"friction_susp"' "$tmp/nl.json" && ok || bad "friction_susp first: $(head -c 300 "$tmp/nl.json")"
+tr -d ' \n' <"$tmp/nl.json" | sed -n 's/.*"effects":\[{"effect":"friction_susp","params":{"F":\([0-9.e+-]*\)}.*/\1/p' |
+    awk '{exit !($1 > 190 && $1 < 210)}' && ok || bad "friction_susp F: $(tr -d ' \n' <"$tmp/nl.json" | head -c 400)"
+"$bin" diagnose $q "$tmp/fr0.006.ts" "$tmp/fr0.01.ts" | grep -q '^nonlinear candidates' && ok || bad "candidates line"
+
 summary

@@ -230,7 +230,7 @@ static void set_free(fit *f)
  * the training set at th. */
 static rf_status jacobian(fit *f, const double *th, size_t fold, double *J, double *r0, size_t n)
 {
-    double t2[NL_MAX_Q];
+    double t2[NL_MAX_Q] = {0};
     size_t i, k, m;
     rf_status st;
     for (i = 0; i < f->nfree; i++) {
@@ -257,8 +257,8 @@ static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
     *st = simulate(f, th);
     if (*st != RF_OK) return INFINITY;
     loss = loss_of(f, fold, 1, NULL, NULL);
-    J = malloc(n * (q ? q : 1) * sizeof *J);
-    r0 = malloc(n * sizeof *r0);
+    J = calloc((n ? n : 1) * (q ? q : 1), sizeof *J);
+    r0 = calloc(n ? n : 1, sizeof *r0);
     if (!J || !r0) { free(J); free(r0); *st = RF_ENOMEM; return INFINITY; }
     for (it = 0; it < maxit && q > 0; it++) {
         double A[NL_MAX_Q * NL_MAX_Q], g[NL_MAX_Q];
@@ -342,6 +342,7 @@ static rf_status fit_init(fit *f, const nlctx *c, rf_effect e)
     f->c = c;
     f->e = e;
     f->ne = rf_effect_nparams(e);
+    if (f->ne == 0 || f->ne > RF_EFFECT_MAX_PARAMS) return RF_EINVAL;
     rf_effect_bounds(e, c->lin, lo, hi);
     for (i = 0; i < f->ne; i++) {
         f->lo[i] = log(lo[i]);
@@ -441,7 +442,7 @@ static double cv_of(fit *f, const double *th0, rf_nlrec_model *fm, rf_status *st
 static void best_keys(fit *f, const double *th, size_t *b, rf_status *st)
 {
     size_t n = count_set(f->c, NL_ALL), i, k, m;
-    double *r0 = malloc(n * sizeof *r0), *r1 = malloc(n * sizeof *r1), bs[2] = {0, 0};
+    double *r0 = calloc(n ? n : 1, sizeof *r0), *r1 = calloc(n ? n : 1, sizeof *r1), bs[2] = {0, 0};
     b[0] = b[1] = f->nk;
     if (!r0 || !r1) { free(r0); free(r1); *st = RF_ENOMEM; return; }
     if ((*st = simulate(f, th)) == RF_OK) loss_of(f, NL_ALL, 1, r0, &m);
@@ -577,8 +578,9 @@ static void set_state(rf_update_param *p, int at_bound, double ref)
 static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
                            rf_nlrec_result *out)
 {
-    size_t n = count_set(f->c, NL_ALL), q = f->nfree, i, t, k, pos[NL_MAX_Q];
-    double th[NL_MAX_Q], *J = NULL, *r0 = NULL, A[NL_MAX_Q * NL_MAX_Q], cov[NL_MAX_Q * NL_MAX_Q];
+    size_t n = count_set(f->c, NL_ALL), q = f->nfree, i, t, k, pos[NL_MAX_Q] = {0};
+    double th[NL_MAX_Q] = {0}, *J = NULL, *r0 = NULL, A[NL_MAX_Q * NL_MAX_Q] = {0};
+    double cov[NL_MAX_Q * NL_MAX_Q] = {0};
     double s2 = 0, r1 = 0, rho, infl, g;
     rf_status st;
     memcpy(th, th0, f->q * sizeof *th);
@@ -589,8 +591,8 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
     out->loss_after = loss_of(f, NL_ALL, 1, NULL, NULL);
     model_of(f, th, &out->fitted, &out->fx, &g);
     out->gain = g;
-    J = malloc(n * (q ? q : 1) * sizeof *J);
-    r0 = malloc(n * sizeof *r0);
+    J = calloc((n ? n : 1) * (q ? q : 1), sizeof *J);
+    r0 = calloc(n ? n : 1, sizeof *r0);
     if (!J || !r0) { st = RF_ENOMEM; goto done; }
     if ((st = jacobian(f, th, NL_ALL, J, r0, n)) != RF_OK) goto done;
     for (k = 0; k < n; k++) {
