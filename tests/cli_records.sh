@@ -76,4 +76,10 @@ tr -d ' \n' <"$tmp/nl.json" | sed -n 's/.*"effects":\[{"effect":"friction_susp",
     awk '{exit !($1 > 190 && $1 < 210)}' && ok || bad "friction_susp F: $(tr -d ' \n' <"$tmp/nl.json" | head -c 400)"
 "$bin" diagnose $q "$tmp/fr0.006.ts" "$tmp/fr0.01.ts" | grep -q '^nonlinear candidates' && ok || bad "candidates line"
 
+# free-decay records are refused clearly (not yet diagnosed on this route)
+awk 'BEGIN {print "# t zr"; for (k = 0; k < 1000; k++) printf "%.6f 0\n", k / 500}' >"$tmp/still.ts"
+"$bin" rig $q --series "$tmp/still.ts" --release 0.02 --outputs zs,zu >"$tmp/drop.ts"
+expect_error "a free-decay record" diagnose $q "$tmp/drop.ts" --mode record
+expect_error "$tmp/drop.ts: a free-decay record" diagnose $q "$tmp/drop.ts" "$tmp/drop.ts"
+
 summary

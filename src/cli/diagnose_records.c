@@ -484,6 +484,20 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
         r = cli_fail("diagnose", "--holdout-table and --holdout-series need --holdout DATA");
         goto out;
     }
+    for (i = 0; i <= nl; i++) {   /* the fit records and the held-out one */
+        const loaded *x = i < nl ? &l[i] : hold;
+        size_t k;
+        int still = 1;
+        if (!x) continue;
+        for (k = 1; k < x->ts.n && still; k++) still = x->ts.zr[k] == x->ts.zr[0];
+        if (still && !x->ts.act) {
+            r = cli_fail("diagnose", "%s: a free-decay record (zr constant: the road is still, "
+                         "no actuator); drop records are not yet diagnosed on the records "
+                         "route (a record needs a moving road or an actuator force)",
+                         x->rec.name);
+            goto out;
+        }
+    }
     for (i = 0; i < nl; i++) {
         rec[i] = l[i].rec;
         if (rec[i].ns < 64) {
