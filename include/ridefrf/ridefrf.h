@@ -27,6 +27,7 @@
 #include "ridefrf/records.h"
 #include "ridefrf/rig.h"
 #include "ridefrf/rig_car.h"
+#include "ridefrf/rig_signal.h"
 #include "ridefrf/road.h"
 #include "ridefrf/simulate.h"
 #include "ridefrf/sines.h"

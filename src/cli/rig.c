@@ -10,6 +10,7 @@
 #include "ridefrf/effects.h"
 #include "ridefrf/grid.h"
 #include "ridefrf/rig.h"
+#include "ridefrf/rig_signal.h"
 #include "ridefrf/text.h"
 #include "ridefrf/timeseries.h"
 
@@ -122,46 +123,6 @@ static void rig_help(void)
            "                          of RMS REL times that output's RMS over the record,\n"
            "                          and IN_REL times the RMS of zr and actuator on those\n"
            "                          columns as printed (the simulation uses the clean ones)\n");
-}
-
-/* ---- deterministic noise: splitmix64 + Box-Muller ---------------------- */
-
-static double rng_uniform(cli_rng *r)
-{
-    uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);  /* (0, 1) */
-}
-
-double cli_rng_normal(cli_rng *r)
-{
-    double u, v;
-    if (r->have) {
-        r->have = 0;
-        return r->spare;
-    }
-    u = rng_uniform(r);
-    v = rng_uniform(r);
-    r->spare = sqrt(-2 * log(u)) * sin(6.28318530717958647692 * v);
-    r->have = 1;
-    return sqrt(-2 * log(u)) * cos(6.28318530717958647692 * v);
-}
-
-void cli_rig_noise(cli_rng *gen, rf_rig_harmonics *h, double rel, double phase_deg)
-{
-    double fl = RIG_NOISE_FLOOR * h->amp, s2 = sqrt(0.5);
-    double h2r = h->h2_amp + fl * s2 * cli_rng_normal(gen), h2i = fl * s2 * cli_rng_normal(gen);
-    double h3r = h->h3_amp + fl * s2 * cli_rng_normal(gen), h3i = fl * s2 * cli_rng_normal(gen);
-    h->mean += fl * cli_rng_normal(gen);
-    h->h2_amp = hypot(h2r, h2i);
-    h->h3_amp = hypot(h3r, h3i);
-    h->amp *= 1 + rel * cli_rng_normal(gen);
-    h->phase_deg += phase_deg * cli_rng_normal(gen);
-    h->phase_deg = fmod(h->phase_deg, 360.0);
-    if (h->phase_deg > 180) h->phase_deg -= 360;
-    if (h->phase_deg <= -180) h->phase_deg += 360;
 }
 
 /* ---- parsing ------------------------------------------------------------ */
@@ -284,13 +245,13 @@ static void ts_sample(void *ctx, double t, double zr, const double y[RF_RIG_NOUT
 /* One row of the time series, with noise of RMS rel times each signal's
  * fundamental amplitude (zr: the road amplitude). */
 static void ts_row(FILE *f, int csv, double t, double zr, const double *y,
-                   const rf_rig_harmonics *h, double road_amp, double rel, cli_rng *g)
+                   const rf_rig_harmonics *h, double road_amp, double rel, rf_rng *g)
 {
     int q;
     cli_put_num(f, t, csv, 1);
-    cli_put_num(f, zr + (rel > 0 ? rel * road_amp * cli_rng_normal(g) : 0), csv, 0);
+    cli_put_num(f, zr + (rel > 0 ? rel * road_amp * rf_rng_normal(g) : 0), csv, 0);
     for (q = 0; q < RF_RIG_NOUT; q++)
-        cli_put_num(f, y[q] + (rel > 0 ? rel * h[q].amp * cli_rng_normal(g) : 0), csv, 0);
+        cli_put_num(f, y[q] + (rel > 0 ? rel * h[q].amp * rf_rng_normal(g) : 0), csv, 0);
     fputc('\n', f);
 }
 
@@ -299,7 +260,7 @@ static void ts_row(FILE *f, int csv, double t, double zr, const double *y,
  * the block taken as periodic (it is a steady state over whole cycles). */
 static void ts_write_point(FILE *f, int csv, const ts_block *b, double f_hz, double amp,
                            double cycles, double t_off, double rate,
-                           const rf_rig_harmonics *h, double rel, cli_rng *g)
+                           const rf_rig_harmonics *h, double rel, rf_rng *g)
 {
     size_t k, M = b->n;
     if (rate <= 0) {
@@ -312,22 +273,8 @@ static void ts_write_point(FILE *f, int csv, const ts_block *b, double f_hz, dou
         double dur = cycles / f_hz, hb = dur / (double)M, y[RF_RIG_NOUT];
         double k0 = ceil(t_off * rate), tk;
         for (k = (size_t)k0; (tk = (double)k / rate) < t_off + dur; k++) {
-            double tau = fmax(tk - t_off, 0), u = tau / hb, mu;
-            size_t j = (size_t)u, i0, i1, i2, i3;
-            int q;
-            if (j >= M) j = M - 1;
-            mu = u - (double)j;
-            i0 = (j + M - 1) % M;
-            i1 = j;
-            i2 = (j + 1) % M;
-            i3 = (j + 2) % M;
-            {   /* 4-point Lagrange weights at nodes -1, 0, 1, 2 */
-                double w0 = -mu * (mu - 1) * (mu - 2) / 6, w1 = (mu + 1) * (mu - 1) * (mu - 2) / 2;
-                double w2 = -(mu + 1) * mu * (mu - 2) / 2, w3 = (mu + 1) * mu * (mu - 1) / 6;
-                for (q = 0; q < RF_RIG_NOUT; q++)
-                    y[q] = w0 * b->v[i0 * TS_STRIDE + 2 + (size_t)q] + w1 * b->v[i1 * TS_STRIDE + 2 + (size_t)q] +
-                           w2 * b->v[i2 * TS_STRIDE + 2 + (size_t)q] + w3 * b->v[i3 * TS_STRIDE + 2 + (size_t)q];
-            }
+            double tau = fmax(tk - t_off, 0);
+            rf_resample_periodic(&b->v[2], M, TS_STRIDE, RF_RIG_NOUT, hb, tau, y);
             ts_row(f, csv, tk, amp * sin(6.28318530717958647692 * f_hz * tau), y, h, amp, rel, g);
         }
     }
@@ -355,15 +302,6 @@ static void describe_truth(FILE *out, const rf_effect_term *t, size_t ne,
     fputc('\n', out);
 }
 
-/* RMS of n samples. */
-static double rms_of(const double *y, size_t n)
-{
-    double s = 0;
-    size_t k;
-    for (k = 0; k < n; k++) s += y[k] * y[k];
-    return sqrt(s / (double)(n ? n : 1));
-}
-
 /* rig --series: the model m with effects fx driven by the record in path. */
 static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s,
                       const rf_rig_effects *fx, const rf_effect_term *terms, size_t ne,
@@ -378,7 +316,7 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     char err[512];
     size_t k, q, nn = 0;
     int r;
-    cli_rng gen;
+    rf_rng gen;
     rf_status st;
     memset(&rec, 0, sizeof rec);
     if (noise_text) {
@@ -415,11 +353,10 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
                         "most %.0f integration steps)", path, rec.ns, 1.0 / dt, rf_strerror(st),
                         RF_RIG_DRIVE_MAX_STEPS);
     }
-    for (q = 0; q < RF_RIG_NOUT; q++) sc[q] = rms_of(&y[q * ts.n], ts.n);
-    sz = rms_of(ts.zr, ts.n);
-    sa = ts.act ? rms_of(ts.act, ts.n) : 0;
-    gen.s = seed;
-    gen.have = 0;
+    for (q = 0; q < RF_RIG_NOUT; q++) sc[q] = rf_rms(&y[q * ts.n], ts.n);
+    sz = rf_rms(ts.zr, ts.n);
+    sa = ts.act ? rf_rms(ts.act, ts.n) : 0;
+    gen = rf_rng_init(seed);
     if (!c->csv) {
         printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, road and "
                "actuator force linear between samples\n", RIDEFRF_VERSION_STRING, path, ts.n, 1.0 / dt);
@@ -454,13 +391,13 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     }
     for (k = 0; k < ts.n; k++) {
         cli_put_num(stdout, ts.t[k], c->csv, 1);
-        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * cli_rng_normal(&gen) : 0), c->csv, 0);
+        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * rf_rng_normal(&gen) : 0), c->csv, 0);
         if (ts.act)
-            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * cli_rng_normal(&gen) : 0),
+            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * rf_rng_normal(&gen) : 0),
                         c->csv, 0);
         for (q = 0; q < nout; q++) {
             size_t o = (size_t)outsel[q];
-            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * cli_rng_normal(&gen) : 0),
+            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * rf_rng_normal(&gen) : 0),
                         c->csv, 0);
         }
         putchar('\n');
@@ -490,7 +427,7 @@ int cli_rig(int argc, char **argv)
     FILE *tsf = NULL;
     ts_block blk = {NULL, 0, 0, 0};
     rf_rig_options ropt = rf_rig_options_default();
-    cli_rng tsgen;
+    rf_rng tsgen;
     int outsel[RF_RIG_NOUT], r;
     rf_model m, base;
     rf_system s;
@@ -499,7 +436,7 @@ int cli_rig(int argc, char **argv)
     static rf_damper_table table;
     rf_rig_harmonics *res;
     char err[512];
-    cli_rng gen;
+    rf_rng gen;
 
     while (a.i < argc) {
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { rig_help(); return 0; }
@@ -659,8 +596,7 @@ int cli_rig(int argc, char **argv)
                           noise_text, seed);
     res = malloc(nf * RF_RIG_NOUT * sizeof *res);
     if (!res) return cli_fail("rig", "out of memory");
-    gen.s = seed;
-    gen.have = 0;
+    gen = rf_rng_init(seed);
     static char buf[1 << 16];
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
     if (!c.csv) {
@@ -693,8 +629,7 @@ int cli_rig(int argc, char **argv)
     } else {
         printf("f_hz,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
     }
-    tsgen.s = seed + RIG_TS_SEED_OFFSET;
-    tsgen.have = 0;
+    tsgen = rf_rng_init(seed + RIG_TS_SEED_OFFSET);
     if (ts_path) {
         ropt.measure_cycles = ts_cycles;
         tsf = fopen(ts_path, "w");
@@ -775,7 +710,7 @@ int cli_rig(int argc, char **argv)
                     ndropped++;
                     continue;
                 }
-                if (noise_text) cli_rig_noise(&gen, &h, noise_rel, noise_ph);
+                if (noise_text) rf_rig_noise_harmonics(&gen, &h, noise_rel, noise_ph);
                 cli_put_num(stdout, flist[i], c.csv, 1);
                 cli_put_num(stdout, amps[j], c.csv, 0);
                 printf(c.csv ? ",%s" : " %s", out_names[outsel[q]]);

@@ -9,6 +9,7 @@
 #include "ridefrf/grid.h"
 #include "ridefrf/measured.h"
 #include "ridefrf/rig_car.h"
+#include "ridefrf/rig_signal.h"
 #include "ridefrf/text.h"
 
 /* A row whose fundamental is below this fraction of the pads' own scale in
@@ -184,7 +185,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     rf_rig_harmonics *res;
     rf_grid g;
     char err[512];
-    cli_rng gen;
+    rf_rng gen;
     int full = m.kind == RF_FULL;
     const char *outputs = a->outputs ? a->outputs
         : full ? "z_acc,pitch_acc,roll_acc,zu_fl_acc,zu_rr_acc,travel_fl,travel_fr,travel_rl,travel_rr"
@@ -235,8 +236,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     nsys = rf_system_output_count(&s);
     res = malloc(nf * nsys * sizeof *res);
     if (!res) return cli_fail("rig", "out of memory");
-    gen.s = seed;
-    gen.have = 0;
+    gen = rf_rng_init(seed);
     if (!c->csv) {
         printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
         printf("# virtual four-poster rig: every wheel pad driven with amplitude road_amp_m in the "
@@ -302,7 +302,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
                         ndropped++;
                         continue;
                     }
-                    if (a->noise) cli_rig_noise(&gen, &h, noise_rel, noise_ph);
+                    if (a->noise) rf_rig_noise_harmonics(&gen, &h, noise_rel, noise_ph);
                     cli_put_num(stdout, flist[k], c->csv, 1);
                     printf(c->csv ? ",%s" : " %s", rf_pad_name(&s, inputs[i]));
                     cli_put_num(stdout, amps[j], c->csv, 0);
