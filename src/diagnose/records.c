@@ -41,7 +41,7 @@ static rf_status estimate(const rf_record *r, double lo, double hi, est *e)
     for (j = 0; j < r->nout; j++) {
         e->bin[j] = malloc(RF_REC_MAX_BINS * sizeof *e->bin[j]);
         if (!e->bin[j]) return RF_ENOMEM;
-        st = rf_estimate_lpm(u, ni, r->y[j], r->ns, r->dt_s, lo, hi, e->bin[j],
+        st = rf_estimate_lrm(u, ni, r->y[j], r->ns, r->dt_s, lo, hi, e->bin[j],
                              RF_REC_MAX_BINS, &e->nbin[j]);
         if (st != RF_OK) return st;
     }
