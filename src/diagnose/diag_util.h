@@ -10,6 +10,9 @@
 /* Huber threshold, in units of the scatter: quadratic within, linear beyond,
  * so a few outliers cannot drag a fit. */
 #define RF_DIAG_HUBER 3.0
+/* Ranking cost of one fitted parameter, in units of the best candidate's
+ * reduced held-out loss (the margin is RF_DIAG_PARSIMONY, diagnose.h). */
+#define RF_DIAG_PARAM_COST 2.0
 /* Median absolute deviation to the standard deviation of a normal law. */
 #define RF_DIAG_MAD_TO_SIGMA 1.482602
 

@@ -20,12 +20,11 @@
  * (−120 dB): a locked element must not make the loss infinite. */
 #define DIAG_AMP_TINY 1e-6
 /* Ranking: held-out loss (in units of the best candidate's reduced loss)
- * plus DIAG_PARAM_COST per parameter. Candidates within RF_DIAG_PARSIMONY of the
+ * plus RF_DIAG_PARAM_COST per parameter. Candidates within RF_DIAG_PARSIMONY of the
  * best score are indistinguishable on this data: the simplest of them is
  * chosen (fewest parameters, then linear before nonlinear), so `none` wins
  * when nothing beats it clearly, and a wrong linear parameter is not taken
  * for a nonlinearity that reduces to it. */
-#define DIAG_PARAM_COST 2.0
 /* Coarse log-spaced grid for each parameter, then golden-section (1-D) or
  * Nelder–Mead (2-D) refinement to DIAG_TOL_LOG in ln(parameter). */
 #define DIAG_GRID_1D 13
@@ -782,7 +781,7 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
         d->fixed[0] = term_of(e1, p1);
         if ((st = predict(d, top[k], p2, SET_ALL)) != RF_OK) break;
         score = loss(d, SET_HELD) / scale +
-                DIAG_PARAM_COST * (double)(np1 + rf_effect_nparams(top[k]));
+                RF_DIAG_PARAM_COST * (double)(np1 + rf_effect_nparams(top[k]));
         if (score < best_score) {
             best_score = score;
             best = top[k];
@@ -899,7 +898,7 @@ rf_status rf_diagnose(const rf_model *m, const rf_measured *meas, const rf_diag_
         for (c = 0; c < ncand; c++) {
             rf_diag_candidate *cd = &out->cand[c];
             cd->score = cd->loss_heldout / scale +
-                        DIAG_PARAM_COST * (double)rf_effect_nparams(cd->effect);
+                        RF_DIAG_PARAM_COST * (double)rf_effect_nparams(cd->effect);
         }
         qsort(out->cand, ncand, sizeof out->cand[0], by_score);
         out->ncand = ncand;

@@ -13,10 +13,8 @@
 #include "internal.h"
 
 /* Ranking as on the quarter-car route (doc/diagnose.md §6): held-out loss in
- * units of the best candidate's reduced loss, plus FP_PARAM_COST per
- * parameter; within FP_PARSIMONY of the best the simplest wins. */
-#define FP_PARAM_COST 2.0
-#define FP_PARSIMONY 8.0
+ * units of the best candidate's reduced loss, plus RF_DIAG_PARAM_COST per
+ * parameter; within RF_DIAG_PARSIMONY of the best the simplest wins. */
 /* Coarse grid in ln(parameter), then golden section within one step of its
  * best point down to FP_TOL_LOG. */
 #define FP_GRID 13
@@ -1017,7 +1015,7 @@ static double fit_pair(fp *d, const rf_fp_candidate *a, double *va, const rf_fp_
 static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nterms_held)
 {
     rf_fp_candidate *c0 = &out->cand[0];
-    double best_score = c0->score - FP_PARSIMONY, b1 = 0, b2 = 0;
+    double best_score = c0->score - RF_DIAG_PARSIMONY, b1 = 0, b2 = 0;
     size_t c, best = 0;
     int ab;
     out->neffects = is_none(&c0->effect) ? 0 : 1;
@@ -1041,7 +1039,7 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
         if (d->st != RF_OK) break;
         d->fixed_value = v1;
         if ((d->st = predict(d, &c2->effect, v2)) != RF_OK) break;
-        score = loss(d, SET_HELD) / scale + FP_PARAM_COST * 2;
+        score = loss(d, SET_HELD) / scale + RF_DIAG_PARAM_COST * 2;
         if (score < best_score) {
             best_score = score;
             best = c;
@@ -1237,9 +1235,9 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
         scale = fmax(1.0, best / (double)(nterms_held ? nterms_held : 1));
         for (c = 0; c < out->ncand; c++)
             out->cand[c].score = out->cand[c].loss_heldout / scale +
-                                 FP_PARAM_COST * (double)nparams(&out->cand[c]);
+                                 RF_DIAG_PARAM_COST * (double)nparams(&out->cand[c]);
         qsort(out->cand, out->ncand, sizeof out->cand[0], by_score);
-        for (c = 1; c < out->ncand && out->cand[c].score <= out->cand[0].score + FP_PARSIMONY; c++)
+        for (c = 1; c < out->ncand && out->cand[c].score <= out->cand[0].score + RF_DIAG_PARSIMONY; c++)
             if (simpler(&out->cand[c], &out->cand[pick])) pick = c;
         chosen = out->cand[pick];
         memmove(&out->cand[1], &out->cand[0], pick * sizeof out->cand[0]);
@@ -1249,7 +1247,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
             rf_errorf(out->why, sizeof out->why,
                      "too few rows to estimate the scatter and separate the candidates");
         for (c = 1; !out->unsure && c < out->ncand; c++)
-            if (out->cand[c].score <= out->cand[0].score + FP_PARSIMONY &&
+            if (out->cand[c].score <= out->cand[0].score + RF_DIAG_PARSIMONY &&
                 !simpler(&out->cand[0], &out->cand[c])) {
                 const rf_fp_effect *a = &out->cand[0].effect, *b = &out->cand[c].effect;
                 out->unsure = 1;
