@@ -120,3 +120,29 @@ double rf_diag_nelder_mead2(double (*fun)(void *ctx, const double *u), void *ctx
     u[1] = x[j][1];
     return f[j];
 }
+
+int rf_diag_solve(size_t q, double *A, double *b)
+{
+    size_t i, j, k;
+    for (k = 0; k < q; k++) {
+        size_t piv = k;
+        for (i = k + 1; i < q; i++)
+            if (fabs(A[i * q + k]) > fabs(A[piv * q + k])) piv = i;
+        if (A[piv * q + k] == 0) return 0;
+        if (piv != k) {
+            for (j = 0; j < q; j++) { double t = A[k * q + j]; A[k * q + j] = A[piv * q + j]; A[piv * q + j] = t; }
+            { double t = b[k]; b[k] = b[piv]; b[piv] = t; }
+        }
+        for (i = k + 1; i < q; i++) {
+            double l = A[i * q + k] / A[k * q + k];
+            for (j = k; j < q; j++) A[i * q + j] -= l * A[k * q + j];
+            b[i] -= l * b[k];
+        }
+    }
+    for (k = q; k-- > 0;) {
+        double s = b[k];
+        for (j = k + 1; j < q; j++) s -= A[k * q + j] * b[j];
+        b[k] = s / A[k * q + k];
+    }
+    return 1;
+}

@@ -45,4 +45,8 @@ double rf_diag_nelder_mead2(double (*f)(void *ctx, const double *u), void *ctx, 
                             const double *h, const double *lo, const double *hi, double tol,
                             int max_iter);
 
+/* Solve the q-by-q system A x = b (Gaussian elimination with partial
+ * pivoting; A and b destroyed, x in b). Returns 0 when singular. */
+int rf_diag_solve(size_t q, double *A, double *b);
+
 #endif

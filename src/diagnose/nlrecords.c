@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diagnose/diag_util.h"
 #include "ridefrf/nlrecords.h"
 #include "ridefrf/parallel.h"
 #include "ridefrf/rig.h"
@@ -181,33 +182,6 @@ static size_t count_set(const nlctx *c, size_t fold)
     return n;
 }
 
-/* Solve the symmetric q-by-q system A x = b by Gaussian elimination with
- * partial pivoting (A, b destroyed); 0 when singular. */
-static int solve(size_t q, double *A, double *b)
-{
-    size_t i, j, k;
-    for (k = 0; k < q; k++) {
-        size_t piv = k;
-        for (i = k + 1; i < q; i++)
-            if (fabs(A[i * q + k]) > fabs(A[piv * q + k])) piv = i;
-        if (A[piv * q + k] == 0) return 0;
-        if (piv != k) {
-            for (j = 0; j < q; j++) { double t = A[k * q + j]; A[k * q + j] = A[piv * q + j]; A[piv * q + j] = t; }
-            { double t = b[k]; b[k] = b[piv]; b[piv] = t; }
-        }
-        for (i = k + 1; i < q; i++) {
-            double l = A[i * q + k] / A[k * q + k];
-            for (j = k; j < q; j++) A[i * q + j] -= l * A[k * q + j];
-            b[i] -= l * b[k];
-        }
-    }
-    for (k = q; k-- > 0;) {
-        double s = b[k];
-        for (j = k + 1; j < q; j++) s -= A[k * q + j] * b[j];
-        b[k] = s / A[k * q + k];
-    }
-    return 1;
-}
 
 static double fd_step(const fit *f, size_t i, const double *th)
 {
@@ -279,7 +253,7 @@ static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
             memcpy(A2, A, q * q * sizeof *A);
             memcpy(d, g, q * sizeof *d);
             for (i = 0; i < q; i++) A2[i * q + i] = A2[i * q + i] * (1 + lambda) + 1e-300;
-            if (!solve(q, A2, d)) { lambda *= 10; continue; }
+            if (!rf_diag_solve(q, A2, d)) { lambda *= 10; continue; }
             memcpy(t2, th, f->q * sizeof *th);
             for (i = 0; i < q; i++) {
                 size_t x = f->free_ix[i];
@@ -612,7 +586,7 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
         double Ac[NL_MAX_Q * NL_MAX_Q], e[NL_MAX_Q] = {0};
         memcpy(Ac, A, q * q * sizeof *A);
         e[i] = 1;
-        if (solve(q, Ac, e))
+        if (rf_diag_solve(q, Ac, e))
             for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
         else
             for (t = 0; t < q; t++) cov[t * q + i] = NAN;

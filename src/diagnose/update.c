@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diagnose/diag_util.h"
 #include "ridefrf/simulate.h"
 #include "ridefrf/update.h"
 
@@ -219,33 +220,6 @@ static size_t count_set(const fitctx *c, size_t f, int train)
     return n;
 }
 
-/* Solve the p-by-p symmetric positive system A x = b (Gaussian elimination
- * with partial pivoting; A and b destroyed). Returns 0 when singular. */
-static int solve_sym(size_t p, double *A, double *b)
-{
-    size_t i, j, k;
-    for (k = 0; k < p; k++) {
-        size_t piv = k;
-        for (i = k + 1; i < p; i++)
-            if (fabs(A[i * p + k]) > fabs(A[piv * p + k])) piv = i;
-        if (A[piv * p + k] == 0) return 0;
-        if (piv != k) {
-            for (j = 0; j < p; j++) { double t = A[k * p + j]; A[k * p + j] = A[piv * p + j]; A[piv * p + j] = t; }
-            { double t = b[k]; b[k] = b[piv]; b[piv] = t; }
-        }
-        for (i = k + 1; i < p; i++) {
-            double l = A[i * p + k] / A[k * p + k];
-            for (j = k; j < p; j++) A[i * p + j] -= l * A[k * p + j];
-            b[i] -= l * b[k];
-        }
-    }
-    for (k = p; k-- > 0;) {
-        double s = b[k];
-        for (j = k + 1; j < p; j++) s -= A[k * p + j] * b[j];
-        b[k] = s / A[k * p + k];
-    }
-    return 1;
-}
 
 /* Jacobian of the training residual at th (columns of length n): keys by
  * forward differences with the gain re-eliminated; the gain column last
@@ -318,7 +292,7 @@ static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, 
             memcpy(d, rhs, q * sizeof *d);
             for (i = 0; i < q; i++) A2[i * q + i] *= 1 + lambda;
             for (i = 0; i < q; i++) A2[i * q + i] += 1e-300;
-            if (!solve_sym(q, A2, d)) { lambda *= 10; continue; }
+            if (!rf_diag_solve(q, A2, d)) { lambda *= 10; continue; }
             for (i = 0; i < p; i++) {
                 t2[i] = th[i] + d[i];
                 if (t2[i] < c->lo[i]) t2[i] = c->lo[i];
@@ -642,7 +616,7 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
                 double Ac[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], e[RF_UPDATE_MAX_PARAMS] = {0};
                 memcpy(Ac, A, q * q * sizeof *A);
                 e[i] = 1;
-                if (solve_sym(q, Ac, e))
+                if (rf_diag_solve(q, Ac, e))
                     for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
                 else
                     for (t = 0; t < q; t++) cov[t * q + i] = NAN;
