@@ -146,3 +146,19 @@ int rf_diag_solve(size_t q, double *A, double *b)
     }
     return 1;
 }
+
+void rf_diag_normal_eq(const double *J, const double *r, size_t n, size_t q, double *A,
+                       double *rhs)
+{
+    size_t i, j, k;
+    for (i = 0; i < q; i++) {
+        double s = 0;
+        for (k = 0; k < n; k++) s += J[i * n + k] * r[k];
+        rhs[i] = -s;
+        for (j = 0; j <= i; j++) {
+            double t = 0;
+            for (k = 0; k < n; k++) t += J[i * n + k] * J[j * n + k];
+            A[i * q + j] = A[j * q + i] = t;
+        }
+    }
+}

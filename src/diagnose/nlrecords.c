@@ -226,7 +226,7 @@ static rf_status jacobian(fit *f, const double *th, size_t fold, double *J, doub
  * parameters, at most maxit iterations; th in/out; the loss. */
 static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
 {
-    size_t n = count_set(f->c, fold), q = f->nfree, i, j, k, it;
+    size_t n = count_set(f->c, fold), q = f->nfree, i, it;
     double lambda = 1e-3, loss, *J, *r0;
     *st = simulate(f, th);
     if (*st != RF_OK) return INFINITY;
@@ -238,16 +238,7 @@ static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
         double A[NL_MAX_Q * NL_MAX_Q], g[NL_MAX_Q];
         int improved = 0, done = 0;
         if ((*st = jacobian(f, th, fold, J, r0, n)) != RF_OK) break;
-        for (i = 0; i < q; i++) {
-            double s = 0;
-            for (k = 0; k < n; k++) s += J[i * n + k] * r0[k];
-            g[i] = -s;
-            for (j = 0; j <= i; j++) {
-                double t = 0;
-                for (k = 0; k < n; k++) t += J[i * n + k] * J[j * n + k];
-                A[i * q + j] = A[j * q + i] = t;
-            }
-        }
+        rf_diag_normal_eq(J, r0, n, q, A, g);
         while (lambda < 1e10) {
             double A2[NL_MAX_Q * NL_MAX_Q], d[NL_MAX_Q], t2[NL_MAX_Q], l2;
             memcpy(A2, A, q * q * sizeof *A);

@@ -254,7 +254,7 @@ static rf_status jacobian(fitctx *c, const double *th, size_t f, double g, int w
 static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, int *conv,
                      rf_status *status)
 {
-    size_t n = count_set(c, f, 1), p = c->np, i, j, k, it;
+    size_t n = count_set(c, f, 1), p = c->np, i, it;
     int ng = c->has_act ? 1 : 0;
     size_t q = p + (size_t)ng;
     double lambda = 1e-3, loss, gnan;
@@ -275,16 +275,7 @@ static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, 
         int improved = 0;
         if ((*status = jacobian(c, th, f, gi, ng, J, r0, n)) != RF_OK) break;
         if (iters) (*iters)++;
-        for (i = 0; i < q; i++) {
-            double s = 0;
-            for (k = 0; k < n; k++) s += J[i * n + k] * r0[k];
-            rhs[i] = -s;
-            for (j = 0; j <= i; j++) {
-                double t = 0;
-                for (k = 0; k < n; k++) t += J[i * n + k] * J[j * n + k];
-                A[i * q + j] = A[j * q + i] = t;
-            }
-        }
+        rf_diag_normal_eq(J, r0, n, q, A, rhs);
         while (lambda < 1e12) {
             double A2[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], d[RF_UPDATE_MAX_PARAMS];
             double t2[RF_UPDATE_MAX_PARAMS] = {0}, l2, g2 = NAN;
