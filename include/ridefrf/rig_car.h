@@ -22,10 +22,11 @@
  *   tire_stiffening F_e = k3·s³ on the wheel.
  * Kinks (a friction element sticking or releasing, the damper's zero
  * velocity, the tire leaving the pad) are located inside the RK4 step by
- * bisection; each mode is smooth. Started from the linear model's steady
- * state, run for settle cycles and then blocks of measure cycles until two
- * blocks agree (rf_rig_options, rig.h); harmonics from a DFT over whole
- * cycles of the grid samples. */
+ * bisection; each mode is smooth. On sine pads (rf_rig_car_point) started
+ * from the linear model's steady state, run for settle cycles and then
+ * blocks of measure cycles until two blocks agree (rf_rig_options, rig.h);
+ * harmonics from a DFT over whole cycles of the grid samples. Driven by
+ * recorded pads (rf_rig_car_drive) from a given start state. */
 #ifndef RIDEFRF_RIG_CAR_H
 #define RIDEFRF_RIG_CAR_H
 
@@ -70,6 +71,37 @@ const char *rf_corner_kind_name(rf_corner_kind k);
 rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
                            const rf_rig_options *opt, double f_hz, double road_amp_m,
                            const double sign[RF_MAX_WHEEL], rf_rig_harmonics *out);
+
+/* Recorded pads: ns samples at dt_s of the pad under each of the system's
+ * wheels (zr[w], m; NULL: that pad is still) and the start state at sample
+ * 0: displacements x0 and velocities v0 of every DOF (system.h order, from
+ * static equilibrium; NULL: 0). */
+typedef struct {
+    size_t ns;
+    double dt_s;
+    const double *zr[RF_MAX_WHEEL];
+    const double *x0, *v0;
+} rf_rig_car_record;
+
+/* The rig with effects fx[0..nfx) driven by record rec, the pads linear
+ * between samples as prefiltered by rf_sim_drive_sample (simulate.h), so
+ * that with no effect the result is the linear simulator's (rf_sim_run) to
+ * the RK4 error; the same integrator and event location as
+ * rf_rig_car_point. The step is dt_s / n, n >= 1 the fewest whole steps per
+ * sample for opt->steps_per_mode steps per period of the fastest linearised
+ * frequency (the other options unused; opt NULL: defaults). Friction starts
+ * stuck where its relative velocity is 0 and it can hold; a top mount's
+ * node starts carrying the damper force cs·s'. Output q of
+ * rf_system_output order at sample k in y[q * ns + k] (rf_system_output_count
+ * rows): states, and accelerations and tire forces from the recorded
+ * samples with their central differences as rates (as rf_sim_run). info
+ * (may be NULL): h_s, f_max_hz, steps_per_cycle = steps per sample, events.
+ * RF_EINVAL for the cases of rf_rig_car_point, ns < 2, dt_s not finite > 0,
+ * a sample or start value not finite, or more than RF_RIG_DRIVE_MAX_STEPS
+ * steps. Allocates nothing. */
+rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
+                           const rf_rig_options *opt, const rf_rig_car_record *rec, double *y,
+                           rf_rig_info *info);
 
 #ifdef __cplusplus
 }

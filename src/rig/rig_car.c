@@ -8,6 +8,7 @@
 #include "ridefrf/linalg.h"
 #include "ridefrf/modal.h"
 #include "ridefrf/rig_car.h"
+#include "ridefrf/simulate.h"
 #include "internal.h"
 
 #define RC_MAX_STATE (2 * RF_MAX_DOF + RF_RIG_CAR_MAX_EFFECTS)
@@ -47,7 +48,11 @@ typedef struct {
     size_t n, nst;
     double c[RF_MAX_DOF * RF_MAX_DOF];    /* C without top-mounted dampers */
     double minv[RF_MAX_DOF * RF_MAX_DOF];
-    double sign[RF_MAX_WHEEL], A, w;
+    double sign[RF_MAX_WHEEL], A, w;     /* sine pads sign·A·sin(w t) */
+    int rec;                              /* driven by a record: the pads over one
+                                             sample interval, seg_z + seg_v·t */
+    double seg_z[RF_MAX_WHEEL], seg_v[RF_MAX_WHEEL];
+    double vscale;                        /* velocity scale of the events */
     elem e[RF_RIG_CAR_MAX_EFFECTS];
     size_t ne;
     rf_output out[RC_MAX_OUT];
@@ -56,18 +61,34 @@ typedef struct {
     double kt;                            /* the stiffer tire, N/m */
 } car;
 
-/* Right-hand side at time t: dy, and per element its force fe[] and the
- * constraint force lam[] of stuck friction. acc receives x''. */
-static void rhs(const car *c, double t, const double *y, double *dy, double *fe, double *lam)
+/* Pad displacements and rates. */
+typedef struct {
+    double u[RF_MAX_WHEEL], ud[RF_MAX_WHEEL];
+} pads;
+
+/* The pads at time t (from the sample interval's start with a record). */
+static void pads_at(const car *c, double t, pads *p)
+{
+    double sn = sin(c->w * t), cs = cos(c->w * t);
+    size_t j;
+    for (j = 0; j < c->s.nw; j++) {
+        if (c->rec) {
+            p->u[j] = c->seg_z[j] + c->seg_v[j] * t;
+            p->ud[j] = c->seg_v[j];
+        } else {
+            p->u[j] = c->sign[j] * c->A * sn;
+            p->ud[j] = c->sign[j] * c->A * c->w * cs;
+        }
+    }
+}
+
+/* Right-hand side with pads pd: dy, and per element its force fe[] and the
+ * constraint force lam[] of stuck friction. */
+static void rhs(const car *c, const pads *pd, const double *y, double *dy, double *fe, double *lam)
 {
     size_t n = c->n, i, j, k, ns = 0, st[RF_RIG_CAR_MAX_EFFECTS];
-    const double *x = y, *v = y + n;
-    double u[RF_MAX_WHEEL], ud[RF_MAX_WHEEL], f[RF_MAX_DOF], a[RF_MAX_DOF];
-    double sn = sin(c->w * t), cs = cos(c->w * t);
-    for (j = 0; j < c->s.nw; j++) {
-        u[j] = c->sign[j] * c->A * sn;
-        ud[j] = c->sign[j] * c->A * c->w * cs;
-    }
+    const double *x = y, *v = y + n, *u = pd->u, *ud = pd->ud;
+    double f[RF_MAX_DOF], a[RF_MAX_DOF];
     for (i = 0; i < n; i++) {
         double r = 0;
         for (j = 0; j < n; j++) r -= c->s.k[i * n + j] * x[j] + c->c[i * n + j] * v[j];
@@ -148,32 +169,40 @@ static void rhs(const car *c, double t, const double *y, double *dy, double *fe,
     }
 }
 
-/* The element's relative velocity s'. */
-static double rel_velocity(const car *c, const elem *e, double t, const double *y)
+/* The element's relative displacement s and velocity s'. */
+static double rel_disp(const car *c, const elem *e, const pads *p, const double *y)
 {
-    double sd = 0;
+    double s = e->tire ? p->u[e->w] : 0;
+    size_t i;
+    for (i = 0; i < c->n; i++) s += e->g[i] * y[i];
+    return s;
+}
+
+static double rel_velocity(const car *c, const elem *e, const pads *p, const double *y)
+{
+    double sd = e->tire ? p->ud[e->w] : 0;
     size_t i;
     for (i = 0; i < c->n; i++) sd += e->g[i] * y[c->n + i];
-    if (e->tire) sd += c->sign[e->w] * c->A * c->w * cos(c->w * t);
     return sd;
 }
 
+static int is_friction(const elem *e)
+{
+    return e->kind == RF_CORNER_FRICTION_SUSP || e->kind == RF_CORNER_FRICTION_BODY;
+}
+
 /* Event function of element k (>= 0 while its mode holds), scaled. */
-static double event(const car *c, size_t k, double t, const double *y, const double *lam)
+static double event(const car *c, size_t k, const pads *p, const double *y, const double *lam)
 {
     const elem *e = &c->e[k];
     switch (e->kind) {
     case RF_CORNER_FRICTION_SUSP:
     case RF_CORNER_FRICTION_BODY:
-        return e->mode ? e->mode * rel_velocity(c, e, t, y) / e->scale
+        return e->mode ? e->mode * rel_velocity(c, e, p, y) / e->scale
                        : (e->F - fabs(lam[k])) / e->scale;
-    case RF_CORNER_DAMPER_ASYM: return e->mode * rel_velocity(c, e, t, y) / e->scale;
+    case RF_CORNER_DAMPER_ASYM: return e->mode * rel_velocity(c, e, p, y) / e->scale;
     case RF_CORNER_TIRE_LIFTOFF: {
-        double s = 0;
-        size_t i;
-        for (i = 0; i < c->n; i++) s += e->g[i] * y[i];
-        s += c->sign[e->w] * c->A * sin(c->w * t);
-        s = (e->L + e->kt * s + e->ct * rel_velocity(c, e, t, y)) / e->scale;
+        double s = (e->L + e->kt * rel_disp(c, e, p, y) + e->ct * rel_velocity(c, e, p, y)) / e->scale;
         return e->mode ? s : -s;
     }
     default: return INFINITY;
@@ -186,13 +215,17 @@ static void rk4(const car *c, double t, const double *y, double h, double *out)
         k4[RC_MAX_STATE] = {0}, yt[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS],
         lam[RF_RIG_CAR_MAX_EFFECTS];
     size_t i, ns = c->nst;
-    rhs(c, t, y, k1, fe, lam);
+    pads p0, pm, p1;
+    pads_at(c, t, &p0);
+    pads_at(c, t + 0.5 * h, &pm);
+    pads_at(c, t + h, &p1);
+    rhs(c, &p0, y, k1, fe, lam);
     for (i = 0; i < ns; i++) yt[i] = y[i] + 0.5 * h * k1[i];
-    rhs(c, t + 0.5 * h, yt, k2, fe, lam);
+    rhs(c, &pm, yt, k2, fe, lam);
     for (i = 0; i < ns; i++) yt[i] = y[i] + 0.5 * h * k2[i];
-    rhs(c, t + 0.5 * h, yt, k3, fe, lam);
+    rhs(c, &pm, yt, k3, fe, lam);
     for (i = 0; i < ns; i++) yt[i] = y[i] + h * k3[i];
-    rhs(c, t + h, yt, k4, fe, lam);
+    rhs(c, &p1, yt, k4, fe, lam);
     for (i = 0; i < ns; i++) out[i] = y[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
 }
 
@@ -202,10 +235,12 @@ static double min_event(const car *c, double t, const double *y, size_t *which)
     double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS] = {0}, lam[RF_RIG_CAR_MAX_EFFECTS] = {0};
     double m = INFINITY;
     size_t k;
-    rhs(c, t, y, dy, fe, lam);
+    pads p;
+    pads_at(c, t, &p);
+    rhs(c, &p, y, dy, fe, lam);
     *which = c->ne;
     for (k = 0; k < c->ne; k++) {
-        double ev = event(c, k, t, y, lam);
+        double ev = event(c, k, &p, y, lam);
         if (ev < m) { m = ev; *which = k; }
     }
     return m;
@@ -219,8 +254,7 @@ static void project(const car *c, double *y)
     for (k = 0; k < c->ne; k++) {
         const elem *e = &c->e[k];
         double mg[RF_MAX_DOF], gmg = 0, gv = 0;
-        if ((e->kind != RF_CORNER_FRICTION_SUSP && e->kind != RF_CORNER_FRICTION_BODY) || e->mode)
-            continue;
+        if (!is_friction(e) || e->mode) continue;
         for (i = 0; i < n; i++) {
             double z = 0;
             for (j = 0; j < n; j++) z += c->minv[i * n + j] * e->g[j];
@@ -238,17 +272,19 @@ static void switch_mode(car *c, size_t k, double t, double *y)
 {
     elem *e = &c->e[k];
     double dy[RC_MAX_STATE], fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
+    pads p;
+    pads_at(c, t, &p);
     switch (e->kind) {
     case RF_CORNER_FRICTION_SUSP:
     case RF_CORNER_FRICTION_BODY:
         if (e->mode) {   /* slipping reaches s' = 0: stick if the limit holds it */
             int old = e->mode;
             e->mode = 0;
-            rhs(c, t, y, dy, fe, lam);
+            rhs(c, &p, y, dy, fe, lam);
             if (fabs(lam[k]) <= e->F) project(c, y);
             else e->mode = lam[k] > 0 ? 1 : lam[k] < 0 ? -1 : -old;
         } else {         /* the holding force reaches the limit: slip its way */
-            rhs(c, t, y, dy, fe, lam);
+            rhs(c, &p, y, dy, fe, lam);
             e->mode = lam[k] >= 0 ? 1 : -1;
         }
         break;
@@ -292,17 +328,13 @@ static size_t step(car *c, double t, double *y, double h)
     return nev;
 }
 
-/* Outputs at (t, y). */
-static void outputs(const car *c, double t, const double *y, double *o)
+/* Outputs at state y with pads p. */
+static void outputs(const car *c, const pads *p, const double *y, double *o)
 {
-    double dy[RC_MAX_STATE], fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
-    double u[RF_MAX_WHEEL], ud[RF_MAX_WHEEL];
+    double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
+    const double *u = p->u, *ud = p->ud;
     size_t j, i, k, n = c->n;
-    rhs(c, t, y, dy, fe, lam);
-    for (j = 0; j < c->s.nw; j++) {
-        u[j] = c->sign[j] * c->A * sin(c->w * t);
-        ud[j] = c->sign[j] * c->A * c->w * cos(c->w * t);
-    }
+    rhs(c, p, y, dy, fe, lam);
     for (k = 0; k < c->nout; k++) {
         const rf_output *q = &c->out[k];
         double r = 0;
@@ -332,7 +364,9 @@ static void run_block(car *c, double *t, double *y, size_t N, size_t ncyc, block
     memset(b, 0, sizeof *b);
     for (k = 0; k < tot; k++) {
         double ph = 2 * RF_PI * (double)(k % N) / (double)N;
-        outputs(c, *t, y, o);
+        pads p;
+        pads_at(c, *t, &p);
+        outputs(c, &p, y, o);
         for (j = 0; j < c->nout; j++) {
             b->mean[j] += o[j];
             for (m = 0; m < 3; m++) b->h[j][m] += o[j] * cexp(-I * (double)(m + 1) * ph);
@@ -424,7 +458,7 @@ static rf_status setup(car *c, const rf_model *m, const rf_corner_effect *fx, si
             memcpy(e->g, o.ck, sizeof e->g);
             if (x->kind == RF_CORNER_FRICTION_BODY) e->g[c->s.nbody + x->wheel] += 1;
             e->mode = 1;
-            e->scale = c->A * c->w;
+            e->scale = c->vscale;
             break;
         case RF_CORNER_DAMPER_ASYM:
             e->c_comp = isnan(x->p[0]) ? e->cs : x->p[0];
@@ -433,7 +467,7 @@ static rf_status setup(car *c, const rf_model *m, const rf_corner_effect *fx, si
                 return RF_EINVAL;
             memcpy(e->g, o.ck, sizeof e->g);
             e->mode = 1;
-            e->scale = c->A * c->w;
+            e->scale = c->vscale;
             break;
         case RF_CORNER_DAMPER_TOPMOUNT:
             if (!(x->p[0] > 0 && isfinite(x->p[0])) || !(e->cs > 0)) return RF_EINVAL;
@@ -464,29 +498,100 @@ static rf_status setup(car *c, const rf_model *m, const rf_corner_effect *fx, si
     return RF_OK;
 }
 
-/* Steps per cycle: the fastest linear mode, a top mount's pole and a
- * progressive tire's tangent stiffness at twice its static deflection plus
- * the pad travel. */
-static size_t steps_per_cycle(const car *c, const rf_model *m, const rf_rig_options *o, double f)
+/* The fastest linearised frequency, Hz: the fastest linear mode, a top
+ * mount's pole and a progressive tire's tangent stiffness at twice its
+ * static deflection plus the pad travel A. */
+static double f_fastest(const car *c, const rf_model *m)
 {
     rf_mode modes[RF_MAX_MODE];
     size_t nm, k;
-    double fmax = 0, N;
-    if (rf_modal_analyze(&c->s, 0, modes, &nm) == RF_OK && nm) fmax = modes[nm - 1].fn_hz;
+    double fm = 0;
+    if (rf_modal_analyze(&c->s, 0, modes, &nm) == RF_OK && nm) fm = modes[nm - 1].fn_hz;
     for (k = 0; k < c->ne; k++) {
         const elem *e = &c->e[k];
         int front = c->s.wheel_x[e->w] > 0;
         double mu = m->v[front ? RF_K_MUF : RF_K_MUR], ks = m->v[front ? RF_K_KSF : RF_K_KSR];
-        if (e->kind == RF_CORNER_DAMPER_TOPMOUNT) fmax = fmax > e->kb / e->cs / (2 * RF_PI) ? fmax : e->kb / e->cs / (2 * RF_PI);
+        if (e->kind == RF_CORNER_DAMPER_TOPMOUNT) fm = fmax(fm, e->kb / e->cs / (2 * RF_PI));
         if (e->kind == RF_CORNER_TIRE_STIFFENING) {
             double d = 2 * c->s.static_load[e->w] / e->kt + 2 * c->A;
             double kk = e->kt + 3 * fabs(e->k3) * d * d;
-            fmax = fmax > sqrt((ks + kk) / mu) / (2 * RF_PI) ? fmax : sqrt((ks + kk) / mu) / (2 * RF_PI);
+            fm = fmax(fm, sqrt((ks + kk) / mu) / (2 * RF_PI));
         }
     }
-    N = fmax > 0 ? ceil(o->steps_per_mode * fmax / f) : 0;
-    if (N < o->steps_per_cycle_min) N = ceil(o->steps_per_cycle_min);
-    return (size_t)N;
+    return fm;
+}
+
+static int options_ok(const rf_rig_options *o)
+{
+    return o->steps_per_cycle_min >= 8 && o->steps_per_mode >= 8 && o->measure_cycles >= 1 &&
+           o->settle_cycles >= 0 && o->steady_tol > 0 && o->max_time_s > 0;
+}
+
+/* The system, M⁻¹ and the outputs of model m (not a quarter car). */
+static rf_status car_system(car *c, const rf_model *m)
+{
+    size_t j, k, idx;
+    rf_status st;
+    if (m->kind == RF_QUARTER || rf_model_validate(m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
+    if ((st = rf_system_assemble(m, &c->s)) != RF_OK) return st;
+    c->n = c->s.n;
+    c->nst = 2 * c->n;
+    memcpy(c->c, c->s.c, sizeof c->c);
+    c->kt = fmax(m->v[RF_K_KTF], m->v[RF_K_KTR]);
+    if ((st = invert_mass(c)) != RF_OK) return st;
+    c->nout = rf_system_output_count(&c->s);
+    for (k = 0; k < c->nout; k++) rf_system_output(&c->s, k, &c->out[k]);
+    for (j = 0; j < c->s.nw; j++) {
+        rf_output tmp;
+        c->tire_out[j] = output_named(&c->s, "tire_force", j, &tmp, &idx) ? (int)idx : -1;
+    }
+    return RF_OK;
+}
+
+/* Modes that the state y with pads p allows: a lift-off tire by the sign of
+ * its contact force, an asymmetric damper by its travel rate (when moving),
+ * and stuck friction released where it cannot hold (the largest excess
+ * first). At the start and where a record's rates jump. */
+static void refresh_modes(car *c, const pads *p, double *y)
+{
+    size_t k, it;
+    for (k = 0; k < c->ne; k++) {
+        elem *e = &c->e[k];
+        double sd = rel_velocity(c, e, p, y);
+        if (e->kind == RF_CORNER_DAMPER_ASYM && sd != 0) e->mode = sd < 0 ? -1 : 1;
+        if (e->kind == RF_CORNER_TIRE_LIFTOFF)
+            e->mode = e->L + e->kt * rel_disp(c, e, p, y) + e->ct * sd >= 0;
+    }
+    for (it = 0; it < c->ne; it++) {
+        double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
+        double excess = 1;
+        size_t worst = c->ne;
+        rhs(c, p, y, dy, fe, lam);
+        for (k = 0; k < c->ne; k++)
+            if (is_friction(&c->e[k]) && c->e[k].mode == 0 && fabs(lam[k]) > excess * c->e[k].F) {
+                excess = c->e[k].F > 0 ? fabs(lam[k]) / c->e[k].F : INFINITY;
+                worst = k;
+            }
+        if (worst == c->ne) break;
+        c->e[worst].mode = lam[worst] > 0 ? 1 : -1;
+    }
+}
+
+/* The modes at the start state: friction at zero relative velocity sticks
+ * (released by refresh_modes if it cannot hold), a top mount's node moves
+ * with its travel (the mount carries the damper force cs·s'). */
+static void start_modes(car *c, const pads *p, double *y)
+{
+    size_t k;
+    for (k = 0; k < c->ne; k++) {
+        elem *e = &c->e[k];
+        double sd = rel_velocity(c, e, p, y);
+        if (e->kind == RF_CORNER_DAMPER_TOPMOUNT) y[e->q] = rel_disp(c, e, p, y) - e->cs * sd / e->kb;
+        if (is_friction(e)) e->mode = sd < 0 ? -1 : sd > 0 ? 1 : 0;
+        if (e->kind == RF_CORNER_DAMPER_ASYM) e->mode = sd < 0 ? -1 : 1;
+    }
+    refresh_modes(c, p, y);
+    project(c, y);
 }
 
 rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
@@ -496,35 +601,22 @@ rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t
     static car zero;
     car c = zero;
     rf_rig_options o = opt ? *opt : rf_rig_options_default();
-    double y[RC_MAX_STATE] = {0}, t = 0, change = INFINITY;
+    double y[RC_MAX_STATE] = {0}, t = 0, change = INFINITY, N;
     rf_complex x[RF_MAX_DOF * RF_MAX_WHEEL];
     rf_frf *fw;
     block b0, b1;
-    size_t i, j, k, N, cycles = 0, idx;
+    pads p0;
+    size_t i, j, k, Ns, cycles = 0;
     rf_status st;
-    if (!m || !sign || !out || (nfx && !fx) || nfx > RF_RIG_CAR_MAX_EFFECTS ||
-        m->kind == RF_QUARTER || rf_model_validate(m, NULL, NULL, 0) != RF_OK)
-        return RF_EINVAL;
+    if (!m || !sign || !out || (nfx && !fx) || nfx > RF_RIG_CAR_MAX_EFFECTS) return RF_EINVAL;
     if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ) || !(road_amp_m > 0) ||
-        !isfinite(road_amp_m) || !(o.steps_per_cycle_min >= 8) || !(o.steps_per_mode >= 8) ||
-        !(o.measure_cycles >= 1) || !(o.settle_cycles >= 0) || !(o.steady_tol > 0) ||
-        !(o.max_time_s > 0))
+        !isfinite(road_amp_m) || !options_ok(&o))
         return RF_EINVAL;
-    if ((st = rf_system_assemble(m, &c.s)) != RF_OK) return st;
-    c.n = c.s.n;
-    c.nst = 2 * c.n;
-    memcpy(c.c, c.s.c, sizeof c.c);
+    if ((st = car_system(&c, m)) != RF_OK) return st;
     for (j = 0; j < c.s.nw; j++) c.sign[j] = sign[j];
     c.A = road_amp_m;
     c.w = 2 * RF_PI * f_hz;
-    c.kt = fmax(m->v[RF_K_KTF], m->v[RF_K_KTR]);
-    if ((st = invert_mass(&c)) != RF_OK) return st;
-    c.nout = rf_system_output_count(&c.s);
-    for (k = 0; k < c.nout; k++) rf_system_output(&c.s, k, &c.out[k]);
-    for (j = 0; j < c.s.nw; j++) {
-        rf_output tmp;
-        c.tire_out[j] = output_named(&c.s, "tire_force", j, &tmp, &idx) ? (int)idx : -1;
-    }
+    c.vscale = c.A * c.w;
     if ((st = setup(&c, m, fx, nfx)) != RF_OK) return st;
 
     /* start from the bare linear model's steady state */
@@ -539,27 +631,19 @@ rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t
         y[i] = road_amp_m * cimag(h);
         y[c.n + i] = road_amp_m * c.w * creal(h);
     }
-    for (k = 0; k < c.ne; k++) {   /* modes consistent with the start */
-        elem *e = &c.e[k];
-        double sd = rel_velocity(&c, e, 0, y), s = 0;
-        for (i = 0; i < c.n; i++) s += e->g[i] * y[i];
-        if (e->kind == RF_CORNER_DAMPER_TOPMOUNT) y[e->q] = s;
-        if (e->kind == RF_CORNER_FRICTION_SUSP || e->kind == RF_CORNER_FRICTION_BODY ||
-            e->kind == RF_CORNER_DAMPER_ASYM)
-            e->mode = sd < 0 ? -1 : 1;
-        if (e->kind == RF_CORNER_TIRE_LIFTOFF)
-            e->mode = e->L + e->kt * s + e->ct * sd >= 0;   /* u = 0 at t = 0 */
-    }
-    N = steps_per_cycle(&c, m, &o, f_hz);
+    pads_at(&c, 0, &p0);
+    start_modes(&c, &p0, y);
+    N = ceil(o.steps_per_mode * f_fastest(&c, m) / f_hz);
+    Ns = (size_t)fmax(N, ceil(o.steps_per_cycle_min));
     {
         size_t settle = (size_t)ceil(o.settle_cycles), meas = (size_t)ceil(o.measure_cycles);
         size_t max_cycles = (size_t)fmax((double)(settle + 2 * meas), ceil(o.max_time_s * f_hz));
-        if (settle) run_block(&c, &t, y, N, settle, &b0);
+        if (settle) run_block(&c, &t, y, Ns, settle, &b0);
         cycles = settle;
-        run_block(&c, &t, y, N, meas, &b0);
+        run_block(&c, &t, y, Ns, meas, &b0);
         cycles += meas;
         for (;;) {
-            run_block(&c, &t, y, N, meas, &b1);
+            run_block(&c, &t, y, Ns, meas, &b1);
             cycles += meas;
             change = block_change(&c, &b0, &b1);
             b0 = b1;
@@ -575,4 +659,95 @@ rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t
         out[k].h3_amp = cabs(b0.h[k][2]);
     }
     return change < o.steady_tol ? RF_OK : RF_ENOCONV;
+}
+
+static double max_abs(const double *u, size_t n)
+{
+    double a = 0;
+    size_t k;
+    for (k = 0; u && k < n; k++) a = fmax(a, fabs(u[k]));
+    return a;
+}
+
+static int all_finite(const double *u, size_t n)
+{
+    size_t k;
+    for (k = 0; u && k < n; k++)
+        if (!isfinite(u[k])) return 0;
+    return 1;
+}
+
+rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
+                           const rf_rig_options *opt, const rf_rig_car_record *rec, double *y,
+                           rf_rig_info *info)
+{
+    static car zero;
+    car c = zero;
+    rf_rig_options o = opt ? *opt : rf_rig_options_default();
+    double st_y[RC_MAX_STATE] = {0}, dt, nd, fmax_hz, x0 = 0, v0 = 0, vr = 0;
+    rf_mode modes[RF_MAX_MODE];
+    size_t ns, i, j, k, q, nm, events = 0;
+    rf_status st;
+    if (!m || !rec || !y || (nfx && !fx) || nfx > RF_RIG_CAR_MAX_EFFECTS || !options_ok(&o))
+        return RF_EINVAL;
+    ns = rec->ns;
+    dt = rec->dt_s;
+    if (ns < 2 || !(isfinite(dt) && dt > 0)) return RF_EINVAL;
+    if ((st = car_system(&c, m)) != RF_OK) return st;
+    for (j = 0; j < c.s.nw; j++) {
+        if (!all_finite(rec->zr[j], ns)) return RF_EINVAL;
+        c.A = fmax(c.A, max_abs(rec->zr[j], ns));
+        for (k = 0; rec->zr[j] && k + 1 < ns; k++) vr = fmax(vr, fabs(rec->zr[j][k + 1] - rec->zr[j][k]) / dt);
+    }
+    if (!all_finite(rec->x0, rec->x0 ? c.n : 0) || !all_finite(rec->v0, rec->v0 ? c.n : 0))
+        return RF_EINVAL;
+    x0 = rec->x0 ? max_abs(rec->x0, c.n) : 0;
+    v0 = rec->v0 ? max_abs(rec->v0, c.n) : 0;
+    c.rec = 1;
+    c.A += x0;   /* the travel the record can plausibly cause, for the step */
+    /* event velocity scale: the pads' rates, the start velocities and the
+     * start displacements at the lowest mode */
+    c.vscale = fmax(vr, v0);
+    if (rf_modal_analyze(&c.s, 0, modes, &nm) == RF_OK && nm)
+        c.vscale = fmax(c.vscale, x0 * 2 * RF_PI * modes[0].fn_hz);
+    if (!(c.vscale > 0)) c.vscale = 1;
+    if ((st = setup(&c, m, fx, nfx)) != RF_OK) return st;
+    fmax_hz = f_fastest(&c, m);
+    nd = fmax(1.0, ceil(o.steps_per_mode * fmax_hz * dt - 1e-9));
+    if (!(nd * (double)(ns - 1) <= RF_RIG_DRIVE_MAX_STEPS)) return RF_EINVAL;
+
+    for (i = 0; i < c.n; i++) {
+        st_y[i] = rec->x0 ? rec->x0[i] : 0;
+        st_y[c.n + i] = rec->v0 ? rec->v0[i] : 0;
+    }
+    for (k = 0; k < ns; k++) {
+        double out[RC_MAX_OUT], h = dt / nd;
+        pads p0, raw;
+        /* the pads over [k, k + 1]: linear between the prefiltered samples */
+        for (j = 0; j < c.s.nw; j++) {
+            const double *u = rec->zr[j];
+            c.seg_z[j] = rf_sim_drive_sample(u, k, ns);
+            c.seg_v[j] = k + 1 < ns ? (rf_sim_drive_sample(u, k + 1, ns) - c.seg_z[j]) / dt : 0;
+            raw.u[j] = u ? u[k] : 0;
+            raw.ud[j] = rf_sim_rate(u, k, ns, dt);
+        }
+        pads_at(&c, 0, &p0);
+        if (k == 0) start_modes(&c, &p0, st_y);
+        else refresh_modes(&c, &p0, st_y);   /* the pad rates jump at a sample */
+        outputs(&c, &raw, st_y, out);
+        for (q = 0; q < c.nout; q++) y[q * ns + k] = out[q];
+        if (k + 1 == ns) break;
+        for (i = 0; i < (size_t)nd; i++) {
+            double t0 = (double)i * h;
+            events += step(&c, t0, st_y, i + 1 == (size_t)nd ? dt - t0 : h);
+        }
+    }
+    if (info) {
+        memset(info, 0, sizeof *info);
+        info->h_s = dt / nd;
+        info->f_max_hz = fmax_hz;
+        info->steps_per_cycle = (size_t)nd;
+        info->events = events;
+    }
+    return RF_OK;
 }
