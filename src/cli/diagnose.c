@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include "cli.h"
 #include "diagnose_fourposter.h"
+#include "diagnose_report.h"
 #include "diagnose_records.h"
 #include "extract.h"
 #include "ridefrf/diagnose.h"
@@ -96,64 +97,36 @@ static void progress(void *ctx, size_t done, size_t total, const char *effect)
     if (done == total) fputs("\r\033[K", stderr);
 }
 
-static int parse_candidates(const char *list, rf_effect *out, size_t *n)
+typedef struct {
+    rf_effect *out;
+    size_t n;
+} cand_set;
+
+static int add_candidate(void *ctx, const char *name, size_t len)
 {
-    const char *p = list;
-    *n = 0;
-    while (*p) {
-        size_t len = strcspn(p, ",");
-        char name[40];
-        int e;
-        if (len == 0 || len >= sizeof name)
-            return cli_fail("diagnose", "--candidates '%s': empty or overlong name", list);
-        memcpy(name, p, len);
-        name[len] = '\0';
-        e = rf_effect_find(name);
-        if (e < 0) {
-            const char *names[RF_EFFECT_COUNT], *near;
-            for (int i = 0; i < RF_EFFECT_COUNT; i++) names[i] = rf_effect_name((rf_effect)i);
-            near = rf_text_nearest(name, len, names, RF_EFFECT_COUNT);
-            return cli_fail("diagnose", "--candidates: unknown effect '%s'%s%s%s", name,
-                            near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
-        }
-        for (size_t i = 0; i < *n; i++)
-            if (out[i] == (rf_effect)e)
-                return cli_fail("diagnose", "--candidates: '%s' given twice", name);
-        out[(*n)++] = (rf_effect)e;
-        p += len;
-        if (*p == ',' && !*++p) return cli_fail("diagnose", "--candidates: trailing comma");
+    cand_set *l = ctx;
+    int e = rf_effect_find(name);
+    if (e < 0) {
+        const char *names[RF_EFFECT_COUNT], *near;
+        for (int i = 0; i < RF_EFFECT_COUNT; i++) names[i] = rf_effect_name((rf_effect)i);
+        near = rf_text_nearest(name, len, names, RF_EFFECT_COUNT);
+        return cli_fail("diagnose", "--candidates: unknown effect '%s'%s%s%s", name,
+                        near ? " (did you mean '" : "", near ? near : "", near ? "'?)" : "");
     }
-    if (*n == 0) return cli_fail("diagnose", "--candidates: empty list");
+    for (size_t i = 0; i < l->n; i++)
+        if (l->out[i] == (rf_effect)e)
+            return cli_fail("diagnose", "--candidates: '%s' given twice", name);
+    l->out[l->n++] = (rf_effect)e;
     return 0;
 }
 
-static void json_params(rf_json *j, const rf_diag_candidate *c, int with_sigma)
+static int parse_candidates(const char *list, rf_effect *out, size_t *n)
 {
-    size_t i, np = rf_effect_nparams(c->effect);
-    rf_json_begin_object(j);
-    for (i = 0; i < np; i++) {
-        rf_json_key(j, rf_effect_param_name(c->effect, i));
-        rf_json_number(j, c->params[i]);
-    }
-    rf_json_end_object(j);
-    if (!with_sigma) return;
-    rf_json_key(j, "params_sigma");
-    rf_json_begin_object(j);
-    for (i = 0; i < np; i++) {
-        rf_json_key(j, rf_effect_param_name(c->effect, i));
-        rf_json_number(j, c->sigma[i]);
-    }
-    rf_json_end_object(j);
-}
-
-static void json_bands(rf_json *j, const double *db)
-{
-    rf_json_begin_object(j);
-    for (int b = 0; b < RF_BAND_COUNT; b++) {
-        rf_json_key(j, rf_band_name((rf_band)b));
-        rf_json_number(j, db[b]);
-    }
-    rf_json_end_object(j);
+    cand_set l = {out, 0};
+    char name[40];
+    int r = cli_diag_candidates(list, name, sizeof name, add_candidate, &l);
+    *n = l.n;
+    return r;
 }
 
 static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mode_note)
@@ -169,25 +142,16 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
                   d->final_heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz,
                   d->gap_band);
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
-    rf_json_key(&j, "params"); json_params(&j, best, 1);
-    rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
-    if (d->unsure) {
-        rf_json_key(&j, "why");
-        rf_json_string(&j, rf_diag_why_text(d->why));
-    }
+    rf_json_key(&j, "params"); cli_json_effect_params(&j, best->effect, best->params);
+    rf_json_key(&j, "params_sigma"); cli_json_effect_params(&j, best->effect, best->sigma);
+    cli_json_unsure(&j, d->unsure, rf_diag_why_text(d->why));
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
     for (i = 0; i < d->neffects; i++) {
         const rf_effect_term *t = &d->effects[i];
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(t->effect));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        for (size_t k = 0; k < rf_effect_nparams(t->effect); k++) {
-            rf_json_key(&j, rf_effect_param_name(t->effect, k));
-            rf_json_number(&j, t->p[k]);
-        }
-        rf_json_end_object(&j);
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, t->effect, t->p);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -198,20 +162,12 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
                            k < rf_effect_nparams(d->effects[i].effect); k++)
             rf_json_string(&j, rf_effect_param_name(d->effects[i].effect, k));
     rf_json_end_array(&j);
-    rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
-    rf_json_key(&j, "band_gap_after_db"); json_bands(&j, best->band_gap_db);
+    cli_json_band_gaps(&j, d->band_gap_before_db, best->band_gap_db);
     rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
     rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
-    rf_json_key(&j, "amplitude_dependence_db"); rf_json_number(&j, d->amp_dependence_db);
-    rf_json_key(&j, "amplitude_dependence_z"); rf_json_number(&j, d->amp_dependence_z);
-    rf_json_key(&j, "scatter");
-    rf_json_begin_object(&j);
-    rf_json_key(&j, "amp_rel"); rf_json_number(&j, d->noise_amp_rel);
-    rf_json_key(&j, "phase_deg"); rf_json_number(&j, d->noise_phase_deg);
-    rf_json_key(&j, "harmonic_floor_rel"); rf_json_number(&j, d->noise_floor_rel);
-    rf_json_key(&j, "mean_rel"); rf_json_number(&j, d->noise_mean_rel);
-    rf_json_key(&j, "assumed"); rf_json_bool(&j, d->scatter_assumed);
-    rf_json_end_object(&j);
+    cli_json_scatter(&j, d->amp_dependence_db, d->amp_dependence_z, d->noise_amp_rel,
+                     d->noise_phase_deg, (const double[]){d->noise_floor_rel, d->noise_mean_rel},
+                     d->scatter_assumed);
     if (mode_note[0]) {   /* a time series: how it was read, "MODE (WHY)" */
         size_t len = strcspn(mode_note, " ");
         char name[16];
@@ -228,20 +184,15 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
             rf_json_string(&j, why);
         }
     }
-    rf_json_key(&j, "rows"); rf_json_number(&j, (double)d->n_rows);
-    rf_json_key(&j, "heldout_rows"); rf_json_number(&j, (double)d->n_heldout);
-    rf_json_key(&j, "heldout_road_amp_m"); rf_json_number(&j, d->heldout_amp_m);
+    cli_json_rows(&j, d->n_rows, d->n_heldout, d->heldout_amp_m);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
     for (i = 0; i < d->ncand; i++) {
         const rf_diag_candidate *c = &d->cand[i];
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(c->effect));
-        rf_json_key(&j, "params"); json_params(&j, c, 0);
-        rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, c->heldout_gap_after_db);
-        rf_json_key(&j, "gap_after_db"); rf_json_number(&j, c->gap_after_db);
-        rf_json_key(&j, "score"); rf_json_number(&j, c->score);
-        rf_json_key(&j, "at_bound"); rf_json_bool(&j, c->at_bound);
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, c->effect, c->params);
+        cli_json_rank_scores(&j, c->heldout_gap_after_db, c->gap_after_db, c->score, c->at_bound);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -263,31 +214,20 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
 {
     const rf_diag_candidate *best = &d->cand[0], *second = d->ncand > 1 ? &d->cand[1] : NULL;
     rf_output o;
-    int b;
     rf_system_output(s, d->gap_output, &o);
-    printf("# ridefrf %s diagnose\n# model: %s\n# measured: %s\n", RIDEFRF_VERSION_STRING, model, meas_path);
+    cli_diag_print_head("", model, meas_path);
     if (mode_note[0]) printf("# time series read as: %s\n", mode_note);
-    printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
-    if (isfinite(d->heldout_amp_m))
-        printf(" (road amplitude %.6g m, and every third frequency of the others)\n",
-               d->heldout_amp_m);
-    else printf(" (every third frequency)\n");
-    printf("scatter (%s): amplitude %.3g %%, phase %.3g deg",
-           d->scatter_assumed ? "ASSUMED: too few neighbouring rows to estimate it"
-                              : "estimated from the data",
-           100 * d->noise_amp_rel, d->noise_phase_deg);
+    cli_diag_print_rows(d->n_rows, d->n_heldout, d->heldout_amp_m);
+    cli_diag_print_scatter(d->scatter_assumed, d->noise_amp_rel, d->noise_phase_deg);
     if (meas->has & ((1u << RF_COL_H2) | (1u << RF_COL_H3)))
         printf(", harmonic floor %.3g %% of the fundamental", 100 * d->noise_floor_rel);
     printf("\n");
     printf("modes: body %.4g Hz, wheel hop %.4g Hz\n", d->body_hz, d->wheel_hop_hz);
-    printf("gap before: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
-           d->gap_before_db, d->heldout_gap_before_db);
+    cli_diag_print_gap("before", d->gap_before_db, d->heldout_gap_before_db);
     printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n", o.name, rf_band_name(d->gap_band),
            d->gap_f_lo_hz, d->gap_f_hi_hz);
     if (isfinite(d->heldout_amp_m) || d->amp_dependence_db > 0)
-        printf("amplitude dependence: %.3g dB between the smallest and largest road amplitude "
-               "(%.3g times the scatter): %s\n", d->amp_dependence_db, d->amp_dependence_z,
-               d->amp_dependence_z > 3 ? "the cause is nonlinear" : "consistent with a linear cause");
+        cli_diag_print_amp_dependence(d->amp_dependence_db, d->amp_dependence_z);
     else
         printf("amplitude dependence: one road amplitude only, cannot tell linear from "
                "nonlinear causes\n");
@@ -303,8 +243,7 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     if (best->at_bound && d->why != RF_DIAG_WHY_AT_BOUND)
         printf("  note: a parameter ended on its search bound\n");
     if (d->neffects > 1) {
-        printf("compound: with a second effect the held-out rows are predicted better than the "
-               "parsimony margin:\n  effects:");
+        cli_diag_print_compound();
         for (size_t i = 0; i < d->neffects; i++) {
             printf("%s %s", i ? ";" : "", rf_effect_name(d->effects[i].effect));
             for (size_t k = 0; k < rf_effect_nparams(d->effects[i].effect); k++)
@@ -314,14 +253,8 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
         printf("\n  gap after both: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
                d->final_gap_after_db, d->final_heldout_gap_after_db);
     }
-    printf("gap after: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
-           best->gap_after_db, best->heldout_gap_after_db);
-    printf("per band (dB RMS, before -> after):");
-    for (b = 0; b < RF_BAND_COUNT; b++)
-        if (isfinite(d->band_gap_before_db[b]))
-            printf(" %s %.3g -> %.3g", rf_band_name((rf_band)b), d->band_gap_before_db[b],
-                   best->band_gap_db[b]);
-    printf("\n");
+    cli_diag_print_gap("after", best->gap_after_db, best->heldout_gap_after_db);
+    cli_diag_print_bands(d->band_gap_before_db, best->band_gap_db);
     if (second) {
         printf("runner-up: %s", rf_effect_name(second->effect));
         print_params(second, 0);
@@ -337,11 +270,11 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
                    second->score - best->score > 100 ? "it fails to predict the rows no fit saw"
                    : "a small margin; see the ranking");
     }
-    printf("\n# rank effect score heldout_gap_after_db gap_after_db params\n");
+    cli_diag_print_rank_head();
     for (size_t i = 0; i < d->ncand; i++) {
         const rf_diag_candidate *c = &d->cand[i];
-        printf("%zu %s %.6g %.6g %.6g", i + 1, rf_effect_name(c->effect), c->score,
-               c->heldout_gap_after_db, c->gap_after_db);
+        cli_diag_print_rank(i + 1, rf_effect_name(c->effect), c->score, c->heldout_gap_after_db,
+                            c->gap_after_db);
         print_params(c, 0);
         printf("\n");
     }
@@ -364,9 +297,7 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
     }
     f = fopen(path, "w");
     if (!f) { rc = cli_fail("diagnose", "--table %s: cannot write", path); goto out; }
-    fprintf(f, "# ridefrf %s diagnose table: effect %s\n# blocks: one per (output, road "
-            "amplitude), gnuplot index in the order below\n", RIDEFRF_VERSION_STRING,
-            rf_effect_name(d->cand[0].effect));
+    cli_diag_table_head(f, rf_effect_name(d->cand[0].effect), "output, road amplitude");
     int block = 0;
     for (o = 0; o < rf_system_output_count(s); o++) {
         double done_amp[64];
@@ -381,20 +312,13 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
             if (k < ndone || ndone == 64) continue;
             done_amp[ndone++] = r->road_amp_m;
             if (block++) fputs("\n\n", f);
-            fprintf(f, "# index %d: output %s, road_amp_m %.12g\n# f_hz measured_amp "
-                    "measured_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg\n",
-                    block - 1, out.name, r->road_amp_m);
+            fprintf(f, "# index %d: output %s, road_amp_m %.12g\n", block - 1, out.name,
+                    r->road_amp_m);
+            cli_diag_table_columns(f);
             for (j = i; j < meas->n; j++) {   /* rows of the series, in file order */
                 const rf_meas_row *q = &meas->rows[j];
                 if (q->output != o || q->road_amp_m != r->road_amp_m) continue;
-                cli_put_num(f, q->f_hz, 0, 1);
-                cli_put_num(f, q->amp, 0, 0);
-                cli_put_num(f, q->phase_deg, 0, 0);
-                cli_put_num(f, amp0[j], 0, 0);
-                cli_put_num(f, ph0[j], 0, 0);
-                cli_put_num(f, amp1[j], 0, 0);
-                cli_put_num(f, ph1[j], 0, 0);
-                fputc('\n', f);
+                cli_diag_table_row(f, q, amp0[j], ph0[j], amp1[j], ph1[j]);
             }
         }
     }
@@ -500,12 +424,7 @@ int cli_diagnose(int argc, char **argv)
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }
-    if (meas.n < RF_DIAG_MIN_ROWS) {
-        size_t n = meas.n;
-        rf_measured_free(&meas);
-        return cli_fail("diagnose", "%s: %zu rows; the fit needs at least %d", meas_path, n,
-                        RF_DIAG_MIN_ROWS);
-    }
+    if ((r = cli_diag_enough_rows(meas_path, &meas)) != 0) return r;
     if (ncand) {
         opt.candidates = cands;
         opt.ncandidates = ncand;

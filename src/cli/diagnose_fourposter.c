@@ -3,51 +3,45 @@
 #include <stdlib.h>
 #include <string.h>
 #include "diagnose_fourposter.h"
-#include "diagnose_records.h"
+#include "diagnose_report.h"
 #include "ridefrf/json.h"
 #include "ridefrf/text.h"
 
-/* --candidates for a half or full car: names rf_fourposter_candidates gives. */
-static int parse_candidates(const rf_model *m, const char *list, rf_fp_effect *out, size_t *n)
+typedef struct {
+    const rf_model *m;
+    rf_fp_effect *out;
+    size_t n;
+} cand_set;
+
+/* A --candidates name for a half or full car: one rf_fourposter_candidates gives. */
+static int add_candidate(void *ctx, const char *name, size_t len)
 {
-    rf_fp_effect all[RF_FP_MAX_CAND];
-    size_t nall = rf_fourposter_candidates(m, all, RF_FP_MAX_CAND), i;
-    const char *p = list;
-    *n = 0;
-    while (*p) {
-        size_t len = strcspn(p, ",");
-        char name[RF_FP_NAME_MAX];
-        if (len == 0 || len >= sizeof name)
-            return cli_fail("diagnose", "--candidates '%s': empty or overlong name", list);
-        memcpy(name, p, len);
-        name[len] = '\0';
-        if (rf_fourposter_effect_find(m, name, &out[*n]) != RF_OK) {
-            const char *names[RF_FP_MAX_CAND], *near;
-            for (i = 0; i < nall; i++) names[i] = all[i].name;
-            near = rf_text_nearest(name, len, names, nall);
-            return cli_fail("diagnose", "--candidates: '%s' is not an effect of this %s car%s%s%s",
-                            name, rf_model_kind_name(m->kind), near ? " (did you mean '" : "",
-                            near ? near : "", near ? "'?)" : "");
-        }
-        for (i = 0; i < *n; i++)
-            if (strcmp(out[i].name, name) == 0)
-                return cli_fail("diagnose", "--candidates: '%s' given twice", name);
-        (*n)++;
-        p += len;
-        if (*p == ',' && !*++p) return cli_fail("diagnose", "--candidates: trailing comma");
+    cand_set *l = ctx;
+    size_t i;
+    if (rf_fourposter_effect_find(l->m, name, &l->out[l->n]) != RF_OK) {
+        rf_fp_effect all[RF_FP_MAX_CAND];
+        const char *names[RF_FP_MAX_CAND], *near;
+        size_t nall = rf_fourposter_candidates(l->m, all, RF_FP_MAX_CAND);
+        for (i = 0; i < nall; i++) names[i] = all[i].name;
+        near = rf_text_nearest(name, len, names, nall);
+        return cli_fail("diagnose", "--candidates: '%s' is not an effect of this %s car%s%s%s",
+                        name, rf_model_kind_name(l->m->kind), near ? " (did you mean '" : "",
+                        near ? near : "", near ? "'?)" : "");
     }
-    if (*n == 0) return cli_fail("diagnose", "--candidates: empty list");
+    for (i = 0; i < l->n; i++)
+        if (strcmp(l->out[i].name, name) == 0)
+            return cli_fail("diagnose", "--candidates: '%s' given twice", name);
+    l->n++;
     return 0;
 }
 
-static void json_bands(rf_json *j, const double *db)
+static int parse_candidates(const rf_model *m, const char *list, rf_fp_effect *out, size_t *n)
 {
-    rf_json_begin_object(j);
-    for (int b = 0; b < RF_BAND_COUNT; b++) {
-        rf_json_key(j, rf_band_name((rf_band)b));
-        rf_json_number(j, db[b]);
-    }
-    rf_json_end_object(j);
+    cand_set l = {m, out, 0};
+    char name[RF_FP_NAME_MAX];
+    int r = cli_diag_candidates(list, name, sizeof name, add_candidate, &l);
+    *n = l.n;
+    return r;
 }
 
 static void json_param(rf_json *j, const rf_fp_effect *e, double v)
@@ -80,8 +74,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "effect"); rf_json_string(&j, best->effect.name);
     rf_json_key(&j, "params"); json_param(&j, &best->effect, best->value);
     rf_json_key(&j, "params_sigma"); json_param(&j, &best->effect, best->sigma);
-    rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
-    if (d->unsure) { rf_json_key(&j, "why"); rf_json_string(&j, d->why); }
+    cli_json_unsure(&j, d->unsure, d->why);
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
     for (i = 0; i < d->neffects; i++) {
@@ -100,8 +93,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     for (i = 0; i < d->nundetermined; i++) rf_json_string(&j, d->undetermined[i].name);
     rf_json_end_array(&j);
     rf_json_key(&j, "screened"); rf_json_number(&j, (double)d->nscreened);
-    rf_json_key(&j, "band_gap_before_db"); json_bands(&j, d->band_gap_before_db);
-    rf_json_key(&j, "band_gap_after_db"); json_bands(&j, d->final_band_gap_db);
+    cli_json_band_gaps(&j, d->band_gap_before_db, d->final_band_gap_db);
     rf_json_key(&j, "gaps");
     rf_json_begin_array(&j);
     for (k = 0; k < d->nseries; k++)
@@ -124,17 +116,9 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "roll_hz"); rf_json_number(&j, d->roll_hz);
     rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_lo_hz);
     rf_json_key(&j, "wheel_hop_hi_hz"); rf_json_number(&j, d->wheel_hop_hi_hz);
-    rf_json_key(&j, "amplitude_dependence_db"); rf_json_number(&j, d->amp_dependence_db);
-    rf_json_key(&j, "amplitude_dependence_z"); rf_json_number(&j, d->amp_dependence_z);
-    rf_json_key(&j, "scatter");
-    rf_json_begin_object(&j);
-    rf_json_key(&j, "amp_rel"); rf_json_number(&j, d->noise_amp_rel);
-    rf_json_key(&j, "phase_deg"); rf_json_number(&j, d->noise_phase_deg);
-    rf_json_key(&j, "assumed"); rf_json_bool(&j, d->scatter_assumed);
-    rf_json_end_object(&j);
-    rf_json_key(&j, "rows"); rf_json_number(&j, (double)d->n_rows);
-    rf_json_key(&j, "heldout_rows"); rf_json_number(&j, (double)d->n_heldout);
-    rf_json_key(&j, "heldout_road_amp_m"); rf_json_number(&j, d->heldout_amp_m);
+    cli_json_scatter(&j, d->amp_dependence_db, d->amp_dependence_z, d->noise_amp_rel,
+                     d->noise_phase_deg, NULL, d->scatter_assumed);
+    cli_json_rows(&j, d->n_rows, d->n_heldout, d->heldout_amp_m);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
     for (i = 0; i < d->ncand; i++) {
@@ -142,10 +126,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, c->effect.name);
         rf_json_key(&j, "params"); json_param(&j, &c->effect, c->value);
-        rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, c->heldout_gap_after_db);
-        rf_json_key(&j, "gap_after_db"); rf_json_number(&j, c->gap_after_db);
-        rf_json_key(&j, "score"); rf_json_number(&j, c->score);
-        rf_json_key(&j, "at_bound"); rf_json_bool(&j, c->at_bound);
+        cli_json_rank_scores(&j, c->heldout_gap_after_db, c->gap_after_db, c->score, c->at_bound);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -159,52 +140,34 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
     const rf_fp_candidate *best = &d->cand[0], *second = d->ncand > 1 ? &d->cand[1] : NULL;
     rf_output o;
     size_t i, k;
-    int b;
-    printf("# ridefrf %s diagnose (four-poster)\n# model: %s\n# measured: %s\n", RIDEFRF_VERSION_STRING,
-           model, meas_path);
-    printf("rows: %zu, held out of every fit: %zu", d->n_rows, d->n_heldout);
-    if (isfinite(d->heldout_amp_m))
-        printf(" (road amplitude %.6g m, and every third frequency of the others)\n",
-               d->heldout_amp_m);
-    else printf(" (every third frequency)\n");
-    printf("scatter (%s): amplitude %.3g %%, phase %.3g deg\n",
-           d->scatter_assumed ? "ASSUMED: too few neighbouring rows to estimate it"
-                              : "estimated from the data",
-           100 * d->noise_amp_rel, d->noise_phase_deg);
+    cli_diag_print_head(" (four-poster)", model, meas_path);
+    cli_diag_print_rows(d->n_rows, d->n_heldout, d->heldout_amp_m);
+    cli_diag_print_scatter(d->scatter_assumed, d->noise_amp_rel, d->noise_phase_deg);
+    printf("\n");
     printf("modes: heave %.4g Hz", d->heave_hz);
     if (isfinite(d->pitch_hz)) printf(", pitch %.4g Hz", d->pitch_hz);
     if (isfinite(d->roll_hz)) printf(", roll %.4g Hz", d->roll_hz);
     printf(", wheel hop %.4g-%.4g Hz\n", d->wheel_hop_lo_hz, d->wheel_hop_hi_hz);
-    printf("gap before: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
-           d->gap_before_db, d->heldout_gap_before_db);
+    cli_diag_print_gap("before", d->gap_before_db, d->heldout_gap_before_db);
     printf("gap is largest in %s under %s, band %s (%.4g-%.4g Hz)\n",
            out_name(s, d->gap_output, &o), rf_pad_name(s, d->gap_input),
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
     if (isfinite(d->heldout_amp_m))
-        printf("amplitude dependence: %.3g dB between the smallest and largest road amplitude "
-               "(%.3g times the scatter): %s\n", d->amp_dependence_db, d->amp_dependence_z,
-               d->amp_dependence_z > 3 ? "the cause is nonlinear" : "consistent with a linear cause");
+        cli_diag_print_amp_dependence(d->amp_dependence_db, d->amp_dependence_z);
     printf("\neffect: %s", best->effect.name);
     if (best->effect.param) printf(" %s = %.6g +/- %.2g", best->effect.param, best->value, best->sigma);
     if (d->unsure) printf("   (UNSURE: %s)", d->why);
     printf("\n");
     if (best->at_bound) printf("  note: its parameter ended on its search bound: not a finding\n");
     if (d->neffects > 1) {
-        printf("compound: with a second effect the held-out rows are predicted better than the "
-               "parsimony margin:\n  effects:");
+        cli_diag_print_compound();
         for (i = 0; i < d->neffects; i++)
             printf("%s %s %s = %.6g", i ? ";" : "", d->effects[i].name, d->effects[i].param,
                    d->effect_value[i]);
         printf("\n");
     }
-    printf("gap after: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
-           d->final_gap_after_db, d->final_heldout_gap_after_db);
-    printf("per band (dB RMS, before -> after):");
-    for (b = 0; b < RF_BAND_COUNT; b++)
-        if (isfinite(d->band_gap_before_db[b]))
-            printf(" %s %.3g -> %.3g", rf_band_name((rf_band)b), d->band_gap_before_db[b],
-                   d->final_band_gap_db[b]);
-    printf("\n");
+    cli_diag_print_gap("after", d->final_gap_after_db, d->final_heldout_gap_after_db);
+    cli_diag_print_bands(d->band_gap_before_db, d->final_band_gap_db);
     if (d->nundetermined) {
         printf("not determined by these data (their whole range moves the fit by less than the "
                "scatter; drive roll, warp or single wheels to see them):");
@@ -225,17 +188,14 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
     for (k = 0; k < d->nseries; k++) {
         const rf_fp_series *sr = &d->series[k];
         printf("%s %s:", out_name(s, sr->output, &o), rf_pad_name(s, sr->input));
-        for (b = 0; b < RF_BAND_COUNT; b++)
-            if (isfinite(sr->before_db[b]))
-                printf(" %s %.3g -> %.3g", rf_band_name((rf_band)b), sr->before_db[b],
-                       sr->after_db[b]);
+        cli_diag_print_band_pairs(sr->before_db, sr->after_db);
         printf("\n");
     }
-    printf("\n# rank effect score heldout_gap_after_db gap_after_db params\n");
+    cli_diag_print_rank_head();
     for (i = 0; i < d->ncand; i++) {
         const rf_fp_candidate *c = &d->cand[i];
-        printf("%zu %s %.6g %.6g %.6g", i + 1, c->effect.name, c->score, c->heldout_gap_after_db,
-               c->gap_after_db);
+        cli_diag_print_rank(i + 1, c->effect.name, c->score, c->heldout_gap_after_db,
+                            c->gap_after_db);
         if (c->effect.param) printf(" %s = %.6g", c->effect.param, c->value);
         printf("\n");
     }
@@ -259,9 +219,8 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
     }
     f = fopen(path, "w");
     if (!f) { rc = cli_fail("diagnose", "--table %s: cannot write", path); goto out; }
-    fprintf(f, "# ridefrf %s diagnose table: effect %s\n# blocks: one per (output, input, road "
-            "amplitude), gnuplot index in the order below\n", RIDEFRF_VERSION_STRING,
-            d->neffects ? d->effects[0].name : "none");
+    cli_diag_table_head(f, d->neffects ? d->effects[0].name : "none",
+                        "output, input, road amplitude");
     memset(done, 0, n);
     for (o = 0; o < rf_system_output_count(s); o++)
         for (i = 0; i < n; i++) {
@@ -269,22 +228,15 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
             rf_output out;
             if (r->output != o || done[i]) continue;
             if (block++) fputs("\n\n", f);
-            fprintf(f, "# index %d: output %s, road_amp_m %.12g, input %s\n# f_hz measured_amp "
-                    "measured_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg\n",
-                    block - 1, out_name(s, o, &out), r->road_amp_m, rf_pad_name(s, r->input));
+            fprintf(f, "# index %d: output %s, road_amp_m %.12g, input %s\n", block - 1,
+                    out_name(s, o, &out), r->road_amp_m, rf_pad_name(s, r->input));
+            cli_diag_table_columns(f);
             for (j = i; j < n; j++) {   /* the series, in file order */
                 const rf_meas_row *q = &meas->rows[j];
                 if (q->output != o || q->input != r->input || q->road_amp_m != r->road_amp_m)
                     continue;
                 done[j] = 1;
-                cli_put_num(f, q->f_hz, 0, 1);
-                cli_put_num(f, q->amp, 0, 0);
-                cli_put_num(f, q->phase_deg, 0, 0);
-                cli_put_num(f, v[j], 0, 0);
-                cli_put_num(f, v[n + j], 0, 0);
-                cli_put_num(f, v[2 * n + j], 0, 0);
-                cli_put_num(f, v[3 * n + j], 0, 0);
-                fputc('\n', f);
+                cli_diag_table_row(f, q, v[j], v[n + j], v[2 * n + j], v[3 * n + j]);
             }
         }
     if (fclose(f) != 0) rc = cli_fail("diagnose", "--table %s: write error", path);
@@ -310,12 +262,7 @@ int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_sys
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }
-    if (meas.n < RF_DIAG_MIN_ROWS) {
-        size_t n = meas.n;
-        rf_measured_free(&meas);
-        return cli_fail("diagnose", "%s: %zu rows; the fit needs at least %d", meas_path, n,
-                        RF_DIAG_MIN_ROWS);
-    }
+    if ((r = cli_diag_enough_rows(meas_path, &meas)) != 0) return r;
     d = malloc(sizeof *d);
     if (!d) {
         rf_measured_free(&meas);

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "cli.h"
 #include "diagnose_records.h"
+#include "diagnose_report.h"
 #include "ridefrf/json.h"
 #include "ridefrf/measured.h"
 #include "ridefrf/records.h"
@@ -15,24 +16,6 @@ typedef struct {
     rf_timeseries ts;
     rf_record rec;
 } loaded;
-
-void cli_json_gaps(rf_json *j, double before_db, double after_db, double heldout_before_db,
-                   double heldout_after_db, const char *output, const char *input,
-                   double f_lo_hz, double f_hi_hz, rf_band band)
-{
-    rf_json_key(j, "gap_before_db"); rf_json_number(j, before_db);
-    rf_json_key(j, "gap_after_db"); rf_json_number(j, after_db);
-    rf_json_key(j, "heldout_gap_before_db"); rf_json_number(j, heldout_before_db);
-    rf_json_key(j, "heldout_gap_after_db"); rf_json_number(j, heldout_after_db);
-    rf_json_key(j, "gap");
-    rf_json_begin_object(j);
-    rf_json_key(j, "output"); rf_json_string(j, output);
-    if (input) { rf_json_key(j, "input"); rf_json_string(j, input); }
-    rf_json_key(j, "f_lo_hz"); rf_json_number(j, f_lo_hz);
-    rf_json_key(j, "f_hi_hz"); rf_json_number(j, f_hi_hz);
-    rf_json_key(j, "band"); rf_json_string(j, rf_band_name(band));
-    rf_json_end_object(j);
-}
 
 static int load_record(const char *path, const rf_system *s, loaded *l)
 {
@@ -102,25 +85,10 @@ static void json_effect(rf_json *j, const rf_update_param *p)
 /* The nonlinear effect as an entry of effects/ranking. */
 static void json_nl_effect(rf_json *j, const rf_nlrec_result *nl, int sigma)
 {
-    size_t i, np = rf_effect_nparams(nl->effect);
     rf_json_begin_object(j);
     rf_json_key(j, "effect"); rf_json_string(j, rf_effect_name(nl->effect));
-    rf_json_key(j, "params");
-    rf_json_begin_object(j);
-    for (i = 0; i < np; i++) {
-        rf_json_key(j, rf_effect_param_name(nl->effect, i));
-        rf_json_number(j, nl->p[i]);
-    }
-    rf_json_end_object(j);
-    if (sigma) {
-        rf_json_key(j, "params_sigma");
-        rf_json_begin_object(j);
-        for (i = 0; i < np; i++) {
-            rf_json_key(j, rf_effect_param_name(nl->effect, i));
-            rf_json_number(j, nl->sigma[i]);
-        }
-        rf_json_end_object(j);
-    }
+    rf_json_key(j, "params"); cli_json_effect_params(j, nl->effect, nl->p);
+    if (sigma) { rf_json_key(j, "params_sigma"); cli_json_effect_params(j, nl->effect, nl->sigma); }
 }
 
 /* Where the nonlinear effect goes among the linear terms (by importance):
@@ -155,15 +123,8 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
                   d->heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
     if (nl_position(d) == 0) {
-        size_t k, np = rf_effect_nparams(d->nl.effect);
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(d->nl.effect));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        for (k = 0; k < np; k++) {
-            rf_json_key(&j, rf_effect_param_name(d->nl.effect, k));
-            rf_json_number(&j, d->nl.p[k]);
-        }
-        rf_json_end_object(&j);
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, d->nl.effect, d->nl.p);
     } else if (u->nterm) {
         const rf_update_param *p = &u->p[u->term[0]];
         char nm[RF_NAME_MAX + 8];
@@ -210,8 +171,7 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
-    rf_json_key(&j, "unsure"); rf_json_bool(&j, d->unsure);
-    if (d->unsure) { rf_json_key(&j, "why"); rf_json_string(&j, d->why); }
+    cli_json_unsure(&j, d->unsure, d->why);
     rf_json_key(&j, "at_bound");
     rf_json_begin_array(&j);
     for (i = 0; i < u->nparam; i++)
