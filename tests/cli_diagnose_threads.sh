@@ -30,6 +30,14 @@ c=$cases/compound_friction_cs
 same 2 $c/model.car $c/measured.tsv --table "$tmp/t"
 grep -q '^  effects: friction_body F = .*; param_cs cs = ' "$tmp/s1" && ok || bad "compound: no pair found"
 same env $c/model.car $c/measured.tsv --json
+# the top-level params and params_sigma are the first term's of effects
+for key in params params_sigma; do
+    awk -v k="\"$key\": {" 'index($0, k) { n++; on = 1; next }
+        on && /}/ { on = 0 } on { sub(/^ +/, ""); print > (FILENAME "." n) }' "$tmp/s1"
+    [ -s "$tmp/s1.1" ] && cmp -s "$tmp/s1.1" "$tmp/s1.2" && ok ||
+        bad "compound JSON: top-level $key differs from effects[0]'s"
+    rm -f "$tmp"/s1.*
+done
 # a single effect and the bare model
 c=$cases/friction_body
 same "2 3" $c/model.car $c/measured.tsv --table "$tmp/t"

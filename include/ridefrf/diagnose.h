@@ -103,8 +103,12 @@ typedef struct {
      * the pair predicts the held-out rows better than the parsimony margin */
     size_t neffects;
     rf_effect_term effects[RF_DIAG_MAX_EFFECTS];
+    /* 1-sigma of each term's parameters, the other terms held at their fit
+     * (so they leave out the terms' correlation) */
+    double effects_sigma[RF_DIAG_MAX_EFFECTS][RF_EFFECT_MAX_PARAMS];
     int effects_at_bound;
     double final_gap_after_db, final_heldout_gap_after_db;
+    double final_band_gap_db[RF_BAND_COUNT];   /* all rows, by the final model */
 } rf_diagnosis;
 
 typedef struct {

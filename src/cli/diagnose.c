@@ -141,9 +141,17 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
     cli_json_gaps(&j, d->gap_before_db, d->final_gap_after_db, d->heldout_gap_before_db,
                   d->final_heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz,
                   d->gap_band);
+    /* effect and params are the final model's first term (equal to the
+       chosen candidate's refit unless a second term was added) */
     rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(best->effect));
-    rf_json_key(&j, "params"); cli_json_effect_params(&j, best->effect, best->params);
-    rf_json_key(&j, "params_sigma"); cli_json_effect_params(&j, best->effect, best->sigma);
+    if (d->neffects) {   /* the final model's first term */
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, d->effects[0].effect, d->effects[0].p);
+        rf_json_key(&j, "params_sigma");
+        cli_json_effect_params(&j, d->effects[0].effect, d->effects_sigma[0]);
+    } else {
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, best->effect, best->params);
+        rf_json_key(&j, "params_sigma"); cli_json_effect_params(&j, best->effect, best->sigma);
+    }
     cli_json_unsure(&j, d->unsure, rf_diag_why_text(d->why));
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
@@ -152,6 +160,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(t->effect));
         rf_json_key(&j, "params"); cli_json_effect_params(&j, t->effect, t->p);
+        rf_json_key(&j, "params_sigma"); cli_json_effect_params(&j, t->effect, d->effects_sigma[i]);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -162,7 +171,7 @@ static int write_json(const rf_diagnosis *d, const rf_system *s, const char *mod
                            k < rf_effect_nparams(d->effects[i].effect); k++)
             rf_json_string(&j, rf_effect_param_name(d->effects[i].effect, k));
     rf_json_end_array(&j);
-    cli_json_band_gaps(&j, d->band_gap_before_db, best->band_gap_db);
+    cli_json_band_gaps(&j, d->band_gap_before_db, d->final_band_gap_db);
     rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
     rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
     cli_json_scatter(&j, d->amp_dependence_db, d->amp_dependence_z, d->noise_amp_rel,
@@ -243,18 +252,18 @@ static void write_text(const rf_diagnosis *d, const rf_system *s, const rf_measu
     if (best->at_bound && d->why != RF_DIAG_WHY_AT_BOUND)
         printf("  note: a parameter ended on its search bound\n");
     if (d->neffects > 1) {
+        cli_diag_print_gap("after it alone", best->gap_after_db, best->heldout_gap_after_db);
         cli_diag_print_compound();
         for (size_t i = 0; i < d->neffects; i++) {
             printf("%s %s", i ? ";" : "", rf_effect_name(d->effects[i].effect));
             for (size_t k = 0; k < rf_effect_nparams(d->effects[i].effect); k++)
-                printf(" %s = %.6g", rf_effect_param_name(d->effects[i].effect, k),
-                       d->effects[i].p[k]);
+                printf(" %s = %.6g +/- %.2g", rf_effect_param_name(d->effects[i].effect, k),
+                       d->effects[i].p[k], d->effects_sigma[i][k]);
         }
-        printf("\n  gap after both: %.4g dB RMS over all rows, %.4g dB on held-out rows\n",
-               d->final_gap_after_db, d->final_heldout_gap_after_db);
+        printf("\n  (each +/- with the other effect held at its fit)\n");
     }
-    cli_diag_print_gap("after", best->gap_after_db, best->heldout_gap_after_db);
-    cli_diag_print_bands(d->band_gap_before_db, best->band_gap_db);
+    cli_diag_print_gap("after", d->final_gap_after_db, d->final_heldout_gap_after_db);
+    cli_diag_print_bands(d->band_gap_before_db, d->final_band_gap_db);
     if (second) {
         printf("runner-up: %s", rf_effect_name(second->effect));
         print_params(second, 0);

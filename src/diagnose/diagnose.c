@@ -738,6 +738,8 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
     int ab;
     out->neffects = e1 == RF_EFFECT_NONE ? 0 : 1;
     out->effects[0] = term_of(e1, c0->params);
+    memcpy(out->effects_sigma[0], c0->sigma, sizeof c0->sigma);
+    memcpy(out->final_band_gap_db, c0->band_gap_db, sizeof c0->band_gap_db);
     out->final_gap_after_db = c0->gap_after_db;
     out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
     if (e1 == RF_EFFECT_NONE) return RF_OK;
@@ -799,11 +801,19 @@ static rf_status compound(diag *d, rf_diagnosis *out, const rf_effect *cands, si
             st = predict(d, best, b2, SET_ALL);
         }
         if (st == RF_OK) {
+            double Lall = loss(d, SET_ALL);
+            double sc = fmax(1.0, Lall / (double)count_terms(d, SET_ALL));
             out->neffects = 2;
             out->effects[0] = term_of(e1, b1);
             out->effects[1] = term_of(best, b2);
             out->effects_at_bound = ab;
             out->final_gap_after_db = gap_db(d, SET_ALL, band_lo, -1);
+            for (k = 0; k < RF_BAND_COUNT; k++)
+                out->final_band_gap_db[k] = gap_db(d, SET_ALL, band_lo, (int)k);
+            /* each term's uncertainty with the other held at its fit */
+            uncertainty(d, best, b2, Lall, sc, out->effects_sigma[1]);
+            d->fixed[0] = term_of(best, b2);
+            uncertainty(d, e1, b1, Lall, sc, out->effects_sigma[0]);
         }
     }
     d->nfixed = 0;
