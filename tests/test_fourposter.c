@@ -359,6 +359,8 @@ static void test_blind(void)
         CHECK_CLOSE(d.effect_value[ia], 1.262, 0, 0.01);
         CHECK_CLOSE(d.effect_value[1 - ia], 2.7 - 1.262, 0, 0.01);
         CHECK(d.final_heldout_gap_after_db < 0.15 && !d.effects_at_bound);
+        for (int k = 0; k < 2; k++)   /* each term's standard error: finite, below the 1 % */
+            CHECK(d.effect_sigma[k] > 0 && d.effect_sigma[k] < 0.01 * d.effect_value[k]);
     }
     t = m;
     blind("full none", &m, &t, all4, 4, "none", 0, &d);

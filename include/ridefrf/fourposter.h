@@ -109,6 +109,7 @@ typedef struct {
     size_t neffects;
     rf_fp_effect effects[RF_FP_MAX_EFFECTS];
     double effect_value[RF_FP_MAX_EFFECTS];
+    double effect_sigma[RF_FP_MAX_EFFECTS];   /* 1-sigma, the other term held at its fit */
     int effects_at_bound;
     double final_gap_after_db, final_heldout_gap_after_db;
     double final_band_gap_db[RF_BAND_COUNT];

@@ -72,8 +72,11 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
                   d->final_heldout_gap_after_db, out_name(s, d->gap_output, &o),
                   rf_pad_name(s, d->gap_input), d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
     rf_json_key(&j, "effect"); rf_json_string(&j, best->effect.name);
-    rf_json_key(&j, "params"); json_param(&j, &best->effect, best->value);
-    rf_json_key(&j, "params_sigma"); json_param(&j, &best->effect, best->sigma);
+    /* the final model's first term (the chosen candidate unless a pair was refitted) */
+    rf_json_key(&j, "params");
+    json_param(&j, &best->effect, d->neffects ? d->effect_value[0] : best->value);
+    rf_json_key(&j, "params_sigma");
+    json_param(&j, &best->effect, d->neffects ? d->effect_sigma[0] : best->sigma);
     cli_json_unsure(&j, d->unsure, d->why);
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
@@ -81,6 +84,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, d->effects[i].name);
         rf_json_key(&j, "params"); json_param(&j, &d->effects[i], d->effect_value[i]);
+        rf_json_key(&j, "params_sigma"); json_param(&j, &d->effects[i], d->effect_sigma[i]);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -162,9 +166,9 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
     if (d->neffects > 1) {
         cli_diag_print_compound();
         for (i = 0; i < d->neffects; i++)
-            printf("%s %s %s = %.6g", i ? ";" : "", d->effects[i].name, d->effects[i].param,
-                   d->effect_value[i]);
-        printf("\n");
+            printf("%s %s %s = %.6g +/- %.2g", i ? ";" : "", d->effects[i].name,
+                   d->effects[i].param, d->effect_value[i], d->effect_sigma[i]);
+        printf("\n  (each +/- with the other effect held at its fit)\n");
     }
     cli_diag_print_gap("after", d->final_gap_after_db, d->final_heldout_gap_after_db);
     cli_diag_print_bands(d->band_gap_before_db, d->final_band_gap_db);

@@ -1021,6 +1021,7 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
     out->neffects = is_none(&c0->effect) ? 0 : 1;
     out->effects[0] = c0->effect;
     out->effect_value[0] = c0->value;
+    out->effect_sigma[0] = c0->sigma;
     out->effects_at_bound = c0->at_bound;
     out->final_gap_after_db = c0->gap_after_db;
     out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
@@ -1058,6 +1059,14 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
             out->effect_value[1] = b2;
             out->effects_at_bound = ab;
             out->final_gap_after_db = gap_db(d, SET_ALL, out->band_lo, -1, -1, 0);
+            {   /* each term's uncertainty with the other held at its fit */
+                double Lall = loss(d, SET_ALL);
+                double sc = fmax(1.0, Lall / (double)count_terms(d, SET_ALL));
+                out->effect_sigma[1] = uncertainty(d, &out->cand[best], b2, Lall, sc);
+                d->fixed = out->cand[best].effect;
+                d->fixed_value = b2;
+                out->effect_sigma[0] = uncertainty(d, c0, b1, Lall, sc);
+            }
         }
     }
     d->nfixed = 0;
