@@ -306,17 +306,35 @@ static FMT_INLINE void mul_64x128(uint64_t a, uint64_t hi, uint64_t lo, uint64_t
 #endif
 }
 
+/* 64 × 64 → 128 bits, one instruction where the compiler has 128-bit
+ * integers */
+static FMT_INLINE void mul_64x64(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo)
+{
+#if !defined(RF_FMT_PORTABLE) && defined(__SIZEOF_INT128__)
+    __extension__ typedef unsigned __int128 u128;
+    u128 p = (u128)a * b;
+    *hi = (uint64_t)(p >> 64);
+    *lo = (uint64_t)p;
+#else
+    mul64(a, b, hi, lo);
+#endif
+}
+
 /* Units of 2^−64 of N the fast path's fraction may be off by: below 1 from
  * the product's dropped low 64 bits, below 2^−7 from the table's rounding
- * (N < 2^57, relative error 2^−128); 4 leaves room. */
+ * (N < 2^57, relative error 2^−128); 4 leaves room. At prec <= 12 only the
+ * power's high word is used: M·lo, dropped, is below one unit of w2, and
+ * N < 10^12 < 2^40 puts the point at least 23 bits into w2 (w2 >= 2^62),
+ * so below 2^41 units of f; FAST_MARGIN12 leaves room. */
 #define FAST_MARGIN 4u
+#define FAST_MARGIN12 (1ull << 42)
 
 /* Fast: as digits_exact from the 128-bit power of ten, for a normalised
  * mantissa M (bit 63 set, |x| = M·2^e2, e2 = b − 63); returns 0 where the
  * table's rounding could matter, and the exact path has to decide. */
 static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, int *E)
 {
-    uint64_t w2, w1, q, f, lim = pow10_u64[prec];
+    uint64_t w2, w1, q, f, lim = pow10_u64[prec], margin = prec <= 12 ? FAST_MARGIN12 : FAST_MARGIN;
     /* floor(b·log10 2) = floor(b·1292913986 / 2^32) for -1074 <= b <= 1023
      * (scripts/fmt_pow10.py checks every b), shifted by 4096 to stay >= 0;
      * then E = floor(log10 |x|) exactly from the binade's threshold */
@@ -324,7 +342,8 @@ static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, i
     int e10 = e0 + (M >= fmt_pow10_thr[b + 1074]);
     int i = prec - 1 - e10 - FMT_POW10_MIN;
     unsigned sh;
-    mul_64x128(M, fmt_pow10[i].hi, fmt_pow10[i].lo, &w2, &w1);
+    if (prec <= 12) mul_64x64(M, fmt_pow10[i].hi, &w2, &w1);
+    else mul_64x128(M, fmt_pow10[i].hi, fmt_pow10[i].lo, &w2, &w1);
     /* N = |x|·10^(prec−1−E) = (w2:w1:·)·2^(b − 63 + t) in [10^(prec−1),
      * 10^prec); N < 2^57 and the product >= 2^190 put the point 6 to 63
      * bits into w2 */
@@ -333,7 +352,7 @@ static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, i
     f = w2 << (64 - sh) | w1 >> sh;
     /* round half to even: up iff f > 1/2; ties and near-ties (the
      * approximation's error could decide) go to the exact path */
-    if (f - ((1ull << 63) - FAST_MARGIN) <= 2 * FAST_MARGIN) return 0;
+    if (f - ((1ull << 63) - margin) <= 2 * margin) return 0;
     q += f >> 63;
     *E = e10;
     if (q == lim) { q /= 10; ++*E; }   /* 9.99...95 up to 10 */
@@ -344,9 +363,6 @@ static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, i
 /* RF_FMT_PORTABLE: the plain-C paths only (tests/test_fmt_portable.c) */
 #if !defined(RF_FMT_PORTABLE) && defined(__BYTE_ORDER__) && \
     __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && defined(__GNUC__)
-#if defined(__SIZEOF_INT128__)
-#define FMT_REG_LAYOUT 1   /* the layout in a 128-bit register: see fmt_g */
-#endif
 /* The 8 decimal digits of v < 10^8 as byte values 0..9, first digit in the
  * lowest byte, by multiply-and-shift in lanes of one 64-bit word: 2 lanes of
  * 4 digits, 4 of 2, 8 of 1. floor(y·10486/2^20) = floor(y/100) for
@@ -401,24 +417,43 @@ static int digits8_len(uint64_t w)
 
 static const uint64_t ascii_zeros = 0x3030303030303030ull;
 
-#if defined(FMT_REG_LAYOUT) && defined(__SSE2__)
+#if !defined(RF_FMT_PORTABLE) && defined(__GNUC__) && defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
-#define FMT_SSE2_DIGITS 1
-/* The 12 digits of q < 10^12 in ASCII, first in the lowest byte of w[0],
- * then four '0's, and the count of significant digits (q >= 10^11: the
- * first is not zero). Three groups of 4 digits (scalar divisions by 10^4)
- * spread over 16-bit lanes, 4 lanes a group; each lane divides its group by
- * 10^3, 10^2, 10, 1 with two high multiplies (floor(floor(4y·c/2^16)·t/2^16),
- * checked for every y < 10^4), and a digit is that quotient less 10 times
- * its left neighbour's (W. Muła's SSE2 conversion). */
-static FMT_INLINE int digits12_sse2(uint64_t q, uint64_t *w)
+#define FMT_SSE2 1
+/* 0xff bytes then zeros: 16 bytes loaded from fmt_ones + 16 − k have
+ * 0xff in bytes 0..k−1 */
+static const unsigned char fmt_ones[32] = {
+    255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255};
+
+/* The %g text (without the sign) of the prec <= 12 digits q·10^(12−prec)
+ * = u (10^11 <= u < 10^12) and the exponent E at p, NUL-terminated; returns
+ * the end. Writes up to 26 bytes.
+ *
+ * Digits: three groups of 4 (scalar divisions by 10^4) spread over 16-bit
+ * lanes, 4 lanes a group; each lane divides its group by 10^3, 10^2, 10, 1
+ * with two high multiplies (floor(floor(4y·c/2^16)·t/2^16), checked for
+ * every y < 10^4), and a digit is that quotient less 10 times its left
+ * neighbour's (W. Muła's SSE2 conversion): 12 digit values, first in byte
+ * 0, and four zeros.
+ *
+ * Layout, in the register, for the three forms:
+ *   d.ddde±XX      E < −4 or E >= prec    z = 0,  k = 1
+ *   ddd.ddd        0 <= E < prec          z = 0,  k = E + 1
+ *   0.000ddd       −4 <= E < 0            z = −E, k = 1
+ * D = the digits after z zero bytes (a 64-bit lane shift by 8z bits and
+ * the carry across lanes) plus '0' in every byte, then D[0..k) '.'
+ * D[k..) by a mask from fmt_ones, with no '.' when nothing follows it (D's
+ * '0's pad the integer part). The 17th byte of 0.000dddddddddddd is D[15]:
+ * D's high half is stored at p + 9 first. No branch on the form. */
+static FMT_INLINE char *fmt_text12_sse2(char *p, uint64_t u, int E, int prec)
 {
     const __m128i c = _mm_setr_epi16(8389, 5243, 13108, -32768, 8389, 5243, 13108, -32768);
     const __m128i t = _mm_setr_epi16(128, 2048, 8192, -32768, 128, 2048, 8192, -32768);
     const __m128i ten = _mm_set1_epi16(10);
-    uint64_t h = q / 10000u, l = q - h * 10000u, a = h / 10000u, b = h - a * 10000u;
-    __m128i v = _mm_cvtsi64_si128((long long)(a | b << 16 | l << 32)), lo, hi;
+    uint64_t h = u / 10000u, l = u - h * 10000u, a = h / 10000u, b = h - a * 10000u, d8;
+    __m128i v = _mm_cvtsi64_si128((long long)(a | b << 16 | l << 32)), lo, hi, m0, m1, r;
     unsigned nz;
+    int nd, fixed, neg, z, k, len;
     v = _mm_slli_epi16(v, 2);
     v = _mm_unpacklo_epi16(v, v);    /* a a b b l l 0 0 */
     lo = _mm_unpacklo_epi32(v, v);   /* a a a a b b b b */
@@ -429,10 +464,30 @@ static FMT_INLINE int digits12_sse2(uint64_t q, uint64_t *w)
     hi = _mm_sub_epi16(hi, _mm_slli_epi64(_mm_mullo_epi16(hi, ten), 16));
     v = _mm_packus_epi16(lo, hi);
     nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())) & 0xfffu;
+    nd = 32 - __builtin_clz(nz);      /* significant digits: %g drops trailing zeros */
+
+    fixed = ((unsigned)(E + 4) >= (unsigned)(prec + 4)) - 1;   /* masks: all ones for the fixed forms, */
+    neg = -(E < 0);                   /* for a negative exponent */
+    z = -E & neg & fixed;
+    k = 1 + (E & ~neg & fixed);
+    len = nd + z - k;                 /* digits after the point */
+    len = k + ((len + 1) & -(len > 0));
+
+    v = _mm_or_si128(_mm_sll_epi64(v, _mm_cvtsi32_si128(8 * z)),
+                     _mm_srl_epi64(_mm_slli_si128(v, 8), _mm_cvtsi32_si128(64 - 8 * z)));
     v = _mm_add_epi8(v, _mm_set1_epi8('0'));
-    w[0] = (uint64_t)_mm_cvtsi128_si64(v);
-    w[1] = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
-    return 32 - __builtin_clz(nz);
+    m0 = _mm_loadu_si128((const __m128i *)(const void *)(fmt_ones + 16 - k));
+    m1 = _mm_loadu_si128((const __m128i *)(const void *)(fmt_ones + 15 - k));
+    r = _mm_or_si128(_mm_and_si128(v, m0), _mm_andnot_si128(m1, _mm_slli_si128(v, 1)));
+    r = _mm_or_si128(r, _mm_and_si128(_mm_andnot_si128(m0, m1), _mm_set1_epi8('.')));
+    d8 = (uint64_t)_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v));
+    memcpy(p + 9, &d8, 8);
+    _mm_storeu_si128((__m128i *)(void *)p, r);
+    p += len;
+    memcpy(p, fmt_exp_text[E + 324], 8);   /* "e+XX", "e-XXX"; length in byte 7 */
+    p += fmt_exp_text[E + 324][7] & ~fixed;
+    *p = '\0';
+    return p;
 }
 #endif
 
@@ -469,14 +524,11 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     if (!digits_fast(m << (63 - (b - e)), b, prec, &q, &E))
         q = digits_exact(m, e, b, prec, &E);
 
+#if defined(FMT_SSE2)
+    if (prec <= 12) return (size_t)(fmt_text12_sse2(p, q * pow10_u64[12 - prec], E, prec) - buf);
+#endif
     /* the digits: 16 (or 17 at prec 17), first in the lowest byte of w[0];
      * nd of them significant (%g drops trailing zeros) */
-#if defined(FMT_SSE2_DIGITS)
-    if (prec <= 12) {
-        nd = digits12_sse2(q * pow10_u64[12 - prec], w);
-    } else
-#endif
-    {
     if (prec > 8 && prec <= 12) {   /* 8 + 4 digits (the tables' 12) */
         uint64_t hi = q / pow10_u64[prec - 8];
         w[0] = digits8((uint32_t)hi);
@@ -497,7 +549,6 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     if (nd == 0) nd = 1;
     w[0] += ascii_zeros;
     w[1] += ascii_zeros;
-    }
     is_exp = (unsigned)(E + 4) >= (unsigned)(prec + 4);
     fixed = is_exp - 1;               /* masks: all ones for the fixed forms, */
     neg = -(E < 0);                   /* for a negative exponent */
@@ -505,30 +556,6 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     k = 1 + (E & ~neg & fixed);
     len = nd + z - k;                 /* digits after the point */
     len = k + ((len + 1) & -(len > 0));
-#if defined(FMT_REG_LAYOUT)
-    if (prec <= 12) {
-        /* The layout below in registers: D = the 16 digit bytes shifted
-         * up by z bytes of '0' (12 + 4 <= 16 fit), written at p, then
-         * '.' and D from byte k on (D from byte k − 1, its first byte
-         * replaced) written at p + k. Reading the digits back from memory
-         * with unaligned loads would stall on store forwarding. */
-        __extension__ typedef unsigned __int128 u128;
-        unsigned zb = 8u * (unsigned)z, r = 8u * (unsigned)(k - 1);   /* z <= 4, k <= 12 */
-        uint64_t d0 = w[0] << zb | (ascii_zeros & ((1ull << zb) - 1)),
-                 d1 = w[1] << zb | (w[0] >> 1 >> (63 - zb));
-        u128 dr = ((u128)d1 << 64 | d0) >> r;
-        uint64_t t0 = ((uint64_t)dr & ~0xffull) | '.', t1 = (uint64_t)(dr >> 64);
-        memcpy(p, &d0, 8);   /* as 8-byte words: a 16-byte load of them */
-        memcpy(p + 8, &d1, 8);   /* would stall on store forwarding */
-        memcpy(p + k, &t0, 8);
-        memcpy(p + k + 8, &t1, 8);
-        p += len;
-        memcpy(p, fmt_exp_text[E + 324], 8);   /* "e+XX", "e-XXX"; length in byte 7 */
-        p += fmt_exp_text[E + 324][7] & ~fixed;
-        *p = '\0';
-        return (size_t)(p - buf);
-    }
-#endif
     /* t = "0000", the digits, '0's to the end */
     memcpy(t, "000000000000000000000000", 24);
     memcpy(t + 24, "000000000000000000000000", 24);
