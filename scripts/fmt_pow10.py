@@ -46,21 +46,35 @@ for i in range(0, len(exps), 12):
     print("    " + ", ".join(str(t) for t in exps[i:i + 12]) + ",")
 print("};")
 
-# For each binade b = floor(log2 |x|), -1074 <= b <= 1023, with
-# e0 = floor(b log10 2): the smallest normalised 64-bit mantissa M (|x| =
-# M 2^(b-63)) with |x| >= 10^(e0+1), i.e. ceil(10^(e0+1) 2^(63-b)), or
-# 2^64 - 1 (never reached: M's low 11 bits are zero) when 10^(e0+1) lies
-# above the binade. floor(log10 |x|) = e0 + (M >= fmt_pow10_thr[b + 1074]).
-print("static const uint64_t fmt_pow10_thr[] = {")
+# For each binade b = floor(log2 |x|), -1074 <= b <= 1023: e0 = floor(b
+# log10 2); thr, the smallest normalised 64-bit mantissa M (|x| = M 2^(b-63))
+# with |x| >= 10^(e0+1), i.e. ceil(10^(e0+1) 2^(63-b)), or 2^64 - 1 (never
+# reached: M's low 11 bits are zero) when 10^(e0+1) lies above the binade,
+# so that floor(log10 |x|) = e0 + (M >= thr); and sh12[c], the position of
+# the point in the high word of M * T.hi at 12 digits for E = e0 + c
+# (63 - b - t - 128 with t the exponent of 10^(11 - E); 0 where E is not
+# reached).
+print("static const struct {")
+print("    uint64_t thr;")
+print("    int16_t e0;")
+print("    uint8_t sh12[2];")
+print("} fmt_binade[] = {")
 row = []
 for b in range(-1074, 1024):
-    e0 = ((b * 1292913986 + (4096 << 32)) >> 32) - 4096
+    e0 = ((b * 1292913986 + (4096 << 32)) >> 32) - 4096   # checked above
     v = Fraction(10) ** (e0 + 1) * Fraction(2) ** (63 - b)
     t = -((-v.numerator) // v.denominator)   # ceil
     if t >= 2**64:
         t = 2**64 - 1
-    row.append(f"0x{t:016x}u")
-    if len(row) == 4:
+    sh = []
+    for c in (0, 1):
+        s = 11 - (e0 + c)
+        ok = S_MIN <= s <= S_MAX and (c == 0 or t < 2**64 - 1)
+        k = 63 - b - exps[s - S_MIN] - 128 if ok else 0
+        assert not ok or 23 <= k <= 63, (b, c, k)
+        sh.append(k)
+    row.append(f"{{0x{t:016x}u, {e0}, {{{sh[0]}, {sh[1]}}}}}")
+    if len(row) == 2:
         print("    " + ", ".join(row) + ",")
         row = []
 if row:

@@ -335,11 +335,9 @@ static FMT_INLINE void mul_64x64(uint64_t a, uint64_t b, uint64_t *hi, uint64_t 
 static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, int *E)
 {
     uint64_t w2, w1, q, f, lim = pow10_u64[prec], margin = prec <= 12 ? FAST_MARGIN12 : FAST_MARGIN;
-    /* floor(b·log10 2) = floor(b·1292913986 / 2^32) for -1074 <= b <= 1023
-     * (scripts/fmt_pow10.py checks every b), shifted by 4096 to stay >= 0;
-     * then E = floor(log10 |x|) exactly from the binade's threshold */
-    int e0 = (int)((uint64_t)((int64_t)b * 1292913986 + (4096ll << 32)) >> 32) - 4096;
-    int e10 = e0 + (M >= fmt_pow10_thr[b + 1074]);
+    /* E = floor(log10 |x|) exactly from the binade's floor(b·log10 2) and
+     * threshold (scripts/fmt_pow10.py) */
+    int c = M >= fmt_binade[b + 1074].thr, e10 = fmt_binade[b + 1074].e0 + c;
     int i = prec - 1 - e10 - FMT_POW10_MIN;
     unsigned sh;
     if (prec <= 12) mul_64x64(M, fmt_pow10[i].hi, &w2, &w1);
@@ -347,7 +345,7 @@ static FMT_INLINE int digits_fast(uint64_t M, int b, int prec, uint64_t *qout, i
     /* N = |x|·10^(prec−1−E) = (w2:w1:·)·2^(b − 63 + t) in [10^(prec−1),
      * 10^prec); N < 2^57 and the product >= 2^190 put the point 6 to 63
      * bits into w2 */
-    sh = (unsigned)(63 - b - fmt_pow10_exp[i] - 128);
+    sh = prec == 12 ? fmt_binade[b + 1074].sh12[c] : (unsigned)(63 - b - fmt_pow10_exp[i] - 128);
     q = w2 >> sh;
     f = w2 << (64 - sh) | w1 >> sh;
     /* round half to even: up iff f > 1/2; ties and near-ties (the
