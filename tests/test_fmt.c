@@ -147,6 +147,42 @@ int main(void)
         CHECK(strcmp(b, "0.10000000000000001") == 0);
     }
 
+    /* rf_fmt_g_row against the snprintf texts joined by sep: rows of 1 to
+     * 15 values mixing table magnitudes, random bit patterns (subnormals
+     * too), zeros, infinities and nan, at 12 digits and at other
+     * precisions; nothing written past n·(RF_FMT_G_MAX + 1) bytes */
+    {
+        enum { ROWMAX = 15, ROWBYTES = ROWMAX * (RF_FMT_G_MAX + 1) };
+        static const double odd[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, 1e-320, 1.0};
+        char got[ROWBYTES + 16], want[ROWMAX * 64];
+        double v[ROWMAX];
+        long rows_bad = 0;
+        for (i = 0; i < 200000; i++) {
+            size_t n = 1 + (size_t)(next64() % ROWMAX), j, w = 0;
+            int prec = i % 4 ? 12 : 1 + (int)(next64() % 17);
+            char sep = i & 1 ? ',' : ' ', *end;
+            for (j = 0; j < n; j++) {
+                uint64_t r = next64() % 8;
+                v[j] = r < 5 ? exp(urand(log(1e-12), log(1e6))) * (r & 1 ? -1 : 1)
+                       : r < 7 ? from_bits(next64()) : odd[next64() % 7];
+                if (isnan(v[j])) v[j] = NAN;   /* the tables' "nan", not "-nan" */
+                w += (size_t)snprintf(want + w, sizeof want - w, "%s%.*g", j ? (sep == ',' ? "," : " ") : "",
+                                      prec, v[j]);
+            }
+            memset(got, 'X', sizeof got);
+            end = rf_fmt_g_row(got, v, n, prec, sep);
+            for (j = n * (RF_FMT_G_MAX + 1); j < sizeof got && got[j] == 'X'; j++) {}
+            if ((size_t)(end - got) != w || memcmp(got, want, w) != 0 || j < sizeof got) {
+                if (rows_bad < 5)
+                    fprintf(stderr, "FAIL: rf_fmt_g_row at prec %d: '%.*s', snprintf '%s'\n", prec,
+                            (int)(end - got), got, want);
+                rows_bad++;
+            }
+        }
+        printf("rf_fmt_g_row vs snprintf: 200000 rows, %ld differ\n", rows_bad);
+        CHECK(rows_bad == 0);
+    }
+
     /* speed, for the record (not checked: machines differ) */
     {
         static double vals[200000];
