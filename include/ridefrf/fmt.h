@@ -2,11 +2,12 @@
  *
  * rf_fmt_g writes what printf("%.*g", prec, x) writes in the C locale with
  * round-to-nearest (glibc: correctly rounded from the exact binary value,
- * ties to even), byte for byte, for every finite double, 15 to 20 times
- * faster than glibc's snprintf (make bench: fmt_g12). tests/test_fmt.c and tests/test_fmt_bulk.c compare it with
- * snprintf on over 10^8 doubles (every binade, subnormals, integers,
- * powers of ten and their neighbours, values that round to 10^k, signed
- * zeros, exact ties). */
+ * ties to even), byte for byte, for every finite double, many times
+ * faster than glibc's snprintf (make bench: fmt_g12). tests/test_fmt.c
+ * and tests/test_fmt_bulk_a.c, _b.c compare it with snprintf on over 10^8
+ * doubles (every binade, subnormals, integers, powers of ten and their
+ * neighbours, values that round to 10^k, signed zeros, exact ties), and
+ * rf_fmt_g_row with snprintf's texts joined. */
 #ifndef RIDEFRF_FMT_H
 #define RIDEFRF_FMT_H
 
@@ -29,8 +30,8 @@ extern "C" {
  * "-0" as printf does. Uses no global state; thread-safe.
  *
  * Method (src/core/fmt.c): |x|·10^(prec−1−E), E = floor(log10 |x|), from
- * one 64 × 128-bit product with a table of powers of ten, rounded half to
- * even; when the product's error could decide the rounding (ties and
+ * one 64 × 128-bit product (64 × 64 at prec <= 12) with a table of powers
+ * of ten, rounded half to even; when the product's error could decide the rounding (ties and
  * values within 2^−62 of one), exact integer and bignum arithmetic
  * decides. */
 #define RF_FMT_G_PREC_MAX 17
