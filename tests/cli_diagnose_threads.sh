@@ -43,6 +43,14 @@ c=$cases/friction_body
 same "2 3" $c/model.car $c/measured.tsv --table "$tmp/t"
 for name in tire_damping none; do same 2 $cases/$name/model.car $cases/$name/measured.tsv --json; done
 
+# a four-poster case with a nonlinear corner effect: the rig runs of its
+# predictions on threads
+h=examples/hatchback_half.car
+"$bin" rig $h --effect friction_susp_r:F=40 --noise 0.01,0.5 --grid log:0.8:8:6 \
+    --amps 0.003,0.006 >"$tmp/fp.tsv" && ok || bad "four-poster rig run"
+same 2 $h "$tmp/fp.tsv" --table "$tmp/t"
+grep -q '^effect: friction_susp_r F = ' "$tmp/s1" && ok || bad "four-poster: friction_susp_r not found"
+
 # progress on a terminal (util-linux script gives stderr one), none in a pipe
 c=$cases/tire_damping
 if command -v script >/dev/null 2>&1; then
@@ -50,6 +58,11 @@ if command -v script >/dev/null 2>&1; then
         "$tmp/tty" >/dev/null 2>&1 </dev/null
     grep -q 'ridefrf diagnose: 13/17 param_kt' "$tmp/tty" && grep -q 'ridefrf diagnose: 17/17' "$tmp/tty" &&
         ok || bad "no progress on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"
+    timeout 300 script -qefc "$bin diagnose $h $tmp/fp.tsv -j 2 >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    grep -q 'ridefrf diagnose: 1/[0-9]* param_' "$tmp/tty" &&
+        grep -q 'ridefrf diagnose: [0-9]*/[0-9]* friction_susp_r' "$tmp/tty" &&
+        ok || bad "four-poster: no progress on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"
 else
     bad "script (util-linux) missing: progress on a terminal not checked"
 fi

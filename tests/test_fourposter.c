@@ -311,7 +311,7 @@ static void blind(const char *label, const rf_model *model, const rf_model *trut
     if (!CHECK(simulate(truth, pats, npat, full ? full_outs : half_outs, full ? 9 : 6, roll,
                         &meas)))
         return;
-    if (CHECK(rf_fourposter_diagnose(model, &meas, NULL, 0, d) == RF_OK)) {
+    if (CHECK(rf_fourposter_diagnose(model, &meas, NULL, 0, NULL, d) == RF_OK)) {
         int ok = want ? CHECK(strcmp(d->cand[0].effect.name, want) == 0) : 1;
         if (want_v > 0) ok &= CHECK_CLOSE(d->cand[0].value, want_v, 0, 0.05);
         ok &= CHECK(!d->cand[0].at_bound);
@@ -448,7 +448,7 @@ static void test_corner(void)
     rf_corner_effect fr2 = {RF_CORNER_FRICTION_SUSP, 2, {140, 0}};
     rf_fp_effect lr[3];
     if (CHECK(rig_data(&m, &fr, 8, amps_f, all4, 4, full_outs, 9, &meas)) &&
-        CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, &d) == RF_OK)) {
+        CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, NULL, &d) == RF_OK)) {
         CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0);
         CHECK_CLOSE(d.cand[0].value, 64, 0, 0.05);
         CHECK(!d.unsure && d.amp_dependence_z > 3 && d.nscreened > 0);
@@ -459,7 +459,7 @@ static void test_corner(void)
     }
     rf_measured_free(&meas);
     if (CHECK(rig_data(&h, &st, 8, amps_h, hp, 2, half_outs, 6, &meas)) &&
-        CHECK(rf_fourposter_diagnose(&h, &meas, NULL, 0, &d) == RF_OK)) {
+        CHECK(rf_fourposter_diagnose(&h, &meas, NULL, 0, NULL, &d) == RF_OK)) {
         CHECK(strcmp(d.cand[0].effect.name, "tire_stiffening_r") == 0);
         CHECK_CLOSE(d.cand[0].value, 1.5e9, 0, 0.05);
         if (getenv("FP_VERBOSE"))
@@ -474,7 +474,7 @@ static void test_corner(void)
         CHECK(rf_fourposter_effect_find(&m, "none", &lr[0]) == RF_OK &&
               rf_fourposter_effect_find(&m, "friction_susp_rl", &lr[1]) == RF_OK &&
               rf_fourposter_effect_find(&m, "friction_susp_rr", &lr[2]) == RF_OK) &&
-        CHECK(rf_fourposter_diagnose(&m, &meas, lr, 3, &d) == RF_OK)) {
+        CHECK(rf_fourposter_diagnose(&m, &meas, lr, 3, NULL, &d) == RF_OK)) {
         CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0 ||
               strcmp(d.cand[0].effect.name, "friction_susp_rr") == 0);
         CHECK(d.unsure && strstr(d.why, "other side of the axle") != NULL);

@@ -131,13 +131,24 @@ rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const 
                                 size_t n, const rf_measured *meas, double *amp,
                                 double *phase_deg);
 
+typedef struct {
+    /* threads for the rig runs of a prediction: 0 = the number of cores, 1
+     * = the caller's only; the diagnosis is the same for every value */
+    unsigned nthreads;
+    /* called on the caller's thread after each candidate's fit, each exact
+     * refit and at the end (done == total), e.g. for progress; may be NULL */
+    void (*progress)(void *ctx, size_t done, size_t total, const char *effect);
+    void *ctx;
+} rf_fp_options;
+
 /* Diagnose half or full car m (without a seat's position keys varied)
  * against meas (parsed against m's system). cands (NULL: every candidate)
- * as rf_fourposter_candidates gives them. RF_EINVAL for a quarter car,
- * fewer than RF_DIAG_MIN_ROWS rows; RF_ENOMEM. */
+ * as rf_fourposter_candidates gives them; opt NULL: one thread, no
+ * progress. RF_EINVAL for a quarter car, fewer than RF_DIAG_MIN_ROWS rows;
+ * RF_ENOMEM. */
 rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                                  const rf_fp_effect *cands, size_t ncand,
-                                 rf_fp_diagnosis *out);
+                                 const rf_fp_options *opt, rf_fp_diagnosis *out);
 
 #ifdef __cplusplus
 }

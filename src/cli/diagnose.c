@@ -90,13 +90,6 @@ static void diag_help(void)
     printf("\n");
 }
 
-static void progress(void *ctx, size_t done, size_t total, const char *effect)
-{
-    (void)ctx;
-    fprintf(stderr, "\rridefrf diagnose: %zu/%zu %-20s", done, total, effect);
-    if (done == total) fputs("\r\033[K", stderr);
-}
-
 typedef struct {
     rf_effect *out;
     size_t n;
@@ -422,7 +415,8 @@ int cli_diagnose(int argc, char **argv)
         if (xo.sines.mode != RF_SINES_AUTO || xo.record)
             return cli_fail("diagnose", "--mode applies to time series, not to a "
                                   "four-poster MEASURED table");
-        return cli_diagnose_fourposter(&c, &m, &s, meas_path, cand_list, table, json);
+        return cli_diagnose_fourposter(&c, &m, &s, meas_path, cand_list, table, json,
+                                       opt.nthreads);
     }
     if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
     if (rf_model_has_seat(&m))
@@ -438,7 +432,7 @@ int cli_diagnose(int argc, char **argv)
         opt.candidates = cands;
         opt.ncandidates = ncand;
     }
-    if (isatty(STDERR_FILENO)) opt.progress = progress;
+    if (isatty(STDERR_FILENO)) opt.progress = cli_diag_progress;
     st = rf_diagnose(&m, &meas, &opt, &d);
     if (st != RF_OK) {
         rf_measured_free(&meas);

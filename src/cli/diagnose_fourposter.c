@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "diagnose_fourposter.h"
 #include "diagnose_report.h"
 #include "ridefrf/json.h"
@@ -252,8 +253,9 @@ out:
 
 int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_system *s,
                             const char *meas_path, const char *cand_list, const char *table,
-                            int json)
+                            int json, unsigned nthreads)
 {
+    rf_fp_options opt = {nthreads, NULL, NULL};
     rf_fp_effect cands[RF_FP_MAX_CAND];
     size_t ncand = 0;
     rf_measured meas;
@@ -272,7 +274,8 @@ int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_sys
         rf_measured_free(&meas);
         return cli_fail("diagnose", "out of memory");
     }
-    st = rf_fourposter_diagnose(m, &meas, ncand ? cands : NULL, ncand, d);
+    if (isatty(STDERR_FILENO)) opt.progress = cli_diag_progress;
+    st = rf_fourposter_diagnose(m, &meas, ncand ? cands : NULL, ncand, &opt, d);
     if (st != RF_OK) {
         r = cli_fail("diagnose", "%s: %s", meas_path, rf_strerror(st));
     } else if (table && (r = write_table(table, m, s, &meas, d)) != 0) {

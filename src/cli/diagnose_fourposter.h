@@ -7,10 +7,11 @@
 #include "ridefrf/fourposter.h"
 
 /* Diagnose half or full car m on the MEASURED table at meas_path, with the
- * candidates of cand_list (NULL: all) and a --table (may be NULL); returns
- * the exit status (messages printed). */
+ * candidates of cand_list (NULL: all), a --table (may be NULL) and the rig
+ * runs on nthreads threads (0: every core); returns the exit status
+ * (messages printed). */
 int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_system *s,
                             const char *meas_path, const char *cand_list, const char *table,
-                            int json);
+                            int json, unsigned nthreads);
 
 #endif

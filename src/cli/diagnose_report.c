@@ -206,3 +206,10 @@ int cli_diag_candidates(const char *list, char *name, size_t name_max,
     }
     return n ? 0 : cli_fail("diagnose", "--candidates: empty list");
 }
+
+void cli_diag_progress(void *ctx, size_t done, size_t total, const char *effect)
+{
+    (void)ctx;
+    fprintf(stderr, "\rridefrf diagnose: %zu/%zu %-20s", done, total, effect);
+    if (done == total) fputs("\r\033[K", stderr);
+}

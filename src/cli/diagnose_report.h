@@ -52,6 +52,10 @@ void cli_diag_print_rank_head(void);
 void cli_diag_print_rank(size_t rank, const char *effect, double score,
                          double heldout_gap_after_db, double gap_after_db);
 
+/* Progress on stderr ("\rridefrf diagnose: DONE/TOTAL EFFECT"), the line
+ * cleared at the end: the diagnoses' progress callback on a terminal. */
+void cli_diag_progress(void *ctx, size_t done, size_t total, const char *effect);
+
 /* --table: the file's first lines (series: "output, road amplitude" or the
  * like), a series' column line after its "# index" line, and one row. */
 void cli_diag_table_head(FILE *f, const char *effect, const char *series);

@@ -9,6 +9,7 @@
 #include "ridefrf/frf.h"
 #include "ridefrf/linalg.h"
 #include "ridefrf/modal.h"
+#include "ridefrf/parallel.h"
 #include "diagnose/diag_util.h"
 #include "internal.h"
 
@@ -374,6 +375,10 @@ typedef struct {
     int df;                       /* corner effects by describing functions */
     double refine_step;           /* golden-section half width around a start, ln */
     rf_rig_options rig;
+    rf_parallel *pool;            /* threads for the rig runs (NULL: this one) */
+    rf_rig_harmonics *pt_h;       /* per point, RF_MAX_OUTPUT: the rig's results */
+    rf_status *pt_st;
+    unsigned char *pt_need;       /* per point: a row of the current set uses it */
 } fp;
 
 static int in_set(const fp *d, size_t i, int set)
@@ -389,7 +394,11 @@ static rf_status make_points(fp *d)
     d->row_pt = malloc(n * sizeof *d->row_pt);
     d->pt_in = malloc(n * sizeof *d->pt_in);
     d->pt_f = malloc(2 * n * sizeof *d->pt_f);
-    if (!d->row_pt || !d->pt_in || !d->pt_f) return RF_ENOMEM;
+    d->pt_st = malloc(n * sizeof *d->pt_st);
+    d->pt_need = malloc(n);
+    d->pt_h = malloc(n * RF_MAX_OUTPUT * sizeof *d->pt_h);
+    if (!d->row_pt || !d->pt_in || !d->pt_f || !d->pt_st || !d->pt_need || !d->pt_h)
+        return RF_ENOMEM;
     d->pt_a = d->pt_f + n;
     d->npt = 0;
     for (i = 0; i < n; i++) {   /* rows of one point are usually adjacent: look back first */
@@ -533,12 +542,34 @@ static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const
 }
 
 /* Rows by the four-poster rig, at the points rows of d->set need. */
+typedef struct {
+    fp *d;
+    const rf_model *mm;
+    const rf_system *s;
+    const rf_corner_effect *fx;
+    size_t nfx;
+} rig_job;
+
+/* Point k of a rig prediction (a job of rf_parallel_run: each writes its
+ * own point's results, so any thread count gives the same). */
+static int rig_point(void *ctx, size_t k, unsigned thread)
+{
+    const rig_job *j = ctx;
+    fp *d = j->d;
+    double sign[RF_MAX_WHEEL];
+    (void)thread;
+    if (!d->pt_need[k]) return 0;
+    rf_pad_signs(j->s, d->pt_in[k], sign);
+    d->pt_st[k] = rf_rig_car_point(j->mm, j->fx, j->nfx, &d->rig, d->pt_f[k], d->pt_a[k], sign,
+                                   d->pt_h + k * RF_MAX_OUTPUT);
+    return 0;
+}
+
 static rf_status rig_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const double *cv,
                          size_t nce)
 {
     rf_system s;
     rf_corner_effect fx[2];
-    rf_rig_harmonics h[RF_MAX_OUTPUT];
     size_t k, i, q;
     rf_status st;
     if ((st = rf_system_assemble(mm, &s)) != RF_OK) return st;
@@ -548,16 +579,18 @@ static rf_status rig_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, cons
         fx[q].p[0] = cv[q];
         fx[q].p[1] = NAN;
     }
+    memset(d->pt_need, 0, d->npt);
+    for (i = 0; i < d->meas->n; i++)
+        if (in_set(d, i, d->set)) d->pt_need[d->row_pt[i]] = 1;
+    {
+        rig_job j = {d, mm, &s, fx, nce};
+        rf_parallel_run(d->pool, d->npt, rig_point, &j);
+    }
     for (k = 0; k < d->npt; k++) {
-        double sign[RF_MAX_WHEEL];
-        int need = 0;
-        for (i = 0; i < d->meas->n; i++)
-            if (d->row_pt[i] == k && in_set(d, i, d->set)) { need = 1; break; }
-        if (!need) continue;
-        rf_pad_signs(&s, d->pt_in[k], sign);
-        st = rf_rig_car_point(mm, fx, nce, &d->rig, d->pt_f[k], d->pt_a[k], sign, h);
+        const rf_rig_harmonics *h = d->pt_h + k * RF_MAX_OUTPUT;
+        if (!d->pt_need[k]) continue;
         /* a point that never settles still reports its last cycles */
-        if (st != RF_OK && st != RF_ENOCONV) return st;
+        if ((st = d->pt_st[k]) != RF_OK && st != RF_ENOCONV) return st;
         for (i = 0; i < d->meas->n; i++)
             if (d->row_pt[i] == k) {
                 d->amp[i] = h[d->meas->rows[i].output].amp;
@@ -1104,8 +1137,18 @@ static void series_gaps(fp *d, rf_fp_diagnosis *out, int after)
     }
 }
 
+/* Progress steps: every candidate, the exact refits, the final refit and
+ * the compound stage. */
+#define FP_STEPS(ncand) ((ncand) + RF_FP_EXACT + 2)
+
+static void report(const rf_fp_options *opt, size_t done, size_t ncand, const char *name)
+{
+    if (opt && opt->progress) opt->progress(opt->ctx, done, FP_STEPS(ncand), name);
+}
+
 rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
-                                 const rf_fp_effect *cands, size_t ncand, rf_fp_diagnosis *out)
+                                 const rf_fp_effect *cands, size_t ncand,
+                                 const rf_fp_options *opt, rf_fp_diagnosis *out)
 {
     rf_fp_effect all[RF_FP_MAX_CAND];
     size_t n, c, nterms_held, i;
@@ -1134,6 +1177,9 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     d.ph = d.amp + n;
     memset(d.held, 0, n);
     if ((st = make_points(&d)) != RF_OK) goto done;
+    /* without threads (none wanted, or none to be had) on this one: the
+     * result is the same */
+    if (opt && opt->nthreads != 1) d.pool = rf_parallel_alloc(opt->nthreads);
     d.set = SET_ALL;
     d.refine_step = 0.25;
     d.rig = rf_rig_options_default();
@@ -1171,6 +1217,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     for (c = 0; c < ncand; c++) {
         rf_fp_candidate *cd = &out->cand[out->ncand];
         double spread;
+        report(opt, c, ncand, cands[c].name);
         if (is_nonlinear(&cands[c]) && !nonlinear_ok) continue;
         memset(cd, 0, sizeof *cd);
         cd->effect = cands[c];
@@ -1199,7 +1246,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
      * describing-function optimum; the others leave the ranking */
     {
         unsigned char picked[RF_FP_MAX_CAND] = {0};
-        size_t k, w = 0;
+        size_t k, w = 0, nrefit = 0;
         for (k = 0; k < RF_FP_EXACT; k++) {
             size_t b = out->ncand;
             for (c = 0; c < out->ncand; c++)
@@ -1216,6 +1263,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                     out->nscreened++;
                     continue;
                 }
+                report(opt, ncand + nrefit++, ncand, cd.effect.name);
                 d.refine_step = FP_DF_REACH * (log(cd.hi) - log(cd.lo)) / (FP_GRID - 1);
                 fit(&d, &cd, SET_TRAIN, &cd.train_value, &cd.train_value, &cd.at_bound, NULL);
                 d.refine_step = 0.25;
@@ -1285,6 +1333,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     {
         rf_fp_candidate *cd = &out->cand[0];
         int has = !is_none(&cd->effect);
+        report(opt, ncand + RF_FP_EXACT, ncand, cd->effect.name);
         if (is_nonlinear(&cd->effect)) d.refine_step = 0.1;   /* the rig: each step costs */
         Lall = fit(&d, cd, SET_ALL, has ? &cd->train_value : NULL, &cd->value, &cd->at_bound, NULL);
         d.refine_step = 0.25;
@@ -1300,6 +1349,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
         if ((st = d.st) != RF_OK) goto done;
         if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
     }
+    report(opt, ncand + RF_FP_EXACT + 1, ncand, "compound");
     if ((st = compound(&d, out, scale, nterms_held)) != RF_OK) goto done;
     /* the final model's prediction, for the gaps per series */
     d.set = SET_ALL;
@@ -1312,6 +1362,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     for (i = 0; i < RF_BAND_COUNT; i++)
         out->final_band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
     series_gaps(&d, out, 1);
+    report(opt, FP_STEPS(ncand), ncand, "");
     st = RF_OK;
 done:
     predictor_free(&d.p);
@@ -1320,5 +1371,9 @@ done:
     free(d.row_pt);
     free(d.pt_in);
     free(d.pt_f);
+    free(d.pt_st);
+    free(d.pt_need);
+    free(d.pt_h);
+    rf_parallel_free(d.pool);
     return st;
 }
