@@ -33,6 +33,14 @@ typedef struct {
  * value (message printed). */
 int cli_opt(cli_args *a, const char *name, int has_value, const char **value);
 
+/* Options that take a value, in a table ending with {NULL, NULL}: if
+ * argv[i] is one of them, consume it and set its value; returns as cli_opt. */
+typedef struct {
+    const char *name;
+    const char **value;
+} cli_opt_value;
+int cli_opt_values(cli_args *a, const cli_opt_value *table);
+
 /* Handle -s, --format and the MODEL positional; returns 1 if consumed,
  * 0 if unknown, -1 on error (message printed). */
 int cli_common_arg(cli_args *a, cli_common *c);

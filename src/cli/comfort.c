@@ -545,27 +545,178 @@ static int parse_at(const char *text, const rf_model *m, double *x, double *y)
     return 1;
 }
 
+/* --track-coherence of a full car on a random road, into opt and l. */
+static int parse_coherence(const char *text, const rf_model *m, const rf_road *road,
+                           rf_comfort_options *opt, layout *l)
+{
+    double coh;
+    if (m->kind != RF_FULL)
+        return cli_fail("comfort", "--track-coherence: a %s car has one track "
+                        "(left and right tracks need a full car)", rf_model_kind_name(m->kind));
+    if (!cli_number(text, &coh) || !(coh >= 0 && coh <= 1))
+        return cli_fail("comfort", "--track-coherence '%s': must be a number from 0 "
+                        "(independent tracks) to 1 (identical)", text);
+    if (road->kind == RF_ROAD_SINE)
+        return cli_fail("comfort", "--track-coherence: a sine road is the same "
+                        "sinusoid on both tracks; coherence applies to random roads");
+    opt->track_coherence = coh;
+    l->coherence_given = 1;
+    l->coherence = coh;
+    l->tracks = coh == 1 ? "identical" : coh == 0 ? "independent" : "partly coherent";
+    return 0;
+}
+
+/* A profile road: its spectrum (into road->spectrum and *spec, the caller
+ * frees it), the ISO 8608 fit, and the band it covers at every speed. */
+static int load_profile(rf_road *road, int coherence_given, const rf_model *m,
+                        const double *speeds, size_t nspeed, rf_spectrum **spec,
+                        rf_spectrum_iso_fit *fit, layout *l)
+{
+    rf_profile_info info;
+    rf_status st;
+    double n_lo, n_hi;
+    char err[256];
+    size_t i;
+    int band_warned = 0;
+    if ((st = rf_profile_scan(road->profile_path, &info, err, sizeof err)) != RF_OK ||
+        (st = rf_profile_spectrum(road->profile_path, &info, spec, err, sizeof err)) != RF_OK)
+        return cli_fail("comfort", "%s", st == RF_ENOMEM ? "out of memory" : err);
+    if (info.resampled)
+        fprintf(stderr, "ridefrf comfort: warning: %s: uneven spacing (steps %.6g to "
+                "%.6g m): resampled every %.6g m by linear interpolation\n",
+                road->profile_path, info.step_min_m, info.step_max_m, info.dx_m);
+    road->spectrum = *spec;
+    if (rf_spectrum_iso8608_fit(*spec, fit) != RF_OK)
+        return cli_fail("comfort", "%s: no one-third-octave band of 0.011-2.83 cycle/m "
+                        "lies in the profile's band: too short or too coarse for an "
+                        "ISO 8608 class", road->profile_path);
+    l->fit = fit;
+    if (fit->rms_log_dev > CLI_COMFORT_FIT_POOR)
+        fprintf(stderr, "ridefrf comfort: warning: %s: the spectrum departs from an ISO "
+                "8608 slope (waviness 2) by a factor %.3g RMS over the fitted bands; "
+                "class %s is nominal\n", road->profile_path, exp(fit->rms_log_dev),
+                rf_road_iso8608_name(fit->iso_class));
+    if (rf_spectrum_tracks(*spec) == 2 && coherence_given)
+        return cli_fail("comfort", "--track-coherence: the profile's two tracks give "
+                        "their own coherence");
+    if (rf_spectrum_tracks(*spec) == 2 && m->kind == RF_FULL) l->tracks = "measured";
+    rf_spectrum_band(*spec, &n_lo, &n_hi);
+    for (i = 0; i < nspeed; i++) {
+        double lo = fmax(RF_COMFORT_F_LO_HZ, n_lo * speeds[i]);
+        double hi = fmin(RF_COMFORT_F_HI_HZ, n_hi * speeds[i]);
+        if (!(lo < hi))
+            return cli_fail("comfort", "%s: at %.12g m/s the profile's band %.6g-%.6g "
+                            "cycle/m is %.6g-%.6g Hz, outside 0.5-80 Hz", road->profile_path,
+                            speeds[i], n_lo, n_hi, n_lo * speeds[i], n_hi * speeds[i]);
+        if ((lo > RF_COMFORT_F_LO_HZ || hi < RF_COMFORT_F_HI_HZ) && !band_warned) {
+            fprintf(stderr, "ridefrf comfort: warning: %s: the profile resolves "
+                    "%.6g-%.6g cycle/m, so at %.12g m/s the RMS covers %.6g-%.6g Hz "
+                    "of 0.5-80 Hz (f_lo_hz, f_hi_hz)\n", road->profile_path, n_lo, n_hi,
+                    speeds[i], lo, hi);
+            band_warned = 1;
+        }
+    }
+    return 0;
+}
+
+/* --psd: the table at one speed over grid (NULL: the band the keys
+ * integrate, CLI_COMFORT_PSD_POINTS points). */
+static int run_psd(rf_comfort *w, const layout *l, const cli_common *c, const rf_model *m,
+                   const rf_system *s, const rf_road *road, const char *road_spec, double speed,
+                   const char *grid_text, rf_grid *grid)
+{
+    rf_comfort_result res;
+    rf_status st = rf_comfort_eval(w, road, speed, 0, &res);
+    if (st == RF_OK || st == RF_ENOCONV || st == RF_EILLCOND) {
+        if (!grid_text) {
+            grid->log = 1;
+            grid->fmin_hz = res.f_lo_hz;
+            grid->fmax_hz = res.f_hi_hz;
+            grid->n = CLI_COMFORT_PSD_POINTS;
+        } else if (grid->fmin_hz < res.f_lo_hz || grid->fmax_hz > res.f_hi_hz) {
+            return cli_fail("comfort", "--grid '%s': outside the band %.12g-%.12g Hz "
+                            "the comfort keys integrate at %.12g m/s", grid_text,
+                            res.f_lo_hz, res.f_hi_hz, speed);
+        }
+        st = put_psd(w, l, c, m, s, road, road_spec, speed, grid, &res);
+    }
+    if (st == RF_EINVAL) return cli_fail("comfort", "invalid road or speed");
+    if (fflush(stdout) != 0) return cli_fail("comfort", "write error on stdout");
+    if (st != RF_OK)
+        fprintf(stderr, "ridefrf comfort: warning: --psd: %s (undamped resonance? values "
+                "may be nan)\n", rf_strerror(st));
+    return 0;
+}
+
+/* The keys at every speed: JSON, key = value lines (one speed) or a table. */
+static int run_speeds(rf_comfort *w, const layout *l, const cli_common *c, const rf_model *m,
+                      const rf_system *s, const rf_road *road, const char *road_spec,
+                      const double *speeds, size_t nspeed, int json, int sweep)
+{
+    rf_status worst = RF_OK;
+    size_t i, nwarn = 0;
+    rf_json j;
+    if (c->csv) sweep = 1;   /* CSV is always the table form */
+    rf_json_init(&j, stdout);
+    if (json && sweep) rf_json_begin_array(&j);
+    for (i = 0; i < nspeed; i++) {
+        rf_comfort_result res;
+        rf_status st = rf_comfort_eval(w, road, speeds[i], 0, &res);
+        if (st == RF_EINVAL)   /* cannot happen after the checks above */
+            return cli_fail("comfort", "invalid road or speed");
+        if (st != RF_OK) {
+            nwarn++;
+            if (worst == RF_OK || st == RF_ESINGULAR) worst = st;
+        }
+        if (json) {
+            put_json(&j, l, speeds[i], &res);
+        } else if (!sweep) {
+            put_keyvalue(l, speeds[i], &res);
+        } else {
+            if (i == 0) {
+                if (!c->csv) put_header(l, c, m, s, road, road_spec, &res);
+                put_columns(l, &res, c->csv);
+            }
+            put_row(l, speeds[i], &res, c->csv);
+        }
+    }
+    if (json) {
+        if (sweep) rf_json_end_array(&j);
+        if (rf_json_finish(&j) != RF_OK) return cli_fail("comfort", "write error on stdout");
+    }
+    if (fflush(stdout) != 0) return cli_fail("comfort", "write error on stdout");
+    if (nwarn)
+        fprintf(stderr, "ridefrf comfort: warning: %zu of %zu speeds: %s%s\n", nwarn, nspeed,
+                rf_strerror(worst),
+                worst == RF_ENOCONV ? " (the grid limit was reached before the accuracy "
+                                      "target: a very lightly damped mode or a very low "
+                                      "speed; the values are unreliable, and infinite in "
+                                      "truth for an undamped resonance)"
+                                    : " (undamped resonance? values may be nan)");
+    return 0;
+}
+
 int cli_comfort(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "comfort"};
     cli_common c = {0};
     const char *road_spec = NULL, *speed_text = NULL, *v, *at_text = NULL, *coh_text = NULL;
     const char *grid_text = NULL;
+    const cli_opt_value values[] = {
+        {"--road", &road_spec}, {"--speed", &speed_text}, {"--at", &at_text},
+        {"--track-coherence", &coh_text}, {"--grid", &grid_text}, {NULL, NULL}};
     rf_grid grid;
     int psd = 0;
     rf_comfort_options opt;
     rf_spectrum *spec = NULL;
     rf_spectrum_iso_fit fit;
-    int band_warned = 0;
     static double speeds[CLI_COMFORT_MAX_SPEEDS];
-    size_t nspeed, i, nwarn = 0;
+    size_t nspeed;
     int json = 0, sweep = 0, r;
-    rf_status worst = RF_OK;
     rf_model m;
     rf_system s;
     rf_road road;
     rf_comfort *w;
-    rf_json j;
     layout l;
     char err[256];
 
@@ -573,12 +724,7 @@ int cli_comfort(int argc, char **argv)
         if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { comfort_help(); return 0; }
         if ((r = cli_opt(&a, "--json", 0, &v)) > 0) { json = 1; continue; }
         if ((r = cli_opt(&a, "--psd", 0, &v)) > 0) { psd = 1; continue; }
-        if ((r = cli_opt(&a, "--road", 1, &road_spec)) ||
-            (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
-            (r = cli_opt(&a, "--at", 1, &at_text)) ||
-            (r = cli_opt(&a, "--track-coherence", 1, &coh_text)) ||
-            (r = cli_opt(&a, "--grid", 1, &grid_text)) ||
-            (r = cli_common_arg(&a, &c))) {
+        if ((r = cli_opt_values(&a, values)) || (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
@@ -614,71 +760,11 @@ int cli_comfort(int argc, char **argv)
         l.at_y = opt.at_y_m;
     }
     l.tracks = "identical";
-    if (coh_text) {
-        double coh;
-        if (m.kind != RF_FULL)
-            return cli_fail("comfort", "--track-coherence: a %s car has one track "
-                            "(left and right tracks need a full car)",
-                            rf_model_kind_name(m.kind));
-        if (!cli_number(coh_text, &coh) || !(coh >= 0 && coh <= 1))
-            return cli_fail("comfort", "--track-coherence '%s': must be a number from 0 "
-                            "(independent tracks) to 1 (identical)", coh_text);
-        if (road.kind == RF_ROAD_SINE)
-            return cli_fail("comfort", "--track-coherence: a sine road is the same "
-                            "sinusoid on both tracks; coherence applies to random roads");
-        opt.track_coherence = coh;
-        l.coherence_given = 1;
-        l.coherence = coh;
-        l.tracks = coh == 1 ? "identical" : coh == 0 ? "independent" : "partly coherent";
-    }
-    if (road.kind == RF_ROAD_PROFILE) {
-        rf_profile_info info;
-        rf_status st;
-        double n_lo, n_hi;
-        if ((st = rf_profile_scan(road.profile_path, &info, err, sizeof err)) != RF_OK ||
-            (st = rf_profile_spectrum(road.profile_path, &info, &spec, err, sizeof err)) != RF_OK)
-            return cli_fail("comfort", "%s", st == RF_ENOMEM ? "out of memory" : err);
-        if (info.resampled)
-            fprintf(stderr, "ridefrf comfort: warning: %s: uneven spacing (steps %.6g to "
-                    "%.6g m): resampled every %.6g m by linear interpolation\n",
-                    road.profile_path, info.step_min_m, info.step_max_m, info.dx_m);
-        road.spectrum = spec;
-        if (rf_spectrum_iso8608_fit(spec, &fit) != RF_OK) {
-            rf_spectrum_free(spec);
-            return cli_fail("comfort", "%s: no one-third-octave band of 0.011-2.83 cycle/m "
-                            "lies in the profile's band: too short or too coarse for an "
-                            "ISO 8608 class", road.profile_path);
-        }
-        l.fit = &fit;
-        if (fit.rms_log_dev > CLI_COMFORT_FIT_POOR)
-            fprintf(stderr, "ridefrf comfort: warning: %s: the spectrum departs from an ISO "
-                    "8608 slope (waviness 2) by a factor %.3g RMS over the fitted bands; "
-                    "class %s is nominal\n", road.profile_path, exp(fit.rms_log_dev),
-                    rf_road_iso8608_name(fit.iso_class));
-        if (rf_spectrum_tracks(spec) == 2 && coh_text) {
-            rf_spectrum_free(spec);
-            return cli_fail("comfort", "--track-coherence: the profile's two tracks give "
-                            "their own coherence");
-        }
-        if (rf_spectrum_tracks(spec) == 2 && m.kind == RF_FULL) l.tracks = "measured";
-        rf_spectrum_band(spec, &n_lo, &n_hi);
-        for (i = 0; i < nspeed; i++) {
-            double lo = fmax(RF_COMFORT_F_LO_HZ, n_lo * speeds[i]);
-            double hi = fmin(RF_COMFORT_F_HI_HZ, n_hi * speeds[i]);
-            if (!(lo < hi)) {
-                rf_spectrum_free(spec);
-                return cli_fail("comfort", "%s: at %.12g m/s the profile's band %.6g-%.6g "
-                                "cycle/m is %.6g-%.6g Hz, outside 0.5-80 Hz", road.profile_path,
-                                speeds[i], n_lo, n_hi, n_lo * speeds[i], n_hi * speeds[i]);
-            }
-            if ((lo > RF_COMFORT_F_LO_HZ || hi < RF_COMFORT_F_HI_HZ) && !band_warned) {
-                fprintf(stderr, "ridefrf comfort: warning: %s: the profile resolves "
-                        "%.6g-%.6g cycle/m, so at %.12g m/s the RMS covers %.6g-%.6g Hz "
-                        "of 0.5-80 Hz (f_lo_hz, f_hi_hz)\n", road.profile_path, n_lo, n_hi,
-                        speeds[i], lo, hi);
-                band_warned = 1;
-            }
-        }
+    if (coh_text && (r = parse_coherence(coh_text, &m, &road, &opt, &l)) != 0) return r;
+    if (road.kind == RF_ROAD_PROFILE &&
+        (r = load_profile(&road, coh_text != NULL, &m, speeds, nspeed, &spec, &fit, &l)) != 0) {
+        rf_spectrum_free(spec);
+        return r;
     }
     w = rf_comfort_alloc_opts(&s, &opt);
     if (!w) {
@@ -687,74 +773,9 @@ int cli_comfort(int argc, char **argv)
     }
     l.sine = road.kind == RF_ROAD_SINE;
     l.full = m.kind == RF_FULL;
-    if (psd) {
-        rf_comfort_result res;
-        rf_status st = rf_comfort_eval(w, &road, speeds[0], 0, &res);
-        if (st == RF_OK || st == RF_ENOCONV || st == RF_EILLCOND) {
-            if (!grid_text) {
-                grid.log = 1;
-                grid.fmin_hz = res.f_lo_hz;
-                grid.fmax_hz = res.f_hi_hz;
-                grid.n = CLI_COMFORT_PSD_POINTS;
-            } else if (grid.fmin_hz < res.f_lo_hz || grid.fmax_hz > res.f_hi_hz) {
-                rf_comfort_free(w);
-                rf_spectrum_free(spec);
-                return cli_fail("comfort", "--grid '%s': outside the band %.12g-%.12g Hz "
-                                "the comfort keys integrate at %.12g m/s", grid_text,
-                                res.f_lo_hz, res.f_hi_hz, speeds[0]);
-            }
-            st = put_psd(w, &l, &c, &m, &s, &road, road_spec, speeds[0], &grid, &res);
-        }
-        rf_comfort_free(w);
-        rf_spectrum_free(spec);
-        if (st == RF_EINVAL) return cli_fail("comfort", "invalid road or speed");
-        if (fflush(stdout) != 0) return cli_fail("comfort", "write error on stdout");
-        if (st != RF_OK)
-            fprintf(stderr, "ridefrf comfort: warning: --psd: %s (undamped resonance? values "
-                    "may be nan)\n", rf_strerror(st));
-        return 0;
-    }
-    if (c.csv) sweep = 1;   /* CSV is always the table form */
-    rf_json_init(&j, stdout);
-    if (json && sweep) rf_json_begin_array(&j);
-    for (i = 0; i < nspeed; i++) {
-        rf_comfort_result res;
-        rf_status st = rf_comfort_eval(w, &road, speeds[i], 0, &res);
-        if (st == RF_EINVAL) {   /* cannot happen after the checks above */
-            rf_comfort_free(w);
-            rf_spectrum_free(spec);
-            return cli_fail("comfort", "invalid road or speed");
-        }
-        if (st != RF_OK) {
-            nwarn++;
-            if (worst == RF_OK || st == RF_ESINGULAR) worst = st;
-        }
-        if (json) {
-            put_json(&j, &l, speeds[i], &res);
-        } else if (!sweep) {
-            put_keyvalue(&l, speeds[i], &res);
-        } else {
-            if (i == 0) {
-                if (!c.csv) put_header(&l, &c, &m, &s, &road, road_spec, &res);
-                put_columns(&l, &res, c.csv);
-            }
-            put_row(&l, speeds[i], &res, c.csv);
-        }
-    }
+    r = psd ? run_psd(w, &l, &c, &m, &s, &road, road_spec, speeds[0], grid_text, &grid)
+            : run_speeds(w, &l, &c, &m, &s, &road, road_spec, speeds, nspeed, json, sweep);
     rf_comfort_free(w);
     rf_spectrum_free(spec);
-    if (json) {
-        if (sweep) rf_json_end_array(&j);
-        if (rf_json_finish(&j) != RF_OK) return cli_fail("comfort", "write error on stdout");
-    }
-    if (fflush(stdout) != 0) return cli_fail("comfort", "write error on stdout");
-    if (nwarn)
-        fprintf(stderr, "ridefrf comfort: warning: %zu of %zu speeds: %s%s\n", nwarn, nspeed,
-                rf_strerror(worst),
-                worst == RF_ENOCONV ? " (the grid limit was reached before the accuracy "
-                                      "target: a very lightly damped mode or a very low "
-                                      "speed; the values are unreliable, and infinite in "
-                                      "truth for an undamped resonance)"
-                                    : " (undamped resonance? values may be nan)");
-    return 0;
+    return r;
 }

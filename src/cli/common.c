@@ -44,6 +44,13 @@ int cli_opt(cli_args *a, const char *name, int has_value, const char **value)
     return 1;
 }
 
+int cli_opt_values(cli_args *a, const cli_opt_value *table)
+{
+    int r = 0;
+    for (; table->name && r == 0; table++) r = cli_opt(a, table->name, 1, table->value);
+    return r;
+}
+
 int cli_common_arg(cli_args *a, cli_common *c)
 {
     const char *arg = a->argv[a->i], *v = NULL;

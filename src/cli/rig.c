@@ -8,7 +8,6 @@
 #include "cli.h"
 #include "rig_cli.h"
 #include "ridefrf/effects.h"
-#include "ridefrf/grid.h"
 #include "ridefrf/rig.h"
 #include "ridefrf/rig_signal.h"
 #include "ridefrf/text.h"
@@ -20,7 +19,6 @@ static const char *const rig_opts[] = {"--effect", "--amps", "--grid", "--freqs"
                                        "--series", "--release", "--inputs", "--help", NULL};
 
 #define RIG_MAX_LIST CLI_RIG_MAX_LIST
-#define RIG_MAX_EFFECTS 16
 /* --timeseries: settled cycles written per (f, A) point (the rig's measured
  * block, so the MEASURED rows come from the same cycles) — enough for
  * `ridefrf extract` to drop half as settling and keep 5 — the default
@@ -126,29 +124,6 @@ static void rig_help(void)
 }
 
 /* ---- parsing ------------------------------------------------------------ */
-
-int cli_rig_list(const char *verb, const char *opt, const char *text, double *v,
-                 size_t *n, size_t max, int positive)
-{
-    const char *p = text;
-    *n = 0;
-    while (1) {
-        size_t len = strcspn(p, ",");
-        char buf[64];
-        if (len == 0 || len >= sizeof buf)
-            return cli_fail(verb, "%s '%s': empty or overlong entry", opt, text);
-        memcpy(buf, p, len);
-        buf[len] = '\0';
-        if (*n >= max) return cli_fail(verb, "%s: at most %zu values", opt, max);
-        if (!cli_number(buf, &v[*n]) || (positive && !(v[*n] > 0)))
-            return cli_fail(verb, "%s: '%s' is not a number%s", opt, buf,
-                            positive ? " > 0" : "");
-        (*n)++;
-        p += len;
-        if (!*p) return 0;
-        p++;
-    }
-}
 
 /* Parse NAME[:P=V[,P=V]] into a term; a parameter not given is NaN. */
 static int parse_effect(const char *text, rf_effect_term *t)
@@ -302,6 +277,13 @@ static void describe_truth(FILE *out, const rf_effect_term *t, size_t ne,
     fputc('\n', out);
 }
 
+static void describe_vehicle(const rf_model *m)
+{
+    printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
+           "tire load %.12g N\n", m->v[RF_K_MS], m->v[RF_K_MU], m->v[RF_K_KS], m->v[RF_K_CS],
+           m->v[RF_K_KT], m->v[RF_K_CT], (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G);
+}
+
 /* rig --series: the model m with effects fx driven by the record in path. */
 static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s,
                       const rf_rig_effects *fx, const rf_effect_term *terms, size_t ne,
@@ -360,12 +342,9 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     if (!c->csv) {
         printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, road and "
                "actuator force linear between samples\n", RIDEFRF_VERSION_STRING, path, ts.n, 1.0 / dt);
-        printf("# model: %s (quarter car)\n", c->model_path);
-        for (k = 0; k < (size_t)c->nsets; k++) printf("# override: %s\n", c->sets[k]);
+        cli_rig_describe_model(c, m);
         describe_truth(stdout, terms, ne, fx, table_path);
-        printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
-               "tire load %.12g N\n", m->v[RF_K_MS], m->v[RF_K_MU], m->v[RF_K_KS], m->v[RF_K_CS],
-               m->v[RF_K_KT], m->v[RF_K_CT], (m->v[RF_K_MS] + m->v[RF_K_MU]) * RF_G);
+        describe_vehicle(m);
         if (release)
             printf("# start: released from rest at zs = %.12g m, zu = %.12g m (free decay)\n",
                    rec.zs0, rec.zu0);
@@ -408,328 +387,347 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     return 0;
 }
 
-int cli_rig(int argc, char **argv)
+/* ---- the stepped-sine quarter-car rig ------------------------------------ */
+
+/* A run of the quarter-car rig, its options checked. */
+typedef struct {
+    rf_effect_term terms[CLI_RIG_MAX_EFFECTS];
+    size_t ne, nf, namps, nout;
+    double *f_hz, *amps;
+    int outsel[RF_RIG_NOUT];
+    double noise_rel, noise_ph, ts_cycles, ts_rate, ts_noise;
+    unsigned long long seed;
+    rf_rig_effects fx;
+} rig_plan;
+
+/* --outputs: names of out_names into p->outsel. */
+static int parse_outputs(const char *outputs, rig_plan *p)
 {
-    cli_args a = {argc, 1, argv, "rig"};
-    cli_common c = {0};
-    const char *grid_spec = NULL, *freqs_text = NULL, *amps_text = NULL, *outputs = NULL,
-               *inputs = NULL, *noise_text = NULL,
-               *seed_text = NULL, *table_path = NULL, *ts_path = NULL, *ts_cycles_text = NULL,
-               *ts_rate_text = NULL, *ts_noise_text = NULL, *series = NULL, *release = NULL, *v;
-    const char *effects_text[RIG_MAX_EFFECTS];
-    rf_effect_term terms[RIG_MAX_EFFECTS];
-    size_t ne = 0, namps = 0, nf = 0, nout = 0, i, j, q;
-    static double amps[RIG_MAX_LIST], flist[RIG_MAX_LIST];
-    double noise_rel = 0, noise_ph = 0, noise[2];
-    unsigned long long seed = 1;
-    double ts_cycles = RIG_TS_CYCLES, ts_rate = 0, ts_noise = 0, t_off = 0;
-    size_t ndropped = 0, nunsettled = 0;
-    FILE *tsf = NULL;
-    ts_block blk = {NULL, 0, 0, 0};
-    rf_rig_options ropt = rf_rig_options_default();
-    rf_rng tsgen;
-    int outsel[RF_RIG_NOUT], r;
-    rf_model m, base;
-    rf_system s;
-    rf_grid g;
-    rf_rig_effects fx = rf_rig_effects_none();
-    static rf_damper_table table;
-    rf_rig_harmonics *res;
-    char err[512];
-    rf_rng gen;
+    const char *s = outputs;
+    size_t q;
+    while (*s) {
+        size_t len = strcspn(s, ",");
+        for (q = 0; q < RF_RIG_NOUT && !(strlen(out_names[q]) == len &&
+                                        strncmp(out_names[q], s, len) == 0); q++) {}
+        if (q == RF_RIG_NOUT) {
+            const char *near = rf_text_nearest(s, len, out_names, RF_RIG_NOUT);
+            return cli_fail("rig", "--outputs: unknown output '%.*s'%s%s%s", (int)len, s,
+                            near ? " (did you mean '" : " (see ridefrf rig --help)",
+                            near ? near : "", near ? "'?)" : "");
+        }
+        if (p->nout >= RF_RIG_NOUT) return cli_fail("rig", "--outputs: at most %d outputs", RF_RIG_NOUT);
+        p->outsel[p->nout++] = (int)q;
+        s += len;
+        if (*s == ',' && !*++s) return cli_fail("rig", "--outputs '%s': trailing comma", outputs);
+    }
+    return p->nout ? 0 : cli_fail("rig", "--outputs: empty list");
+}
 
-    while (a.i < argc) {
-        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { rig_help(); return 0; }
-        if ((r = cli_opt(&a, "--effect", 1, &v)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            if (ne >= RIG_MAX_EFFECTS) return cli_fail("rig", "at most %d --effect options", RIG_MAX_EFFECTS);
-            effects_text[ne++] = v;
-            continue;
-        }
-        if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
-            (r = cli_opt(&a, "--freqs", 1, &freqs_text)) ||
-            (r = cli_opt(&a, "--amps", 1, &amps_text)) ||
-            (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
-            (r = cli_opt(&a, "--noise", 1, &noise_text)) ||
-            (r = cli_opt(&a, "--seed", 1, &seed_text)) ||
-            (r = cli_opt(&a, "--damper-table", 1, &table_path)) ||
-            (r = cli_opt(&a, "--timeseries", 1, &ts_path)) ||
-            (r = cli_opt(&a, "--ts-cycles", 1, &ts_cycles_text)) ||
-            (r = cli_opt(&a, "--ts-rate", 1, &ts_rate_text)) ||
-            (r = cli_opt(&a, "--ts-noise", 1, &ts_noise_text)) ||
-            (r = cli_opt(&a, "--series", 1, &series)) ||
-            (r = cli_opt(&a, "--release", 1, &release)) ||
-            (r = cli_opt(&a, "--inputs", 1, &inputs)) ||
-            (r = cli_common_arg(&a, &c))) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            continue;
-        }
-        return cli_unknown(&a, rig_opts);
-    }
-    if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
-    if (m.kind != RF_QUARTER) {   /* the four-poster rig */
-        cli_rig_args ra = {effects_text, ne, grid_spec, freqs_text, amps_text, outputs, inputs,
-                           noise_text, seed_text};
-        const char *qonly = table_path ? "--damper-table" : ts_path ? "--timeseries"
-                          : ts_cycles_text ? "--ts-cycles" : ts_rate_text ? "--ts-rate"
-                          : ts_noise_text ? "--ts-noise" : series ? "--series"
-                          : release ? "--release" : NULL;
-        if (qonly) return cli_fail("rig", "%s: quarter car only (this is a %s car)", qonly,
-                                   rf_model_kind_name(m.kind));
-        return cli_rig_car(&c, &m, &ra);
-    }
-    if (inputs) return cli_fail("rig", "--inputs: pads of half and full cars; a quarter car has one");
-
-    /* everything is checked before the first point is simulated */
-    for (i = 0; i < ne; i++)
-        if ((r = parse_effect(effects_text[i], &terms[i])) != 0) return r;
-    if (series && (grid_spec || freqs_text || amps_text || ts_path))
-        return cli_fail("rig", "--series drives the rig by a record: --amps, --grid, --freqs "
-                        "and --timeseries do not apply");
-    if (release && !series) return cli_fail("rig", "--release needs --series FILE");
-    if (!outputs) outputs = series ? "zs,zu,zs_acc,zu_acc,travel,tire_force"
-                                   : "zs_acc,zu_acc,travel,tire_force";
-    if (!amps_text) amps_text = "0.002,0.004,0.007";
-    if (grid_spec && freqs_text) return cli_fail("rig", "give --grid or --freqs, not both");
-    if (freqs_text) {
-        if ((r = cli_rig_list("rig", "--freqs", freqs_text, flist, &nf, RIG_MAX_LIST, 1)) != 0) return r;
-    } else {
-        if (!grid_spec) grid_spec = "log:0.5:20:30";
-        if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("rig", "%s", err);
-        if (g.n > RIG_MAX_LIST) return cli_fail("rig", "--grid: at most %d frequencies", RIG_MAX_LIST);
-        if (!(g.fmin_hz > 0)) return cli_fail("rig", "--grid: frequencies must be > 0");
-        nf = g.n;
-        for (i = 0; i < nf; i++) flist[i] = rf_grid_at(&g, i);
-    }
-    for (i = 0; i < nf; i++)   /* checked before any output: nothing partial on stdout */
-        if (!(flist[i] >= RF_RIG_F_MIN_HZ && flist[i] <= RF_RIG_F_MAX_HZ))
-            return cli_fail("rig", "frequency %.12g Hz outside the rig's range %g to %g Hz",
-                            flist[i], RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ);
-    if ((r = cli_rig_list("rig", "--amps", amps_text, amps, &namps, RIG_MAX_LIST, 1)) != 0) return r;
-    {
-        const char *p = outputs;
-        while (*p) {
-            size_t len = strcspn(p, ",");
-            for (q = 0; q < RF_RIG_NOUT && !(strlen(out_names[q]) == len &&
-                                            strncmp(out_names[q], p, len) == 0); q++) {}
-            if (q == RF_RIG_NOUT) {
-                const char *near = rf_text_nearest(p, len, out_names, RF_RIG_NOUT);
-                return cli_fail("rig", "--outputs: unknown output '%.*s'%s%s%s", (int)len, p,
-                                near ? " (did you mean '" : " (see ridefrf rig --help)",
-                                near ? near : "", near ? "'?)" : "");
-            }
-            if (nout >= RF_RIG_NOUT) return cli_fail("rig", "--outputs: at most %d outputs", RF_RIG_NOUT);
-            outsel[nout++] = (int)q;
-            p += len;
-            if (*p == ',' && !*++p) return cli_fail("rig", "--outputs '%s': trailing comma", outputs);
-        }
-        if (nout == 0) return cli_fail("rig", "--outputs: empty list");
-    }
-    if (noise_text && !series) {
-        size_t nn;
-        if ((r = cli_rig_list("rig", "--noise", noise_text, noise, &nn, 2, 0)) != 0) return r;
-        noise_rel = noise[0];
-        noise_ph = nn > 1 ? noise[1] : 0;
-        if (!(noise_rel >= 0 && noise_ph >= 0))
-            return cli_fail("rig", "--noise '%s': REL and PHASE_DEG must be >= 0", noise_text);
-    }
-    if (seed_text) {
-        char *end;
-        if (seed_text[0] == '-' || !(seed = strtoull(seed_text, &end, 10), *end == '\0' && end != seed_text))
-            return cli_fail("rig", "--seed '%s': must be a non-negative integer", seed_text);
-    }
-    if (!ts_path && (ts_cycles_text || ts_rate_text || ts_noise_text))
+/* --timeseries and its --ts-* options. */
+static int check_timeseries(const cli_rig_args *a, rig_plan *p)
+{
+    size_t i;
+    if (!a->timeseries && (a->ts_cycles || a->ts_rate || a->ts_noise))
         return cli_fail("rig", "--ts-cycles, --ts-rate and --ts-noise need --timeseries FILE");
-    if (ts_cycles_text && !(cli_number(ts_cycles_text, &ts_cycles) && ts_cycles >= 1 &&
-                            ts_cycles <= 1000 && ts_cycles == floor(ts_cycles)))
-        return cli_fail("rig", "--ts-cycles '%s': must be a whole number from 1 to 1000", ts_cycles_text);
-    if (ts_rate_text && !(cli_number(ts_rate_text, &ts_rate) && ts_rate > 0 && ts_rate <= 1e7))
-        return cli_fail("rig", "--ts-rate '%s': must be a number > 0 (Hz, at most 1e7)", ts_rate_text);
-    if (ts_noise_text && !(cli_number(ts_noise_text, &ts_noise) && ts_noise >= 0 && ts_noise <= 10))
-        return cli_fail("rig", "--ts-noise '%s': must be a number from 0 to 10", ts_noise_text);
-    if (ts_path) {
+    if (a->ts_cycles && !(cli_number(a->ts_cycles, &p->ts_cycles) && p->ts_cycles >= 1 &&
+                          p->ts_cycles <= 1000 && p->ts_cycles == floor(p->ts_cycles)))
+        return cli_fail("rig", "--ts-cycles '%s': must be a whole number from 1 to 1000", a->ts_cycles);
+    if (a->ts_rate && !(cli_number(a->ts_rate, &p->ts_rate) && p->ts_rate > 0 && p->ts_rate <= 1e7))
+        return cli_fail("rig", "--ts-rate '%s': must be a number > 0 (Hz, at most 1e7)", a->ts_rate);
+    if (a->ts_noise && !(cli_number(a->ts_noise, &p->ts_noise) && p->ts_noise >= 0 &&
+                         p->ts_noise <= 10))
+        return cli_fail("rig", "--ts-noise '%s': must be a number from 0 to 10", a->ts_noise);
+    if (a->timeseries) {
         double fhi = 0, dur = 0;
-        for (i = 0; i < nf; i++) {
-            fhi = fmax(fhi, flist[i]);
-            dur += ts_cycles / flist[i];
+        for (i = 0; i < p->nf; i++) {
+            fhi = fmax(fhi, p->f_hz[i]);
+            dur += p->ts_cycles / p->f_hz[i];
         }
-        dur *= (double)namps;
-        if (!ts_rate_text && (nf > 1 || namps > 1)) ts_rate = RIG_TS_SAMPLES_PER_CYCLE * fhi;
-        if (ts_rate > 0 && ts_rate < 4 * fhi)
+        dur *= (double)p->namps;
+        if (!a->ts_rate && (p->nf > 1 || p->namps > 1)) p->ts_rate = RIG_TS_SAMPLES_PER_CYCLE * fhi;
+        if (p->ts_rate > 0 && p->ts_rate < 4 * fhi)
             return cli_fail("rig", "--ts-rate %g Hz: fewer than 4 samples per cycle at %g Hz",
-                            ts_rate, fhi);
-        if (ts_rate > 0 && dur * ts_rate > RIG_TS_MAX_SAMPLES)
+                            p->ts_rate, fhi);
+        if (p->ts_rate > 0 && dur * p->ts_rate > RIG_TS_MAX_SAMPLES)
             return cli_fail("rig", "--timeseries: %.3g samples (%.6g s at %g Hz); at most %.0f "
-                            "(fewer points, --ts-cycles or --ts-rate)", dur * ts_rate, dur,
-                            ts_rate, RIG_TS_MAX_SAMPLES);
+                            "(fewer points, --ts-cycles or --ts-rate)", dur * p->ts_rate, dur,
+                            p->ts_rate, RIG_TS_MAX_SAMPLES);
     }
-    if (rf_model_has_seat(&m))
+    return 0;
+}
+
+/* The effects, the damper table and the model they make: into *m and p->fx. */
+static int apply_effects(const cli_common *c, const cli_rig_args *a, rf_model *m,
+                         rf_damper_table *table, rig_plan *p)
+{
+    rf_model base = *m;
+    char err[512];
+    size_t i;
+    if (rf_model_has_seat(m))
         return cli_fail("rig", "%s: the rig simulates the quarter car without a seat "
-                        "(remove seat_m, seat_k, seat_c)", c.model_path);
-    if (rf_effect_terms_check(terms, ne, &m, err, sizeof err) != RF_OK)
+                        "(remove seat_m, seat_k, seat_c)", c->model_path);
+    if (rf_effect_terms_check(p->terms, p->ne, m, err, sizeof err) != RF_OK)
         return cli_fail("rig", "--effect %s", err);
-    base = m;
-    if (rf_effect_apply_terms(terms, ne, &base, &m, &fx) != RF_OK)
+    if (rf_effect_apply_terms(p->terms, p->ne, &base, m, &p->fx) != RF_OK)
         return cli_fail("rig", "--effect: cannot be combined");
-    if (rf_model_validate(&m, c.model_path, err, sizeof err) != RF_OK)
+    if (rf_model_validate(m, c->model_path, err, sizeof err) != RF_OK)
         return cli_fail("rig", "%s (after --effect)", err);
-    if (table_path) {
-        if (rf_rig_table_load(table_path, &table, err, sizeof err) != RF_OK)
+    if (a->damper_table) {
+        if (rf_rig_table_load(a->damper_table, table, err, sizeof err) != RF_OK)
             return cli_fail("rig", "--damper-table: %s", err);
-        fx.damper = &table;
-        if (isfinite(fx.kb)) {
-            for (i = 0; i + 1 < table.n; i++)
-                if (!(table.f[i + 1] > table.f[i]))
+        p->fx.damper = table;
+        if (isfinite(p->fx.kb)) {
+            for (i = 0; i + 1 < table->n; i++)
+                if (!(table->f[i + 1] > table->f[i]))
                     return cli_fail("rig", "--damper-table %s: with damper_topmount the force "
                                     "must rise strictly with v (rows %zu-%zu are flat)",
-                                    table_path, i + 1, i + 2);
+                                    a->damper_table, i + 1, i + 2);
         }
     }
-    if (isfinite(fx.kb) && !fx.damper) {
-        double cc = isnan(fx.c_comp) ? m.v[RF_K_CS] : fx.c_comp, cr = isnan(fx.c_reb) ? m.v[RF_K_CS] : fx.c_reb;
+    if (isfinite(p->fx.kb) && !p->fx.damper) {
+        double cc = isnan(p->fx.c_comp) ? m->v[RF_K_CS] : p->fx.c_comp;
+        double cr = isnan(p->fx.c_reb) ? m->v[RF_K_CS] : p->fx.c_reb;
         if (!(cc > 0 && cr > 0))
             return cli_fail("rig", "--effect damper_topmount needs a damper coefficient > 0");
     }
+    return 0;
+}
 
-    if (series)
-        return rig_series(&c, &m, &s, &fx, terms, ne, table_path, series, release, outsel, nout,
-                          noise_text, seed);
-    res = malloc(nf * RF_RIG_NOUT * sizeof *res);
-    if (!res) return cli_fail("rig", "out of memory");
-    gen = rf_rng_init(seed);
-    static char buf[1 << 16];
-    setvbuf(stdout, buf, _IOFBF, sizeof buf);
-    if (!c.csv) {
-        printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
-        printf("# virtual quarter-car rig, stepped-sine road input zr = road_amp_m * sin(2 pi f t)\n");
-        printf("# model: %s (quarter car)\n", c.model_path);
-        for (i = 0; i < (size_t)c.nsets; i++) printf("# override: %s\n", c.sets[i]);
-        describe_truth(stdout, terms, ne, &fx, table_path);
-        printf("# simulated vehicle: ms=%.12g mu=%.12g ks=%.12g cs=%.12g kt=%.12g ct=%.12g; static "
-               "tire load %.12g N\n", m.v[RF_K_MS], m.v[RF_K_MU], m.v[RF_K_KS], m.v[RF_K_CS],
-               m.v[RF_K_KT], m.v[RF_K_CT], (m.v[RF_K_MS] + m.v[RF_K_MU]) * RF_G);
-        printf("# amps:");
-        for (i = 0; i < namps; i++) printf("%s%.12g", i ? "," : " ", amps[i]);
-        printf(" m; frequencies: ");
-        if (freqs_text) printf("%s Hz\n", freqs_text);
-        else printf("%s\n", grid_spec);
-        if (noise_text)
-            printf("# noise: amp*(1 + %.12g N(0,1)), phase + %.12g deg N(0,1); mean + 0.1%% amp N(0,1), "
-                   "h2/h3 with a complex noise floor of 0.1%% amp; seed %llu\n", noise_rel,
-                   noise_ph, seed);
-        else
-            printf("# noise: none\n");
-        printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
-               "at steady state (src/rig/rig.c)\n");
-        printf("# amp: fundamental amplitude (zs, zu, travel m; *_acc m/s^2; tire_force N, dynamic);"
-               " phase_deg: relative to the road displacement, (-180, 180]\n");
-        printf("# mean: response mean minus its static value; h2_amp, h3_amp: 2nd/3rd harmonic "
-               "amplitudes\n");
-        printf("# f_hz road_amp_m output amp phase_deg mean h2_amp h3_amp\n");
-    } else {
+/* Every option of the quarter-car rig, checked before the first point is
+ * simulated; the effects applied to *m. */
+static int rig_check(const cli_common *c, const cli_rig_args *a, rf_model *m,
+                     rf_damper_table *table, rig_plan *p)
+{
+    size_t i;
+    int r;
+    if (a->inputs) return cli_fail("rig", "--inputs: pads of half and full cars; a quarter car has one");
+    for (i = 0; i < a->neffects; i++)
+        if ((r = parse_effect(a->effects[i], &p->terms[i])) != 0) return r;
+    p->ne = a->neffects;
+    if (a->series && (a->grid || a->freqs || a->amps || a->timeseries))
+        return cli_fail("rig", "--series drives the rig by a record: --amps, --grid, --freqs "
+                        "and --timeseries do not apply");
+    if (a->release && !a->series) return cli_fail("rig", "--release needs --series FILE");
+    if ((r = cli_rig_points(a, "0.002,0.004,0.007", p->f_hz, &p->nf, p->amps, &p->namps)) != 0)
+        return r;
+    if ((r = parse_outputs(a->outputs ? a->outputs : a->series ? "zs,zu,zs_acc,zu_acc,travel,tire_force"
+                                                               : "zs_acc,zu_acc,travel,tire_force",
+                           p)) != 0)
+        return r;
+    if (a->noise && !a->series && (r = cli_rig_noise(a->noise, &p->noise_rel, &p->noise_ph)) != 0)
+        return r;
+    if ((r = cli_rig_seed(a->seed, &p->seed)) != 0) return r;
+    if ((r = check_timeseries(a, p)) != 0) return r;
+    return apply_effects(c, a, m, table, p);
+}
+
+static void print_header(const cli_common *c, const rf_model *m, const cli_rig_args *a,
+                         const rig_plan *p)
+{
+    if (c->csv) {
         printf("f_hz,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
+        return;
     }
-    tsgen = rf_rng_init(seed + RIG_TS_SEED_OFFSET);
-    if (ts_path) {
-        ropt.measure_cycles = ts_cycles;
-        tsf = fopen(ts_path, "w");
-        if (!tsf) {
-            free(res);
-            return cli_fail("rig", "--timeseries %s: cannot open for writing", ts_path);
-        }
-        if (!c.csv) {
-            if (ts_rate <= 0) {
-                fprintf(tsf, "# ridefrf %s rig time series: %.12g settled cycles at f = %.12g Hz, "
-                        "road_amp_m = %.12g; t from the block start (s), on the rig's grid\n",
-                        RIDEFRF_VERSION_STRING, ts_cycles, flist[0], amps[0]);
-            } else {
-                double t0 = 0;
-                fprintf(tsf, "# ridefrf %s rig time series: %zu stepped-sine segments, each %.12g "
-                        "settled cycles at steady state, road phase 0 at its start; t continuous;\n"
-                        "# resampled at %.12g Hz (4-point Lagrange on the rig's grid)\n",
-                        RIDEFRF_VERSION_STRING, nf * namps, ts_cycles, ts_rate);
-                for (j = 0; j < namps; j++)
-                    for (i = 0; i < nf; i++) {
-                        fprintf(tsf, "# segment %zu: t = %.12g s, f = %.12g Hz, road_amp_m = %.12g\n",
-                                j * nf + i + 1, t0, flist[i], amps[j]);
-                        t0 += ts_cycles / flist[i];
-                    }
+    printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
+    printf("# virtual quarter-car rig, stepped-sine road input zr = road_amp_m * sin(2 pi f t)\n");
+    cli_rig_describe_model(c, m);
+    describe_truth(stdout, p->terms, p->ne, &p->fx, a->damper_table);
+    describe_vehicle(m);
+    cli_rig_describe_points(a, p->amps, p->namps, p->noise_rel, p->noise_ph, p->seed);
+    printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
+           "at steady state (src/rig/rig.c)\n");
+    printf("# amp: fundamental amplitude (zs, zu, travel m; *_acc m/s^2; tire_force N, dynamic);"
+           " phase_deg: relative to the road displacement, (-180, 180]\n");
+    printf("# mean: response mean minus its static value; h2_amp, h3_amp: 2nd/3rd harmonic "
+           "amplitudes\n");
+    printf("# f_hz road_amp_m output amp phase_deg mean h2_amp h3_amp\n");
+}
+
+/* Open --timeseries and write its header; NULL (message printed) on failure. */
+static FILE *ts_open(const cli_common *c, const cli_rig_args *a, const rig_plan *p)
+{
+    FILE *tsf = fopen(a->timeseries, "w");
+    size_t i, j;
+    if (!tsf) {
+        cli_fail("rig", "--timeseries %s: cannot open for writing", a->timeseries);
+        return NULL;
+    }
+    if (c->csv) {
+        fprintf(tsf, "t,zr,zs,zu,zs_acc,zu_acc,travel,tire_force\n");
+        return tsf;
+    }
+    if (p->ts_rate <= 0) {
+        fprintf(tsf, "# ridefrf %s rig time series: %.12g settled cycles at f = %.12g Hz, "
+                "road_amp_m = %.12g; t from the block start (s), on the rig's grid\n",
+                RIDEFRF_VERSION_STRING, p->ts_cycles, p->f_hz[0], p->amps[0]);
+    } else {
+        double t0 = 0;
+        fprintf(tsf, "# ridefrf %s rig time series: %zu stepped-sine segments, each %.12g "
+                "settled cycles at steady state, road phase 0 at its start; t continuous;\n"
+                "# resampled at %.12g Hz (4-point Lagrange on the rig's grid)\n",
+                RIDEFRF_VERSION_STRING, p->nf * p->namps, p->ts_cycles, p->ts_rate);
+        for (j = 0; j < p->namps; j++)
+            for (i = 0; i < p->nf; i++) {
+                fprintf(tsf, "# segment %zu: t = %.12g s, f = %.12g Hz, road_amp_m = %.12g\n",
+                        j * p->nf + i + 1, t0, p->f_hz[i], p->amps[j]);
+                t0 += p->ts_cycles / p->f_hz[i];
             }
-            describe_truth(tsf, terms, ne, &fx, table_path);
-            if (ts_noise > 0)
-                fprintf(tsf, "# noise: %.12g times each signal's fundamental amplitude (RMS) on "
-                        "each sample; seed %llu\n", ts_noise, seed);
-            fprintf(tsf, "# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N "
-                    "(dynamic); all from static equilibrium\n"
-                    "# t zr zs zu zs_acc zu_acc travel tire_force\n");
-        } else {
-            fprintf(tsf, "t,zr,zs,zu,zs_acc,zu_acc,travel,tire_force\n");
+    }
+    describe_truth(tsf, p->terms, p->ne, &p->fx, a->damper_table);
+    if (p->ts_noise > 0)
+        fprintf(tsf, "# noise: %.12g times each signal's fundamental amplitude (RMS) on "
+                "each sample; seed %llu\n", p->ts_noise, p->seed);
+    fprintf(tsf, "# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N "
+            "(dynamic); all from static equilibrium\n"
+            "# t zr zs zu zs_acc zu_acc travel tire_force\n");
+    return tsf;
+}
+
+/* The stepped sines: every (f, A) point simulated, its rows printed, its
+ * measured block written to --timeseries. */
+static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_args *a,
+                       const rig_plan *p)
+{
+    static char buf[1 << 16];
+    size_t i, j, q, ndropped = 0, nunsettled = 0;
+    double t_off = 0;
+    FILE *tsf = NULL;
+    ts_block blk = {NULL, 0, 0, 0};
+    rf_rig_options ropt = rf_rig_options_default();
+    rf_rng gen = rf_rng_init(p->seed), tsgen = rf_rng_init(p->seed + RIG_TS_SEED_OFFSET);
+    rf_rig_harmonics *res = malloc(p->nf * RF_RIG_NOUT * sizeof *res);
+    int rc = 0;
+    if (!res) return cli_fail("rig", "out of memory");
+    setvbuf(stdout, buf, _IOFBF, sizeof buf);
+    print_header(c, m, a, p);
+    if (a->timeseries) {
+        ropt.measure_cycles = p->ts_cycles;
+        if (!(tsf = ts_open(c, a, p))) {
+            free(res);
+            return CLI_EXIT_USAGE;
         }
     }
-    for (j = 0; j < namps; j++) {
-        for (i = 0; i < nf; i++) {
+    for (j = 0; j < p->namps && !rc; j++) {
+        for (i = 0; i < p->nf && !rc; i++) {
+            rf_rig_harmonics *h = &res[i * RF_RIG_NOUT];
             rf_status st;
             if (tsf) {
                 blk.n = 0;
-                st = rf_rig_point_ex(&m, &fx, &ropt, flist[i], amps[j], &res[i * RF_RIG_NOUT], NULL,
+                st = rf_rig_point_ex(m, &p->fx, &ropt, p->f_hz[i], p->amps[j], h, NULL,
                                      ts_sample, &blk);
                 if (blk.oom) {
-                    fclose(tsf);
-                    free(blk.v);
-                    free(res);
-                    return cli_fail("rig", "--timeseries: out of memory");
+                    rc = cli_fail("rig", "--timeseries: out of memory");
+                    break;
                 }
                 if (st == RF_OK)
-                    ts_write_point(tsf, c.csv, &blk, flist[i], amps[j], ts_cycles, t_off, ts_rate,
-                                   &res[i * RF_RIG_NOUT], ts_noise, &tsgen);
-                t_off += ts_cycles / flist[i];
+                    ts_write_point(tsf, c->csv, &blk, p->f_hz[i], p->amps[j], p->ts_cycles, t_off,
+                                   p->ts_rate, h, p->ts_noise, &tsgen);
+                t_off += p->ts_cycles / p->f_hz[i];
             } else {
-                st = rf_rig_point(&m, &fx, NULL, flist[i], amps[j], &res[i * RF_RIG_NOUT]);
+                st = rf_rig_point(m, &p->fx, NULL, p->f_hz[i], p->amps[j], h);
             }
             if (st == RF_ENOCONV) {   /* not periodic: the last cycles are still data */
                 fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m did not settle "
-                        "to a periodic response; its row reports the last cycles\n", flist[i],
-                        amps[j]);
+                        "to a periodic response; its row reports the last cycles\n", p->f_hz[i],
+                        p->amps[j]);
                 nunsettled++;
                 st = RF_OK;
             }
             if (st != RF_OK) {
                 fflush(stdout);
-                fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[i], amps[j],
-                        rf_strerror(st));
-                if (tsf) fclose(tsf);
-                free(blk.v);
-                free(res);
-                return CLI_EXIT_USAGE;
+                fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", p->f_hz[i],
+                        p->amps[j], rf_strerror(st));
+                rc = CLI_EXIT_USAGE;
             }
         }
-        for (q = 0; q < nout; q++)
-            for (i = 0; i < nf; i++) {
-                rf_rig_harmonics h = res[i * RF_RIG_NOUT + (size_t)outsel[q]];
+        for (q = 0; q < p->nout && !rc; q++)
+            for (i = 0; i < p->nf; i++) {
+                rf_rig_harmonics h = res[i * RF_RIG_NOUT + (size_t)p->outsel[q]];
                 if (!(h.amp > 0)) {   /* a locked element: no fundamental to measure */
                     ndropped++;
                     continue;
                 }
-                if (noise_text) rf_rig_noise_harmonics(&gen, &h, noise_rel, noise_ph);
-                cli_put_num(stdout, flist[i], c.csv, 1);
-                cli_put_num(stdout, amps[j], c.csv, 0);
-                printf(c.csv ? ",%s" : " %s", out_names[outsel[q]]);
-                cli_put_num(stdout, h.amp, c.csv, 0);
-                cli_put_num(stdout, h.phase_deg, c.csv, 0);
-                cli_put_num(stdout, h.mean, c.csv, 0);
-                cli_put_num(stdout, h.h2_amp, c.csv, 0);
-                cli_put_num(stdout, h.h3_amp, c.csv, 0);
-                putchar('\n');
+                if (a->noise) rf_rig_noise_harmonics(&gen, &h, p->noise_rel, p->noise_ph);
+                cli_rig_put_row(c->csv, p->f_hz[i], NULL, p->amps[j], out_names[p->outsel[q]], &h);
             }
     }
-    if (ndropped && !c.csv)
+    free(res);
+    free(blk.v);
+    if (rc) {
+        if (tsf) fclose(tsf);
+        return rc;
+    }
+    if (ndropped && !c->csv)
         printf("# dropped %zu rows whose fundamental is exactly zero (an element locked all "
                "cycle), as a channel floor would\n", ndropped);
     if (nunsettled)
         fprintf(stderr, "ridefrf rig: %zu test points did not settle\n", nunsettled);
-    free(res);
-    free(blk.v);
-    if (tsf && fclose(tsf) != 0) return cli_fail("rig", "--timeseries %s: write error", ts_path);
+    if (tsf && fclose(tsf) != 0) return cli_fail("rig", "--timeseries %s: write error", a->timeseries);
     if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
     return 0;
+}
+
+/* ---- the verb ------------------------------------------------------------ */
+
+static int parse_args(int argc, char **argv, cli_common *c, cli_rig_args *ra)
+{
+    cli_args a = {argc, 1, argv, "rig"};
+    const cli_opt_value values[] = {
+        {"--grid", &ra->grid}, {"--freqs", &ra->freqs}, {"--amps", &ra->amps},
+        {"--outputs", &ra->outputs}, {"--noise", &ra->noise}, {"--seed", &ra->seed},
+        {"--damper-table", &ra->damper_table}, {"--timeseries", &ra->timeseries},
+        {"--ts-cycles", &ra->ts_cycles}, {"--ts-rate", &ra->ts_rate},
+        {"--ts-noise", &ra->ts_noise}, {"--series", &ra->series}, {"--release", &ra->release},
+        {"--inputs", &ra->inputs}, {NULL, NULL}};
+    const char *v;
+    int r;
+    while (a.i < argc) {
+        if (cli_opt(&a, "--help", 0, &v) > 0) { rig_help(); return -1; }
+        if ((r = cli_opt(&a, "--effect", 1, &v)) != 0) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            if (ra->neffects >= CLI_RIG_MAX_EFFECTS)
+                return cli_fail("rig", "at most %d --effect options", CLI_RIG_MAX_EFFECTS);
+            ra->effects[ra->neffects++] = v;
+            continue;
+        }
+        if ((r = cli_opt_values(&a, values)) || (r = cli_common_arg(&a, c))) {
+            if (r < 0) return CLI_EXIT_USAGE;
+            continue;
+        }
+        return cli_unknown(&a, rig_opts);
+    }
+    return 0;
+}
+
+int cli_rig(int argc, char **argv)
+{
+    static double amps[RIG_MAX_LIST], flist[RIG_MAX_LIST];
+    static rf_damper_table table;
+    rig_plan p = {0};
+    cli_common c = {0};
+    cli_rig_args ra = {0};
+    rf_model m;
+    rf_system s;
+    int r;
+    if ((r = parse_args(argc, argv, &c, &ra)) != 0) return r < 0 ? 0 : r;
+    if ((r = cli_load("rig", &c, &m, &s)) != 0) return r;
+    if (m.kind != RF_QUARTER) {   /* the four-poster rig */
+        const char *qonly = ra.damper_table ? "--damper-table" : ra.timeseries ? "--timeseries"
+                          : ra.ts_cycles ? "--ts-cycles" : ra.ts_rate ? "--ts-rate"
+                          : ra.ts_noise ? "--ts-noise" : ra.series ? "--series"
+                          : ra.release ? "--release" : NULL;
+        if (qonly) return cli_fail("rig", "%s: quarter car only (this is a %s car)", qonly,
+                                   rf_model_kind_name(m.kind));
+        return cli_rig_car(&c, &m, &ra);
+    }
+    p.f_hz = flist;
+    p.amps = amps;
+    p.seed = 1;
+    p.ts_cycles = RIG_TS_CYCLES;
+    p.fx = rf_rig_effects_none();
+    if ((r = rig_check(&c, &ra, &m, &table, &p)) != 0) return r;
+    if (ra.series)
+        return rig_series(&c, &m, &s, &p.fx, p.terms, p.ne, ra.damper_table, ra.series,
+                          ra.release, p.outsel, p.nout, ra.noise, p.seed);
+    return rig_stepped(&c, &m, &ra, &p);
 }

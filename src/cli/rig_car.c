@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "rig_cli.h"
-#include "ridefrf/grid.h"
 #include "ridefrf/measured.h"
 #include "ridefrf/rig_car.h"
 #include "ridefrf/rig_signal.h"
@@ -183,7 +182,6 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     double noise_rel = 0, noise_ph = 0;
     unsigned long long seed = 1;
     rf_rig_harmonics *res;
-    rf_grid g;
     char err[512];
     rf_rng gen;
     int full = m.kind == RF_FULL;
@@ -198,41 +196,13 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     if (rf_model_validate(&m, c->model_path, err, sizeof err) != RF_OK)
         return cli_fail("rig", "%s (after --effect)", err);
     if (rf_system_assemble(&m, &s) != RF_OK) return cli_fail("rig", "%s: cannot assemble", c->model_path);
-    if (a->grid && a->freqs) return cli_fail("rig", "give --grid or --freqs, not both");
-    if (a->freqs) {
-        if ((r = cli_rig_list("rig", "--freqs", a->freqs, flist, &nf, CLI_RIG_MAX_LIST, 1)) != 0) return r;
-    } else {
-        if (rf_grid_parse(a->grid ? a->grid : "log:0.5:20:30", &g, err, sizeof err) != RF_OK)
-            return cli_fail("rig", "%s", err);
-        if (g.n > CLI_RIG_MAX_LIST) return cli_fail("rig", "--grid: at most %d frequencies", CLI_RIG_MAX_LIST);
-        nf = g.n;
-        for (i = 0; i < nf; i++) flist[i] = rf_grid_at(&g, i);
-    }
-    for (i = 0; i < nf; i++)
-        if (!(flist[i] >= RF_RIG_F_MIN_HZ && flist[i] <= RF_RIG_F_MAX_HZ))
-            return cli_fail("rig", "frequency %.12g Hz outside the rig's range %g to %g Hz",
-                            flist[i], RF_RIG_F_MIN_HZ, RF_RIG_F_MAX_HZ);
-    if ((r = cli_rig_list("rig", "--amps", a->amps ? a->amps : "0.003,0.006", amps, &namps,
-                          CLI_RIG_MAX_LIST, 1)) != 0)
-        return r;
+    if ((r = cli_rig_points(a, "0.003,0.006", flist, &nf, amps, &namps)) != 0) return r;
     if ((n = parse_names("--inputs", ins, &s, 1, inputs, RF_PAD_COUNT)) < 0) return CLI_EXIT_USAGE;
     ni = (size_t)n;
     if ((n = parse_names("--outputs", outputs, &s, 0, outs, RF_MAX_OUTPUT)) < 0) return CLI_EXIT_USAGE;
     no = (size_t)n;
-    if (a->noise) {
-        double nv[2];
-        size_t nn;
-        if ((r = cli_rig_list("rig", "--noise", a->noise, nv, &nn, 2, 0)) != 0) return r;
-        noise_rel = nv[0];
-        noise_ph = nn > 1 ? nv[1] : 0;
-        if (!(noise_rel >= 0 && noise_ph >= 0))
-            return cli_fail("rig", "--noise '%s': REL and PHASE_DEG must be >= 0", a->noise);
-    }
-    if (a->seed) {
-        char *end;
-        if (a->seed[0] == '-' || !(seed = strtoull(a->seed, &end, 10), *end == '\0' && end != a->seed))
-            return cli_fail("rig", "--seed '%s': must be a non-negative integer", a->seed);
-    }
+    if (a->noise && (r = cli_rig_noise(a->noise, &noise_rel, &noise_ph)) != 0) return r;
+    if ((r = cli_rig_seed(a->seed, &seed)) != 0) return r;
     nsys = rf_system_output_count(&s);
     res = malloc(nf * nsys * sizeof *res);
     if (!res) return cli_fail("rig", "out of memory");
@@ -243,21 +213,11 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
                "pattern `input`, zr_w = sign_w road_amp_m sin(2 pi f t)\n");
         printf("# (heave + + + +, pitch + + - -, roll + - + -, warp + - - + for fl fr rl rr; half "
                "car: heave + +, pitch + -; a wheel alone)\n");
-        printf("# model: %s (%s car)\n", c->model_path, rf_model_kind_name(m.kind));
-        for (i = 0; i < (size_t)c->nsets; i++) printf("# override: %s\n", c->sets[i]);
+        cli_rig_describe_model(c, &m);
         printf("# truth:");
         for (i = 0; i < a->neffects; i++) printf(" %s", a->effects[i]);
         printf("%s\n", a->neffects ? "" : " the linear model");
-        printf("# amps:");
-        for (i = 0; i < namps; i++) printf("%s%.12g", i ? "," : " ", amps[i]);
-        printf(" m; frequencies: %s%s\n", a->freqs ? a->freqs : a->grid ? a->grid : "log:0.5:20:30",
-               a->freqs ? " Hz" : "");
-        if (a->noise)
-            printf("# noise: amp*(1 + %.12g N(0,1)), phase + %.12g deg N(0,1); mean + 0.1%% amp "
-                   "N(0,1), h2/h3 with a complex noise floor of 0.1%% amp; seed %llu\n", noise_rel,
-                   noise_ph, seed);
-        else
-            printf("# noise: none\n");
+        cli_rig_describe_points(a, amps, namps, noise_rel, noise_ph, seed);
         printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
                "at steady state (src/rig/rig_car.c)\n");
         printf("# amp: fundamental amplitude (SI units of the output; tire_force dynamic); "
@@ -303,16 +263,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
                         continue;
                     }
                     if (a->noise) rf_rig_noise_harmonics(&gen, &h, noise_rel, noise_ph);
-                    cli_put_num(stdout, flist[k], c->csv, 1);
-                    printf(c->csv ? ",%s" : " %s", rf_pad_name(&s, inputs[i]));
-                    cli_put_num(stdout, amps[j], c->csv, 0);
-                    printf(c->csv ? ",%s" : " %s", o.name);
-                    cli_put_num(stdout, h.amp, c->csv, 0);
-                    cli_put_num(stdout, h.phase_deg, c->csv, 0);
-                    cli_put_num(stdout, h.mean, c->csv, 0);
-                    cli_put_num(stdout, h.h2_amp, c->csv, 0);
-                    cli_put_num(stdout, h.h3_amp, c->csv, 0);
-                    putchar('\n');
+                    cli_rig_put_row(c->csv, flist[k], rf_pad_name(&s, inputs[i]), amps[j], o.name, &h);
                 }
             }
         }

@@ -314,18 +314,159 @@ static int sweep_job(void *ctx, size_t index, unsigned thread)
  * enough that the batch's text (held in memory until written) stays small. */
 #define SWEEP_BATCH_PER_THREAD 4
 
+/* The header (shard 1 only): comments, and the column line of --summary or CSV. */
+static void print_header(const sweep_ctx *x, const rf_system *s, const rf_input *in,
+                         const char *grid_spec, const char *road_text, const char *speed_text)
+{
+    const rf_sweep *sw = x->sw;
+    const cli_common *c = x->c;
+    size_t k;
+    if (!c->csv) {
+        printf("# ridefrf %s sweep%s\n", RIDEFRF_VERSION_STRING, x->summary ? " --summary" : "");
+        cli_frf_describe(stdout, c, x->m, s, in, grid_spec, x->outs, x->nout);
+        describe_sweep(stdout, sw);
+        if (x->summary)
+            printf("# per output X: X_peak = max |H| over the grid (units as X_mag), "
+                   "X_peak_f_hz its frequency; body_*/hop_*: body and wheel-hop modes "
+                   "(Hz, damping ratio)\n");
+        if (x->summary && road_text)
+            printf("# comfort keys as ridefrf comfort --road %s --speed %s (road input, "
+                   "RMS in SI units); band, iso2631: labels with '_' for ' '\n",
+                   road_text, speed_text);
+        else if (!x->summary)   /* summary rows are contiguous, one per point */
+            printf("# %zu blocks, one per %s, separated by two blank lines "
+                   "(gnuplot index)\n", sw->npoints, sw->np == 1 ? "value" : "grid point");
+    }
+    if (x->summary) {
+        if (!c->csv) fputs("# ", stdout);
+        param_columns(stdout, sw, c->csv);
+        for (k = 0; k < x->nout; k++)
+            printf(c->csv ? ",%s_peak,%s_peak_f_hz" : " %s_peak %s_peak_f_hz", x->names[k],
+                   x->names[k]);
+        fputs(c->csv ? ",body_fn_hz,body_zeta,hop_fn_hz,hop_zeta"
+                     : " body_fn_hz body_zeta hop_fn_hz hop_zeta", stdout);
+        if (x->road) {
+            static const char *const ck[] = {"rms_acc", "rms_acc_wk", "rms_acc_g", "band",
+                                             "iso2631", "rms_travel",
+                                             "rms_tire_force_ratio", "f_excitation_hz"};
+            size_t nck = x->road->kind == RF_ROAD_SINE ? 8 : 7;
+            for (k = 0; k < nck; k++) printf("%s%s", c->csv ? "," : " ", ck[k]);
+            if (x->copt->at)
+                printf(c->csv ? ",point_rms_acc,point_rms_acc_wk,point_iso2631"
+                              : " point_rms_acc point_rms_acc_wk point_iso2631");
+            if (x->seat_cols)
+                printf(c->csv ? ",seat_rms_acc,seat_rms_acc_wk,seat_iso2631"
+                              : " seat_rms_acc seat_rms_acc_wk seat_iso2631");
+            if ((x->copt->at || x->seat_cols) && x->m->kind != RF_QUARTER)
+                printf(c->csv ? ",rms_pitch_acc_we,rms_roll_acc_we,vtv"
+                              : " rms_pitch_acc_we rms_roll_acc_we vtv");
+        }
+        fputc('\n', stdout);
+    } else if (c->csv) {
+        param_columns(stdout, sw, 1);
+        fputc(',', stdout);
+        cli_frf_columns(stdout, x->outs, x->nout, 1);
+    }
+}
+
+/* Points [begin, end) to stdout in order, computed on nthreads threads;
+ * counts singular frequencies and failed comfort integrals. */
+static int run_points(const sweep_ctx *x, size_t begin, size_t end, unsigned nthreads,
+                      size_t *nsing, size_t *ncomfort_warn)
+{
+    enum { MAXB = SWEEP_BATCH_PER_THREAD * RF_PARALLEL_MAX_THREADS };
+    static char *text[MAXB];
+    static size_t len[MAXB], bsing[MAXB];
+    static int rc[MAXB], bwarn[MAXB];
+    rf_parallel *pool = NULL;
+    size_t nbatch = 1, npts = end - begin, i;
+    time_t shown = 0;
+    int progress = isatty(fileno(stderr)) &&
+                   (double)npts * (double)x->g->n >= (double)SWEEP_PROGRESS_MIN_EVALS;
+    if (nthreads > 1 && npts > 1) {
+        if (!(pool = rf_parallel_alloc(nthreads)))
+            return cli_fail("sweep", "cannot start %u threads", nthreads);
+        nbatch = SWEEP_BATCH_PER_THREAD * rf_parallel_threads(pool);
+    }
+    for (i = begin; i < end;) {
+        size_t nb = end - i < nbatch ? end - i : nbatch, q;
+        int bad_rc = POINT_OK;
+        if (!pool) {   /* one thread: straight to stdout */
+            int cw = 0;
+            bad_rc = sweep_point_write(x, i, stdout, nsing, &cw);
+            *ncomfort_warn += (size_t)cw;
+            if (bad_rc == POINT_OK) i++;
+        } else {
+            sweep_batch bt = {x, i, text, len, bsing, rc, bwarn};
+            rf_parallel_run(pool, nb, sweep_job, &bt);
+            for (q = 0; q < nb; q++) {   /* in order, up to the first failure */
+                if (bad_rc == POINT_OK && rc[q] == POINT_OK) {
+                    fwrite(text[q], 1, len[q], stdout);
+                    *nsing += bsing[q];
+                    *ncomfort_warn += (size_t)bwarn[q];
+                    i++;
+                } else if (bad_rc == POINT_OK) {
+                    bad_rc = rc[q];
+                }
+                free(text[q]);
+                text[q] = NULL;
+            }
+        }
+        if (bad_rc != POINT_OK) {
+            rf_parallel_free(pool);
+            if (bad_rc == POINT_NOMEM) return cli_fail("sweep", "out of memory");
+            return cli_fail("sweep", "cannot assemble the model at point %zu", i + 1);
+        }
+        if (progress && time(NULL) != shown) {
+            shown = time(NULL);
+            fprintf(stderr, "\rridefrf sweep: %zu/%zu points", i - begin, npts);
+        }
+    }
+    rf_parallel_free(pool);
+    if (progress) fprintf(stderr, "\rridefrf sweep: %zu/%zu points\n", npts, npts);
+    return 0;
+}
+
+/* --at X,Y: comfort at a body point of a half or full car. */
+static int parse_at(const char *at_text, const rf_model *m, rf_comfort_options *copt)
+{
+    const char *comma = strchr(at_text, ',');
+    char xb[64];
+    size_t lx = comma ? (size_t)(comma - at_text) : strlen(at_text);
+    if (m->kind == RF_QUARTER)
+        return cli_fail("sweep", "--at '%s': a quarter car has one body point; --at "
+                        "needs a half or full car", at_text);
+    if (lx == 0 || lx >= sizeof xb)
+        return cli_fail("sweep", "--at '%s': expected X,Y (m from the CG)", at_text);
+    memcpy(xb, at_text, lx);
+    xb[lx] = '\0';
+    if (!cli_number(xb, &copt->at_x_m) || !isfinite(copt->at_x_m) ||
+        (comma && (!cli_number(comma + 1, &copt->at_y_m) || !isfinite(copt->at_y_m))))
+        return cli_fail("sweep", "--at '%s': expected X,Y, numbers in m from the CG",
+                        at_text);
+    if (m->kind == RF_HALF && copt->at_y_m != 0)
+        return cli_fail("sweep", "--at '%s': a half car has no lateral offset (X or X,0)",
+                        at_text);
+    copt->at = 1;
+    return 0;
+}
+
 int cli_sweep(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "sweep"};
     cli_common c = {0};
     const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
                *speed_text = NULL, *shard_text = NULL, *road_text = NULL, *v, *specs[RF_SWEEP_MAX_PARAM],
-               *jobs_text = NULL;
+               *jobs_text = NULL, *at_text = NULL;
+    const cli_opt_value values[] = {
+        {"-j", &jobs_text}, {"--grid", &grid_spec}, {"--outputs", &outputs}, {"--input", &input},
+        {"--speed", &speed_text}, {"--shard", &shard_text}, {"--road", &road_text},
+        {"--at", &at_text}, {NULL, NULL}};
     unsigned nthreads = 1;
     char names[CLI_MAX_OUT][RF_NAME_MAX];
     double speed = 0;
     size_t nspec = 0, nout = 0, i, k, shard = 1, nshard = 1, begin, end, nsing = 0;
-    int log_spacing = 0, summary = 0, r, progress;
+    int log_spacing = 0, summary = 0, r;
     static rf_sweep sw;   /* 64 kB of listed values: not on the stack */
     rf_model m, pm;
     rf_system s;
@@ -333,11 +474,8 @@ int cli_sweep(int argc, char **argv)
     rf_input in;
     rf_output outs[CLI_MAX_OUT];
     char err[768];
-    time_t shown = 0;
     rf_road road;
-    const char *at_text = NULL;
     rf_comfort_options copt;
-    int seat_cols = 0;
     size_t ncomfort_warn = 0;
 
     while (a.i < argc) {
@@ -351,19 +489,8 @@ int cli_sweep(int argc, char **argv)
             continue;
         }
         if ((r = cli_opt(&a, "--log", 0, &v)) > 0) { log_spacing = 1; continue; }
-        if ((r = cli_opt(&a, "-j", 1, &jobs_text)) != 0) {
-            if (r < 0) return CLI_EXIT_USAGE;
-            continue;
-        }
         if ((r = cli_opt(&a, "--summary", 0, &v)) > 0) { summary = 1; continue; }
-        if ((r = cli_opt(&a, "--grid", 1, &grid_spec)) ||
-            (r = cli_opt(&a, "--outputs", 1, &outputs)) ||
-            (r = cli_opt(&a, "--input", 1, &input)) ||
-            (r = cli_opt(&a, "--speed", 1, &speed_text)) ||
-            (r = cli_opt(&a, "--shard", 1, &shard_text)) ||
-            (r = cli_opt(&a, "--road", 1, &road_text)) ||
-            (r = cli_opt(&a, "--at", 1, &at_text)) ||
-            (r = cli_common_arg(&a, &c))) {
+        if ((r = cli_opt_values(&a, values)) || (r = cli_common_arg(&a, &c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
@@ -388,28 +515,10 @@ int cli_sweep(int argc, char **argv)
         return cli_fail("sweep", "--road profile:FILE is for ridefrf comfort; sweep takes "
                         "sine or iso8608 roads");
     if (at_text) {
-        const char *comma = strchr(at_text, ',');
-        char xb[64];
-        size_t lx = comma ? (size_t)(comma - at_text) : strlen(at_text);
         if (!road_text) return cli_fail("sweep", "--at goes with --summary --road (comfort "
                                         "at a body point)");
-        if (m.kind == RF_QUARTER)
-            return cli_fail("sweep", "--at '%s': a quarter car has one body point; --at "
-                            "needs a half or full car", at_text);
-        if (lx == 0 || lx >= sizeof xb)
-            return cli_fail("sweep", "--at '%s': expected X,Y (m from the CG)", at_text);
-        memcpy(xb, at_text, lx);
-        xb[lx] = '\0';
-        if (!cli_number(xb, &copt.at_x_m) || !isfinite(copt.at_x_m) ||
-            (comma && (!cli_number(comma + 1, &copt.at_y_m) || !isfinite(copt.at_y_m))))
-            return cli_fail("sweep", "--at '%s': expected X,Y, numbers in m from the CG",
-                            at_text);
-        if (m.kind == RF_HALF && copt.at_y_m != 0)
-            return cli_fail("sweep", "--at '%s': a half car has no lateral offset (X or X,0)",
-                            at_text);
-        copt.at = 1;
+        if ((r = parse_at(at_text, &m, &copt)) != 0) return r;
     }
-    seat_cols = road_text && rf_model_has_seat(&m);
     if (nspec == 0)
         return cli_fail("sweep", "no --param KEY=SPEC given (see ridefrf sweep --help)");
     if (rf_sweep_init(&sw, m.kind, specs, nspec, log_spacing, err, sizeof err) != RF_OK)
@@ -426,112 +535,15 @@ int cli_sweep(int argc, char **argv)
         if (rf_sweep_point(&sw, &m, c.model_path, i, &pm, NULL, err, sizeof err) != RF_OK)
             return cli_fail("sweep", "%s", err);
     rf_sweep_shard(sw.npoints, shard, nshard, &begin, &end);
-
-    static char buf[1 << 16];
-    setvbuf(stdout, buf, _IOFBF, sizeof buf);
-    if (shard == 1) {
-        if (!c.csv) {
-            printf("# ridefrf %s sweep%s\n", RIDEFRF_VERSION_STRING, summary ? " --summary" : "");
-            cli_frf_describe(stdout, &c, &m, &s, &in, grid_spec, outs, nout);
-            describe_sweep(stdout, &sw);
-            if (summary)
-                printf("# per output X: X_peak = max |H| over the grid (units as X_mag), "
-                       "X_peak_f_hz its frequency; body_*/hop_*: body and wheel-hop modes "
-                       "(Hz, damping ratio)\n");
-            if (summary && road_text)
-                printf("# comfort keys as ridefrf comfort --road %s --speed %s (road input, "
-                       "RMS in SI units); band, iso2631: labels with '_' for ' '\n",
-                       road_text, speed_text);
-            else if (!summary)   /* summary rows are contiguous, one per point */
-                printf("# %zu blocks, one per %s, separated by two blank lines "
-                       "(gnuplot index)\n", sw.npoints, sw.np == 1 ? "value" : "grid point");
-        }
-        if (summary) {
-            if (!c.csv) fputs("# ", stdout);
-            param_columns(stdout, &sw, c.csv);
-            for (k = 0; k < nout; k++)
-                printf(c.csv ? ",%s_peak,%s_peak_f_hz" : " %s_peak %s_peak_f_hz", names[k],
-                       names[k]);
-            fputs(c.csv ? ",body_fn_hz,body_zeta,hop_fn_hz,hop_zeta"
-                        : " body_fn_hz body_zeta hop_fn_hz hop_zeta", stdout);
-            if (road_text) {
-                static const char *const ck[] = {"rms_acc", "rms_acc_wk", "rms_acc_g", "band",
-                                                 "iso2631", "rms_travel",
-                                                 "rms_tire_force_ratio", "f_excitation_hz"};
-                size_t nck = road.kind == RF_ROAD_SINE ? 8 : 7;
-                for (k = 0; k < nck; k++) printf("%s%s", c.csv ? "," : " ", ck[k]);
-                if (copt.at)
-                    printf(c.csv ? ",point_rms_acc,point_rms_acc_wk,point_iso2631"
-                                 : " point_rms_acc point_rms_acc_wk point_iso2631");
-                if (seat_cols)
-                    printf(c.csv ? ",seat_rms_acc,seat_rms_acc_wk,seat_iso2631"
-                                 : " seat_rms_acc seat_rms_acc_wk seat_iso2631");
-                if ((copt.at || seat_cols) && m.kind != RF_QUARTER)
-                    printf(c.csv ? ",rms_pitch_acc_we,rms_roll_acc_we,vtv"
-                                 : " rms_pitch_acc_we rms_roll_acc_we vtv");
-            }
-            fputc('\n', stdout);
-        } else if (c.csv) {
-            param_columns(stdout, &sw, 1);
-            fputc(',', stdout);
-            cli_frf_columns(stdout, outs, nout, 1);
-        }
-    }
-
-    progress = isatty(fileno(stderr)) &&
-               (double)(end - begin) * (double)g.n >= (double)SWEEP_PROGRESS_MIN_EVALS;
     {
+        static char buf[1 << 16];
         sweep_ctx x = {&sw, &m, &c, &g, input, speed_text ? speed : 0, outs, nout,
                        (const char (*)[RF_NAME_MAX])names, summary, road_text ? &road : NULL,
-                       &copt, seat_cols};
-        rf_parallel *pool = NULL;
-        size_t nbatch = 1, npts = end - begin;
-        enum { MAXB = SWEEP_BATCH_PER_THREAD * RF_PARALLEL_MAX_THREADS };
-        static char *text[MAXB];
-        static size_t len[MAXB], bsing[MAXB];
-        static int rc[MAXB], bwarn[MAXB];
-        if (nthreads > 1 && npts > 1) {
-            if (!(pool = rf_parallel_alloc(nthreads)))
-                return cli_fail("sweep", "cannot start %u threads", nthreads);
-            nbatch = SWEEP_BATCH_PER_THREAD * rf_parallel_threads(pool);
-        }
-        for (i = begin; i < end;) {
-            size_t nb = end - i < nbatch ? end - i : nbatch, q;
-            int bad_rc = POINT_OK;
-            if (!pool) {   /* one thread: straight to stdout */
-                int cw = 0;
-                bad_rc = sweep_point_write(&x, i, stdout, &nsing, &cw);
-                ncomfort_warn += (size_t)cw;
-                if (bad_rc == POINT_OK) i++;
-            } else {
-                sweep_batch bt = {&x, i, text, len, bsing, rc, bwarn};
-                rf_parallel_run(pool, nb, sweep_job, &bt);
-                for (q = 0; q < nb; q++) {   /* in order, up to the first failure */
-                    if (bad_rc == POINT_OK && rc[q] == POINT_OK) {
-                        fwrite(text[q], 1, len[q], stdout);
-                        nsing += bsing[q];
-                        ncomfort_warn += (size_t)bwarn[q];
-                        i++;
-                    } else if (bad_rc == POINT_OK) {
-                        bad_rc = rc[q];
-                    }
-                    free(text[q]);
-                    text[q] = NULL;
-                }
-            }
-            if (bad_rc != POINT_OK) {
-                rf_parallel_free(pool);
-                if (bad_rc == POINT_NOMEM) return cli_fail("sweep", "out of memory");
-                return cli_fail("sweep", "cannot assemble the model at point %zu", i + 1);
-            }
-            if (progress && time(NULL) != shown) {
-                shown = time(NULL);
-                fprintf(stderr, "\rridefrf sweep: %zu/%zu points", i - begin, npts);
-            }
-        }
-        rf_parallel_free(pool);
+                       &copt, road_text && rf_model_has_seat(&m)};
+        setvbuf(stdout, buf, _IOFBF, sizeof buf);
+        if (shard == 1) print_header(&x, &s, &in, grid_spec, road_text, speed_text);
+        if ((r = run_points(&x, begin, end, nthreads, &nsing, &ncomfort_warn)) != 0) return r;
     }
-    if (progress) fprintf(stderr, "\rridefrf sweep: %zu/%zu points\n", end - begin, end - begin);
     if (fflush(stdout) != 0) return cli_fail("sweep", "write error on stdout");
     if (ncomfort_warn)
         fprintf(stderr, "ridefrf sweep: warning: the comfort integral of %zu points did not "
