@@ -808,7 +808,18 @@ static int lin_locked(const rig *r, lin_state *ls)
 }
 
 /* Fixed point of the describing functions at (ω, A), geometric relaxation
- * for the friction terms (their c_eq ~ 1/V is stiff as a map). */
+ * for the friction terms (their c_eq ~ 1/V is stiff as a map).
+ * Not the loop of rf_describing_point (describing.c), on purpose; they share
+ * the describing functions, not the iteration. This one is only the start
+ * of the time-domain run, whose steady-state test sets the result, so 12
+ * plain steps do (an error here costs settling time, not accuracy); and it
+ * covers what the predictor refuses: a damper table (c_eq and the mean
+ * force by quadrature), the mount's internal state p, exactly locked starts,
+ * a locked element capped at 1e3 c_crit, lift-off with a cubic tire
+ * (rf_describing_tire). The predictor is the answer itself: iterated to
+ * 1e-10 with its own ENOCONV, a velocity floor instead of the cap, the
+ * closed-form lift-off angle. One loop for both would move every rig output
+ * by up to its steady tolerance and the predictor's by the cap and floor. */
 static void lin_describe(const rig *r, lin_state *ls)
 {
     double w = r->w, cd = damper_ceq(r, 0), cfb = 0, cfs = 0, kt = r->kt, m = 0, bias = 0;
