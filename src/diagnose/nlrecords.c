@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "diagnose/diag_util.h"
+#include "diagnose/lm.h"
 #include "ridefrf/nlrecords.h"
 #include "ridefrf/parallel.h"
 #include "ridefrf/rig.h"
@@ -17,6 +18,7 @@
 #define NL_FULL 2          /* candidates fitted jointly and cross-validated */
 #define NL_MAX_KEYS 3      /* linear keys added beside an effect */
 #define NL_LM_TOL 1e-6     /* relative loss change that ends the iteration */
+#define NL_LAMBDA_MAX 1e10
 #define NL_FD_STEP 1e-4    /* finite-difference step in the (log) fit variables */
 #define NL_ALL SIZE_MAX    /* the fold "every sample" */
 
@@ -222,50 +224,51 @@ static rf_status jacobian(fit *f, const double *th, size_t fold, double *J, doub
     return RF_OK;
 }
 
+/* The LM problem of one fold's training set (rf_lm_run's callbacks). */
+typedef struct {
+    fit *f;
+    size_t fold, n;
+} fold_fit;
+
+static rf_status fold_jacobian(void *ctx, const double *th, double *J, double *r0)
+{
+    fold_fit *x = ctx;
+    return jacobian(x->f, th, x->fold, J, r0, x->n);
+}
+
+static rf_status fold_loss(void *ctx, const double *th, double *loss)
+{
+    fold_fit *x = ctx;
+    rf_status st = simulate(x->f, th);
+    if (st == RF_OK) *loss = loss_of(x->f, x->fold, 1, NULL, NULL);
+    return st;
+}
+
 /* Levenberg–Marquardt on the training set of fold over the free
  * parameters, at most maxit iterations; th in/out; the loss. */
 static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
 {
-    size_t n = count_set(f->c, fold), q = f->nfree, i, it;
-    double lambda = 1e-3, loss, *J, *r0;
-    *st = simulate(f, th);
-    if (*st != RF_OK) return INFINITY;
-    loss = loss_of(f, fold, 1, NULL, NULL);
-    J = calloc((n ? n : 1) * (q ? q : 1), sizeof *J);
-    r0 = calloc(n ? n : 1, sizeof *r0);
-    if (!J || !r0) { free(J); free(r0); *st = RF_ENOMEM; return INFINITY; }
-    for (it = 0; it < maxit && q > 0; it++) {
-        double A[NL_MAX_Q * NL_MAX_Q], g[NL_MAX_Q];
-        int improved = 0, done = 0;
-        if ((*st = jacobian(f, th, fold, J, r0, n)) != RF_OK) break;
-        rf_diag_normal_eq(J, r0, n, q, A, g);
-        while (lambda < 1e10) {
-            double A2[NL_MAX_Q * NL_MAX_Q], d[NL_MAX_Q], t2[NL_MAX_Q], l2;
-            memcpy(A2, A, q * q * sizeof *A);
-            memcpy(d, g, q * sizeof *d);
-            for (i = 0; i < q; i++) A2[i * q + i] = A2[i * q + i] * (1 + lambda) + 1e-300;
-            if (!rf_diag_solve(q, A2, d)) { lambda *= 10; continue; }
-            memcpy(t2, th, f->q * sizeof *th);
-            for (i = 0; i < q; i++) {
-                size_t x = f->free_ix[i];
-                t2[x] = fmin(fmax(th[x] + d[i], f->lo[x]), f->hi[x]);
-            }
-            if (simulate(f, t2) != RF_OK) { lambda *= 10; continue; }
-            l2 = loss_of(f, fold, 1, NULL, NULL);
-            if (l2 < loss) {
-                done = (loss - l2) < NL_LM_TOL * loss;
-                memcpy(th, t2, f->q * sizeof *th);
-                loss = l2;
-                lambda = fmax(lambda / 3, 1e-9);
-                improved = 1;
-                break;
-            }
-            lambda *= 10;
-        }
-        if (!improved || done) break;
-    }
-    free(J);
-    free(r0);
+    fold_fit x;
+    rf_lm_problem p;
+    double loss;
+    int conv;
+    x.f = f;
+    x.fold = fold;
+    x.n = count_set(f->c, fold);
+    memset(&p, 0, sizeof p);
+    p.m = f->q;
+    p.q = f->nfree;
+    p.col = f->free_ix;
+    p.lo = f->lo;
+    p.hi = f->hi;
+    p.n = x.n;
+    p.max_iter = maxit;
+    p.tol = NL_LM_TOL;
+    p.lambda_max = NL_LAMBDA_MAX;
+    p.jacobian = fold_jacobian;
+    p.loss = fold_loss;
+    p.ctx = &x;
+    loss = rf_lm_run(&p, th, NULL, &conv, st);
     if (*st == RF_OK) *st = simulate(f, th);
     return loss;
 }
@@ -528,25 +531,13 @@ static int up_index(const rf_update_result *up, int key)
     return -1;
 }
 
-static void set_state(rf_update_param *p, int at_bound, double ref)
-{
-    double d = fabs(p->value - p->file_value);
-    if (at_bound) p->state = RF_UP_AT_BOUND;
-    else if (d > RF_UPDATE_SIGNIFICANT * p->sigma && d > RF_UPDATE_MIN_CHANGE * fmax(fabs(p->file_value), ref))
-        p->state = RF_UP_FOUND;
-    else
-        p->state = RF_UP_AGREES;
-}
-
 /* The final fit of the kept effect on all data, standard errors, the
  * linear parameters' new states and every term's importance. */
 static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
                            rf_nlrec_result *out)
 {
-    size_t n = count_set(f->c, NL_ALL), q = f->nfree, i, t, k, pos[NL_MAX_Q] = {0};
-    double th[NL_MAX_Q] = {0}, *J = NULL, *r0 = NULL, A[NL_MAX_Q * NL_MAX_Q] = {0};
-    double cov[NL_MAX_Q * NL_MAX_Q] = {0};
-    double s2 = 0, r1 = 0, rho, infl, g;
+    size_t n = count_set(f->c, NL_ALL), q = f->nfree, i, t, pos[NL_MAX_Q] = {0};
+    double th[NL_MAX_Q] = {0}, *J = NULL, *r0 = NULL, cov[NL_MAX_Q * NL_MAX_Q] = {0}, g;
     rf_status st;
     memcpy(th, th0, f->q * sizeof *th);
     for (i = 0; i < f->q; i++) pos[i] = SIZE_MAX;
@@ -560,32 +551,11 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
     r0 = calloc(n ? n : 1, sizeof *r0);
     if (!J || !r0) { st = RF_ENOMEM; goto done; }
     if ((st = jacobian(f, th, NL_ALL, J, r0, n)) != RF_OK) goto done;
-    for (k = 0; k < n; k++) {
-        s2 += r0[k] * r0[k];
-        if (k) r1 += r0[k] * r0[k - 1];
-    }
-    rho = s2 > 0 ? fmin(r1 / s2, 0.999) : 0;
-    infl = rho > 0 ? (1 + rho) / (1 - rho) : 1.0;
-    s2 = s2 / (double)(n > q ? n - q : 1) * infl;
-    for (i = 0; i < q; i++)
-        for (t = 0; t < q; t++) {
-            double v = 0;
-            for (k = 0; k < n; k++) v += J[i * n + k] * J[t * n + k];
-            A[i * q + t] = v;
-        }
-    for (i = 0; i < q; i++) {
-        double Ac[NL_MAX_Q * NL_MAX_Q], e[NL_MAX_Q] = {0};
-        memcpy(Ac, A, q * q * sizeof *A);
-        e[i] = 1;
-        if (rf_diag_solve(q, Ac, e))
-            for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
-        else
-            for (t = 0; t < q; t++) cov[t * q + i] = NAN;
-    }
+    if ((st = rf_lm_covariance(J, r0, n, q, cov)) != RF_OK) goto done;
     for (i = 0; i < f->ne; i++) {
         out->p[i] = exp(th[i]);
         out->sigma[i] = out->p[i] * sqrt(VAR(i));
-        out->at_bound[i] = th[i] <= f->lo[i] + 1e-6 || th[i] >= f->hi[i] - 1e-6;
+        out->at_bound[i] = rf_lm_at_bound(th[i], f->lo[i], f->hi[i]);
     }
     for (i = 0; i < f->nk; i++) {
         size_t c = f->ne + i;
@@ -601,8 +571,8 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
             continue;
         }
         p->sigma = sqrt(VAR(c)) * (f->klin[i] ? f->kref[i] : p->value);
-        set_state(p, th[c] <= f->lo[c] + 1e-6 || th[c] >= f->hi[c] - 1e-6,
-                  f->klin[i] ? f->kref[i] : 0);
+        rf_lm_param_state(p, rf_lm_at_bound(th[c], f->lo[c], f->hi[c]),
+                          f->klin[i] ? f->kref[i] : 0);
     }
     if (f->c->has_act) {
         int pi = up_index(up, -1);
@@ -610,7 +580,7 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
             rf_update_param *p = &up->p[pi];
             p->value = g;
             p->sigma = sqrt(VAR(f->q - 1));
-            set_state(p, 0, 1.0);
+            rf_lm_param_state(p, 0, 1.0);
         }
     }
 #undef VAR

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "diagnose/diag_util.h"
+#include "diagnose/lm.h"
 #include "ridefrf/simulate.h"
 #include "ridefrf/update.h"
 
@@ -14,6 +15,7 @@
 #define SINGLE_BLOCKS 8
 #define LM_MAX_ITER 60
 #define LM_TOL 1e-10      /* relative loss change that ends the iteration */
+#define LM_LAMBDA_MAX 1e12
 #define FD_STEP 1e-5      /* finite-difference step in the fit variables */
 #define GAIN_ID (-1)
 
@@ -221,18 +223,27 @@ static size_t count_set(const fitctx *c, size_t f, int train)
 }
 
 
-/* Jacobian of the training residual at th (columns of length n): keys by
- * forward differences with the gain re-eliminated; the gain column last
- * when with_gain. r0 receives the residual at th. */
-static rf_status jacobian(fitctx *c, const double *th, size_t f, double g, int with_gain,
-                          double *J, double *r0, size_t n)
+/* The gain eliminated on the training set of fold f for the simulation in
+ * c (0 without an actuator record: no actuator part). */
+static double gain_at(const fitctx *c, size_t f)
 {
-    double t2[RF_UPDATE_MAX_PARAMS] = {0};
+    double g = c->has_act ? NAN : 0.0;
+    if (c->has_act) loss_of(c, f, 1, &g);
+    return g;
+}
+
+/* Jacobian of the training residual of fold f at th (columns of length n):
+ * keys by forward differences with the gain held at its value at th; with
+ * an actuator record the gain column last. r0 receives the residual at th. */
+static rf_status jacobian(fitctx *c, const double *th, size_t f, double *J, double *r0, size_t n)
+{
+    double t2[RF_UPDATE_MAX_PARAMS] = {0}, g;
     size_t i, k;
     rf_status st;
     if ((st = simulate_all(c, th)) != RF_OK) return st;
+    g = gain_at(c, f);
     residual_vec(c, f, 1, g, r0);
-    if (with_gain) {
+    if (c->has_act) {
         /* d res / d g = −sw·(b − mean b): the difference of two residuals */
         residual_vec(c, f, 1, g + 1.0, J + c->np * n);
         for (k = 0; k < n; k++) J[c->np * n + k] -= r0[k];
@@ -249,68 +260,55 @@ static rf_status jacobian(fitctx *c, const double *th, size_t f, double g, int w
     return simulate_all(c, th);
 }
 
-/* Levenberg–Marquardt on the training set of fold f (SIZE_MAX: all data).
- * th in/out; returns the training loss; *g the gain (1 without actuator). */
+/* The LM problem of one fold's training set (rf_lm_run's callbacks). */
+typedef struct {
+    fitctx *c;
+    size_t f;
+} fold_fit;
+
+static rf_status fold_jacobian(void *ctx, const double *th, double *J, double *r0)
+{
+    fold_fit *x = ctx;
+    return jacobian(x->c, th, x->f, J, r0, count_set(x->c, x->f, 1));
+}
+
+static rf_status fold_loss(void *ctx, const double *th, double *loss)
+{
+    fold_fit *x = ctx;
+    double g = x->c->has_act ? NAN : 0.0;
+    rf_status st = simulate_all(x->c, th);
+    if (st == RF_OK) *loss = loss_of(x->c, x->f, 1, &g);
+    return st;
+}
+
+/* Levenberg–Marquardt on the training set of fold f (SIZE_MAX: all data),
+ * the gain eliminated at each step. th in/out; returns the training loss;
+ * *g the gain (1 without actuator). */
 static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, int *conv,
                      rf_status *status)
 {
-    size_t n = count_set(c, f, 1), p = c->np, i, it;
-    int ng = c->has_act ? 1 : 0;
-    size_t q = p + (size_t)ng;
-    double lambda = 1e-3, loss, gnan;
-    double *J = NULL, *r0 = NULL;
-    *status = RF_OK;
-    *conv = 1;
-    if (simulate_all(c, th) != RF_OK) { *status = RF_EINVAL; return INFINITY; }
-    if (c->has_act) { gnan = NAN; loss = loss_of(c, f, 1, &gnan); *g = gnan; }
-    else { *g = 0; loss = loss_of(c, f, 1, g); *g = 1.0; }
-    if (p == 0) return loss;
-    J = calloc(n * (q ? q : 1), sizeof *J);
-    r0 = calloc(n, sizeof *r0);
-    if (!J || !r0) { free(J); free(r0); *status = RF_ENOMEM; return INFINITY; }
-    *conv = 0;
-    for (it = 0; it < LM_MAX_ITER; it++) {
-        double A[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], rhs[RF_UPDATE_MAX_PARAMS];
-        double gi = c->has_act ? *g : 0.0;
-        int improved = 0;
-        if ((*status = jacobian(c, th, f, gi, ng, J, r0, n)) != RF_OK) break;
-        if (iters) (*iters)++;
-        rf_diag_normal_eq(J, r0, n, q, A, rhs);
-        while (lambda < 1e12) {
-            double A2[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], d[RF_UPDATE_MAX_PARAMS];
-            double t2[RF_UPDATE_MAX_PARAMS] = {0}, l2, g2 = NAN;
-            memcpy(A2, A, q * q * sizeof *A);
-            memcpy(d, rhs, q * sizeof *d);
-            for (i = 0; i < q; i++) A2[i * q + i] *= 1 + lambda;
-            for (i = 0; i < q; i++) A2[i * q + i] += 1e-300;
-            if (!rf_diag_solve(q, A2, d)) { lambda *= 10; continue; }
-            for (i = 0; i < p; i++) {
-                t2[i] = th[i] + d[i];
-                if (t2[i] < c->lo[i]) t2[i] = c->lo[i];
-                if (t2[i] > c->hi[i]) t2[i] = c->hi[i];
-            }
-            if (simulate_all(c, t2) != RF_OK) { lambda *= 10; continue; }
-            g2 = c->has_act ? NAN : 0.0;
-            l2 = loss_of(c, f, 1, &g2);
-            if (!c->has_act) g2 = 1.0;
-            if (l2 < loss) {
-                double rel = (loss - l2) / (loss > 0 ? loss : 1);
-                memcpy(th, t2, p * sizeof *th);
-                *g = g2;
-                loss = l2;
-                lambda = fmax(lambda / 3, 1e-9);
-                improved = 1;
-                if (rel < LM_TOL) *conv = 1;
-                break;
-            }
-            lambda *= 10;
-        }
-        if (!improved) { *conv = 1; break; }
-        if (*conv) break;
-    }
-    free(J);
-    free(r0);
+    fold_fit x;
+    rf_lm_problem p;
+    double loss;
+    x.c = c;
+    x.f = f;
+    memset(&p, 0, sizeof p);
+    p.m = c->np;
+    p.q = c->np ? c->np + (c->has_act ? 1 : 0) : 0;
+    p.col = NULL;   /* the gain's column (last) is past θ */
+    p.lo = c->lo;
+    p.hi = c->hi;
+    p.n = count_set(c, f, 1);
+    p.max_iter = LM_MAX_ITER;
+    p.tol = LM_TOL;
+    p.lambda_max = LM_LAMBDA_MAX;
+    p.jacobian = fold_jacobian;
+    p.loss = fold_loss;
+    p.ctx = &x;
+    loss = rf_lm_run(&p, th, iters, conv, status);
+    if (!isfinite(loss) && *status != RF_OK) return INFINITY;
     simulate_all(c, th);
+    *g = c->has_act ? gain_at(c, f) : 1.0;
     return loss;
 }
 
@@ -400,7 +398,7 @@ static double noise_share(const double *y, size_t n)
 static rf_status identifiable(fitctx *c, rf_update_param *all, size_t nall)
 {
     size_t idx[RF_UPDATE_MAX_PARAMS], i, j, k, n, q, used[RF_UPDATE_MAX_PARAMS] = {0};
-    double th[RF_UPDATE_MAX_PARAMS] = {0}, *J, *r0, g = NAN, norm0[RF_UPDATE_MAX_PARAMS] = {0};
+    double th[RF_UPDATE_MAX_PARAMS] = {0}, *J, *r0, norm0[RF_UPDATE_MAX_PARAMS] = {0};
     rf_status st;
     for (i = 0; i < nall; i++) idx[i] = i;
     set_params(c, all, idx, nall);
@@ -409,11 +407,7 @@ static rf_status identifiable(fitctx *c, rf_update_param *all, size_t nall)
     J = calloc(n * (q ? q : 1), sizeof *J);
     r0 = calloc(n, sizeof *r0);
     if (!J || !r0) { free(J); free(r0); return RF_ENOMEM; }
-    if ((st = simulate_all(c, th)) != RF_OK) goto done;
-    if (c->has_act) loss_of(c, SIZE_MAX, 1, &g);
-    else g = 1.0;
-    if ((st = jacobian(c, th, SIZE_MAX, c->has_act ? g : 0.0, c->has_act, J, r0, n)) != RF_OK)
-        goto done;
+    if ((st = jacobian(c, th, SIZE_MAX, J, r0, n)) != RF_OK) goto done;
     for (i = 0; i < q; i++) {
         double s = 0;
         for (k = 0; k < n; k++) s += J[i * n + k] * J[i * n + k];
@@ -499,7 +493,7 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
     fitctx c;
     rf_update_options o = opt ? *opt : rf_update_options_default();
     rf_update_param *all;
-    size_t r, j, nall = 0, sel[RF_UPDATE_MAX_PARAMS] = {0}, nsel = 0, k;
+    size_t r, j, nall = 0, sel[RF_UPDATE_MAX_PARAMS] = {0}, nsel = 0;
     rf_status st = RF_OK;
     double cur;
     int kk;
@@ -570,7 +564,7 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
     res->val_loss_after = cur;
     /* final fit on every record */
     {
-        double th[RF_UPDATE_MAX_PARAMS] = {0}, g, *J, *r0, A[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS];
+        double th[RF_UPDATE_MAX_PARAMS] = {0}, g, *J, *r0;
         double cov[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS];
         size_t n, q, i, t;
         int conv;
@@ -580,60 +574,28 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
         res->converged = conv;
         res->gain = g;
         model_at(&c, th, fitted);
-        /* standard errors: (JᵀJ)⁻¹ s², s² from the residual, inflated by its
-         * lag-one correlation ρ as (1 + ρ)/(1 − ρ) */
+        /* standard errors */
         n = count_set(&c, SIZE_MAX, 1);
         q = c.np + (c.has_act ? 1 : 0);
         J = calloc(n * (q ? q : 1), sizeof *J);
         r0 = calloc(n, sizeof *r0);
         if (!J || !r0) { free(J); free(r0); st = RF_ENOMEM; goto out; }
-        if (q && (st = jacobian(&c, th, SIZE_MAX, c.has_act ? g : 0.0, c.has_act, J, r0, n)) == RF_OK) {
-            double s2 = 0, r1 = 0, rho, infl;
-            for (k = 0; k < n; k++) {
-                s2 += r0[k] * r0[k];
-                if (k) r1 += r0[k] * r0[k - 1];
-            }
-            rho = s2 > 0 ? r1 / s2 : 0;
-            if (rho > 0.999) rho = 0.999;
-            infl = rho > 0 ? (1 + rho) / (1 - rho) : 1.0;
-            s2 = s2 / (double)(n > q ? n - q : 1) * infl;
-            for (i = 0; i < q; i++)
-                for (t = 0; t < q; t++) {
-                    double v = 0;
-                    for (k = 0; k < n; k++) v += J[i * n + k] * J[t * n + k];
-                    A[i * q + t] = v;
-                }
-            for (i = 0; i < q; i++) {   /* column i of the inverse */
-                double Ac[RF_UPDATE_MAX_PARAMS * RF_UPDATE_MAX_PARAMS], e[RF_UPDATE_MAX_PARAMS] = {0};
-                memcpy(Ac, A, q * q * sizeof *A);
-                e[i] = 1;
-                if (rf_diag_solve(q, Ac, e))
-                    for (t = 0; t < q; t++) cov[t * q + i] = e[t] * s2;
-                else
-                    for (t = 0; t < q; t++) cov[t * q + i] = NAN;
-            }
+        if (q && (st = jacobian(&c, th, SIZE_MAX, J, r0, n)) == RF_OK &&
+            (st = rf_lm_covariance(J, r0, n, q, cov)) == RF_OK) {
             for (i = 0; i < c.np; i++) {
                 size_t pi;
                 for (pi = 0; pi < nall; pi++)
                     if (all[pi].key == c.key[i]) break;
                 all[pi].value = fitted->v[c.key[i]];
                 all[pi].sigma = sqrt(cov[i * q + i]) * (c.lin[i] ? c.ref[i] : all[pi].value);
-                if (th[i] <= c.lo[i] + 1e-6 || th[i] >= c.hi[i] - 1e-6) all[pi].state = RF_UP_AT_BOUND;
-                else if (fabs(all[pi].value - all[pi].file_value) >
-                             RF_UPDATE_SIGNIFICANT * all[pi].sigma &&
-                         fabs(all[pi].value - all[pi].file_value) >
-                             RF_UPDATE_MIN_CHANGE * fmax(fabs(all[pi].file_value), c.lin[i] ? c.ref[i] : 0))
-                    all[pi].state = RF_UP_FOUND;
-                else
-                    all[pi].state = RF_UP_AGREES;
+                rf_lm_param_state(&all[pi], rf_lm_at_bound(th[i], c.lo[i], c.hi[i]),
+                                  c.lin[i] ? c.ref[i] : 0);
             }
             if (c.has_act) {
                 rf_update_param *gp = &all[nall - 1];
                 gp->value = g;
                 gp->sigma = sqrt(cov[c.np * q + c.np]);
-                gp->state = fabs(g - 1) > RF_UPDATE_SIGNIFICANT * gp->sigma &&
-                                    fabs(g - 1) > RF_UPDATE_MIN_CHANGE
-                                ? RF_UP_FOUND : RF_UP_AGREES;
+                rf_lm_param_state(gp, 0, 1.0);
             }
         }
         free(J);
