@@ -432,6 +432,29 @@ static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, co
     return 1;
 }
 
+/* Diagnose m against rig data with effect fx: the chosen effect must be
+ * want, its value want_v within 5 %, sure, the held-out gap at least halved. */
+static void corner_case(const char *want, const rf_model *m, const rf_corner_effect *fx,
+                        size_t nf, const double *amps, const int *pats, size_t npat,
+                        const char *const *outs, size_t nout, double want_v)
+{
+    static rf_fp_diagnosis d;
+    rf_measured meas;
+    if (CHECK(rig_data(m, fx, nf, amps, pats, npat, outs, nout, &meas)) &&
+        CHECK(rf_fourposter_diagnose(m, &meas, NULL, 0, NULL, &d) == RF_OK)) {
+        int ok = CHECK(strcmp(d.cand[0].effect.name, want) == 0);
+        ok &= CHECK_CLOSE(d.cand[0].value, want_v, 0, 0.05);
+        ok &= CHECK(!d.unsure && !d.cand[0].at_bound);
+        ok &= CHECK(d.final_heldout_gap_after_db < 0.5 * d.heldout_gap_before_db);
+        if (!ok || getenv("FP_VERBOSE"))
+            fprintf(stderr, "%s: chosen %s = %g (want %g), unsure %d (%s), z %g, gap %g -> %g dB, "
+                    "runner-up %s\n", want, d.cand[0].effect.name, d.cand[0].value, want_v,
+                    d.unsure, d.why, d.amp_dependence_z, d.heldout_gap_before_db,
+                    d.final_heldout_gap_after_db, d.ncand > 1 ? d.cand[1].effect.name : "-");
+    }
+    rf_measured_free(&meas);
+}
+
 /* Nonlinear effects at one corner, from the rig: the right corner and
  * effect, the parameter to 5 %; and a symmetric car seen only through
  * symmetric outputs under heave and pitch cannot tell left from right. */
@@ -446,7 +469,15 @@ static void test_corner(void)
     rf_corner_effect fr = {RF_CORNER_FRICTION_SUSP, 2, {64, 0}};   /* rl */
     rf_corner_effect st = {RF_CORNER_TIRE_STIFFENING, 1, {1.5e9, 0}};   /* r */
     rf_corner_effect fr2 = {RF_CORNER_FRICTION_SUSP, 2, {140, 0}};
+    rf_corner_effect fb = {RF_CORNER_FRICTION_BODY, 1, {90, 0}};       /* fr */
+    rf_corner_effect tm = {RF_CORNER_DAMPER_TOPMOUNT, 3, {9e4, 0}};    /* rr */
+    rf_corner_effect lo = {RF_CORNER_TIRE_LIFTOFF, 0, {NAN, 0}};       /* f, at the static load */
+    static const double amps_lo[2] = {0.015, 0.025};
     rf_fp_effect lr[3];
+    rf_system hs;
+    double load_f;
+    rf_system_assemble(&h, &hs);
+    load_f = hs.static_load[0];
     if (CHECK(rig_data(&m, &fr, 8, amps_f, all4, 4, full_outs, 9, &meas)) &&
         CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, NULL, &d) == RF_OK)) {
         CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0);
@@ -467,6 +498,10 @@ static void test_corner(void)
                     d.cand[0].effect.name, d.cand[0].value, d.amp_dependence_z, d.cand[1].effect.name);
     }
     rf_measured_free(&meas);
+    corner_case("friction_body_fr", &m, &fb, 8, amps_f, all4, 4, full_outs, 9, 90);
+    corner_case("damper_topmount_rr", &m, &tm, 8, amps_f, all4, 4, full_outs, 9, 9e4);
+    /* the tire leaves the pad near wheel hop at both amplitudes */
+    corner_case("tire_liftoff_f", &h, &lo, 10, amps_lo, hp, 2, half_outs, 6, load_f);
     /* rl or rr: heave and pitch, body accelerations only (asked for by
      * name: the body accelerations hardly depend on the pad amplitude, so the
      * automatic search would not try nonlinear effects) */
