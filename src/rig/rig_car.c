@@ -34,6 +34,7 @@ const char *rf_corner_kind_name(rf_corner_kind k)
 typedef struct {
     rf_corner_kind kind;
     double g[RF_MAX_DOF];    /* s = g·x (+ u_w for the tire) */
+    double mg[RF_MAX_DOF];   /* M⁻¹g */
     int tire;
     size_t w;
     double F, c_comp, c_reb, cs, kb, L, kt, ct, k3;
@@ -48,6 +49,9 @@ typedef struct {
     size_t n, nst;
     double c[RF_MAX_DOF * RF_MAX_DOF];    /* C without top-mounted dampers */
     double minv[RF_MAX_DOF * RF_MAX_DOF];
+    /* M⁻¹K, M⁻¹C (C without top-mounted dampers), M⁻¹Kr, M⁻¹Cr */
+    double mk[RF_MAX_DOF * RF_MAX_DOF], mc[RF_MAX_DOF * RF_MAX_DOF];
+    double mkr[RF_MAX_DOF * RF_MAX_WHEEL], mcr[RF_MAX_DOF * RF_MAX_WHEEL];
     double sign[RF_MAX_WHEEL], A, w;     /* sine pads sign·A·sin(w t) */
     int rec;                              /* driven by a record: the pads over one
                                              sample interval, seg_z + seg_v·t */
@@ -88,13 +92,13 @@ static void rhs(const car *c, const pads *pd, const double *y, double *dy, doubl
 {
     size_t n = c->n, i, j, k, ns = 0, st[RF_RIG_CAR_MAX_EFFECTS];
     const double *x = y, *v = y + n, *u = pd->u, *ud = pd->ud;
-    double f[RF_MAX_DOF], a[RF_MAX_DOF];
-    for (i = 0; i < n; i++) {
+    double a[RF_MAX_DOF];
+    for (i = 0; i < n; i++) {   /* x'' = M⁻¹(−K x − C x' + Kr u + Cr u' − Σ g F_e) */
         double r = 0;
-        for (j = 0; j < n; j++) r -= c->s.k[i * n + j] * x[j] + c->c[i * n + j] * v[j];
+        for (j = 0; j < n; j++) r -= c->mk[i * n + j] * x[j] + c->mc[i * n + j] * v[j];
         for (j = 0; j < c->s.nw; j++)
-            r += c->s.kr[i * c->s.nw + j] * u[j] + c->s.cr[i * c->s.nw + j] * ud[j];
-        f[i] = r;
+            r += c->mkr[i * c->s.nw + j] * u[j] + c->mcr[i * c->s.nw + j] * ud[j];
+        a[i] = r;
     }
     for (k = 0; k < c->ne; k++) {
         const elem *e = &c->e[k];
@@ -123,28 +127,18 @@ static void rhs(const car *c, const pads *pd, const double *y, double *dy, doubl
         }
         fe[k] = F;
         lam[k] = 0;
-        for (i = 0; i < n; i++) f[i] -= e->g[i] * F;
-    }
-    for (i = 0; i < n; i++) {
-        double r = 0;
-        for (j = 0; j < n; j++) r += c->minv[i * n + j] * f[j];
-        a[i] = r;
+        if (F != 0)
+            for (i = 0; i < n; i++) a[i] -= e->mg[i] * F;
     }
     if (ns) {   /* stuck elements: g_i·x'' = 0 by constraint forces along −g */
-        double G[RF_RIG_CAR_MAX_EFFECTS][RF_RIG_CAR_MAX_EFFECTS + 1], mg[RF_RIG_CAR_MAX_EFFECTS][RF_MAX_DOF];
+        double G[RF_RIG_CAR_MAX_EFFECTS][RF_RIG_CAR_MAX_EFFECTS + 1];
         size_t p, q, r;
-        for (p = 0; p < ns; p++)
-            for (i = 0; i < n; i++) {
-                double z = 0;
-                for (j = 0; j < n; j++) z += c->minv[i * n + j] * c->e[st[p]].g[j];
-                mg[p][i] = z;
-            }
         for (p = 0; p < ns; p++) {
             double b = 0;
             for (i = 0; i < n; i++) b += c->e[st[p]].g[i] * a[i];
             for (q = 0; q < ns; q++) {
                 double z = 0;
-                for (i = 0; i < n; i++) z += c->e[st[p]].g[i] * mg[q][i];
+                for (i = 0; i < n; i++) z += c->e[st[p]].g[i] * c->e[st[q]].mg[i];
                 G[p][q] = z;
             }
             G[p][ns] = b;
@@ -160,7 +154,7 @@ static void rhs(const car *c, const pads *pd, const double *y, double *dy, doubl
         for (p = 0; p < ns; p++) {
             double l = G[p][p] != 0 ? G[p][ns] / G[p][p] : 0;
             lam[st[p]] = l;
-            for (i = 0; i < n; i++) a[i] -= mg[p][i] * l;
+            for (i = 0; i < n; i++) a[i] -= c->e[st[p]].mg[i] * l;
         }
     }
     for (i = 0; i < n; i++) {
@@ -209,7 +203,10 @@ static double event(const car *c, size_t k, const pads *p, const double *y, cons
     }
 }
 
-static void rk4(const car *c, double t, const double *y, double h, double *out)
+/* One RK4 step; dy0, fe0 (may be NULL) receive the right-hand side and the
+ * element forces at the start. */
+static void rk4(const car *c, double t, const double *y, double h, double *out, double *dy0,
+                double *fe0)
 {
     double k1[RC_MAX_STATE] = {0}, k2[RC_MAX_STATE] = {0}, k3[RC_MAX_STATE] = {0},
         k4[RC_MAX_STATE] = {0}, yt[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS],
@@ -220,6 +217,10 @@ static void rk4(const car *c, double t, const double *y, double h, double *out)
     pads_at(c, t + 0.5 * h, &pm);
     pads_at(c, t + h, &p1);
     rhs(c, &p0, y, k1, fe, lam);
+    if (dy0) {
+        memcpy(dy0, k1, ns * sizeof *dy0);
+        memcpy(fe0, fe, c->ne * sizeof *fe0);
+    }
     for (i = 0; i < ns; i++) yt[i] = y[i] + 0.5 * h * k1[i];
     rhs(c, &pm, yt, k2, fe, lam);
     for (i = 0; i < ns; i++) yt[i] = y[i] + 0.5 * h * k2[i];
@@ -250,20 +251,17 @@ static double min_event(const car *c, double t, const double *y, size_t *which)
  * at a time, in turn; exact for one, converging for several). */
 static void project(const car *c, double *y)
 {
-    size_t k, i, j, n = c->n;
+    size_t k, i, n = c->n;
     for (k = 0; k < c->ne; k++) {
         const elem *e = &c->e[k];
-        double mg[RF_MAX_DOF], gmg = 0, gv = 0;
+        double gmg = 0, gv = 0;
         if (!is_friction(e) || e->mode) continue;
         for (i = 0; i < n; i++) {
-            double z = 0;
-            for (j = 0; j < n; j++) z += c->minv[i * n + j] * e->g[j];
-            mg[i] = z;
-            gmg += e->g[i] * z;
+            gmg += e->g[i] * e->mg[i];
             gv += e->g[i] * y[n + i];
         }
         if (gmg > 0)
-            for (i = 0; i < n; i++) y[n + i] -= mg[i] * gv / gmg;
+            for (i = 0; i < n; i++) y[n + i] -= e->mg[i] * gv / gmg;
     }
 }
 
@@ -294,13 +292,14 @@ static void switch_mode(car *c, size_t k, double t, double *y)
     }
 }
 
-/* One grid step from t by h, with events located inside it. */
-static size_t step(car *c, double t, double *y, double h)
+/* One grid step from t by h, with events located inside it; dy0, fe0 as
+ * in rk4. */
+static size_t step(car *c, double t, double *y, double h, double *dy0, double *fe0)
 {
     double y1[RC_MAX_STATE] = {0}, left = h;
     size_t nev = 0, which;
     while (left > 0) {
-        rk4(c, t, y, left, y1);
+        rk4(c, t, y, left, y1, nev ? NULL : dy0, fe0);
         if (nev >= RC_MAX_EVENTS_PER_STEP || min_event(c, t + left, y1, &which) >= -RC_EVENT_TOL) {
             memcpy(y, y1, c->nst * sizeof *y);
             break;
@@ -311,11 +310,11 @@ static size_t step(car *c, double t, double *y, double h)
             for (it = 0; it < RC_BISECT; it++) {
                 double mid = 0.5 * (lo + hi);
                 size_t wm;
-                rk4(c, t, y, mid * left, y1);
+                rk4(c, t, y, mid * left, y1, NULL, NULL);
                 if (min_event(c, t + mid * left, y1, &wm) < -RC_EVENT_TOL) hi = mid;
                 else lo = mid;
             }
-            rk4(c, t, y, hi * left, y1);
+            rk4(c, t, y, hi * left, y1, NULL, NULL);
             min_event(c, t + hi * left, y1, &which);
             memcpy(y, y1, c->nst * sizeof *y);
             t += hi * left;
@@ -328,13 +327,13 @@ static size_t step(car *c, double t, double *y, double h)
     return nev;
 }
 
-/* Outputs at state y with pads p. */
-static void outputs(const car *c, const pads *p, const double *y, double *o)
+/* Outputs at state y with pads p, from the right-hand side dy and the
+ * element forces fe there. */
+static void outputs_of(const car *c, const pads *p, const double *y, const double *dy,
+                       const double *fe, double *o)
 {
-    double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
     const double *u = p->u, *ud = p->ud;
     size_t j, i, k, n = c->n;
-    rhs(c, p, y, dy, fe, lam);
     for (k = 0; k < c->nout; k++) {
         const rf_output *q = &c->out[k];
         double r = 0;
@@ -350,6 +349,13 @@ static void outputs(const car *c, const pads *p, const double *y, double *o)
         if (c->e[k].tire && c->tire_out[c->e[k].w] >= 0) o[c->tire_out[c->e[k].w]] += fe[k];
 }
 
+static void outputs(const car *c, const pads *p, const double *y, double *o)
+{
+    double dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS], lam[RF_RIG_CAR_MAX_EFFECTS];
+    rhs(c, p, y, dy, fe, lam);
+    outputs_of(c, p, y, dy, fe, o);
+}
+
 typedef struct {
     double complex h[RC_MAX_OUT][3];
     double mean[RC_MAX_OUT];
@@ -363,15 +369,20 @@ static void run_block(car *c, double *t, double *y, size_t N, size_t ncyc, block
     size_t k, j, m, tot = N * ncyc;
     memset(b, 0, sizeof *b);
     for (k = 0; k < tot; k++) {
-        double ph = 2 * RF_PI * (double)(k % N) / (double)N;
+        double complex e[3];
+        double y0[RC_MAX_STATE], dy[RC_MAX_STATE] = {0}, fe[RF_RIG_CAR_MAX_EFFECTS] = {0};
         pads p;
+        e[0] = cexp(-I * 2 * RF_PI * (double)(k % N) / (double)N);
+        e[1] = e[0] * e[0];
+        e[2] = e[1] * e[0];
+        memcpy(y0, y, c->nst * sizeof *y);
         pads_at(c, *t, &p);
-        outputs(c, &p, y, o);
+        step(c, *t, y, h, dy, fe);   /* its first stage is the right-hand side at y0 */
+        outputs_of(c, &p, y0, dy, fe, o);
         for (j = 0; j < c->nout; j++) {
             b->mean[j] += o[j];
-            for (m = 0; m < 3; m++) b->h[j][m] += o[j] * cexp(-I * (double)(m + 1) * ph);
+            for (m = 0; m < 3; m++) b->h[j][m] += o[j] * e[m];
         }
-        step(c, *t, y, h);
         *t = t0 + (double)(k + 1) * h;   /* on the grid, no drift */
     }
     for (j = 0; j < c->nout; j++) {
@@ -498,6 +509,37 @@ static rf_status setup(car *c, const rf_model *m, const rf_corner_effect *fx, si
     return RF_OK;
 }
 
+/* The products with M⁻¹ rhs uses, once the elements are set up. */
+static void premultiply(car *c)
+{
+    size_t n = c->n, nw = c->s.nw, i, j, k, q;
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) {
+            double zk = 0, zc = 0;
+            for (q = 0; q < n; q++) {
+                zk += c->minv[i * n + q] * c->s.k[q * n + j];
+                zc += c->minv[i * n + q] * c->c[q * n + j];
+            }
+            c->mk[i * n + j] = zk;
+            c->mc[i * n + j] = zc;
+        }
+        for (j = 0; j < nw; j++) {
+            double zk = 0, zc = 0;
+            for (q = 0; q < n; q++) {
+                zk += c->minv[i * n + q] * c->s.kr[q * nw + j];
+                zc += c->minv[i * n + q] * c->s.cr[q * nw + j];
+            }
+            c->mkr[i * nw + j] = zk;
+            c->mcr[i * nw + j] = zc;
+        }
+        for (k = 0; k < c->ne; k++) {
+            double z = 0;
+            for (q = 0; q < n; q++) z += c->minv[i * n + q] * c->e[k].g[q];
+            c->e[k].mg[i] = z;
+        }
+    }
+}
+
 /* The fastest linearised frequency, Hz: the fastest linear mode, a top
  * mount's pole and a progressive tire's tangent stiffness at twice its
  * static deflection plus the pad travel A. */
@@ -618,6 +660,7 @@ rf_status rf_rig_car_point(const rf_model *m, const rf_corner_effect *fx, size_t
     c.w = 2 * RF_PI * f_hz;
     c.vscale = c.A * c.w;
     if ((st = setup(&c, m, fx, nfx)) != RF_OK) return st;
+    premultiply(&c);
 
     /* start from the bare linear model's steady state */
     fw = rf_frf_alloc(&c.s);
@@ -712,6 +755,7 @@ rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t
         c.vscale = fmax(c.vscale, x0 * 2 * RF_PI * modes[0].fn_hz);
     if (!(c.vscale > 0)) c.vscale = 1;
     if ((st = setup(&c, m, fx, nfx)) != RF_OK) return st;
+    premultiply(&c);
     fmax_hz = f_fastest(&c, m);
     nd = fmax(1.0, ceil(o.steps_per_mode * fmax_hz * dt - 1e-9));
     if (!(nd * (double)(ns - 1) <= RF_RIG_DRIVE_MAX_STEPS)) return RF_EINVAL;
@@ -739,7 +783,7 @@ rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t
         if (k + 1 == ns) break;
         for (i = 0; i < (size_t)nd; i++) {
             double t0 = (double)i * h;
-            events += step(&c, t0, st_y, i + 1 == (size_t)nd ? dt - t0 : h);
+            events += step(&c, t0, st_y, i + 1 == (size_t)nd ? dt - t0 : h, NULL, NULL);
         }
     }
     if (info) {
