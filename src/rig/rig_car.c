@@ -766,7 +766,7 @@ rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t
     }
     for (k = 0; k < ns; k++) {
         double out[RC_MAX_OUT], h = dt / nd;
-        pads p0, raw;
+        pads p0, raw = {{0}, {0}};
         /* the pads over [k, k + 1]: linear between the prefiltered samples */
         for (j = 0; j < c.s.nw; j++) {
             const double *u = rec->zr[j];
