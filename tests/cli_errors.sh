@@ -263,6 +263,24 @@ expect_error "--candidates: unknown effect 'frictoin_body' (did you mean 'fricti
 expect_error "--candidates: trailing comma" $D "$t/meas.txt" --candidates none,
 expect_error "option --table needs a value" $D "$t/meas.txt" --table
 expect_error "meas.txt:1: column 'input': required for a half car" diagnose $h "$t/meas.txt"
+# time series of half and full cars: one road column per wheel pad
+padts() { echo "# $1"; awk -v n="$(($(echo "$1" | wc -w) - 1))" 'BEGIN { for (k = 0; k < 100; k++) { printf "%.3f", 0.01 * k; for (i = 0; i < n; i++) printf " %.6g", 0.001 * sin(0.3 * k + i); printf "\n" } }'; }
+padts "t zr z pitch" >"$t/p_zr.ts"
+padts "t zr_f z pitch" >"$t/p_miss.ts"
+padts "t zr_fl zr_r z" >"$t/p_other.ts"
+padts "t zr_f zr_r" >"$t/p_noout.ts"
+padts "t zr_f zr_r zs" >"$t/p_unk.ts"
+padts "t zr_fl zr_fr zr_rl zr_rr roll" >"$t/p_full.ts"
+padts "t zr_f zs_acc" >"$t/p_quarter.ts"
+expect_error "$t/p_zr.ts:1: column 'zr': a half car has one road column per wheel pad: zr_f zr_r" diagnose $h "$t/p_zr.ts"
+expect_error "$t/p_miss.ts:1: column 'zr_r': missing (a half car has one road column per wheel pad: zr_f zr_r)" diagnose $h "$t/p_miss.ts"
+expect_error "$t/p_other.ts:1: column 'zr_fl': not a wheel pad of a half car (pads: zr_f zr_r); did you mean 'zr_f'?" diagnose $h "$t/p_other.ts"
+expect_error "$t/p_noout.ts:1: the header names no output" diagnose $h "$t/p_noout.ts"
+expect_error "$t/p_unk.ts:1: column 'zs': unknown output for this model (did you mean 'z'?)" diagnose $h "$t/p_unk.ts"
+expect_error "$t/p_miss.ts:1: column 'zr_f': not a wheel pad of a full car" diagnose $f "$t/p_miss.ts"
+expect_error "$t/p_quarter.ts:1: column 'zr_f': a wheel pad's road; a quarter car has one road column, 'zr'" diagnose $q "$t/p_quarter.ts"
+expect_error "$t/p_quarter.ts:1: column 'zr_f': a wheel pad's road" extract $q "$t/p_quarter.ts"
+expect_error "$t/p_full.ts: a full car's record (one road per wheel pad): extract reads quarter-car time series" extract $f "$t/p_full.ts"
 
 # ---- rig options and damper tables ------------------------------------------------
 R="rig $q --freqs 2 --amps 0.002"

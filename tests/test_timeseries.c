@@ -145,6 +145,84 @@ static void test_errors(void)
     free(ok);
 }
 
+/* A half or full car: one road column per wheel pad, in any place after t,
+ * each to its wheel; the errors of pads and models that do not match. */
+static void test_pads(void)
+{
+    static const char half_txt[] = "model = half\nms = 900\niy = 1300\na = 1.1\nb = 1.4\n"
+        "muf = 40\nmur = 35\nksf = 22000\nksr = 20000\ncsf = 1500\ncsr = 1300\n"
+        "ktf = 200000\nktr = 200000\n";
+    static const char full_txt[] = "model = full\nms = 1400\nix = 500\niy = 2200\na = 1.2\n"
+        "b = 1.5\ntf = 1.5\ntr = 1.5\nmuf = 40\nmur = 40\nksf = 25000\nksr = 22000\n"
+        "csf = 1800\ncsr = 1600\nktf = 200000\nktr = 200000\n";
+    rf_model mh, mf;
+    rf_system sh, sf;
+    rf_timeseries ts;
+    char err[512];
+    sbuf b = {0};
+    size_t k;
+    if (!CHECK(rf_model_parse(half_txt, strlen(half_txt), "h", &mh, err, sizeof err) == RF_OK) ||
+        !CHECK(rf_model_parse(full_txt, strlen(full_txt), "f", &mf, err, sizeof err) == RF_OK) ||
+        !CHECK(rf_system_assemble(&mh, &sh) == RF_OK) || !CHECK(rf_system_assemble(&mf, &sf) == RF_OK))
+        return;
+    sb_printf(&b, "# t z zr_r pitch zr_f\n");
+    for (k = 0; k < 20; k++)
+        sb_printf(&b, "%.3f %g %g %g %g\n", 0.01 * (double)k, 1.0 + (double)k, 2.0 + (double)k,
+                  3.0 + (double)k, 4.0 + (double)k);
+    CHECK(rf_timeseries_sniff(b.p, b.n) == 1);
+    if (CHECK(rf_timeseries_parse(b.p, b.n, "h.ts", &sh, &ts, err, sizeof err) == RF_OK)) {
+        rf_output o0, o1;
+        CHECK(ts.nroad == 2 && ts.zr == ts.road[0] && ts.nout == 2 && ts.act == NULL);
+        CHECK(ts.road[0][3] == 7.0 && ts.road[1][3] == 5.0);   /* zr_f, zr_r */
+        CHECK(ts.y[0][3] == 4.0 && ts.y[1][3] == 6.0);
+        rf_system_output(&sh, ts.out[0], &o0);
+        rf_system_output(&sh, ts.out[1], &o1);
+        CHECK(strcmp(o0.name, "z") == 0 && strcmp(o1.name, "pitch") == 0);
+        rf_timeseries_free(&ts);
+    }
+    free(b.p);
+    memset(&b, 0, sizeof b);
+    sb_printf(&b, "# t zr_fl zr_fr zr_rl zr_rr roll travel_rr\n");
+    for (k = 0; k < 20; k++)
+        sb_printf(&b, "%.3f 1 2 3 4 5 %g\n", 0.01 * (double)k, (double)k);
+    if (CHECK(rf_timeseries_parse(b.p, b.n, "f.ts", &sf, &ts, err, sizeof err) == RF_OK)) {
+        CHECK(ts.nroad == 4 && ts.road[0][5] == 1 && ts.road[1][5] == 2 && ts.road[2][5] == 3 &&
+              ts.road[3][5] == 4 && ts.y[1][5] == 5.0);
+        rf_timeseries_free(&ts);
+    }
+    free(b.p);
+    /* errors */
+    {
+        const struct { const rf_system *s; const char *hdr, *want; } bad[] = {
+            {&sh, "# t zr z\n0 0 0\n", "f.ts:1: column 'zr': a half car has one road column per "
+                                       "wheel pad: zr_f zr_r"},
+            {&sh, "# t zr_f z\n0 0 0\n", "f.ts:1: column 'zr_r': missing (a half car has one road "
+                                         "column per wheel pad: zr_f zr_r)"},
+            {&sh, "# t zr_f zr_rl z\n0 0 0 0\n", "f.ts:1: column 'zr_rl': not a wheel pad of a "
+                                                 "half car (pads: zr_f zr_r); did you mean 'zr_r'?"},
+            {&sh, "# t zr_f zr_r zr_f z\n0 0 0 0 0\n", "f.ts:1: column 'zr_f': named twice"},
+            {&sh, "# t zr_f zr_r\n0 0 0\n", "f.ts:1: the header names no output"},
+            {&sh, "# t zr_f zr_r actuator z\n0 0 0 0 0\n", "f.ts:1: column 'actuator': actuator "
+                                                            "forces are read for quarter cars only"},
+            {&sf, "# t zr_f zr_r z\n0 0 0 0\n", "f.ts:1: column 'zr_f': not a wheel pad of a full "
+                                                "car (pads: zr_fl zr_fr zr_rl zr_rr)"},
+            {&sf, "# t zr_fl zr_fr zr_rl z\n0 0 0 0 0\n", "f.ts:1: column 'zr_rr': missing"},
+            {&sys, "# t zr_f zs_acc\n0 0 0\n", "f.ts:1: column 'zr_f': a wheel pad's road; a "
+                                               "quarter car has one road column, 'zr'"},
+            {&sh, "# t zr_f zr_r zs\n0 0 0 0\n", "f.ts:1: column 'zs': unknown output for this "
+                                                 "model (did you mean 'z'?)"},
+        };
+        for (k = 0; k < sizeof bad / sizeof *bad; k++) {
+            char e2[512] = "";
+            rf_status st = rf_timeseries_parse(bad[k].hdr, strlen(bad[k].hdr), "f.ts", bad[k].s,
+                                               &ts, e2, sizeof e2);
+            if (!CHECK(st == RF_EPARSE) || !CHECK(strstr(e2, bad[k].want) != NULL))
+                fprintf(stderr, "  case %zu: got '%s', want '%s'\n", k, e2, bad[k].want);
+        }
+    }
+    CHECK(rf_timeseries_sniff("# t z zr_f zr_r\n0 0 0 0\n", 24) == 1);
+}
+
 /* The file reader gives the same as the text parser, line by line. */
 static void test_load(void)
 {
@@ -177,6 +255,7 @@ int main(void)
     setup();
     test_stepped_record();
     test_errors();
+    test_pads();
     test_load();
     return check_summary();
 }

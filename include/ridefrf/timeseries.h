@@ -8,6 +8,9 @@
  * model (rf_system_output names: zs_acc, travel, tire_force, ...), each once,
  * and optionally, anywhere among them, `actuator`: the recorded force of an
  * actuator between body and wheel (N, as recorded: sign and gain may be off).
+ * A half or full car has one road column per wheel pad instead of `zr`,
+ * `zr_WHEEL` (`zr_f zr_r`; `zr_fl zr_fr zr_rl zr_rr`), anywhere after `t`,
+ * and outputs by its rf_system names (z, pitch, zu_f, travel_fl, ...).
  * `ridefrf rig --timeseries` and `rig --series` write this format. Values are taken as
  * measured from the static equilibrium (the rig writes them so; a real rig's
  * transducers are zeroed at rest): the `mean` column of the extraction is the
@@ -38,11 +41,16 @@ extern "C" {
 /* Largest magnitude accepted in a sample. */
 #define RF_TS_MAX_ABS 1e30
 
-/* A read time series: n samples of t, zr and nout outputs. */
+/* A read time series: n samples of t, the road under each wheel and nout
+ * outputs. */
 typedef struct {
     size_t n, nout;
     size_t out[RF_TS_MAX_OUT];   /* rf_system output index of each output column */
-    double *t, *zr;              /* n each, owned */
+    double *t;                   /* n, owned */
+    size_t nroad;                /* the system's wheels: 1 (quarter car), 2 or 4 */
+    double *road[RF_MAX_WHEEL];  /* n each, owned: the road under wheel w (rf_system
+                                    wheel order: f r; fl fr rl rr) */
+    double *zr;                  /* road[0]: the quarter car's zr (half/full: the f or fl pad) */
     double *act;                 /* recorded actuator force, N (NULL: no such column) */
     double *y[RF_TS_MAX_OUT];    /* n each, owned */
     size_t *brk_sample, *brk_line, nbrk;  /* sample brk_sample[i] is on line
@@ -54,7 +62,9 @@ typedef struct {
 /* Parse text against system s. On error returns RF_EPARSE (RF_ENOMEM,
  * RF_EINVAL for NULL arguments) with "SOURCE:LINE: column 'C': problem" (or
  * "SOURCE:LINE: problem") in err, and *ts empty. Checks: header present with
- * t and zr first, known and unrepeated outputs (nearest name suggested),
+ * t and zr first (half/full: t first and every pad's zr_WHEEL, no `zr`, no pad
+ * of another model, no `actuator`: not yet read for them), known and
+ * unrepeated outputs (nearest name suggested),
  * column count per line, plain decimal numbers, no nan/inf, t strictly
  * increasing, uniform sampling (RF_TS_DT_TOL), at least RF_TS_MIN_SAMPLES and
  * at most RF_TS_MAX_SAMPLES samples, lines of at most RF_TS_MAX_LINE bytes,
@@ -76,7 +86,7 @@ rf_status rf_timeseries_load_inputs(const char *path, const rf_system *s, rf_tim
 void rf_timeseries_free(rf_timeseries *ts);
 
 /* 1 if the text's column header (the last comment line before the first
- * data line) starts with the words `t zr`, else 0. */
+ * data line) starts with the words `t zr` or `t zr_...`, else 0. */
 int rf_timeseries_sniff(const char *text, size_t len);
 /* The same for a file, reading only up to its first data line: *yes = 0/1;
  * RF_EIO if it cannot be opened. */

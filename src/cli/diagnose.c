@@ -345,6 +345,7 @@ static int records_route(const char *const *data, size_t ndata, int holdout,
     *rc = 0;
     if (ndata > 1 || holdout || xo->record || mode == RF_SINES_BROADBAND) return 1;
     if (rf_timeseries_sniff_file(data[0], &yes, err, sizeof err) != RF_OK || !yes) return 0;
+    if (s->nw > 1) return 1;   /* a half or full car's record: no sines extraction */
     if (rf_timeseries_load(data[0], s, &ts, err, sizeof err) != RF_OK) {
         *rc = cli_fail("diagnose", "%s", err);
         return 1;

@@ -26,7 +26,7 @@ static int load_record(const char *path, const rf_system *s, loaded *l)
     memset(&l->rec, 0, sizeof l->rec);
     l->rec.ns = l->ts.n;
     l->rec.dt_s = (l->ts.t[l->ts.n - 1] - l->ts.t[0]) / (double)(l->ts.n - 1);
-    l->rec.u[0] = l->ts.zr;
+    for (j = 0; j < l->ts.nroad; j++) l->rec.u[j] = l->ts.road[j];
     l->rec.act = l->ts.act;
     l->rec.nout = l->ts.nout;
     for (j = 0; j < l->ts.nout; j++) {
@@ -391,11 +391,6 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
     int r = 0;
     rf_status st;
     if (!l || !d || !rec) { r = cli_fail("diagnose", "out of memory"); goto out; }
-    if (m->kind != RF_QUARTER) {
-        r = cli_fail("diagnose", "%s: records of any excitation are diagnosed on quarter-car "
-                     "models for now (this is a %s car)", c->model_path, rf_model_kind_name(m->kind));
-        goto out;
-    }
     for (i = 0; i < ndata; i++) {
         int yes = 0;
         char err[512];
@@ -442,6 +437,11 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
     }
     if ((holdout_table || holdout_series) && !hold) {
         r = cli_fail("diagnose", "--holdout-table and --holdout-series need --holdout DATA");
+        goto out;
+    }
+    if (m->kind != RF_QUARTER) {
+        r = cli_fail("diagnose", "%s: records of any excitation are diagnosed on quarter-car "
+                     "models for now (this is a %s car)", c->model_path, rf_model_kind_name(m->kind));
         goto out;
     }
     for (i = 0; i <= nl; i++) {   /* the fit records and the held-out one */

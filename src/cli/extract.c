@@ -455,6 +455,12 @@ int cli_extract(int argc, char **argv)
     if (!ts_path) return cli_fail("extract", "no TIMESERIES file given (see ridefrf extract --help)");
     if (rf_timeseries_load(ts_path, &s, &ts, err, sizeof err) != RF_OK)
         return cli_fail("extract", "%s", err);
+    if (ts.nroad > 1) {
+        rf_timeseries_free(&ts);
+        return cli_fail("extract", "%s: a %s car's record (one road per wheel pad): extract "
+                        "reads quarter-car time series; diagnose takes this record as it is",
+                        ts_path, rf_model_kind_name(m.kind));
+    }
     so = o.sines;
     if (series_mode(&ts, &o.sines, &so.mode, why, sizeof why, err, sizeof err) != RF_OK) {
         rf_timeseries_free(&ts);

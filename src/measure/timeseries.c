@@ -11,7 +11,7 @@
 #include "ridefrf/timeseries.h"
 #include "internal.h"
 
-#define TS_MAX_COLS (3 + RF_TS_MAX_OUT)   /* t, zr, actuator, outputs */
+#define TS_MAX_COLS (2 + RF_MAX_WHEEL + RF_TS_MAX_OUT)   /* t, roads, actuator, outputs */
 /* Intervals sampled for the median dt: enough for a stable median, cheap
  * for 10^7. */
 #define TS_MEDIAN_SAMPLE 4097u
@@ -21,7 +21,7 @@ void rf_timeseries_free(rf_timeseries *ts)
     size_t i;
     if (!ts) return;
     free(ts->t);
-    free(ts->zr);
+    for (i = 0; i < RF_MAX_WHEEL; i++) free(ts->road[i]);
     free(ts->act);
     for (i = 0; i < RF_TS_MAX_OUT; i++) free(ts->y[i]);
     free(ts->brk_sample);
@@ -75,6 +75,8 @@ typedef struct {
     int started;
     size_t ncols, last_line;
     size_t act_col;                 /* column of `actuator` (0: none) */
+    size_t road_of[TS_MAX_COLS];    /* 1 + wheel of a road column, 0 otherwise */
+    char padname[RF_MAX_WHEEL][RF_NAME_MAX + 3];   /* zr_f, zr_fl, ... */
     int inputs_only;                /* outputs may be absent */
     const char *colname[TS_MAX_COLS];
     char outname[RF_TS_MAX_OUT][RF_NAME_MAX];
@@ -102,14 +104,62 @@ static int fail(parser *p, rf_status st, const char *fmt, ...)
     return 0;
 }
 
+/* The road columns of a half or full car: one `zr_WHEEL` per wheel pad,
+ * anywhere after `t`; 0 on error. */
+static int pad_header(parser *p, const char *const *w, const size_t *wl, size_t n)
+{
+    const rf_system *s = p->s;
+    const char *cand[RF_MAX_WHEEL];
+    char list[RF_MAX_WHEEL * (RF_NAME_MAX + 4)], q[RF_QUOTE_MAX + 4];
+    const char *kind = s->nw == 2 ? "half" : "full";
+    size_t i, k, len = 0;
+    list[0] = '\0';
+    for (k = 0; k < s->nw; k++) {
+        snprintf(p->padname[k], sizeof p->padname[k], "zr_%s", s->wheel[k]);
+        cand[k] = p->padname[k];
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k ? " " : "", cand[k]);
+    }
+    for (i = 1; i < n; i++) {
+        if (word_is(w[i], wl[i], "zr"))
+            return fail(p, RF_EPARSE, "%s:%zu: column 'zr': a %s car has one road column per "
+                        "wheel pad: %s", p->src, p->hdr_line, kind, list);
+        if (wl[i] < 3 || memcmp(w[i], "zr_", 3) != 0) continue;
+        for (k = 0; k < s->nw && !word_is(w[i], wl[i], cand[k]); k++) {}
+        if (k == s->nw) {
+            const char *near = rf_text_nearest(w[i], wl[i], cand, s->nw);
+            return fail(p, RF_EPARSE, "%s:%zu: column '%s': not a wheel pad of a %s car (pads: "
+                        "%s)%s%s%s", p->src, p->hdr_line, rf_quote(w[i], wl[i], q), kind, list,
+                        near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
+        }
+        {
+            size_t j;
+            for (j = 1; j < i; j++)
+                if (p->road_of[j] == k + 1)
+                    return fail(p, RF_EPARSE, "%s:%zu: column '%s': named twice", p->src,
+                                p->hdr_line, cand[k]);
+        }
+        p->road_of[i] = k + 1;
+        p->colname[i] = p->padname[k];
+    }
+    for (k = 0; k < s->nw; k++) {
+        for (i = 1; i < n && p->road_of[i] != k + 1; i++) {}
+        if (i == n)
+            return fail(p, RF_EPARSE, "%s:%zu: column '%s': missing (a %s car has one road "
+                        "column per wheel pad: %s)", p->src, p->hdr_line, cand[k], kind, list);
+    }
+    return 1;
+}
+
 /* Interpret the column header; 0 on error. */
 static int header(parser *p)
 {
     const char *w[TS_MAX_COLS + 1];
     size_t wl[TS_MAX_COLS + 1], n, i, j, nsys = rf_system_output_count(p->s);
     char q[RF_QUOTE_MAX + 4];
-    static const char *const hint = "the last comment line before the data must name the "
-                                    "columns: '# t zr [actuator] OUTPUT...'";
+    const char *hint = p->s->nw > 1 ? "the last comment line before the data must name the "
+                                      "columns: '# t zr_WHEEL... OUTPUT...'"
+                                    : "the last comment line before the data must name the "
+                                      "columns: '# t zr [actuator] OUTPUT...'";
     const char *cand[RF_TS_MAX_OUT + 3];
     size_t no = 0;
     char names[RF_TS_MAX_OUT][RF_NAME_MAX];
@@ -121,9 +171,17 @@ static int header(parser *p)
                     TS_MAX_COLS);
     if (n == 0 || !word_is(w[0], wl[0], "t"))
         return fail(p, RF_EPARSE, "%s:%zu: column 't': missing (%s)", p->src, p->hdr_line, hint);
-    if (n < 2 || !word_is(w[1], wl[1], "zr"))
+    if (p->s->nw > 1) {
+        if (!pad_header(p, w, wl, n)) return 0;
+    } else if (n >= 2 && wl[1] > 3 && memcmp(w[1], "zr_", 3) == 0) {
+        return fail(p, RF_EPARSE, "%s:%zu: column '%s': a wheel pad's road; a quarter car has "
+                    "one road column, 'zr'", p->src, p->hdr_line, rf_quote(w[1], wl[1], q));
+    } else if (n < 2 || !word_is(w[1], wl[1], "zr")) {
         return fail(p, RF_EPARSE, "%s:%zu: column 'zr': missing (%s)", p->src, p->hdr_line, hint);
-    if (n < 3 && !p->inputs_only)
+    } else {
+        p->road_of[1] = 1;
+    }
+    if (n < 2 + p->s->nw && !p->inputs_only)
         return fail(p, RF_EPARSE, "%s:%zu: the header names no output (%s)", p->src,
                     p->hdr_line, hint);
     if (nsys > RF_TS_MAX_OUT) nsys = RF_TS_MAX_OUT;
@@ -137,9 +195,13 @@ static int header(parser *p)
     cand[nsys + 1] = "zr";
     cand[nsys + 2] = "actuator";
     p->colname[0] = "t";
-    p->colname[1] = "zr";
-    for (i = 2; i < n; i++) {
+    if (p->s->nw == 1) p->colname[1] = "zr";
+    for (i = 1; i < n; i++) {
+        if (p->road_of[i]) continue;
         if (word_is(w[i], wl[i], "actuator")) {
+            if (p->s->nw > 1)
+                return fail(p, RF_EPARSE, "%s:%zu: column 'actuator': actuator forces are read "
+                            "for quarter cars only for now", p->src, p->hdr_line);
             if (p->act_col)
                 return fail(p, RF_EPARSE, "%s:%zu: column 'actuator': named twice", p->src,
                             p->hdr_line);
@@ -182,8 +244,12 @@ static int grow(parser *p)
     if (nc > SIZE_MAX / sizeof(double)) return fail(p, RF_ENOMEM, "%s: out of memory", p->src);
     if (!(b = realloc(p->ts.t, nc * sizeof *b))) goto oom;
     p->ts.t = b;
-    if (!(b = realloc(p->ts.zr, nc * sizeof *b))) goto oom;
-    p->ts.zr = b;
+    for (i = 0; i < p->s->nw; i++) {
+        if (!(b = realloc(p->ts.road[i], nc * sizeof *b))) goto oom;
+        p->ts.road[i] = b;
+    }
+    p->ts.zr = p->ts.road[0];
+    p->ts.nroad = p->s->nw;
     if (p->act_col) {
         if (!(b = realloc(p->ts.act, nc * sizeof *b))) goto oom;
         p->ts.act = b;
@@ -250,9 +316,9 @@ static int feed(parser *p, const char *l, size_t len, size_t line)
             p->started = 1;
         }
         if (n != p->ncols)
-            return fail(p, RF_EPARSE, "%s:%zu: %s%zu columns, expected %zu (t zr %s ...)",
+            return fail(p, RF_EPARSE, "%s:%zu: %s%zu columns, expected %zu (t %s ...)",
                         p->src, line, n > p->ncols ? "more than " : "",
-                        n > p->ncols ? p->ncols : n, p->ncols, p->colname[2]);
+                        n > p->ncols ? p->ncols : n, p->ncols, p->colname[1]);
         for (i = 0; i < n; i++) {
             if (not_finite_word(w[i], wl[i]))
                 return fail(p, RF_EPARSE, "%s:%zu: column '%s': '%s' in the middle of the series "
@@ -273,11 +339,11 @@ static int feed(parser *p, const char *l, size_t len, size_t line)
         if ((k == 0 || line != rf_timeseries_line(&p->ts, k - 1) + 1) && !add_break(p, k, line))
             return 0;
         p->ts.t[k] = v[0];
-        p->ts.zr[k] = v[1];
         {
             size_t o = 0;
-            for (i = 2; i < n; i++) {
-                if (i == p->act_col) p->ts.act[k] = v[i];
+            for (i = 1; i < n; i++) {
+                if (p->road_of[i]) p->ts.road[p->road_of[i] - 1][k] = v[i];
+                else if (i == p->act_col) p->ts.act[k] = v[i];
                 else p->ts.y[o++][k] = v[i];
             }
         }
@@ -457,12 +523,16 @@ static rf_status load(const char *path, const rf_system *s, int inputs_only, rf_
     return st;
 }
 
-/* Sniffing: is the last comment before the first data line "t zr ..."? */
+/* Sniffing: does the last comment before the first data line name `t`
+ * first and a road column (`zr`, `zr_WHEEL`)? */
 static int header_is_ts(const char *h, size_t n)
 {
-    const char *w[3];
-    size_t wl[3], k = rf_words(h, h + n, w, wl, 2);
-    return k >= 2 && word_is(w[0], wl[0], "t") && word_is(w[1], wl[1], "zr");
+    const char *w[TS_MAX_COLS + 1];
+    size_t wl[TS_MAX_COLS + 1], k = rf_words(h, h + n, w, wl, TS_MAX_COLS), i;
+    if (k < 2 || !word_is(w[0], wl[0], "t")) return 0;
+    for (i = 1; i < k && i < TS_MAX_COLS; i++)
+        if (word_is(w[i], wl[i], "zr") || (wl[i] > 3 && memcmp(w[i], "zr_", 3) == 0)) return 1;
+    return 0;
 }
 
 /* State of a sniff: -1 undecided, 0/1 decided. */
