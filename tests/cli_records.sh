@@ -51,7 +51,7 @@ expect_error "the header names no output, only the inputs" diagnose $c/model.car
 expect_error "a MEASURED table; several experiments" diagnose $c/model.car tests/data/cases/none/measured.tsv $c/rec_a.ts
 expect_error "--holdout-table and --holdout-series need --holdout" diagnose $c/model.car $c/rec_a.ts --holdout-table "$tmp/x"
 expect_error "--mode 'chirp': auto, stepped, sweep, broadband or record" diagnose $c/model.car $c/rec_a.ts --mode chirp
-expect_error "records of any excitation are diagnosed on quarter-car models" diagnose examples/hatchback_half.car $c/rec_a.ts --mode record
+expect_error "column 'zr': a half car has one road column per wheel pad: zr_f zr_r" diagnose examples/hatchback_half.car $c/rec_a.ts --mode record
 expect_error "--candidates only apply" diagnose $c/model.car $c/rec_a.ts --candidates none
 awk 'NR == 3000 {next} {print}' $c/rec_a.ts >"$tmp/gap.ts"
 expect_error "non-uniform sampling" diagnose $c/model.car "$tmp/gap.ts" $c/rec_b.ts
@@ -81,5 +81,32 @@ awk 'BEGIN {print "# t zr"; for (k = 0; k < 1000; k++) printf "%.6f 0\n", k / 50
 "$bin" rig $q --series "$tmp/still.ts" --release 0.02 --outputs zs,zu >"$tmp/drop.ts"
 expect_error "a free-decay record" diagnose $q "$tmp/drop.ts" --mode record
 expect_error "$tmp/drop.ts: a free-decay record" diagnose $q "$tmp/drop.ts" "$tmp/drop.ts"
+
+
+# a half car on a four-poster rig: chirp records of a road at speed from an
+# independent RK4 (tests/gen_halfcar.awk), rear springs 20 % softer than the file
+h=examples/hatchback_half.car
+awk -v amp=0.006 -v delay=0.2 -v ksr=24000 -v noise=2e-5 -v seed=1 -f tests/gen_halfcar.awk >"$tmp/h1.ts"
+awk -v amp=0.004 -v delay=0.12 -v ksr=24000 -v noise=2e-5 -v seed=2 -f tests/gen_halfcar.awk >"$tmp/h2.ts"
+awk -v amp=0.005 -v delay=0.16 -v ksr=24000 -v noise=2e-5 -v seed=3 -f tests/gen_halfcar.awk >"$tmp/h3.ts"
+"$bin" diagnose $h "$tmp/h1.ts" "$tmp/h2.ts" --holdout "$tmp/h3.ts" --json --holdout-table "$tmp/hht" \
+    --holdout-series "$tmp/hhs" >"$tmp/hj" 2>"$tmp/e" && ok || bad "half car run: $(cat "$tmp/e")"
+cp "$tmp/hj" "$tmp/j"
+within "$(param param_ksr ksr)" 24000 && ok || bad "ksr $(param param_ksr ksr)"
+[ "$(tr -d '\n ' <"$tmp/hj" | grep -o '"effect":"param_[a-z_]*","params"' | sort -u | wc -l)" -eq 1 ] && ok || bad "half car: one effect"
+tr -d '\n ' <"$tmp/hj" | grep -q '"gap":{"output":"[a-z_]*","input":"f"' && ok || bad "half car: gap input"
+tr -d '\n ' <"$tmp/hj" | grep -q '"gaps":\[{"output":"z","input":"f","band":' && ok || bad "half car: gaps"
+tr -d '\n ' <"$tmp/hj" | grep -q '"estimate_inputs":\["f"\]' && ok || bad "half car: estimate inputs"
+tr -d '\n ' <"$tmp/hj" | sed -n 's/.*"holdout":{"gap_before_db":\([-0-9.e+]*\),"gap_after_db":\([-0-9.e+]*\),.*/\1 \2/p' >"$tmp/h"
+awk '{exit !(NF == 2 && $1 > 0.2 && $2 < 0.1)}' "$tmp/h" && ok || bad "half car held out: $(cat "$tmp/h")"
+grep -q '"unsure": false' "$tmp/hj" && ok || bad "half car: not unsure"
+grep '^#' "$tmp/hht" | tail -1 | grep -qx '# f_hz output input meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp fitted_phase_deg coherence' && ok || bad "half car table header"
+awk '!/^#/ && $3 != "f" {exit 1}' "$tmp/hht" && ok || bad "half car table: relative to pad f"
+grep '^#' "$tmp/hhs" | tail -1 | grep -qx '# t z pitch zu_f zu_r' && ok || bad "half car series header"
+[ "$(grep -vc '^#' "$tmp/hhs")" -eq 4000 ] && ok || bad "half car series: the record's samples"
+"$bin" diagnose $h "$tmp/h1.ts" "$tmp/h2.ts" >"$tmp/txt" && ok || bad "half car text run"
+grep -q '^  param_ksr: ksr = 2[34]' "$tmp/txt" && ok || bad "half car text: ksr"
+grep -q '^  z f: between ' "$tmp/txt" && ok || bad "half car text: gaps per series"
+grep -q 'relative to pad f' "$tmp/txt" && ok || bad "half car text: the reference pad"
 
 summary

@@ -6,7 +6,13 @@
  * with a non-parametric estimate from the record (estimate.h: the road
  * path with the actuator's part separated), RMS of 20·log10(model/measured)
  * over the bins of the excited band whose estimate is reliable (standard
- * error below RF_REC_BIN_ERR of the estimate). The "held-out" gaps are
+ * error below RF_REC_BIN_ERR of the estimate). Half and full cars: the
+ * estimate is relative to the pad that moves most (the reference pad), or,
+ * for a half car whose two pads are independent enough (median condition
+ * at most RF_REC_COLLINEAR), to each pad with the other's part separated;
+ * the model's side is the same estimator applied to the model's outputs
+ * simulated from all the record's pads, so that both sides carry the same
+ * part of the pads the estimate does not separate. The "held-out" gaps are
  * cross-validated: each fit record predicted by the model refitted without
  * it (one record: by the model fitted on alternate time blocks). With
  * --holdout, that record takes part in nothing and is predicted by the
@@ -44,15 +50,25 @@ typedef struct {
     double gap_before_db, gap_after_db;
     double heldout_gap_before_db, heldout_gap_after_db;
     size_t gap_output;           /* rf_system output index */
+    size_t gap_pad;              /* the pad (wheel index) it is relative to (quarter car: 0) */
     double gap_f_lo_hz, gap_f_hi_hz;
     rf_band gap_band;
     double body_hz, wheel_hop_hz;
     double band_lo_hz, band_hi_hz;   /* excited band (union over the records) */
-    double input_cond;               /* median road/actuator condition number (1: one input) */
+    double input_cond;               /* median condition number of the estimate's two inputs
+                                        (road/actuator, or a half car's pads; 1: one input) */
+    int pads_separated;              /* half car: every fit record estimated per pad */
+    size_t ref_pad;                  /* else the reference pad (wheel index) of the estimates */
     double nrmse_before, nrmse_after;    /* RMS over the fit records' outputs */
     int has_holdout;
     double holdout_gap_before_db, holdout_gap_after_db;
     double holdout_nrmse_before[RF_UPDATE_MAX_OUT], holdout_nrmse_after[RF_UPDATE_MAX_OUT];
+    size_t ngaps;                /* per (output, pad, band) with reliable bins, fit records */
+    struct {
+        size_t output, pad;
+        rf_band band;
+        double before_db, after_db;
+    } gaps[RF_UPDATE_MAX_OUT * RF_MAX_WHEEL * RF_BAND_COUNT];
     int unsure;
     char why[256];
 } rf_records_diagnosis;
@@ -67,15 +83,18 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
 typedef struct {
     double f_hz;
     size_t output;     /* index into the record's columns */
+    size_t pad;        /* the pad (wheel index) the response is relative to (quarter car: 0) */
     rf_complex meas, bare, fitted;
     double coherence;
     double rel_err;    /* standard error of meas / |meas| (gaps count <= RF_REC_BIN_ERR) */
 } rf_records_row;
 
-/* The rows for record r (every bin of its band, each column):
- * *rows malloc'd (caller frees), *n set. With a nonlinear effect fx (NULL:
- * none) the fitted column is the estimate from the rig's outputs driven by
- * the record (actuator times gain), by the same estimator as meas. */
+/* The rows for record r (every bin of its band, each column; a half
+ * car's two independent pads: each column per pad): *rows malloc'd (caller
+ * frees), *n set. With a nonlinear effect fx (NULL: none), and for half and
+ * full cars, the model columns are the estimates from the model's outputs
+ * driven by the record (actuator times gain), by the same estimator as meas;
+ * else the model's exact road response. */
 rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
                            const rf_rig_effects *fx, double gain, const rf_record *r,
                            rf_records_row **rows, size_t *n);

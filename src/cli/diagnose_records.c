@@ -121,7 +121,33 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     rf_json_begin_object(&j);
     rf_json_key(&j, "method"); rf_json_string(&j, "records");
     cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
-                  d->heldout_gap_after_db, o.name, NULL, d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
+                  d->heldout_gap_after_db, o.name, s->nw > 1 ? s->wheel[d->gap_pad] : NULL,
+                  d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
+    if (s->nw > 1) {
+        rf_json_key(&j, "gaps");
+        rf_json_begin_array(&j);
+        for (i = 0; i < d->ngaps; i++) {
+            rf_system_output(s, d->gaps[i].output, &o);
+            rf_json_begin_object(&j);
+            rf_json_key(&j, "output"); rf_json_string(&j, o.name);
+            rf_json_key(&j, "input"); rf_json_string(&j, s->wheel[d->gaps[i].pad]);
+            rf_json_key(&j, "band"); rf_json_string(&j, rf_band_name(d->gaps[i].band));
+            rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gaps[i].before_db);
+            rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->gaps[i].after_db);
+            rf_json_end_object(&j);
+        }
+        rf_json_end_array(&j);
+        rf_json_key(&j, "estimate_inputs");
+        rf_json_begin_array(&j);
+        if (d->pads_separated) {
+            rf_json_string(&j, s->wheel[0]);
+            rf_json_string(&j, s->wheel[1]);
+        } else {
+            rf_json_string(&j, s->wheel[d->ref_pad]);
+        }
+        rf_json_end_array(&j);
+        rf_system_output(s, d->gap_output, &o);
+    }
     if (nl_position(d) == 0) {
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(d->nl.effect));
         rf_json_key(&j, "params"); cli_json_effect_params(&j, d->nl.effect, d->nl.p);
@@ -247,11 +273,19 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     if (l[0].rec.act)
         printf("inputs: road and actuator force, condition %.3g of their cross-spectral matrix "
                "(median over the band; 1 = independent)\n", d->input_cond);
+    if (s->nw > 1 && d->pads_separated)
+        printf("inputs: pads %s and %s, condition %.3g of their cross-spectral matrix (median "
+               "over the band); gaps per pad\n", s->wheel[0], s->wheel[1], d->input_cond);
+    else if (s->nw > 1)
+        printf("inputs: %zu pads, fitted together in time; gaps from the response relative to "
+               "pad %s (the model's side from its outputs simulated from every pad)\n", s->nw,
+               s->wheel[d->ref_pad]);
     printf("sensor noise (estimated from the data): NRMSE %.3g %% over all outputs\n",
            100 * sqrt(u->noise_loss / (double)(l[0].rec.nout * n)));
     printf("gap before: %.4g dB RMS (road FRF against the estimate), NRMSE %.4g %% in time\n",
            d->gap_before_db, 100 * d->nrmse_before);
-    printf("gap is largest in %s, band %s (%.4g-%.4g Hz)\n\n", o.name,
+    printf("gap is largest in %s%s%s, band %s (%.4g-%.4g Hz)\n\n", o.name,
+           s->nw > 1 ? " relative to pad " : "", s->nw > 1 ? s->wheel[d->gap_pad] : "",
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
     printf("effects (most important first):%s\n",
            u->nterm || d->nl.effect != RF_EFFECT_NONE ? "" : " none");
@@ -299,6 +333,14 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     printf("\ngap after: %.4g dB RMS, NRMSE %.4g %%; cross-validated (each record predicted "
            "without it): %.4g dB\n", d->gap_after_db, 100 * d->nrmse_after,
            d->heldout_gap_after_db);
+    if (s->nw > 1) {
+        printf("gaps per series (output, pad: band before -> after, dB):\n");
+        for (i = 0; i < d->ngaps; i++) {
+            rf_system_output(s, d->gaps[i].output, &o);
+            printf("  %s %s: %s %.3g -> %.3g\n", o.name, s->wheel[d->gaps[i].pad],
+                   rf_band_name(d->gaps[i].band), d->gaps[i].before_db, d->gaps[i].after_db);
+        }
+    }
     if (hold) {
         printf("held-out record: %.4g dB before, %.4g dB after; NRMSE per output:",
                d->holdout_gap_before_db, d->holdout_gap_after_db);
@@ -325,16 +367,26 @@ static int write_holdout_table(const char *path, const rf_model *bare,
         free(rows);
         return cli_fail("diagnose", "--holdout-table %s: cannot write", path);
     }
-    fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the road (the "
-            "actuator's part separated)\n# units: amplitudes per metre of road; phases deg; "
-            "meas = local polynomial estimate from the record\n"
-            "# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
-            "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
+    if (s->nw > 1)
+        fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the pad named in "
+                "`input` (per pad when the pads are independent enough, else relative to the "
+                "reference pad)\n# units: amplitudes per metre of that pad; phases deg; meas = "
+                "local rational estimate from the record; bare, fitted = the same estimate from "
+                "each model's outputs simulated from every pad of the record\n"
+                "# f_hz output input meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
+                "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
+    else
+        fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the road (the "
+                "actuator's part separated)\n# units: amplitudes per metre of road; phases deg; "
+                "meas = local polynomial estimate from the record\n"
+                "# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
+                "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
     for (i = 0; i < n; i++) {
         rf_output o;
         rf_system_output(s, r->out[rows[i].output], &o);
         cli_put_num(f, rows[i].f_hz, 0, 1);
         fprintf(f, " %s", o.name);
+        if (s->nw > 1) fprintf(f, " %s", s->wheel[rows[i].pad]);
         cli_put_magphase(f, rows[i].meas, 0);
         cli_put_magphase(f, rows[i].bare, 0);
         cli_put_magphase(f, rows[i].fitted, 0);
@@ -363,8 +415,13 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
         free(y);
         return cli_fail("diagnose", "--holdout-series %s: cannot write", path);
     }
-    fprintf(f, "# ridefrf %s diagnose: the final model driven by %s's measured inputs (zr, "
-            "and actuator times %.12g) from rest\n# t", RIDEFRF_VERSION_STRING, r->name, d->up.gain);
+    if (s->nw > 1)
+        fprintf(f, "# ridefrf %s diagnose: the final model driven by %s's measured pads from "
+                "rest\n# t", RIDEFRF_VERSION_STRING, r->name);
+    else
+        fprintf(f, "# ridefrf %s diagnose: the final model driven by %s's measured inputs (zr, "
+                "and actuator times %.12g) from rest\n# t", RIDEFRF_VERSION_STRING, r->name,
+                d->up.gain);
     for (i = 0; i < r->nout; i++) {
         rf_output o;
         rf_system_output(s, r->out[i], &o);
@@ -439,20 +496,16 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
         r = cli_fail("diagnose", "--holdout-table and --holdout-series need --holdout DATA");
         goto out;
     }
-    if (m->kind != RF_QUARTER) {
-        r = cli_fail("diagnose", "%s: records of any excitation are diagnosed on quarter-car "
-                     "models for now (this is a %s car)", c->model_path, rf_model_kind_name(m->kind));
-        goto out;
-    }
     for (i = 0; i <= nl; i++) {   /* the fit records and the held-out one */
         const loaded *x = i < nl ? &l[i] : hold;
-        size_t k;
+        size_t k, w;
         int still = 1;
         if (!x) continue;
-        for (k = 1; k < x->ts.n && still; k++) still = x->ts.zr[k] == x->ts.zr[0];
+        for (k = 1; k < x->ts.n && still; k++)
+            for (w = 0; w < x->ts.nroad; w++) still &= x->ts.road[w][k] == x->ts.road[w][0];
         if (still && !x->ts.act) {
-            r = cli_fail("diagnose", "%s: a free-decay record (zr constant: the road is still, "
-                         "no actuator); drop records are not yet diagnosed on the records "
+            r = cli_fail("diagnose", "%s: a free-decay record (the road is still, no "
+                         "actuator); drop records are not yet diagnosed on the records "
                          "route (a record needs a moving road or an actuator force)",
                          x->rec.name);
             goto out;

@@ -12,32 +12,75 @@
  * this factor disagree (a repeat that the fitted model does not predict). */
 #define DISAGREE 3.0
 
-/* Non-parametric estimates of one record: per column, the bins. */
+/* Non-parametric estimates of one record: per column, the bins; and the
+ * inputs they are relative to (pads = 0: the quarter car's road, and its
+ * actuator when recorded; pads = 1: ni wheel pads of a half or full car). */
 typedef struct {
     rf_est_bin *bin[RF_UPDATE_MAX_OUT];
     size_t nbin[RF_UPDATE_MAX_OUT];
+    int pads;
+    size_t ni, pad[2];
 } est;
 
 static void est_free(est *e)
 {
     size_t j;
     for (j = 0; j < RF_UPDATE_MAX_OUT; j++) free(e->bin[j]);
-    memset(e, 0, sizeof *e);
+    memset(e->bin, 0, sizeof e->bin);
+    memset(e->nbin, 0, sizeof e->nbin);
 }
 
-static size_t inputs(const rf_record *r, const double **u)
+static size_t inputs(const rf_record *r, const est *e, const double **u)
 {
+    size_t i;
+    if (e->pads) {
+        for (i = 0; i < e->ni; i++) u[i] = r->u[e->pad[i]];
+        return e->ni;
+    }
     u[0] = r->u[0];
     u[1] = r->act;
     return r->act ? 2 : 1;
 }
 
+static double power(const double *u, size_t n)
+{
+    double m = 0, v = 0;
+    size_t k;
+    if (!u) return 0;
+    for (k = 0; k < n; k++) m += u[k];
+    m /= (double)n;
+    for (k = 0; k < n; k++) v += (u[k] - m) * (u[k] - m);
+    return v / (double)n;
+}
+
+/* A half or full car's record: the reference pad is the one that moves
+ * most; a half car whose other pad moves too is estimated against both
+ * pads (per pad) once they prove independent enough (est_settle), else
+ * against the reference alone, the other pad's part then being the same in
+ * the measured and the simulated estimates that a gap compares. */
+static void est_pads(const rf_record *r, size_t nw, est *e)
+{
+    double p[RF_MAX_WHEEL] = {0}, best = 0;
+    size_t w;
+    memset(e, 0, sizeof *e);
+    e->pads = 1;
+    e->ni = 1;
+    for (w = 0; w < nw; w++) {
+        p[w] = power(r->u[w], r->ns);
+        if (p[w] > best) { best = p[w]; e->pad[0] = w; }
+    }
+    if (nw == 2 && p[1 - e->pad[0]] > 1e-4 * best) {
+        e->ni = 2;
+        e->pad[0] = 0;
+        e->pad[1] = 1;
+    }
+}
+
 static rf_status estimate(const rf_record *r, double lo, double hi, est *e)
 {
     const double *u[2];
-    size_t ni = inputs(r, u), j;
+    size_t ni = inputs(r, e, u), j;
     rf_status st;
-    memset(e, 0, sizeof *e);
     for (j = 0; j < r->nout; j++) {
         e->bin[j] = malloc(RF_REC_MAX_BINS * sizeof *e->bin[j]);
         if (!e->bin[j]) return RF_ENOMEM;
@@ -48,11 +91,86 @@ static rf_status estimate(const rf_record *r, double lo, double hi, est *e)
     return RF_OK;
 }
 
+static double median_of(double *v, size_t m)
+{
+    size_t i, j;
+    for (i = 1; i < m; i++)   /* insertion sort: a few hundred bins */
+        for (j = i; j > 0 && v[j] < v[j - 1]; j--) { double t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
+    return m ? v[m / 2] : 1;
+}
+
+/* Bins of e whose estimate is reliable for every input. */
+static size_t reliable(const est *e, size_t nout)
+{
+    size_t j, k, i, n = 0, ni = e->pads ? e->ni : 1;
+    for (j = 0; j < nout; j++)
+        for (k = 0; k < e->nbin[j]; k++) {
+            int ok = 1;
+            for (i = 0; i < ni; i++) ok &= e->bin[j][k].rel_err[i] <= RF_REC_BIN_ERR;
+            n += (size_t)ok;
+        }
+    return n;
+}
+
+/* estimate() for a half car's two pads, falling back to the reference pad
+ * alone (the pad that moves most) when they are nearly collinear over the
+ * band (a pattern, a delayed road: median condition above
+ * RF_REC_COLLINEAR), or when separating them leaves fewer than half as many
+ * reliable bins as the reference alone. */
+static rf_status est_settle(const rf_record *r, double lo, double hi, est *e)
+{
+    est one = *e;
+    rf_status st;
+    double med = INFINITY;
+    if (!e->pads || e->ni != 2) return estimate(r, lo, hi, e);
+    one.ni = 1;
+    one.pad[0] = power(r->u[1], r->ns) > power(r->u[0], r->ns) ? 1 : 0;
+    if ((st = estimate(r, lo, hi, &one)) != RF_OK) { est_free(&one); return st; }
+    st = estimate(r, lo, hi, e);
+    if (st == RF_OK && e->nbin[0]) {
+        double *v = malloc(e->nbin[0] * sizeof *v);
+        size_t k;
+        if (!v) st = RF_ENOMEM;
+        for (k = 0; v && k < e->nbin[0]; k++) v[k] = e->bin[0][k].cond;
+        if (v) med = median_of(v, e->nbin[0]);
+        free(v);
+    }
+    if (st == RF_ENOMEM) { est_free(&one); return st; }
+    if (st == RF_OK && med <= RF_REC_COLLINEAR &&
+        2 * reliable(e, r->nout) >= reliable(&one, r->nout)) {
+        est_free(&one);
+        return RF_OK;
+    }
+    est_free(e);
+    *e = one;
+    return RF_OK;
+}
+
+/* Squared dB residuals per (system output, pad, band). */
+typedef double gap_ss[RF_UPDATE_MAX_OUT][RF_MAX_WHEEL][RF_BAND_COUNT];
+typedef size_t gap_cnt[RF_UPDATE_MAX_OUT][RF_MAX_WHEEL][RF_BAND_COUNT];
+
+/* One bin's squared dB residual of model against measured estimate; into
+ * sum/count, and per (output, pad, band) when ss/cnt are given. */
+static void add_bin(double f_hz, rf_complex model, rf_complex meas, size_t out, size_t pad,
+                    const double *band_lo, double *sum, double *count, gap_ss *ss, gap_cnt *cnt)
+{
+    double d = 20 * log10(cabs(model) / cabs(meas));
+    if (!isfinite(d)) return;
+    *sum += d * d;
+    *count += 1;
+    if (ss) {
+        rf_band bd = rf_band_of(f_hz, band_lo);
+        (*ss)[out][pad][bd] += d * d;
+        (*cnt)[out][pad][bd]++;
+    }
+}
+
 /* Accumulate the squared dB residual of model m on the reliable bins of
- * record r; per (column, band) too when ss/cnt are given. */
+ * record r (a quarter car: its exact road response). */
 static rf_status gap_sums(const rf_model *m, const rf_record *r, const est *e,
-                          const double *band_lo, double *sum, double *count,
-                          double (*ss)[RF_BAND_COUNT], size_t (*cnt)[RF_BAND_COUNT])
+                          const double *band_lo, double *sum, double *count, gap_ss *ss,
+                          gap_cnt *cnt)
 {
     rf_system s;
     rf_input in;
@@ -67,18 +185,9 @@ static rf_status gap_sums(const rf_model *m, const rf_record *r, const est *e,
         for (k = 0; k < e->nbin[j]; k++) {
             const rf_est_bin *b = &e->bin[j][k];
             double complex h;
-            double d;
             if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
             rf_frf_eval(w, &in, &o, 1, b->f_hz, &h);
-            d = 20 * log10(cabs(h) / cabs(b->h[0]));
-            if (!isfinite(d)) continue;
-            *sum += d * d;
-            *count += 1;
-            if (ss) {
-                rf_band bd = rf_band_of(b->f_hz, band_lo);
-                ss[r->out[j]][bd] += d * d;
-                cnt[r->out[j]][bd]++;
-            }
+            add_bin(b->f_hz, h, b->h[0], r->out[j], 0, band_lo, sum, count, ss, cnt);
         }
     }
     rf_frf_free(w);
@@ -94,18 +203,22 @@ static int has_effect(const rf_rig_effects *fx)
                    fx->k3 == 0 && !fx->damper);
 }
 
-/* The estimate of the rig's response (model m, effects fx, gain) driven by
- * record r, on the bins of r's own estimate. */
+/* The estimate of the response of model m (with rig effects fx; NULL or
+ * none: linear) driven by record r, by the estimator and inputs of e. */
 static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, double gain,
-                              const rf_record *r, double lo, double hi, est *es)
+                              const rf_record *r, const est *e, double lo, double hi, est *es)
 {
     double *y = malloc(r->nout * r->ns * sizeof *y);
     rf_record s = *r;
     size_t j;
     rf_status st;
-    memset(es, 0, sizeof *es);
+    *es = *e;
+    memset(es->bin, 0, sizeof es->bin);
+    memset(es->nbin, 0, sizeof es->nbin);
     if (!y) return RF_ENOMEM;
-    if ((st = rf_nlrec_predict(m, fx, gain, r, 0, y)) == RF_OK) {
+    st = has_effect(fx) ? rf_nlrec_predict(m, fx, gain, r, 0, y)
+                        : rf_update_predict(m, gain, r, 0, y);
+    if (st == RF_OK) {
         for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
         st = estimate(&s, lo, hi, es);
     }
@@ -113,38 +226,39 @@ static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, doubl
     return st;
 }
 
-/* gap_sums for a model with a nonlinear effect: the squared dB residual of
- * the estimate from its simulated outputs against the measured one. */
-static rf_status gap_sums_nl(const rf_model *m, const rf_rig_effects *fx, double gain,
-                             const rf_record *r, const est *e, double lo, double hi,
-                             double *sum, double *count)
+/* gap_sums against the estimate from model m's simulated outputs (a
+ * nonlinear effect fx, or a half or full car): per input of e. */
+static rf_status gap_sums_sim(const rf_model *m, const rf_rig_effects *fx, double gain,
+                              const rf_record *r, const est *e, double lo, double hi,
+                              const double *band_lo, double *sum, double *count, gap_ss *ss,
+                              gap_cnt *cnt)
 {
     est es;
-    size_t j, k;
-    rf_status st = sim_estimate(m, fx, gain, r, lo, hi, &es);
+    size_t j, k, i, ni = e->pads ? e->ni : 1;
+    rf_status st = sim_estimate(m, fx, gain, r, e, lo, hi, &es);
     for (j = 0; st == RF_OK && j < r->nout; j++) {
         if (es.nbin[j] != e->nbin[j]) { st = RF_EINVAL; break; }
-        for (k = 0; k < e->nbin[j]; k++) {
-            const rf_est_bin *b = &e->bin[j][k];
-            double d;
-            if (!(b->rel_err[0] <= RF_REC_BIN_ERR)) continue;
-            d = 20 * log10(cabs(es.bin[j][k].h[0]) / cabs(b->h[0]));
-            if (!isfinite(d)) continue;
-            *sum += d * d;
-            *count += 1;
-        }
+        for (k = 0; k < e->nbin[j]; k++)
+            for (i = 0; i < ni; i++) {
+                const rf_est_bin *b = &e->bin[j][k];
+                if (!(b->rel_err[i] <= RF_REC_BIN_ERR)) continue;
+                add_bin(b->f_hz, es.bin[j][k].h[i], b->h[i], r->out[j], e->pads ? e->pad[i] : 0,
+                        band_lo, sum, count, ss, cnt);
+            }
     }
     est_free(&es);
     return st;
 }
 
-/* gap_sums of the final model (m, fx, gain). */
-static rf_status gap_final(const rf_model *m, const rf_rig_effects *fx, double gain,
+/* gap_sums of model (m, fx, gain). */
+static rf_status gap_model(const rf_model *m, const rf_rig_effects *fx, double gain,
                            const rf_record *r, const est *e, const double *band_lo,
-                           double lo, double hi, double *sum, double *count)
+                           double lo, double hi, double *sum, double *count, gap_ss *ss,
+                           gap_cnt *cnt)
 {
-    if (has_effect(fx)) return gap_sums_nl(m, fx, gain, r, e, lo, hi, sum, count);
-    return gap_sums(m, r, e, band_lo, sum, count, NULL, NULL);
+    if (has_effect(fx) || e->pads)
+        return gap_sums_sim(m, fx, gain, r, e, lo, hi, band_lo, sum, count, ss, cnt);
+    return gap_sums(m, r, e, band_lo, sum, count, ss, cnt);
 }
 
 /* NRMSE per output of the final model on record r. */
@@ -175,17 +289,18 @@ static double rms_db(double sum, double count)
     return count > 0 ? sqrt(sum / count) : NAN;
 }
 
+/* Median condition of the two inputs over the records that have two. */
 static double median_cond(const est *e, size_t n)
 {
-    double *v, med = 1;
+    double *v, med;
     size_t i, j, m = 0, tot = 0;
-    for (i = 0; i < n; i++) tot += e[i].nbin[0];
+    for (i = 0; i < n; i++)
+        if (!e[i].pads || e[i].ni == 2) tot += e[i].nbin[0];
     if (!tot || !(v = malloc(tot * sizeof *v))) return 1;
     for (i = 0; i < n; i++)
-        for (j = 0; j < e[i].nbin[0]; j++) v[m++] = e[i].bin[0][j].cond;
-    for (i = 1; i < m; i++)   /* insertion sort: a few hundred bins */
-        for (j = i; j > 0 && v[j] < v[j - 1]; j--) { double t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; }
-    med = v[m / 2];
+        for (j = 0; j < e[i].nbin[0]; j++)
+            if (!e[i].pads || e[i].ni == 2) v[m++] = e[i].bin[0][j].cond;
+    med = m ? median_of(v, m) : 1;
     free(v);
     return med;
 }
@@ -214,65 +329,102 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
 {
     est *e = NULL, eh;
     double band_lo[RF_BAND_COUNT + 1], lo = INFINITY, hi = 0;
-    double ss[RF_UPDATE_MAX_OUT][RF_BAND_COUNT] = {{0}}, s0 = 0, c0 = 0, s1 = 0, c1 = 0;
-    size_t cnt[RF_UPDATE_MAX_OUT][RF_BAND_COUNT] = {{0}}, r, j, b, t;
+    double s0 = 0, c0 = 0, s1 = 0, c1 = 0;
+    gap_ss *ss = NULL, *ss1 = NULL;
+    gap_cnt *cnt = NULL, *cnt1 = NULL;
+    size_t r, j, b, t, w, nw;
     const char *names[RF_UPDATE_MAX_PARAMS];
     size_t nnames = 0;
     rf_status st;
+    rf_system sys;
     char why[256];
     if (!m || !rec || !nrec || !out) return RF_EINVAL;
-    if (m->kind != RF_QUARTER) return RF_EINVAL;   /* one road input: quarter cars for now */
+    if (rf_system_assemble(m, &sys) != RF_OK) return RF_EINVAL;
+    nw = sys.nw;
     memset(out, 0, sizeof *out);
     memset(&eh, 0, sizeof eh);
     if ((st = rf_diag_bands(m, &out->body_hz, &out->wheel_hop_hz, band_lo)) != RF_OK) return st;
+    if (!(e = calloc(nrec, sizeof *e)) || !(ss = calloc(2, sizeof *ss)) ||
+        !(cnt = calloc(2, sizeof *cnt))) {
+        st = RF_ENOMEM;
+        goto done;
+    }
+    ss1 = ss + 1;
+    cnt1 = cnt + 1;
     for (r = 0; r < nrec + (holdout ? 1 : 0); r++) {
         const rf_record *R = r < nrec ? &rec[r] : holdout;
+        est *E = r < nrec ? &e[r] : &eh;
         const double *u[2];
         double l, h;
-        if (!R->u[0]) return RF_EINVAL;
-        if ((st = rf_estimate_band(u, inputs(R, u), R->ns, R->dt_s, &l, &h)) != RF_OK) return st;
+        if (nw > 1) est_pads(R, nw, E);
+        if (nw == 1 && !R->u[0]) { st = RF_EINVAL; goto done; }
+        if ((st = rf_estimate_band(u, inputs(R, E, u), R->ns, R->dt_s, &l, &h)) != RF_OK)
+            goto done;
         lo = fmin(lo, l);
         hi = fmax(hi, h);
     }
     out->band_lo_hz = lo;
     out->band_hi_hz = hi;
-    if (!(e = calloc(nrec, sizeof *e))) return RF_ENOMEM;
     for (r = 0; r < nrec; r++)
-        if ((st = estimate(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
-    out->input_cond = rec[0].act ? median_cond(e, nrec) : 1.0;
+        if ((st = est_settle(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
+    out->input_cond = rec[0].act || nw > 1 ? median_cond(e, nrec) : 1.0;
+    out->pads_separated = nw == 2;
+    for (r = nrec; r-- > 0;)
+        if (e[r].pads && e[r].ni == 1) {
+            out->pads_separated = 0;
+            out->ref_pad = e[r].pad[0];
+        }
 
     /* the bare model: gap and where it lies */
     for (r = 0; r < nrec; r++)
-        if ((st = gap_sums(m, &rec[r], &e[r], band_lo, &s0, &c0, ss, cnt)) != RF_OK) goto done;
+        if ((st = gap_model(m, NULL, 1.0, &rec[r], &e[r], band_lo, lo, hi, &s0, &c0, ss, cnt)) !=
+            RF_OK)
+            goto done;
     out->gap_before_db = out->heldout_gap_before_db = rms_db(s0, c0);
     {
         double best = -1;
         for (j = 0; j < RF_UPDATE_MAX_OUT; j++)
-            for (b = 0; b < RF_BAND_COUNT; b++)
-                if (cnt[j][b] >= 2 && ss[j][b] > best) {
-                    best = ss[j][b];
-                    out->gap_output = j;
-                    out->gap_band = (rf_band)b;
-                }
+            for (w = 0; w < RF_MAX_WHEEL; w++)
+                for (b = 0; b < RF_BAND_COUNT; b++)
+                    if ((*cnt)[j][w][b] >= 2 && (*ss)[j][w][b] > best) {
+                        best = (*ss)[j][w][b];
+                        out->gap_output = j;
+                        out->gap_pad = w;
+                        out->gap_band = (rf_band)b;
+                    }
         out->gap_f_lo_hz = fmax(lo, band_lo[out->gap_band]);
         out->gap_f_hi_hz = fmin(hi, band_lo[out->gap_band + 1]);
     }
     out->nrmse_before = rms_nrmse(m, NULL, 1.0, rec, nrec);
 
-    /* model updating, a nonlinear effect on top, then the gaps of the final model */
+    /* model updating, a nonlinear effect on top (quarter cars), then the
+     * gaps of the final model */
     out->fx = rf_rig_effects_none();
     if ((st = rf_update_fit(m, rec, nrec, NULL, &out->up, &out->fitted)) != RF_OK) goto done;
-    st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, NULL, &out->nl);
-    if (st != RF_OK) goto done;
+    if (m->kind == RF_QUARTER) {
+        st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, NULL, &out->nl);
+        if (st != RF_OK) goto done;
+    }
     if (out->nl.effect != RF_EFFECT_NONE) {
         out->fitted = out->nl.fitted;
         out->fx = out->nl.fx;
     }
     for (r = 0; r < nrec; r++)
-        if ((st = gap_final(&out->fitted, &out->fx, out->up.gain, &rec[r], &e[r], band_lo, lo,
-                            hi, &s1, &c1)) != RF_OK)
+        if ((st = gap_model(&out->fitted, &out->fx, out->up.gain, &rec[r], &e[r], band_lo, lo,
+                            hi, &s1, &c1, ss1, cnt1)) != RF_OK)
             goto done;
     out->gap_after_db = rms_db(s1, c1);
+    for (j = 0; j < RF_UPDATE_MAX_OUT; j++)
+        for (w = 0; w < RF_MAX_WHEEL; w++)
+            for (b = 0; b < RF_BAND_COUNT; b++)
+                if ((*cnt)[j][w][b] > 0) {
+                    size_t g = out->ngaps++;
+                    out->gaps[g].output = j;
+                    out->gaps[g].pad = w;
+                    out->gaps[g].band = (rf_band)b;
+                    out->gaps[g].before_db = rms_db((*ss)[j][w][b], (double)(*cnt)[j][w][b]);
+                    out->gaps[g].after_db = rms_db((*ss1)[j][w][b], (double)(*cnt1)[j][w][b]);
+                }
     out->nrmse_after = rms_nrmse(&out->fitted, &out->fx, out->up.gain, rec, nrec);
     for (t = 0; t < out->up.nparam; t++)
         if (out->up.p[t].state == RF_UP_FOUND || out->up.p[t].state == RF_UP_AGREES ||
@@ -282,8 +434,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         double sh = 0, ch = 0;
         const rf_nlrec_candidate *cb = &out->nl.cand[0];
         for (r = 0; r < nrec && st == RF_OK; r++)
-            st = gap_final(&cb->fold[r].m, &cb->fold[r].fx, cb->fold[r].gain, &rec[r], &e[r],
-                           band_lo, lo, hi, &sh, &ch);
+            st = gap_model(&cb->fold[r].m, &cb->fold[r].fx, cb->fold[r].gain, &rec[r], &e[r],
+                           band_lo, lo, hi, &sh, &ch, NULL, NULL);
         if (st != RF_OK) goto done;
         out->heldout_gap_after_db = rms_db(sh, ch);
     } else if (nrec > 1) {   /* each record predicted by the model fitted without it */
@@ -297,7 +449,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
             for (q = 0; q < nrec; q++)
                 if (q != r) others[n++] = rec[q];
             if ((st = rf_update_refit(m, others, n, names, nnames, &mr, &g)) == RF_OK)
-                st = gap_sums(&mr, &rec[r], &e[r], band_lo, &sh, &ch, NULL, NULL);
+                st = gap_model(&mr, NULL, g, &rec[r], &e[r], band_lo, lo, hi, &sh, &ch, NULL,
+                               NULL);
         }
         free(others);
         if (st != RF_OK) goto done;
@@ -308,10 +461,11 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     if (holdout) {
         double hb = 0, hc = 0, ha = 0, hd = 0;
         out->has_holdout = 1;
-        if ((st = estimate(holdout, lo, hi, &eh)) != RF_OK) goto done;
-        if ((st = gap_sums(m, holdout, &eh, band_lo, &hb, &hc, NULL, NULL)) != RF_OK ||
-            (st = gap_final(&out->fitted, &out->fx, out->up.gain, holdout, &eh, band_lo, lo, hi,
-                            &ha, &hd)) != RF_OK ||
+        if ((st = est_settle(holdout, lo, hi, &eh)) != RF_OK) goto done;
+        if ((st = gap_model(m, NULL, 1.0, holdout, &eh, band_lo, lo, hi, &hb, &hc, NULL, NULL)) !=
+                RF_OK ||
+            (st = gap_model(&out->fitted, &out->fx, out->up.gain, holdout, &eh, band_lo, lo, hi,
+                            &ha, &hd, NULL, NULL)) != RF_OK ||
             (st = rf_update_nrmse(m, 1.0, holdout, out->holdout_nrmse_before)) != RF_OK ||
             (st = nrmse_final(&out->fitted, &out->fx, out->up.gain, holdout,
                               out->holdout_nrmse_after)) != RF_OK)
@@ -361,6 +515,8 @@ done:
     rf_nlrec_free(&out->nl);
     for (r = 0; e && r < nrec; r++) est_free(&e[r]);
     free(e);
+    free(ss);
+    free(cnt);
     est_free(&eh);
     return st;
 }
@@ -369,53 +525,69 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
                            const rf_rig_effects *fx, double gain, const rf_record *r,
                            rf_records_row **rows, size_t *n)
 {
-    est e, es;
+    est e, eb, es;
     double lo, hi;
     const double *u[2];
     rf_system sb, sf;
     rf_input ib, inf;
     rf_frf *wb = NULL, *wf = NULL;
-    size_t j, k, cap = 0;
+    size_t j, k, i, ni, cap = 0;
+    int sim;
     rf_status st;
     if (!bare || !fitted || !r || !rows || !n) return RF_EINVAL;
     *rows = NULL;
     *n = 0;
     memset(&e, 0, sizeof e);
+    memset(&eb, 0, sizeof eb);
     memset(&es, 0, sizeof es);
-    if ((st = rf_estimate_band(u, inputs(r, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
-    if ((st = estimate(r, lo, hi, &e)) != RF_OK) goto done;
-    if (has_effect(fx) && (st = sim_estimate(fitted, fx, gain, r, lo, hi, &es)) != RF_OK) goto done;
-    if (rf_system_assemble(bare, &sb) != RF_OK || rf_system_assemble(fitted, &sf) != RF_OK ||
-        rf_system_input(&sb, "road", 0, &ib) != RF_OK || rf_system_input(&sf, "road", 0, &inf) != RF_OK) {
+    if (rf_system_assemble(bare, &sb) != RF_OK || rf_system_assemble(fitted, &sf) != RF_OK)
+        return RF_EINVAL;
+    if (sb.nw > 1) est_pads(r, sb.nw, &e);
+    sim = e.pads || has_effect(fx);
+    if ((st = rf_estimate_band(u, inputs(r, &e, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
+    if ((st = est_settle(r, lo, hi, &e)) != RF_OK) goto done;
+    ni = e.pads ? e.ni : 1;
+    if (sim) {
+        if ((st = sim_estimate(fitted, fx, gain, r, &e, lo, hi, &es)) != RF_OK) goto done;
+        if (e.pads && (st = sim_estimate(bare, NULL, 1.0, r, &e, lo, hi, &eb)) != RF_OK) goto done;
+    }
+    if (!e.pads && (rf_system_input(&sb, "road", 0, &ib) != RF_OK ||
+                    rf_system_input(&sf, "road", 0, &inf) != RF_OK)) {
         st = RF_EINVAL;
         goto done;
     }
     wb = rf_frf_alloc(&sb);
     wf = rf_frf_alloc(&sf);
-    for (j = 0; j < r->nout; j++) cap += e.nbin[j];
+    for (j = 0; j < r->nout; j++) cap += ni * e.nbin[j];
     *rows = malloc((cap ? cap : 1) * sizeof **rows);
     if (!wb || !wf || !*rows) { st = RF_ENOMEM; goto done; }
     for (j = 0; j < r->nout; j++) {
         rf_output ob, of;
         rf_system_output(&sb, r->out[j], &ob);
         rf_system_output(&sf, r->out[j], &of);
-        for (k = 0; k < e.nbin[j]; k++) {
-            const rf_est_bin *b = &e.bin[j][k];
-            rf_records_row *q = &(*rows)[(*n)++];
-            q->f_hz = b->f_hz;
-            q->output = j;
-            q->meas = b->h[0];
-            q->coherence = b->coherence;
-            q->rel_err = b->rel_err[0];
-            rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
-            if (has_effect(fx) && k < es.nbin[j]) q->fitted = es.bin[j][k].h[0];
-            else rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
-        }
+        for (i = 0; i < ni; i++)
+            for (k = 0; k < e.nbin[j]; k++) {
+                const rf_est_bin *b = &e.bin[j][k];
+                rf_records_row *q = &(*rows)[(*n)++];
+                q->f_hz = b->f_hz;
+                q->output = j;
+                q->pad = e.pads ? e.pad[i] : 0;
+                q->meas = b->h[i];
+                q->coherence = b->coherence;
+                q->rel_err = b->rel_err[i];
+                if (e.pads && k < eb.nbin[j]) q->bare = eb.bin[j][k].h[i];
+                else if (e.pads) q->bare = NAN;
+                else rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
+                if (sim && k < es.nbin[j]) q->fitted = es.bin[j][k].h[i];
+                else if (sim) q->fitted = NAN;
+                else rf_frf_eval(wf, &inf, &of, 1, b->f_hz, &q->fitted);
+            }
     }
 done:
     rf_frf_free(wb);
     rf_frf_free(wf);
     est_free(&e);
+    est_free(&eb);
     est_free(&es);
     if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
     return st;
