@@ -76,11 +76,36 @@ tr -d ' \n' <"$tmp/nl.json" | sed -n 's/.*"effects":\[{"effect":"friction_susp",
     awk '{exit !($1 > 190 && $1 < 210)}' && ok || bad "friction_susp F: $(tr -d ' \n' <"$tmp/nl.json" | head -c 400)"
 "$bin" diagnose $q "$tmp/fr0.006.ts" "$tmp/fr0.01.ts" | grep -q '^nonlinear candidates' && ok || bad "candidates line"
 
-# free-decay records are refused clearly (not yet diagnosed on this route)
-awk 'BEGIN {print "# t zr"; for (k = 0; k < 1000; k++) printf "%.6f 0\n", k / 500}' >"$tmp/still.ts"
-"$bin" rig $q --series "$tmp/still.ts" --release 0.02 --outputs zs,zu >"$tmp/drop.ts"
-expect_error "a free-decay record" diagnose $q "$tmp/drop.ts" --mode record
-expect_error "$tmp/drop.ts: a free-decay record" diagnose $q "$tmp/drop.ts" "$tmp/drop.ts"
+# free-decay records: a drop of a quarter car whose damper is half the file's
+# (the rig's records: the CLI's plumbing; blind tests in tests/test_records_decay.c)
+awk 'BEGIN {print "# t zr"; for (k = 0; k < 2500; k++) printf "%.6f 0\n", k / 500}' >"$tmp/still.ts"
+qd=examples/rmit_quarter.car
+for a in 0.02 0.04 0.03; do
+    "$bin" rig $qd --series "$tmp/still.ts" --release $a --outputs zs,zu -s cs=1000 --noise 0.002 --seed 3 >"$tmp/drop$a.ts"
+done
+"$bin" diagnose $qd "$tmp/drop0.02.ts" "$tmp/drop0.04.ts" --holdout "$tmp/drop0.03.ts" --json \
+    --holdout-series "$tmp/dhs" >"$tmp/j" 2>"$tmp/e" && ok || bad "drop run: $(cat "$tmp/e")"
+within "$(param param_cs cs)" 1000 && ok || bad "drop: cs $(param param_cs cs)"
+grep -q '"friction_signature": false' "$tmp/j" && ok || bad "drop: no friction signature"
+tr -d '\n ' <"$tmp/j" | grep -q '"decay":\[{"record":"[^"]*drop0.02.ts","output":"zs","measured":{"half_cycles":' && ok || bad "drop: decay shapes"
+grep -q '"excited_band_hz": \[null, null\]' "$tmp/j" || tr -d '\n ' <"$tmp/j" | grep -q '"excited_band_hz":\[null,null\]' && ok || bad "drop: no excited band"
+grep '^#' "$tmp/dhs" | tail -1 | grep -qx '# t zs zu' && ok || bad "drop series header"
+"$bin" diagnose $qd "$tmp/drop0.02.ts" "$tmp/drop0.04.ts" >"$tmp/txt" && ok || bad "drop text run"
+grep -q '^free decays (no excited band)' "$tmp/txt" && ok || bad "drop text: no band"
+grep -q '^decay .*drop0.02.ts zs: [0-9]* half-cycles' "$tmp/txt" && ok || bad "drop text: decay line"
+"$bin" rig $qd --series "$tmp/still.ts" --release 0.02 --outputs zs >"$tmp/drop_zs.ts"
+expect_error "drop_zs.ts: a free-decay record (the road is still, no actuator) needs a column for every DOF of the model, its first row the released state: 'zu' is missing" diagnose $qd "$tmp/drop_zs.ts" --mode record
+expect_error "--holdout-table: $tmp/drop0.03.ts is a free decay, which has no frequency response" diagnose $qd "$tmp/drop0.02.ts" --holdout "$tmp/drop0.03.ts" --holdout-table "$tmp/x"
+# the half car's drops with friction (tests/data/cases/halfcar_drop): friction's
+# signature seen; friction is not yet fitted on half cars' records, so unsure
+c=tests/data/cases/halfcar_drop
+"$bin" diagnose $c/model.car $c/drop_20mm.ts $c/drop_40mm.ts --holdout $c/drop_30mm.ts --json \
+    --holdout-series "$tmp/dhs" >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop run: $(cat "$tmp/e")"
+grep -q '"friction_signature": true' "$tmp/j" && ok || bad "halfcar_drop: friction signature"
+grep -q '"unsure": true' "$tmp/j" && grep -q '"why": "the decay shows friction' "$tmp/j" && ok || bad "halfcar_drop: unsure, why"
+tr -d '\n ' <"$tmp/j" | grep -q '"ms":{"value":300,"sigma":[^,]*,"model_value":300,"state":"notdeterminedbythedata"}' && ok || bad "halfcar_drop: the mass scale kept"
+grep '^#' "$tmp/dhs" | tail -1 | grep -qx '# t z pitch zu_f zu_r travel_f travel_r z_acc pitch_acc' && ok || bad "halfcar_drop series header"
+[ "$(grep -vc '^#' "$tmp/dhs")" -eq 3001 ] && ok || bad "halfcar_drop series: the record's samples"
 
 
 # a half car on a four-poster rig: chirp records of a road at speed from an

@@ -41,6 +41,44 @@ extern "C" {
 #define RF_REC_UNEXPLAINED 4.0
 #define RF_REC_MAX_BINS 20000
 
+/* Free-decay records (a drop or release test: the road still, the first
+ * sample the released state at rest, record->x0): no frequency response,
+ * so the gap in dB is that of the decay's amplitudes, half-cycle by
+ * half-cycle: the measured signal's half-cycles about its final value
+ * (sign changes beyond RF_REC_DECAY_HYST of the first extreme), those down
+ * to RF_REC_DECAY_FLOOR of the first, and in each −20·log10 g, g the least-
+ * squares gain of the model's signal onto the measured one over the
+ * half-cycle (each about its own final value; unbiased by noise, unlike
+ * extremes; a model out of phase there counts 40 dB). */
+#define RF_REC_DECAY_FLOOR 0.05
+#define RF_REC_DECAY_HYST 0.01
+/* An output whose decay (its first extreme) is below this many noise sigma
+ * (rf_diag_noise_sigma) has no half-cycles; a released DOF whose estimated
+ * displacement is below this many standard errors is taken as at rest. */
+#define RF_REC_DECAY_SNR 10.0
+/* Friction's signature: the logarithmic decrement over the last third of the
+ * half-cycles above this multiple of that over the first third (viscous
+ * damping: equal), or a final value off the rest position by more than
+ * RF_REC_DECAY_OFFREST of the first extreme. */
+#define RF_REC_DECAY_GROWTH 1.5
+#define RF_REC_DECAY_OFFREST 0.01
+#define RF_REC_MAX_DECAY 64
+
+/* The shape of one output's decay. */
+typedef struct {
+    size_t nhalf;              /* half-cycles counted */
+    double f_hz;               /* 1 / (2 · mean half-cycle), from the crossings */
+    double decrement_early, decrement_late;   /* mean ln(A_i / A_{i+2}) over the
+                                                 first and the last third */
+    double first_amp;          /* the first extreme about the final value */
+    double rest;               /* final value (mean of the last tenth) */
+} rf_decay_shape;
+
+/* The shape of y (ns samples at dt_s); nhalf 0 when it has no half-cycle. */
+rf_decay_shape rf_decay_shape_of(const double *y, size_t ns, double dt_s);
+/* 1 when shape d carries friction's signature (above). */
+int rf_decay_friction(const rf_decay_shape *d);
+
 typedef struct {
     rf_update_result up;
     rf_nlrec_result nl;          /* the nonlinear effect sought on top (its fold
@@ -69,6 +107,13 @@ typedef struct {
         rf_band band;
         double before_db, after_db;
     } gaps[RF_UPDATE_MAX_OUT * RF_MAX_WHEEL * RF_BAND_COUNT];
+    size_t ndecay;               /* free-decay records' outputs (fit records, then the held-out one) */
+    struct {
+        size_t record;           /* index among the fit records (nrec: the held-out one) */
+        size_t column;           /* index into its columns */
+        rf_decay_shape meas, before, after;   /* measured; bare and final model's */
+    } decay[RF_REC_MAX_DECAY];
+    int friction_signature;      /* a fit record's body output shows it */
     int unsure;
     char why[256];
 } rf_records_diagnosis;
@@ -78,6 +123,18 @@ typedef struct {
  * (an output it does not have), RF_ENOMEM. */
 rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
                               const rf_record *holdout, rf_records_diagnosis *out);
+
+/* Samples over which a free-decay record's released state is estimated
+ * (at least 4): x(t) = x0 + c·t² by least squares (at rest at the release, so
+ * no linear term; the t⁴ term of a 2 Hz mode is 2e-4 of x0 by 10 ms). */
+#define RF_REC_RELEASE_S 0.01
+
+/* The released state of free-decay record r for model m: x0 (one entry per
+ * DOF) from the record's DOF columns. RF_EINVAL for bad arguments or a DOF
+ * without a column (*missing set to the DOF's index when missing is not
+ * NULL). */
+rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double *x0,
+                                   size_t *missing);
 
 /* One row of the held-out table: the estimate and both models' road FRF. */
 typedef struct {

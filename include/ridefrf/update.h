@@ -56,10 +56,13 @@ extern "C" {
 #define RF_UPDATE_SIGNIFICANT 3.0
 #define RF_UPDATE_MIN_CHANGE 0.02
 
-/* One experiment: ns samples at dt_s, from rest at sample 0. */
+/* One experiment: ns samples at dt_s, from rest at sample 0: the static
+ * equilibrium, or, for a free-decay record (road still, no actuator), the
+ * displaced state x0 at rest. */
 typedef struct {
     size_t ns;
     double dt_s;
+    const double *x0;                /* displacement of each DOF at sample 0 (NULL: 0) */
     const double *u[RF_MAX_WHEEL];   /* road under each wheel, m (NULL: still) */
     const double *act;               /* recorded actuator force, N (NULL: none) */
     size_t act_wheel;                /* the wheel whose actuator it is */
@@ -127,7 +130,8 @@ rf_status rf_update_refit(const rf_model *m, const rf_record *rec, size_t nrec,
                           const char *const *names, size_t nnames, rf_model *fitted,
                           double *gain);
 
-/* Outputs of model m driven by record r (road and gain·actuator) from rest:
+/* Outputs of model m driven by record r (road and gain·actuator) from rest
+ * (at r->x0):
  * column j of the record at sample k goes to y[j * ns + k]. With
  * remove_offsets the constant that best fits each measured column is added
  * (for comparisons; 0 for what a rig would show from rest). */

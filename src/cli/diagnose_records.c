@@ -15,6 +15,7 @@
 typedef struct {
     rf_timeseries ts;
     rf_record rec;
+    double x0[RF_MAX_DOF];   /* a free decay's released state */
 } loaded;
 
 static int load_record(const char *path, const rf_system *s, loaded *l)
@@ -109,8 +110,22 @@ static const char *state_name(rf_up_state st)
     return n[st];
 }
 
-static int write_json(const rf_records_diagnosis *d, const rf_system *s,
-                      const rf_record *hold)
+static void json_shape(rf_json *j, const char *key, const rf_decay_shape *d)
+{
+    rf_json_key(j, key);
+    rf_json_begin_object(j);
+    rf_json_key(j, "half_cycles"); rf_json_number(j, (double)d->nhalf);
+    rf_json_key(j, "f_hz"); rf_json_number(j, d->f_hz);
+    rf_json_key(j, "decrement_early"); rf_json_number(j, d->decrement_early);
+    rf_json_key(j, "decrement_late"); rf_json_number(j, d->decrement_late);
+    rf_json_key(j, "first_amp"); rf_json_number(j, d->first_amp);
+    rf_json_key(j, "rest"); rf_json_number(j, d->rest);
+    rf_json_key(j, "friction_signature"); rf_json_bool(j, rf_decay_friction(d));
+    rf_json_end_object(j);
+}
+
+static int write_json(const rf_records_diagnosis *d, const rf_system *s, const rf_record *rec,
+                      size_t nrec, const rf_record *hold)
 {
     rf_json j;
     rf_output o;
@@ -231,6 +246,23 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s,
     rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
     rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
     rf_json_key(&j, "converged"); rf_json_bool(&j, u->converged);
+    if (d->ndecay) {
+        rf_json_key(&j, "friction_signature"); rf_json_bool(&j, d->friction_signature);
+        rf_json_key(&j, "decay");
+        rf_json_begin_array(&j);
+        for (i = 0; i < d->ndecay; i++) {
+            const rf_record *R = d->decay[i].record < nrec ? &rec[d->decay[i].record] : hold;
+            rf_system_output(s, R->out[d->decay[i].column], &o);
+            rf_json_begin_object(&j);
+            rf_json_key(&j, "record"); rf_json_string(&j, R->name);
+            rf_json_key(&j, "output"); rf_json_string(&j, o.name);
+            json_shape(&j, "measured", &d->decay[i].meas);
+            json_shape(&j, "bare", &d->decay[i].before);
+            json_shape(&j, "fitted", &d->decay[i].after);
+            rf_json_end_object(&j);
+        }
+        rf_json_end_array(&j);
+    }
     if (d->has_holdout) {
         rf_json_key(&j, "holdout");
         rf_json_begin_object(&j);
@@ -268,12 +300,18 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
         printf("# fit record: %s (%zu samples, %.6g s)\n", l[i].rec.name, l[i].rec.ns,
                l[i].rec.dt_s * (double)(l[i].rec.ns - 1));
     if (hold) printf("# held-out record: %s\n", hold->rec.name);
-    printf("excited band: %.4g-%.4g Hz; modes: body %.4g Hz, wheel hop %.4g Hz\n",
-           d->band_lo_hz, d->band_hi_hz, d->body_hz, d->wheel_hop_hz);
+    if (isnan(d->band_lo_hz))
+        printf("free decays (no excited band); modes: body %.4g Hz, wheel hop %.4g Hz\n",
+               d->body_hz, d->wheel_hop_hz);
+    else
+        printf("excited band: %.4g-%.4g Hz; modes: body %.4g Hz, wheel hop %.4g Hz\n",
+               d->band_lo_hz, d->band_hi_hz, d->body_hz, d->wheel_hop_hz);
     if (l[0].rec.act)
         printf("inputs: road and actuator force, condition %.3g of their cross-spectral matrix "
                "(median over the band; 1 = independent)\n", d->input_cond);
-    if (s->nw > 1 && d->pads_separated)
+    if (s->nw > 1 && isnan(d->band_lo_hz))
+        ;   /* free decays only: no input */
+    else if (s->nw > 1 && d->pads_separated)
         printf("inputs: pads %s and %s, condition %.3g of their cross-spectral matrix (median "
                "over the band); gaps per pad\n", s->wheel[0], s->wheel[1], d->input_cond);
     else if (s->nw > 1)
@@ -282,8 +320,9 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                s->wheel[d->ref_pad]);
     printf("sensor noise (estimated from the data): NRMSE %.3g %% over all outputs\n",
            100 * sqrt(u->noise_loss / (double)(l[0].rec.nout * n)));
-    printf("gap before: %.4g dB RMS (road FRF against the estimate), NRMSE %.4g %% in time\n",
-           d->gap_before_db, 100 * d->nrmse_before);
+    printf("gap before: %.4g dB RMS (%s), NRMSE %.4g %% in time\n", d->gap_before_db,
+           d->ndecay ? "road FRF against the estimate; free decays: amplitude per half-cycle"
+                     : "road FRF against the estimate", 100 * d->nrmse_before);
     printf("gap is largest in %s%s%s, band %s (%.4g-%.4g Hz)\n\n", o.name,
            s->nw > 1 ? " relative to pad " : "", s->nw > 1 ? s->wheel[d->gap_pad] : "",
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
@@ -328,6 +367,18 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                 printf(" %s (screened out)", rf_effect_name(d->nl.cand[i].effect));
         }
         printf("\n");
+    }
+    for (i = 0; i < d->ndecay; i++) {
+        const rf_decay_shape *a = &d->decay[i].meas, *b = &d->decay[i].before,
+                             *c = &d->decay[i].after;
+        const loaded *R = d->decay[i].record < n ? &l[d->decay[i].record] : hold;
+        rf_system_output(s, R->rec.out[d->decay[i].column], &o);
+        printf("decay %s %s: %zu half-cycles, %.4g Hz, decrement %.3g -> %.3g, rest %.3g%s "
+               "(bare model %.4g Hz, %.3g -> %.3g; fitted %.4g Hz, %.3g -> %.3g)\n", R->rec.name,
+               o.name, a->nhalf, a->f_hz, a->decrement_early, a->decrement_late, a->rest,
+               rf_decay_friction(a) ? ": friction's signature" : "", b->f_hz,
+               b->decrement_early, b->decrement_late, c->f_hz, c->decrement_early,
+               c->decrement_late);
     }
     if (d->unsure) printf("UNSURE: %s\n", d->why);
     printf("\ngap after: %.4g dB RMS, NRMSE %.4g %%; cross-validated (each record predicted "
@@ -503,12 +554,24 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
         if (!x) continue;
         for (k = 1; k < x->ts.n && still; k++)
             for (w = 0; w < x->ts.nroad; w++) still &= x->ts.road[w][k] == x->ts.road[w][0];
-        if (still && !x->ts.act) {
-            r = cli_fail("diagnose", "%s: a free-decay record (the road is still, no "
-                         "actuator); drop records are not yet diagnosed on the records "
-                         "route (a record needs a moving road or an actuator force)",
-                         x->rec.name);
-            goto out;
+        if (still && !x->ts.act) {   /* a free decay: from its released state */
+            loaded *y = i < nl ? &l[i] : hold;
+            size_t miss = 0;
+            if (rf_records_release_state(m, &y->rec, y->x0, &miss) != RF_OK) {
+                r = cli_fail("diagnose", "%s: a free-decay record (the road is still, no "
+                             "actuator) needs a column for every DOF of the model, its first "
+                             "row the released state: '%s' is missing", x->rec.name,
+                             s->dof[miss]);
+                goto out;
+            }
+            y->rec.x0 = y->x0;
+            for (w = 0; w < RF_MAX_WHEEL; w++) y->rec.u[w] = NULL;
+            if (!(i < nl) && holdout_table) {
+                r = cli_fail("diagnose", "--holdout-table: %s is a free decay, which has no "
+                             "frequency response (--holdout-series overlays its decay)",
+                             x->rec.name);
+                goto out;
+            }
         }
     }
     for (i = 0; i < nl; i++) {
@@ -527,7 +590,7 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
     if (holdout_table && (r = write_holdout_table(holdout_table, m, d, s, &hold->rec)) != 0)
         goto out;
     if (holdout_series && (r = write_holdout_series(holdout_series, d, s, hold)) != 0) goto out;
-    if (json) r = write_json(d, s, hold ? &hold->rec : NULL);
+    if (json) r = write_json(d, s, rec, nl, hold ? &hold->rec : NULL);
     else {
         write_text(d, s, c->model_path, l, nl, hold);
         r = fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");

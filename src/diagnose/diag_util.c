@@ -162,3 +162,16 @@ void rf_diag_normal_eq(const double *J, const double *r, size_t n, size_t q, dou
         }
     }
 }
+
+double rf_diag_noise_sigma(const double *y, size_t n)
+{
+    double *d, med;
+    size_t k, m = n > 3 ? n - 3 : 0;
+    if (!y || m < 8) return 0;
+    if (!(d = malloc(m * sizeof *d))) return 0;
+    for (k = 0; k < m; k++) d[k] = fabs(y[k + 3] - 3 * y[k + 2] + 3 * y[k + 1] - y[k]);
+    qsort(d, m, sizeof *d, rf_cmp_double);
+    med = d[m / 2];
+    free(d);
+    return med / 0.6744897501960817 / sqrt(20.0);
+}

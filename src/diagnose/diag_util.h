@@ -49,6 +49,11 @@ double rf_diag_nelder_mead2(double (*f)(void *ctx, const double *u), void *ctx, 
  * pivoting; A and b destroyed, x in b). Returns 0 when singular. */
 int rf_diag_solve(size_t q, double *A, double *b);
 
+/* Sensor noise σ of a sampled signal: the MAD of its third differences (a
+ * band-limited response contributes (ω dt)³ of itself, white noise √20 σ);
+ * 0 for fewer than 11 samples. */
+double rf_diag_noise_sigma(const double *y, size_t n);
+
 /* Gauss–Newton normal equations of q Jacobian columns J[i·n ..] and residual
  * r (n entries): A = JᵀJ (q×q), rhs = −Jᵀr. */
 void rf_diag_normal_eq(const double *J, const double *r, size_t n, size_t q, double *A,

@@ -12,6 +12,7 @@
 
 #define NL_MAX_Q (RF_EFFECT_MAX_PARAMS + RF_UPDATE_MAX_PARAMS)
 #define NL_SCAN 8          /* log-spaced start values of the effect's first parameter */
+#define NL_REFINE 10       /* golden-section steps between the best one's neighbours */
 #define NL_LM_ITER 12      /* iterations of the joint fit on all data */
 #define NL_SCREEN_ITER 8   /* ... of the screening fit */
 #define NL_FOLD_ITER 4     /* ... of each fold's fit, from the all-data one */
@@ -91,6 +92,7 @@ rf_status rf_nlrec_predict(const rf_model *m, const rf_rig_effects *fx, double g
     rr.dt_s = r->dt_s;
     rr.zr = r->u[0];
     rr.act = act;
+    if (r->x0) { rr.zs0 = r->x0[0]; rr.zu0 = r->x0[1]; }
     st = rf_rig_drive(m, fx, NULL, &rr, buf, NULL);
     for (j = 0; st == RF_OK && j < r->nout; j++) {
         double d = 0;
@@ -124,6 +126,7 @@ static rf_status simulate(fit *f, const double *th)
         rr.dt_s = R->dt_s;
         rr.zr = R->u[0];
         rr.act = R->act ? f->act : NULL;
+        if (R->x0) { rr.zs0 = R->x0[0]; rr.zu0 = R->x0[1]; }
         if ((st = rf_rig_drive(&m, &fx, NULL, &rr, f->y + f->off[r], NULL)) != RF_OK) return st;
     }
     return RF_OK;
@@ -273,6 +276,13 @@ static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
     return loss;
 }
 
+/* The training loss at th (INFINITY when the rig refuses it). */
+static double start_loss(fit *f, const double *th, size_t fold, rf_status *st)
+{
+    *st = simulate(f, th);
+    return *st == RF_OK ? loss_of(f, fold, 1, NULL, NULL) : INFINITY;
+}
+
 /* Start values: keys and gain at the linear fit, the effect's first
  * parameter the best of a log-spaced scan over its range (damper_asym:
  * both coefficients at the fitted cs, where the loss is the linear one). */
@@ -291,13 +301,28 @@ static rf_status start(fit *f, double *th, size_t fold)
     for (i = 0; i < NL_SCAN; i++) {
         double l;
         th[0] = f->lo[0] + (f->hi[0] - f->lo[0]) * (double)i / (NL_SCAN - 1);
-        st = simulate(f, th);
+        if ((l = start_loss(f, th, fold, &st)) < best) { best = l; bv = th[0]; }
         if (st == RF_ENOMEM) return st;
-        if (st != RF_OK) continue;
-        l = loss_of(f, fold, 1, NULL, NULL);
-        if (l < best) { best = l; bv = th[0]; }
     }
     if (!isfinite(best)) return RF_EINVAL;
+    {   /* golden section between the best point's neighbours: the loss of a
+         * stick-slip effect is rough (a free decay's stop), and LM from a
+         * scan point a factor 2.5 away can end in the wrong dip */
+        const double g = 0.6180339887498949, step = (f->hi[0] - f->lo[0]) / (NL_SCAN - 1);
+        double a = fmax(f->lo[0], bv - step), b = fmin(f->hi[0], bv + step);
+        double x1 = b - g * (b - a), x2 = a + g * (b - a), l1, l2;
+        th[0] = x1;
+        l1 = start_loss(f, th, fold, &st);
+        th[0] = x2;
+        l2 = start_loss(f, th, fold, &st);
+        for (i = 0; i < NL_REFINE && st != RF_ENOMEM; i++) {
+            if (l1 < l2) { b = x2; x2 = x1; l2 = l1; x1 = b - g * (b - a); th[0] = x1; l1 = start_loss(f, th, fold, &st); }
+            else { a = x1; x1 = x2; l1 = l2; x2 = a + g * (b - a); th[0] = x2; l2 = start_loss(f, th, fold, &st); }
+        }
+        if (st == RF_ENOMEM) return st;
+        if (l1 < best) { best = l1; bv = x1; }
+        if (l2 < best) { best = l2; bv = x2; }
+    }
     th[0] = bv;
     return RF_OK;
 }
@@ -657,7 +682,7 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
     c.nrec = nrec;
     c.lin_gain = up->gain;
     for (r = 0; r < nrec; r++) {
-        if (rec[r].ns < 2 || !rec[r].u[0]) return RF_EINVAL;
+        if (rec[r].ns < 2 || (!rec[r].u[0] && !rec[r].x0)) return RF_EINVAL;
         if (rec[r].act) c.has_act = 1;
         if (rec[r].ns > c.maxns) c.maxns = rec[r].ns;
     }

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diagnose/diag_util.h"
 #include "ridefrf/estimate.h"
 #include "ridefrf/frf.h"
 #include "ridefrf/records.h"
@@ -203,6 +204,15 @@ static int has_effect(const rf_rig_effects *fx)
                    fx->k3 == 0 && !fx->damper);
 }
 
+/* The outputs of model (m, fx, gain) on record r from its start (rest, or the
+ * released state x0): y (nout·ns). */
+static rf_status predict(const rf_model *m, const rf_rig_effects *fx, double gain,
+                         const rf_record *r, double *y)
+{
+    return has_effect(fx) ? rf_nlrec_predict(m, fx, gain, r, 0, y)
+                          : rf_update_predict(m, gain, r, 0, y);
+}
+
 /* The estimate of the response of model m (with rig effects fx; NULL or
  * none: linear) driven by record r, by the estimator and inputs of e. */
 static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, double gain,
@@ -216,9 +226,7 @@ static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, doubl
     memset(es->bin, 0, sizeof es->bin);
     memset(es->nbin, 0, sizeof es->nbin);
     if (!y) return RF_ENOMEM;
-    st = has_effect(fx) ? rf_nlrec_predict(m, fx, gain, r, 0, y)
-                        : rf_update_predict(m, gain, r, 0, y);
-    if (st == RF_OK) {
+    if ((st = predict(m, fx, gain, r, y)) == RF_OK) {
         for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
         st = estimate(&s, lo, hi, es);
     }
@@ -250,12 +258,149 @@ static rf_status gap_sums_sim(const rf_model *m, const rf_rig_effects *fx, doubl
     return st;
 }
 
+/* ---- free-decay records ------------------------------------------------ */
+
+typedef struct { size_t k0, k1; double amp; } half_cycle;
+
+/* Half-cycles of y about its final value *rest, down to RF_REC_DECAY_FLOOR of
+ * the first, sign changes beyond 3 noise sigma too; none when the decay is
+ * not RF_REC_DECAY_SNR times the noise; hc malloc'd (caller frees). */
+static size_t half_cycles(const double *y, size_t ns, double *rest, half_cycle **hc)
+{
+    size_t k, n = 0, cap = 64, tail = ns / 10 ? ns / 10 : 1;
+    double r = 0, a0 = 0, h, sigma;
+    int sign = 0;
+    *hc = NULL;
+    for (k = ns - tail; k < ns; k++) r += y[k];
+    r /= (double)tail;
+    *rest = r;
+    for (k = 0; k < ns; k++) a0 = fmax(a0, fabs(y[k] - r));
+    sigma = rf_diag_noise_sigma(y, ns);
+    if (!(a0 > RF_REC_DECAY_SNR * sigma) || !(*hc = malloc(cap * sizeof **hc))) return 0;
+    h = fmax(RF_REC_DECAY_HYST * a0, 3 * sigma);
+    for (k = 0; k < ns; k++) {
+        double d = y[k] - r;
+        int sg = d > h ? 1 : d < -h ? -1 : 0;
+        if (sg && sg != sign) {
+            if (n && (*hc)[n - 1].amp < RF_REC_DECAY_FLOOR * (*hc)[0].amp) break;
+            if (n == cap) {
+                half_cycle *g = realloc(*hc, 2 * cap * sizeof *g);
+                if (!g) break;
+                *hc = g;
+                cap *= 2;
+            }
+            if (n) (*hc)[n - 1].k1 = k;
+            (*hc)[n].k0 = k;
+            (*hc)[n].k1 = ns;
+            (*hc)[n].amp = 0;
+            n++;
+            sign = sg;
+        }
+        if (n && sg == sign) (*hc)[n - 1].amp = fmax((*hc)[n - 1].amp, fabs(d));
+    }
+    while (n > 1 && (*hc)[n - 1].amp < RF_REC_DECAY_FLOOR * (*hc)[0].amp) n--;
+    return n;
+}
+
+rf_decay_shape rf_decay_shape_of(const double *y, size_t ns, double dt_s)
+{
+    rf_decay_shape d;
+    half_cycle *hc;
+    size_t n, i, m, a, b;
+    memset(&d, 0, sizeof d);
+    d.f_hz = d.decrement_early = d.decrement_late = NAN;
+    if (!y || ns < 4 || !(dt_s > 0)) return d;
+    n = half_cycles(y, ns, &d.rest, &hc);
+    d.nhalf = n;
+    if (n) d.first_amp = hc[0].amp;
+    if (n >= 3)   /* the first starts at the release, not at a crossing */
+        d.f_hz = (double)(n - 2) / (2.0 * dt_s * (double)(hc[n - 1].k0 - hc[1].k0));
+    m = n >= 2 ? n - 2 : 0;   /* decrements ln(A_i / A_{i+2}) */
+    if (m >= 3) {
+        double se = 0, sl = 0;
+        a = m / 3;
+        b = m - a;
+        for (i = 0; i < a; i++) se += log(hc[i].amp / hc[i + 2].amp);
+        for (i = b; i < m; i++) sl += log(hc[i].amp / hc[i + 2].amp);
+        d.decrement_early = se / (double)a;
+        d.decrement_late = sl / (double)(m - b);
+    }
+    free(hc);
+    return d;
+}
+
+int rf_decay_friction(const rf_decay_shape *d)
+{
+    if (!d || !d->nhalf) return 0;
+    return d->decrement_late > RF_REC_DECAY_GROWTH * d->decrement_early ||
+           fabs(d->rest) > RF_REC_DECAY_OFFREST * d->first_amp;
+}
+
+/* gap_sums for a free-decay record: per measured half-cycle (header). */
+static rf_status decay_sums(const rf_model *m, const rf_rig_effects *fx, double gain,
+                            const rf_record *r, const double *band_lo, double *sum,
+                            double *count, gap_ss *ss, gap_cnt *cnt)
+{
+    double *y = malloc(r->nout * r->ns * sizeof *y);
+    size_t j, i, k;
+    rf_status st;
+    if (!y) return RF_ENOMEM;
+    if ((st = predict(m, fx, gain, r, y)) == RF_OK)
+        for (j = 0; j < r->nout; j++) {
+            const double *ym = y + j * r->ns;
+            half_cycle *hc;
+            double rest, rm = 0, f;
+            size_t n = half_cycles(r->y[j], r->ns, &rest, &hc), tail = r->ns / 10 ? r->ns / 10 : 1;
+            rf_decay_shape sh = rf_decay_shape_of(r->y[j], r->ns, r->dt_s);
+            f = isfinite(sh.f_hz) ? sh.f_hz : 0.0;
+            for (k = r->ns - tail; k < r->ns; k++) rm += ym[k];
+            rm /= (double)tail;
+            for (i = 0; i < n; i++) {   /* the model's gain g onto the measured half-cycle */
+                double sxy = 0, sxx = 0;
+                for (k = hc[i].k0; k < hc[i].k1; k++) {
+                    sxy += (ym[k] - rm) * (r->y[j][k] - rest);
+                    sxx += (ym[k] - rm) * (ym[k] - rm);
+                }
+                add_bin(f, sxy > 0.01 * sxx ? sxx / sxy : 100.0, 1.0, r->out[j], 0, band_lo, sum,
+                        count, ss, cnt);
+            }
+            free(hc);
+        }
+    free(y);
+    return st;
+}
+
+/* Decay shapes of record r (index ri) measured and under the two models. */
+static rf_status decay_shapes(const rf_model *bare, const rf_model *fin, const rf_rig_effects *fx,
+                              double gain, const rf_record *r, size_t ri,
+                              rf_records_diagnosis *out)
+{
+    double *yb = malloc(2 * r->nout * r->ns * sizeof *yb), *yf;
+    size_t j;
+    rf_status st;
+    if (!yb) return RF_ENOMEM;
+    yf = yb + r->nout * r->ns;
+    if ((st = predict(bare, NULL, 1.0, r, yb)) == RF_OK &&
+        (st = predict(fin, fx, gain, r, yf)) == RF_OK)
+        for (j = 0; j < r->nout && out->ndecay < RF_REC_MAX_DECAY; j++) {
+            size_t q = out->ndecay++;
+            out->decay[q].record = ri;
+            out->decay[q].column = j;
+            out->decay[q].meas = rf_decay_shape_of(r->y[j], r->ns, r->dt_s);
+            out->decay[q].before = rf_decay_shape_of(yb + j * r->ns, r->ns, r->dt_s);
+            out->decay[q].after = rf_decay_shape_of(yf + j * r->ns, r->ns, r->dt_s);
+        }
+    free(yb);
+    return st;
+}
+
 /* gap_sums of model (m, fx, gain). */
 static rf_status gap_model(const rf_model *m, const rf_rig_effects *fx, double gain,
                            const rf_record *r, const est *e, const double *band_lo,
                            double lo, double hi, double *sum, double *count, gap_ss *ss,
                            gap_cnt *cnt)
 {
+    if (r->x0) return decay_sums(m, fx, gain, r, band_lo, sum, count, ss, cnt);
     if (has_effect(fx) || e->pads)
         return gap_sums_sim(m, fx, gain, r, e, lo, hi, band_lo, sum, count, ss, cnt);
     return gap_sums(m, r, e, band_lo, sum, count, ss, cnt);
@@ -329,7 +474,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
 {
     est *e = NULL, eh;
     double band_lo[RF_BAND_COUNT + 1], lo = INFINITY, hi = 0;
-    double s0 = 0, c0 = 0, s1 = 0, c1 = 0;
+    double s0 = 0, c0 = 0, s1 = 0, c1 = 0, val;
     gap_ss *ss = NULL, *ss1 = NULL;
     gap_cnt *cnt = NULL, *cnt1 = NULL;
     size_t r, j, b, t, w, nw;
@@ -356,6 +501,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         est *E = r < nrec ? &e[r] : &eh;
         const double *u[2];
         double l, h;
+        if (R->x0) continue;   /* a free decay: no input, no band */
         if (nw > 1) est_pads(R, nw, E);
         if (nw == 1 && !R->u[0]) { st = RF_EINVAL; goto done; }
         if ((st = rf_estimate_band(u, inputs(R, E, u), R->ns, R->dt_s, &l, &h)) != RF_OK)
@@ -363,10 +509,10 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         lo = fmin(lo, l);
         hi = fmax(hi, h);
     }
-    out->band_lo_hz = lo;
-    out->band_hi_hz = hi;
+    out->band_lo_hz = hi > 0 ? lo : NAN;
+    out->band_hi_hz = hi > 0 ? hi : NAN;
     for (r = 0; r < nrec; r++)
-        if ((st = est_settle(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
+        if (!rec[r].x0 && (st = est_settle(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
     out->input_cond = rec[0].act || nw > 1 ? median_cond(e, nrec) : 1.0;
     out->pads_separated = nw == 2;
     for (r = nrec; r-- > 0;)
@@ -392,8 +538,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                         out->gap_pad = w;
                         out->gap_band = (rf_band)b;
                     }
-        out->gap_f_lo_hz = fmax(lo, band_lo[out->gap_band]);
-        out->gap_f_hi_hz = fmin(hi, band_lo[out->gap_band + 1]);
+        out->gap_f_lo_hz = hi > 0 ? fmax(lo, band_lo[out->gap_band]) : band_lo[out->gap_band];
+        out->gap_f_hi_hz = hi > 0 ? fmin(hi, band_lo[out->gap_band + 1]) : band_lo[out->gap_band + 1];
     }
     out->nrmse_before = rms_nrmse(m, NULL, 1.0, rec, nrec);
 
@@ -461,7 +607,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     if (holdout) {
         double hb = 0, hc = 0, ha = 0, hd = 0;
         out->has_holdout = 1;
-        if ((st = est_settle(holdout, lo, hi, &eh)) != RF_OK) goto done;
+        if (!holdout->x0 && (st = est_settle(holdout, lo, hi, &eh)) != RF_OK) goto done;
         if ((st = gap_model(m, NULL, 1.0, holdout, &eh, band_lo, lo, hi, &hb, &hc, NULL, NULL)) !=
                 RF_OK ||
             (st = gap_model(&out->fitted, &out->fx, out->up.gain, holdout, &eh, band_lo, lo, hi,
@@ -472,6 +618,18 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
             goto done;
         out->holdout_gap_before_db = rms_db(hb, hc);
         out->holdout_gap_after_db = rms_db(ha, hd);
+    }
+
+    /* free decays: their shapes, and friction's signature */
+    for (r = 0; r < nrec + (holdout ? 1 : 0); r++) {
+        const rf_record *R = r < nrec ? &rec[r] : holdout;
+        size_t q0 = out->ndecay, q;
+        if (!R->x0) continue;
+        if ((st = decay_shapes(m, &out->fitted, &out->fx, out->up.gain, R, r, out)) != RF_OK)
+            goto done;
+        for (q = q0; r < nrec && q < out->ndecay; q++)   /* the body's heave */
+            if (R->out[out->decay[q].column] == 0 && rf_decay_friction(&out->decay[q].meas))
+                out->friction_signature = 1;
     }
 
     /* honesty: what the data cannot decide */
@@ -489,6 +647,15 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                      out->nl.p[t]);
             because(out, why);
         }
+    if (out->friction_signature && out->nl.effect == RF_EFFECT_NONE) {
+        snprintf(why, sizeof why, "the decay shows friction's signature (a decrement that grows "
+                 "as the amplitude falls, or the body stopping off its rest position) that %s",
+                 m->kind == RF_QUARTER ? "no effect of the catalogue fitted through the rig "
+                                         "explains"
+                                       : "the linear model cannot follow; friction is not yet "
+                                         "fitted to a half or full car's records");
+        because(out, why);
+    }
     if (!out->up.converged) because(out, "the fit did not converge");
     if (out->input_cond > RF_REC_COLLINEAR) {
         snprintf(why, sizeof why, "the road and actuator inputs are nearly collinear (condition "
@@ -496,10 +663,12 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                  out->input_cond);
         because(out, why);
     }
-    if (nrec > 1 && out->up.val_loss_after > DISAGREE * out->up.loss_after &&
-        out->up.val_loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
+    /* the final model's cross-validated loss: the effect's when one is kept */
+    val = out->nl.effect != RF_EFFECT_NONE ? out->nl.val_after : out->up.val_loss_after;
+    if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
+        val > RF_REC_UNEXPLAINED * out->up.noise_loss) {
         snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
-                 "the model fitted to the others than the fit itself", out->up.val_loss_after /
+                 "the model fitted to the others than the fit itself", val /
                  (out->up.loss_after > 0 ? out->up.loss_after : 1));
         because(out, why);
     }
@@ -591,4 +760,35 @@ done:
     est_free(&es);
     if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
     return st;
+}
+
+rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double *x0,
+                                   size_t *missing)
+{
+    rf_system s;
+    size_t i, j, k, n;
+    if (!m || !r || !x0 || !(r->dt_s > 0) || r->ns < 8 || rf_system_assemble(m, &s) != RF_OK)
+        return RF_EINVAL;
+    n = (size_t)ceil(RF_REC_RELEASE_S / r->dt_s);
+    if (n < 4) n = 4;
+    if (n > r->ns / 4) n = r->ns / 4;
+    for (i = 0; i < s.n; i++) {
+        double s0 = 0, s2 = 0, s4 = 0, y0 = 0, y2 = 0, det;
+        for (j = 0; j < r->nout && r->out[j] != i; j++) {}
+        if (j == r->nout) {
+            if (missing) *missing = i;
+            return RF_EINVAL;
+        }
+        for (k = 0; k < n; k++) {   /* y = x0 + c·t², least squares */
+            double t2 = (double)k * r->dt_s * (double)k * r->dt_s;
+            s0 += 1; s2 += t2; s4 += t2 * t2;
+            y0 += r->y[j][k]; y2 += r->y[j][k] * t2;
+        }
+        det = s0 * s4 - s2 * s2;
+        x0[i] = det > 0 ? (y0 * s4 - y2 * s2) / det : r->y[j][0];
+        /* a DOF the release did not move (noise only): at rest, not driven by noise */
+        if (fabs(x0[i]) < RF_REC_DECAY_SNR * rf_diag_noise_sigma(r->y[j], r->ns) / sqrt((double)n))
+            x0[i] = 0;
+    }
+    return RF_OK;
 }

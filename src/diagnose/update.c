@@ -97,7 +97,7 @@ static rf_status sim_parts(const rf_model *m, const rf_record *r, double *a, dou
         if (rf_system_output(&s, r->out[j], &o[j]) != RF_OK) return RF_EINVAL;
     if (r->act && (st = force_vector(&s, r->act_wheel, f)) != RF_OK) return st;
     if ((st = rf_sim_plan_make(&s, r->act ? f : NULL, r->dt_s, &p)) != RF_OK) return st;
-    if ((st = rf_sim_run(&p, &s, r->u, NULL, NULL, NULL, r->ns, o, r->nout, a)) != RF_OK)
+    if ((st = rf_sim_run(&p, &s, r->u, NULL, r->x0, NULL, r->ns, o, r->nout, a)) != RF_OK)
         return st;
     if (r->act && b)
         return rf_sim_run(&p, &s, NULL, r->act, NULL, NULL, r->ns, o, r->nout, b);
@@ -367,30 +367,12 @@ static double cv_loss(fitctx *c, const rf_update_param *all, const size_t *idx, 
     return total;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Sensor noise of a record column: the MAD of its third differences
- * (a band-limited response contributes (ω dt)³ of itself, white noise
- * √20 σ), as a loss contribution σ²/RMS². */
+/* Sensor noise of a record column as a loss contribution σ²/RMS²
+ * (rf_diag_noise_sigma). */
 static double noise_share(const double *y, size_t n)
 {
-    double *d, med, v = rms(y, n);
-    size_t k, m = n > 3 ? n - 3 : 0;
-    if (m < 8 || v == 0) return 0;
-    d = malloc(m * sizeof *d);
-    if (!d) return 0;
-    for (k = 0; k < m; k++) d[k] = fabs(y[k + 3] - 3 * y[k + 2] + 3 * y[k + 1] - y[k]);
-    qsort(d, m, sizeof *d, cmp_double);
-    med = d[m / 2];
-    free(d);
-    {
-        double sigma = med / 0.6744897501960817 / sqrt(20.0);
-        return sigma * sigma / (v * v);
-    }
+    double v = rms(y, n), sigma = rf_diag_noise_sigma(y, n);
+    return v > 0 ? sigma * sigma / (v * v) : 0;
 }
 
 /* QR with column pivoting of the keys' Jacobian (gain first, forced):
