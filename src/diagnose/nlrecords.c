@@ -320,8 +320,7 @@ static rf_status start(fit *f, double *th, size_t fold)
             else { a = x1; x1 = x2; l1 = l2; x2 = a + g * (b - a); th[0] = x2; l2 = start_loss(f, th, fold, &st); }
         }
         if (st == RF_ENOMEM) return st;
-        if (l1 < best) { best = l1; bv = x1; }
-        if (l2 < best) { best = l2; bv = x2; }
+        if (fmin(l1, l2) < best) bv = l1 < l2 ? x1 : x2;
     }
     th[0] = bv;
     return RF_OK;
