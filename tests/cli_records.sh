@@ -97,12 +97,16 @@ grep -q '^decay .*drop0.02.ts zs: [0-9]* half-cycles' "$tmp/txt" && ok || bad "d
 expect_error "drop_zs.ts: a free-decay record (the road is still, no actuator) needs a column for every DOF of the model, its first row the released state: 'zu' is missing" diagnose $qd "$tmp/drop_zs.ts" --mode record
 expect_error "--holdout-table: $tmp/drop0.03.ts is a free decay, which has no frequency response" diagnose $qd "$tmp/drop0.02.ts" --holdout "$tmp/drop0.03.ts" --holdout-table "$tmp/x"
 # the half car's drops with friction (tests/data/cases/halfcar_drop): friction's
-# signature seen; friction is not yet fitted on half cars' records, so unsure
+# signature seen, 15 N in each suspension fitted through the four-poster rig
 c=tests/data/cases/halfcar_drop
 "$bin" diagnose $c/model.car $c/drop_20mm.ts $c/drop_40mm.ts --holdout $c/drop_30mm.ts --json \
     --holdout-series "$tmp/dhs" >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop run: $(cat "$tmp/e")"
 grep -q '"friction_signature": true' "$tmp/j" && ok || bad "halfcar_drop: friction signature"
-grep -q '"unsure": true' "$tmp/j" && grep -q '"why": "the decay shows friction' "$tmp/j" && ok || bad "halfcar_drop: unsure, why"
+fr() { tr -d '\n ' <"$tmp/j" | sed -n "s/.*\"effects\":\[.*{\"effect\":\"friction_susp_$1\",\"params\":{\"F\":\([-0-9.e+]*\)}.*/\1/p" | head -1; }
+awk -v a="$(fr f)" -v b="$(fr r)" 'BEGIN {exit !(a > 13.5 && a < 16.5 && b > 13.5 && b < 16.5)}' && ok || bad "halfcar_drop: friction $(fr f) $(fr r)"
+grep -q '"unsure": false' "$tmp/j" && ok || bad "halfcar_drop: not unsure"
+tr -d '\n ' <"$tmp/j" | sed -n 's/.*"holdout":{"gap_before_db":\([-0-9.e+]*\),"gap_after_db":\([-0-9.e+]*\),.*"nrmse_after":{"z":\([-0-9.e+]*\),.*/\1 \2 \3/p' >"$tmp/h"
+awk '{exit !(NF == 3 && $1 > 3 && $2 < 0.5 && $3 < 0.02)}' "$tmp/h" && ok || bad "halfcar_drop held out: $(cat "$tmp/h")"
 tr -d '\n ' <"$tmp/j" | grep -q '"ms":{"value":300,"sigma":[^,]*,"model_value":300,"state":"notdeterminedbythedata"}' && ok || bad "halfcar_drop: the mass scale kept"
 grep '^#' "$tmp/dhs" | tail -1 | grep -qx '# t z pitch zu_f zu_r travel_f travel_r z_acc pitch_acc' && ok || bad "halfcar_drop series header"
 [ "$(grep -vc '^#' "$tmp/dhs")" -eq 3001 ] && ok || bad "halfcar_drop series: the record's samples"

@@ -7,6 +7,7 @@
  * rig the fit uses has exact stick–slip), the released state the static
  * equilibrium under the lifting force, uniform sensor noise. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
@@ -222,16 +223,25 @@ static void test_half_csr(void)
     CHECK(d.holdout_gap_after_db < 0.3);
 }
 
-/* Friction on a half car: the signature is seen; until the half car's rig
- * takes records, the report is unsure and says why. */
+/* Friction on both axles of a half car (front and rear arms differ): the
+ * signature is seen, friction_susp_f and _r fitted through the four-poster
+ * rig to 10 %, the linear keys left at the file's values. */
 static void test_half_friction(void)
 {
     car t = half;
     static rf_records_diagnosis d;
-    t.fr[0] = t.fr[1] = 15;
+    size_t i;
+    t.fr[0] = 15;
+    t.fr[1] = 20;
     run(&t, &half, &d);
     CHECK(d.friction_signature);
-    CHECK(d.unsure && strstr(d.why, "friction's signature") != NULL);
+    CHECK(d.ncorner == 2 && d.up.nterm == 0);
+    for (i = 0; i < d.ncorner && i < 2; i++) {
+        CHECK(d.corner[i].kind == RF_CORNER_FRICTION_SUSP && d.corner[i].wheel == i);
+        CHECK_CLOSE(d.corner[i].p[0], t.fr[i], 0, 0.1);
+    }
+    CHECK(d.holdout_nrmse_after[0] < 0.03);
+    if (!CHECK(!d.unsure)) fprintf(stderr, "  why: %s\n", d.why);
 }
 
 int main(void)

@@ -24,6 +24,7 @@
 #include <stddef.h>
 #include "ridefrf/diagnose.h"
 #include "ridefrf/nlrecords.h"
+#include "ridefrf/rig_car.h"
 #include "ridefrf/update.h"
 
 #ifdef __cplusplus
@@ -114,6 +115,10 @@ typedef struct {
         rf_decay_shape meas, before, after;   /* measured; bare and final model's */
     } decay[RF_REC_MAX_DECAY];
     int friction_signature;      /* a fit record's body output shows it */
+    size_t ncorner;              /* half/full cars' free decays: friction_susp per corner */
+    rf_corner_effect corner[RF_RIG_CAR_MAX_EFFECTS];
+    double corner_sigma[RF_RIG_CAR_MAX_EFFECTS];
+    int corner_at_bound[RF_RIG_CAR_MAX_EFFECTS];
     int unsure;
     char why[256];
 } rf_records_diagnosis;
@@ -135,6 +140,12 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
  * NULL). */
 rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double *x0,
                                    size_t *missing);
+
+/* Outputs of half or full car m with corner effects fx[0..nfx) on record r
+ * (its pads, from its released state x0 or rest), column j at sample k in
+ * y[j * ns + k] (rf_rig_car_drive). */
+rf_status rf_records_car_predict(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
+                                 const rf_record *r, double *y);
 
 /* One row of the held-out table: the estimate and both models' road FRF. */
 typedef struct {

@@ -110,6 +110,36 @@ static const char *state_name(rf_up_state st)
     return n[st];
 }
 
+/* A half or full car's friction at one corner: "friction_susp_fl". */
+static const char *corner_name(const rf_records_diagnosis *d, const rf_system *s, size_t i,
+                               char *buf, size_t len)
+{
+    snprintf(buf, len, "%s_%s", rf_corner_kind_name(d->corner[i].kind),
+             s->wheel[d->corner[i].wheel]);
+    return buf;
+}
+
+static void json_corner(rf_json *j, const rf_records_diagnosis *d, const rf_system *s, size_t i,
+                        int sigma)
+{
+    char nm[RF_NAME_MAX + 16];
+    rf_json_begin_object(j);
+    rf_json_key(j, "effect"); rf_json_string(j, corner_name(d, s, i, nm, sizeof nm));
+    rf_json_key(j, "params");
+    rf_json_begin_object(j);
+    rf_json_key(j, "F"); rf_json_number(j, d->corner[i].p[0]);
+    rf_json_end_object(j);
+    if (sigma) {
+        rf_json_key(j, "params_sigma");
+        rf_json_begin_object(j);
+        rf_json_key(j, "F"); rf_json_number(j, d->corner_sigma[i]);
+        rf_json_end_object(j);
+    } else {
+        rf_json_key(j, "heldout_gap_after_db"); rf_json_number(j, d->heldout_gap_after_db);
+    }
+    rf_json_end_object(j);
+}
+
 static void json_shape(rf_json *j, const char *key, const rf_decay_shape *d)
 {
     rf_json_key(j, key);
@@ -174,12 +204,20 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
         rf_json_begin_object(&j);
         rf_json_key(&j, p->name); rf_json_number(&j, p->value);
         rf_json_end_object(&j);
+    } else if (d->ncorner) {
+        char nm[RF_NAME_MAX + 16];
+        rf_json_key(&j, "effect"); rf_json_string(&j, corner_name(d, s, 0, nm, sizeof nm));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "F"); rf_json_number(&j, d->corner[0].p[0]);
+        rf_json_end_object(&j);
     } else {
         rf_json_key(&j, "effect"); rf_json_string(&j, "none");
         rf_json_key(&j, "params"); rf_json_begin_object(&j); rf_json_end_object(&j);
     }
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
+    for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 1);
     for (i = 0; i <= u->nterm; i++) {
         if (i == nl_position(d)) {
             json_nl_effect(&j, &d->nl, 1);
@@ -190,6 +228,7 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     rf_json_end_array(&j);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
+    for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 0);
     for (i = 0; i <= u->nterm; i++) {
         const rf_update_param *p;
         char nm[RF_NAME_MAX + 8];
@@ -219,6 +258,11 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
         if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(&j, u->p[i].name);
     for (i = 0; i < rf_effect_nparams(d->nl.effect); i++)
         if (d->nl.at_bound[i]) rf_json_string(&j, rf_effect_param_name(d->nl.effect, i));
+    for (i = 0; i < d->ncorner; i++)
+        if (d->corner_at_bound[i]) {
+            char nm[RF_NAME_MAX + 16];
+            rf_json_string(&j, corner_name(d, s, i, nm, sizeof nm));
+        }
     rf_json_end_array(&j);
     rf_json_key(&j, "parameters");
     rf_json_begin_object(&j);
@@ -327,7 +371,14 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
            s->nw > 1 ? " relative to pad " : "", s->nw > 1 ? s->wheel[d->gap_pad] : "",
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
     printf("effects (most important first):%s\n",
-           u->nterm || d->nl.effect != RF_EFFECT_NONE ? "" : " none");
+           u->nterm || d->nl.effect != RF_EFFECT_NONE || d->ncorner ? "" : " none");
+    for (i = 0; i < d->ncorner; i++) {
+        char nm[RF_NAME_MAX + 16];
+        printf("  %s: F = %.6g +/- %.2g%s  (fitted through the four-poster rig on the free "
+               "decays' sliding part, the linear keys at the file's values)\n",
+               corner_name(d, s, i, nm, sizeof nm), d->corner[i].p[0], d->corner_sigma[i],
+               d->corner_at_bound[i] ? " AT A SEARCH LIMIT" : "");
+    }
     for (i = 0; i <= u->nterm; i++) {
         const rf_update_param *p;
         if (i == nl_position(d)) {
@@ -457,7 +508,8 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
     size_t i, k;
     rf_status st;
     if (!y) return cli_fail("diagnose", "out of memory");
-    if ((st = d->nl.effect != RF_EFFECT_NONE ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
+    if ((st = d->ncorner ? rf_records_car_predict(&d->fitted, d->corner, d->ncorner, r, y)
+              : d->nl.effect != RF_EFFECT_NONE ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
                                              : rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
         free(y);
         return cli_fail("diagnose", "--holdout-series: %s", rf_strerror(st));

@@ -8,6 +8,7 @@
 #include "ridefrf/frf.h"
 #include "ridefrf/records.h"
 #include "ridefrf/rig.h"
+#include "ridefrf/rig_car.h"
 
 /* Records whose fit loss on held-out data exceeds the training loss by
  * this factor disagree (a repeat that the fitted model does not predict). */
@@ -336,16 +337,28 @@ int rf_decay_friction(const rf_decay_shape *d)
            fabs(d->rest) > RF_REC_DECAY_OFFREST * d->first_amp;
 }
 
+static void decay_sums_y(const rf_record *r, const double *y, const double *band_lo, double *sum,
+                         double *count, gap_ss *ss, gap_cnt *cnt);
+
 /* gap_sums for a free-decay record: per measured half-cycle (header). */
 static rf_status decay_sums(const rf_model *m, const rf_rig_effects *fx, double gain,
                             const rf_record *r, const double *band_lo, double *sum,
                             double *count, gap_ss *ss, gap_cnt *cnt)
 {
     double *y = malloc(r->nout * r->ns * sizeof *y);
-    size_t j, i, k;
     rf_status st;
     if (!y) return RF_ENOMEM;
-    if ((st = predict(m, fx, gain, r, y)) == RF_OK)
+    if ((st = predict(m, fx, gain, r, y)) == RF_OK) decay_sums_y(r, y, band_lo, sum, count, ss, cnt);
+    free(y);
+    return st;
+}
+
+/* decay_sums on the model's outputs y (nout·ns). */
+static void decay_sums_y(const rf_record *r, const double *y, const double *band_lo, double *sum,
+                         double *count, gap_ss *ss, gap_cnt *cnt)
+{
+    size_t j, i, k;
+    {
         for (j = 0; j < r->nout; j++) {
             const double *ym = y + j * r->ns;
             half_cycle *hc;
@@ -366,8 +379,7 @@ static rf_status decay_sums(const rf_model *m, const rf_rig_effects *fx, double 
             }
             free(hc);
         }
-    free(y);
-    return st;
+    }
 }
 
 /* Decay shapes of record r (index ri) measured and under the two models. */
@@ -391,6 +403,335 @@ static rf_status decay_shapes(const rf_model *bare, const rf_model *fin, const r
             out->decay[q].after = rf_decay_shape_of(yf + j * r->ns, r->ns, r->dt_s);
         }
     free(yb);
+    return st;
+}
+
+/* ---- friction on half and full cars' free decays ----------------------- */
+
+rf_status rf_records_car_predict(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
+                                 const rf_record *r, double *y)
+{
+    rf_system s;
+    rf_rig_car_record rr;
+    double *buf;
+    size_t w, j, no;
+    rf_status st;
+    if (!m || !r || !y || (nfx && !fx) || rf_system_assemble(m, &s) != RF_OK) return RF_EINVAL;
+    no = rf_system_output_count(&s);
+    memset(&rr, 0, sizeof rr);
+    rr.ns = r->ns;
+    rr.dt_s = r->dt_s;
+    for (w = 0; w < s.nw; w++) rr.zr[w] = r->u[w];
+    rr.x0 = r->x0;
+    if (!(buf = malloc(no * r->ns * sizeof *buf))) return RF_ENOMEM;
+    st = rf_rig_car_drive(m, fx, nfx, NULL, &rr, buf, NULL);
+    for (j = 0; st == RF_OK && j < r->nout; j++) {
+        if (r->out[j] >= no) { st = RF_EINVAL; break; }
+        memcpy(y + j * r->ns, buf + r->out[j] * r->ns, r->ns * sizeof *y);
+    }
+    free(buf);
+    return st;
+}
+
+/* Friction fit state: per axle (0 front, 1 rear) one F at its corners. */
+typedef struct {
+    const rf_model *m;
+    const rf_record *rec;
+    size_t nrec, nw, axle[RF_MAX_WHEEL];
+    size_t *kend;                /* per record: the sliding part's end (below) */
+    double *floor2;              /* per record and column: the least mean square a column
+                                    is normalised by, (RF_REC_DECAY_SNR·σ)²: a column
+                                    of noise alone (a symmetric drop's pitch) says "no
+                                    motion" without its noise setting the loss's scale */
+    double *y;                   /* scratch: the largest record's outputs */
+} car_fric;
+
+/* The sliding part of a decay: up to the end of the body heave's last
+ * half-cycle above CAR_SLIDE of the first. Where friction holds the body,
+ * a regularised law (real seals, or a simulator's F·tanh(v/v0)) creeps
+ * while the rig's exact stick-slip does not; the amplitude lost per
+ * half-cycle while sliding is what fixes F. */
+#define CAR_SLIDE 0.1
+static size_t slide_end(const rf_record *r)
+{
+    size_t j, n, i, end = r->ns;
+    half_cycle *hc;
+    double rest;
+    for (j = 0; j < r->nout && r->out[j] != 0; j++) {}
+    if (j == r->nout) return r->ns;
+    n = half_cycles(r->y[j], r->ns, &rest, &hc);
+    for (i = 1; i < n; i++)
+        if (hc[i].amp < CAR_SLIDE * hc[0].amp) { end = hc[i].k0; break; }
+    free(hc);
+    return end;
+}
+
+static size_t corners(const car_fric *c, const double *logF, rf_corner_effect *fx)
+{
+    size_t w, n = 0;
+    for (w = 0; w < c->nw; w++) {
+        fx[n].kind = RF_CORNER_FRICTION_SUSP;
+        fx[n].wheel = w;
+        fx[n].p[0] = exp(logF[c->axle[w]]);
+        fx[n].p[1] = 0;
+        n++;
+    }
+    return n;
+}
+
+/* Σ NRMSE² (offsets removed) over the records; the residual into res when
+ * given (weighted as the loss). */
+static double car_loss(const car_fric *c, const double *logF, double *res)
+{
+    rf_corner_effect fx[RF_RIG_CAR_MAX_EFFECTS];
+    size_t nfx = corners(c, logF, fx), r, j, k, q = 0;
+    double loss = 0;
+    for (r = 0; r < c->nrec; r++) {
+        const rf_record *R = &c->rec[r];
+        size_t ne = c->kend[r];
+        if (rf_records_car_predict(c->m, fx, nfx, R, c->y) != RF_OK) return INFINITY;
+        for (j = 0; j < R->nout; j++) {
+            double mean = 0, v = 0, e = 0, w;
+            for (k = 0; k < ne; k++) {
+                mean += R->y[j][k] - c->y[j * R->ns + k];
+                v += R->y[j][k] * R->y[j][k];
+            }
+            mean /= (double)ne;
+            v = fmax(v, (double)ne * c->floor2[r * RF_UPDATE_MAX_OUT + j]);
+            w = v > 0 ? 1 / v : 0;
+            for (k = 0; k < ne; k++) {
+                double d = R->y[j][k] - c->y[j * R->ns + k] - mean;
+                e += d * d;
+                if (res) res[q++] = sqrt(w) * d;
+            }
+            loss += w * e;
+        }
+    }
+    return loss;
+}
+
+/* The loss at the search variables u: the axles' common log F and the log of
+ * the rear's over the front's (a drop at the CG of a symmetric car sees the
+ * sum of the axles' friction far better than their split: the loss is a
+ * narrow valley along the diagonal that a search per axle cannot follow). */
+static double car_loss_u(const car_fric *c, const double *u)
+{
+    double lf[2] = {u[0] - 0.5 * u[1], u[0] + 0.5 * u[1]};
+    return car_loss(c, lf, NULL);
+}
+
+/* Golden section of the loss in u[i] over [a, b]; u[i] set to the best. */
+static double car_golden(const car_fric *c, double *logF, size_t i, double a, double b,
+                         double best)
+{
+    const double g = 0.6180339887498949;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a), l1, l2, bv = logF[i];
+    size_t it;
+    logF[i] = x1;
+    l1 = car_loss_u(c, logF);
+    logF[i] = x2;
+    l2 = car_loss_u(c, logF);
+    for (it = 0; it < 14; it++) {
+        if (l1 < l2) { b = x2; x2 = x1; l2 = l1; x1 = b - g * (b - a); logF[i] = x1; l1 = car_loss_u(c, logF); }
+        else { a = x1; x1 = x2; l1 = l2; x2 = a + g * (b - a); logF[i] = x2; l2 = car_loss_u(c, logF); }
+    }
+    if (fmin(l1, l2) < best) {
+        bv = l1 < l2 ? x1 : x2;
+        best = fmin(l1, l2);
+    }
+    logF[i] = bv;
+    return best;
+}
+
+/* Fit friction_susp per axle to the free decays rec[0..nrec) of half or full
+ * car m (linear keys at m's values): each axle's F scanned over its range
+ * (as rf_effect_bounds: 5e-4 to 0.3 of the axle's static wheel load, 8
+ * log-spaced points), refined by a golden section, two sweeps; standard
+ * errors from the Gauss-Newton covariance as in update.h. Returns the loss. */
+static double car_friction_fit(const rf_model *m, const rf_record *rec, size_t nrec,
+                               rf_records_diagnosis *out, rf_status *st)
+{
+    car_fric c;
+    rf_system s;
+    double logF[2], lo[2], hi[2], best, ns = 0;
+    size_t w, i, r, sweep, nmax = 0, nres = 0;
+    *st = RF_OK;
+    memset(&c, 0, sizeof c);
+    if (rf_system_assemble(m, &s) != RF_OK) { *st = RF_EINVAL; return INFINITY; }
+    c.m = m;
+    c.rec = rec;
+    c.nrec = nrec;
+    c.nw = s.nw;
+    lo[0] = lo[1] = INFINITY;
+    hi[0] = hi[1] = 0;
+    for (w = 0; w < s.nw; w++) {
+        c.axle[w] = s.wheel_x[w] < 0 ? 1 : 0;
+        lo[c.axle[w]] = fmin(lo[c.axle[w]], log(5e-4 * s.static_load[w]));
+        hi[c.axle[w]] = fmax(hi[c.axle[w]], log(0.3 * s.static_load[w]));
+    }
+    c.kend = malloc(nrec * sizeof *c.kend);
+    c.floor2 = calloc(nrec * RF_UPDATE_MAX_OUT, sizeof *c.floor2);
+    if (!c.kend || !c.floor2) { free(c.kend); free(c.floor2); *st = RF_ENOMEM; return INFINITY; }
+    for (r = 0; r < nrec; r++) {
+        size_t j;
+        for (j = 0; j < rec[r].nout; j++) {
+            double sg = RF_REC_DECAY_SNR * rf_diag_noise_sigma(rec[r].y[j], rec[r].ns);
+            c.floor2[r * RF_UPDATE_MAX_OUT + j] = sg * sg;
+        }
+        c.kend[r] = slide_end(&rec[r]);
+        nmax = rec[r].nout * rec[r].ns > nmax ? rec[r].nout * rec[r].ns : nmax;
+        nres += rec[r].nout * c.kend[r];
+    }
+    if (!(c.y = malloc(nmax * sizeof *c.y))) {
+        free(c.kend);
+        free(c.floor2);
+        *st = RF_ENOMEM;
+        return INFINITY;
+    }
+    {
+        double u[2], ulo[2] = {fmin(lo[0], lo[1]), -log(10.0)}, uhi[2] = {fmax(hi[0], hi[1]), log(10.0)};
+        u[0] = 0.5 * (ulo[0] + uhi[0]);
+        u[1] = 0;
+        best = car_loss_u(&c, u);
+        for (sweep = 0; sweep < 2; sweep++)
+            for (i = 0; i < 2; i++) {
+                double step = (uhi[i] - ulo[i]) / 7, bv = u[i];
+                size_t k;
+                for (k = 0; k < 8; k++) {
+                    double l;
+                    u[i] = ulo[i] + step * (double)k;
+                    if ((l = car_loss_u(&c, u)) < best) { best = l; bv = u[i]; }
+                }
+                u[i] = bv;
+                best = car_golden(&c, u, i, fmax(ulo[i], bv - step), fmin(uhi[i], bv + step), best);
+            }
+        logF[0] = u[0] - 0.5 * u[1];
+        logF[1] = u[0] + 0.5 * u[1];
+    }
+    {   /* standard errors: J by central differences of the residual in log F */
+        double *res = malloc(3 * nres * sizeof *res), A[4] = {0}, s2 = 0, r1 = 0, rho, det;
+        size_t k;
+        if (!res) { free(c.y); free(c.kend); free(c.floor2); *st = RF_ENOMEM; return INFINITY; }
+        car_loss(&c, logF, res);
+        for (i = 0; i < 2; i++) {
+            double t[2] = {logF[0], logF[1]}, *J = res + (1 + i) * nres;
+            t[i] += 1e-3;
+            car_loss(&c, t, J);
+            for (k = 0; k < nres; k++) J[k] = (J[k] - res[k]) / 1e-3;
+        }
+        for (k = 0; k < nres; k++) {
+            s2 += res[k] * res[k];
+            if (k) r1 += res[k] * res[k - 1];
+            A[0] += res[nres + k] * res[nres + k];
+            A[1] += res[nres + k] * res[2 * nres + k];
+            A[3] += res[2 * nres + k] * res[2 * nres + k];
+        }
+        A[2] = A[1];
+        rho = s2 > 0 ? fmin(0.999, r1 / s2) : 0;
+        ns = (double)nres;
+        s2 = s2 / (ns > 2 ? ns - 2 : 1) * (rho > 0 ? (1 + rho) / (1 - rho) : 1.0);
+        det = A[0] * A[3] - A[1] * A[2];
+        out->ncorner = corners(&c, logF, out->corner);
+        for (w = 0; w < out->ncorner; w++) {
+            size_t a = c.axle[out->corner[w].wheel];
+            double var = det > 0 ? (a ? A[0] : A[3]) / det * s2 : NAN;
+            out->corner_sigma[w] = sqrt(var) * out->corner[w].p[0];
+            out->corner_at_bound[w] = logF[a] <= lo[a] + 1e-3 || logF[a] >= hi[a] - 1e-3;
+        }
+        free(res);
+    }
+    free(c.y);
+    free(c.kend);
+    free(c.floor2);
+    return best;
+}
+
+static double rms_db(double sum, double count)
+{
+    return count > 0 ? sqrt(sum / count) : NAN;
+}
+
+static void nrmse_y(const rf_record *r, const double *y, double *nrmse)
+{
+    size_t j, k;
+    for (j = 0; j < r->nout; j++) {
+        double mean = 0, e = 0, v = 0;
+        for (k = 0; k < r->ns; k++) mean += r->y[j][k] - y[j * r->ns + k];
+        mean /= (double)r->ns;
+        for (k = 0; k < r->ns; k++) {
+            double d = r->y[j][k] - y[j * r->ns + k] - mean;
+            e += d * d;
+            v += r->y[j][k] * r->y[j][k];
+        }
+        nrmse[j] = v > 0 ? sqrt(e / v) : NAN;
+    }
+}
+
+/* The friction fit on free decays of a half or full car and, when kept, the
+ * final model's gaps, NRMSE and decay shapes from the rig with it (the
+ * held-out gap of the fit records is then that of the fit: not
+ * cross-validated). */
+static rf_status car_friction_after(const rf_model *m, const rf_record *rec, size_t nrec,
+                                    const rf_record *holdout, const double *band_lo,
+                                    rf_records_diagnosis *out)
+{
+    rf_status st;
+    double lf = car_friction_fit(m, rec, nrec, out, &st), s1 = 0, c1 = 0, sq = 0, nq = 0;
+    gap_ss *ss;
+    gap_cnt *cnt;
+    double *y;
+    size_t r, t, q, nmax = 0;
+    if (st != RF_OK) return st;
+    if (!(lf < (1 - RF_UPDATE_MIN_GAIN) * out->up.loss_after)) {
+        out->ncorner = 0;
+        return RF_OK;
+    }
+    for (t = 0; t < out->up.nterm; t++) {   /* friction explains what they stood for */
+        rf_update_param *p = &out->up.p[out->up.term[t]];
+        p->state = RF_UP_UNCHANGED;
+        p->value = p->file_value;
+        p->sigma = NAN;
+    }
+    out->up.nterm = 0;
+    out->up.loss_after = lf;
+    out->fitted = *m;
+    for (r = 0; r <= nrec; r++) {
+        const rf_record *R = r < nrec ? &rec[r] : holdout;
+        if (R && R->nout * R->ns > nmax) nmax = R->nout * R->ns;
+    }
+    ss = calloc(1, sizeof *ss);
+    cnt = calloc(1, sizeof *cnt);
+    y = malloc(nmax * sizeof *y);
+    if (!ss || !cnt || !y) { st = RF_ENOMEM; goto done; }
+    for (r = 0; r <= nrec; r++) {
+        const rf_record *R = r < nrec ? &rec[r] : holdout;
+        double nr[RF_UPDATE_MAX_OUT], hs = 0, hc = 0;
+        size_t j;
+        if (!R) continue;
+        if ((st = rf_records_car_predict(m, out->corner, out->ncorner, R, y)) != RF_OK) goto done;
+        if (r < nrec) {
+            decay_sums_y(R, y, band_lo, &s1, &c1, ss, cnt);
+            nrmse_y(R, y, nr);
+            for (j = 0; j < R->nout; j++) { sq += nr[j] * nr[j]; nq++; }
+        } else {
+            decay_sums_y(R, y, band_lo, &hs, &hc, NULL, NULL);
+            out->holdout_gap_after_db = rms_db(hs, hc);
+            nrmse_y(R, y, out->holdout_nrmse_after);
+        }
+        for (q = 0; q < out->ndecay; q++)
+            if (out->decay[q].record == r)
+                out->decay[q].after = rf_decay_shape_of(y + out->decay[q].column * R->ns, R->ns,
+                                                        R->dt_s);
+    }
+    out->gap_after_db = out->heldout_gap_after_db = rms_db(s1, c1);
+    out->nrmse_after = nq > 0 ? sqrt(sq / nq) : NAN;
+    for (q = 0; q < out->ngaps; q++)
+        out->gaps[q].after_db = rms_db((*ss)[out->gaps[q].output][out->gaps[q].pad][out->gaps[q].band],
+                                       (double)(*cnt)[out->gaps[q].output][out->gaps[q].pad][out->gaps[q].band]);
+done:
+    free(ss);
+    free(cnt);
+    free(y);
     return st;
 }
 
@@ -427,11 +768,6 @@ static rf_status nrmse_final(const rf_model *m, const rf_rig_effects *fx, double
         }
     free(y);
     return st;
-}
-
-static double rms_db(double sum, double count)
-{
-    return count > 0 ? sqrt(sum / count) : NAN;
 }
 
 /* Median condition of the two inputs over the records that have two. */
@@ -632,6 +968,16 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                 out->friction_signature = 1;
     }
 
+    /* half and full cars' free decays with friction's signature: friction_susp
+     * per axle through the four-poster rig, the linear keys at the file's
+     * values, kept when it lowers the loss below the linear fit's */
+    if (m->kind != RF_QUARTER && out->friction_signature) {
+        int all = holdout ? holdout->x0 != NULL : 1;
+        for (r = 0; r < nrec; r++) all &= rec[r].x0 != NULL;
+        if (all && (st = car_friction_after(m, rec, nrec, holdout, band_lo, out)) != RF_OK)
+            goto done;
+    }
+
     /* honesty: what the data cannot decide */
     for (t = 0; t < out->up.nparam; t++)
         if (out->up.p[t].state == RF_UP_AT_BOUND) {
@@ -647,13 +993,19 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                      out->nl.p[t]);
             because(out, why);
         }
-    if (out->friction_signature && out->nl.effect == RF_EFFECT_NONE) {
+    for (t = 0; t < out->ncorner; t++)
+        if (out->corner_at_bound[t]) {
+            snprintf(why, sizeof why, "friction_susp_%s ended at its search limit (%.6g N): not "
+                     "a finding", sys.wheel[out->corner[t].wheel], out->corner[t].p[0]);
+            because(out, why);
+        }
+    if (out->friction_signature && out->nl.effect == RF_EFFECT_NONE && !out->ncorner) {
         snprintf(why, sizeof why, "the decay shows friction's signature (a decrement that grows "
                  "as the amplitude falls, or the body stopping off its rest position) that %s",
                  m->kind == RF_QUARTER ? "no effect of the catalogue fitted through the rig "
                                          "explains"
-                                       : "the linear model cannot follow; friction is not yet "
-                                         "fitted to a half or full car's records");
+                                       : "neither the linear model nor friction per axle on "
+                                         "the four-poster rig explains");
         because(out, why);
     }
     if (!out->up.converged) because(out, "the fit did not converge");
@@ -664,7 +1016,9 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         because(out, why);
     }
     /* the final model's cross-validated loss: the effect's when one is kept */
-    val = out->nl.effect != RF_EFFECT_NONE ? out->nl.val_after : out->up.val_loss_after;
+    val = out->nl.effect != RF_EFFECT_NONE ? out->nl.val_after
+        : out->ncorner ? out->up.loss_after   /* the corners' fit is not cross-validated */
+                       : out->up.val_loss_after;
     if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
         val > RF_REC_UNEXPLAINED * out->up.noise_loss) {
         snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
