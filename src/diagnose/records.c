@@ -582,7 +582,7 @@ static double car_friction_fit(const rf_model *m, const rf_record *rec, size_t n
         nmax = rec[r].nout * rec[r].ns > nmax ? rec[r].nout * rec[r].ns : nmax;
         nres += rec[r].nout * c.kend[r];
     }
-    if (!(c.y = malloc(nmax * sizeof *c.y))) {
+    if (!(c.y = malloc((nmax ? nmax : 1) * sizeof *c.y))) {
         free(c.kend);
         free(c.floor2);
         *st = RF_ENOMEM;
@@ -701,7 +701,7 @@ static rf_status car_friction_after(const rf_model *m, const rf_record *rec, siz
     }
     ss = calloc(1, sizeof *ss);
     cnt = calloc(1, sizeof *cnt);
-    y = malloc(nmax * sizeof *y);
+    y = malloc((nmax ? nmax : 1) * sizeof *y);
     if (!ss || !cnt || !y) { st = RF_ENOMEM; goto done; }
     for (r = 0; r <= nrec; r++) {
         const rf_record *R = r < nrec ? &rec[r] : holdout;
