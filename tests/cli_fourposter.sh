@@ -94,5 +94,24 @@ expect_error "--timeseries: quarter car only (this is a half car)" rig $h --time
 expect_error "--inputs: pads of half and full cars" rig tests/data/cases/none/model.car --inputs heave
 expect_error "(after --effect)" rig $h --effect param_ms:ms=-3
 
+# rig --series on a half car: a still record leaves everything at rest; both
+# pads raised 2 mm and held carry the whole car up 2 mm, no pitch, no travel
+# (statics); pad columns as read, every output by default; bad input
+awk 'BEGIN {print "# t zr_f zr_r"; for (k = 0; k < 400; k++) print k * 0.005, 0, 0}' >"$tmp/still.ts"
+"$bin" rig $h --series "$tmp/still.ts" >"$tmp/s" 2>"$tmp/e" && ok || bad "series still: $(cat "$tmp/e")"
+grep -q '^# t zr_f zr_r z pitch zu_f zu_r ' "$tmp/s" && ok || bad "series columns"
+awk '!/^#/ {for (i = 2; i <= NF; i++) if ($i != 0) e = 1} END {exit e}' "$tmp/s" && ok || bad "series still moves"
+awk 'BEGIN {print "# t zr_f zr_r"; for (k = 0; k < 3000; k++) {z = k < 100 ? 0.002 * k / 100 : 0.002; print k * 0.005, z, z}}' >"$tmp/step.ts"
+"$bin" rig $h --series "$tmp/step.ts" --outputs z,pitch,travel_f --format csv >"$tmp/s" 2>"$tmp/e" && ok || bad "series step"
+[ "$(head -1 "$tmp/s")" = "t,zr_f,zr_r,z,pitch,travel_f" ] && ok || bad "series csv header: $(head -1 "$tmp/s")"
+tail -1 "$tmp/s" | awk -F, '{exit !($2 == 0.002 && $4 > 0.0019999 && $4 < 0.0020001 && ($5 < 0 ? -$5 : $5) < 1e-7 && ($6 < 0 ? -$6 : $6) < 1e-7)}' \
+    && ok || bad "series step: body not at the pads' 2 mm: $(tail -1 "$tmp/s")"
+"$bin" rig $h --series "$tmp/step.ts" --effect friction_body_f:F=80 --outputs z >"$tmp/s" 2>"$tmp/e" && ok || bad "series friction"
+grep -q '^# truth: friction_body_f:F=80' "$tmp/s" && ok || bad "series truth line"
+expect_error "--series drives the pads by a record: --amps" rig $h --series "$tmp/still.ts" --amps 0.01
+awk 'BEGIN {print "# t zr"; for (k = 0; k < 100; k++) print k * 0.01, 0}' >"$tmp/q.ts"
+expect_error "column 'zr': a half car has one road column per wheel pad" rig $h --series "$tmp/q.ts"
+expect_error "--release: quarter car only" rig $h --series "$tmp/still.ts" --release 0.01
+
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]

@@ -120,6 +120,6 @@ printf '# t zr\n0 0\n0.002 0\n0.003 0\n' >"$tmp/bad.ts"
 expect_error "$tmp/bad.ts:" rig $q --series "$tmp/bad.ts"
 printf '# t zx\n0 0\n' >"$tmp/bad2.ts"
 expect_error "column 'zr': missing" rig $q --series "$tmp/bad2.ts"
-expect_error "quarter car" rig examples/rmit_half.car --series "$tmp/in.ts"
+expect_error "column 'zr': a half car has one road column per wheel pad: zr_f zr_r" rig examples/rmit_half.car --series "$tmp/in.ts"
 
 summary

@@ -38,7 +38,7 @@ static void rig_help(void)
 {
     printf("usage: ridefrf rig MODEL [options]\n"
            "       ridefrf rig MODEL --series FILE [--release ZS[,ZU]] [--effect ...]\n"
-           "           [--outputs ...] [--noise REL[,IN_REL]] [--seed N]   (quarter car)\n\n"
+           "           [--outputs ...] [--noise REL[,IN_REL]] [--seed N]\n\n"
            "Half and full cars: a four-poster rig, pads zr_w = sign_w A sin(2 pi f t)\n"
            "in the patterns of --inputs (default heave,pitch,roll,warp; half car\n"
            "heave,pitch; or wheels alone), effects at one corner C (fl fr rl rr; f r):\n"
@@ -47,7 +47,10 @@ static void rig_help(void)
            "per axle tire_damping_f|r:ct=, param_KEY:KEY=; a four-poster MEASURED table\n"
            "(# f_hz input road_amp_m output amp phase_deg mean h2_amp h3_amp); default\n"
            "amplitudes 0.003,0.006, outputs the body accelerations, two wheels' and every\n"
-           "corner's travel. --damper-table, --timeseries, --series: quarter car only.\n\n");
+           "corner's travel. --series FILE: the same rig driven by the record's pads\n"
+           "(# t zr_f zr_r / zr_fl zr_fr zr_rl zr_rr, linear between samples) from rest,\n"
+           "printing '# t PADS OUTPUTS' (default every output); --noise REL[,IN_REL] as\n"
+           "below. --damper-table, --timeseries, --release: quarter car only.\n\n");
     printf("Quarter car:\n"
            "Virtual test rig: time-domain simulation of the quarter car on a road\n"
            "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
@@ -714,8 +717,7 @@ int cli_rig(int argc, char **argv)
     if (m.kind != RF_QUARTER) {   /* the four-poster rig */
         const char *qonly = ra.damper_table ? "--damper-table" : ra.timeseries ? "--timeseries"
                           : ra.ts_cycles ? "--ts-cycles" : ra.ts_rate ? "--ts-rate"
-                          : ra.ts_noise ? "--ts-noise" : ra.series ? "--series"
-                          : ra.release ? "--release" : NULL;
+                          : ra.ts_noise ? "--ts-noise" : ra.release ? "--release" : NULL;
         if (qonly) return cli_fail("rig", "%s: quarter car only (this is a %s car)", qonly,
                                    rf_model_kind_name(m.kind));
         return cli_rig_car(&c, &m, &ra);

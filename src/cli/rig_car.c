@@ -10,6 +10,7 @@
 #include "ridefrf/rig_car.h"
 #include "ridefrf/rig_signal.h"
 #include "ridefrf/text.h"
+#include "ridefrf/timeseries.h"
 
 /* A row whose fundamental is below this fraction of the pads' own scale in
  * its units (A; A·ω² for accelerations; kt·A for tire forces) is an output
@@ -171,6 +172,95 @@ static int parse_names(const char *opt, const char *text, const rf_system *s, in
     return n ? (int)n : -1;
 }
 
+/* rig --series on a half or full car: m with effects fx driven by the pads
+ * of the record in path, outputs outs[0..no), noise REL[,IN_REL]. */
+static int rig_car_series(const cli_common *c, const rf_model *m, const rf_system *s,
+                          const cli_rig_args *a, const rf_corner_effect *fx, size_t nfx,
+                          const int *outs, size_t no, unsigned long long seed)
+{
+    rf_timeseries ts;
+    rf_rig_car_record rec;
+    rf_rig_info info;
+    double rel[2] = {0, 0}, *y, sc[RF_MAX_OUTPUT], sz[RF_MAX_WHEEL], dt;
+    size_t k, q, w, nn = 0, nsys = rf_system_output_count(s);
+    char err[512];
+    rf_rng gen;
+    rf_status st;
+    int r;
+    if (a->noise) {
+        if ((r = cli_rig_list("rig", "--noise", a->noise, rel, &nn, 2, 0)) != 0) return r;
+        if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
+            return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", a->noise);
+    }
+    if (rf_timeseries_load_inputs(a->series, s, &ts, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "--series %s", err);
+    dt = (ts.t[ts.n - 1] - ts.t[0]) / (double)(ts.n - 1);
+    memset(&rec, 0, sizeof rec);
+    rec.ns = ts.n;
+    rec.dt_s = dt;
+    for (w = 0; w < s->nw; w++) rec.zr[w] = ts.road[w];
+    y = malloc(nsys * ts.n * sizeof *y);
+    if (!y) {
+        rf_timeseries_free(&ts);
+        return cli_fail("rig", "--series %s: out of memory", a->series);
+    }
+    st = rf_rig_car_drive(m, fx, nfx, NULL, &rec, y, &info);
+    if (st != RF_OK) {
+        free(y);
+        rf_timeseries_free(&ts);
+        return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at most "
+                        "%.0f integration steps)", a->series, rec.ns, 1.0 / dt, rf_strerror(st),
+                        RF_RIG_DRIVE_MAX_STEPS);
+    }
+    for (q = 0; q < no; q++) sc[q] = rf_rms(&y[(size_t)outs[q] * ts.n], ts.n);
+    for (w = 0; w < s->nw; w++) sz[w] = rf_rms(ts.road[w], ts.n);
+    gen = rf_rng_init(seed);
+    if (!c->csv) {
+        printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, every pad "
+               "linear between samples\n", RIDEFRF_VERSION_STRING, a->series, ts.n, 1.0 / dt);
+        cli_rig_describe_model(c, m);
+        printf("# truth:");
+        for (k = 0; k < a->neffects; k++) printf(" %s", a->effects[k]);
+        printf("%s\n", a->neffects ? "" : " the linear model");
+        printf("# start: at rest in static equilibrium\n");
+        if (a->noise)
+            printf("# noise: outputs + %.12g x their RMS N(0,1), pads + %.12g x their RMS N(0,1); "
+                   "seed %llu\n", rel[0], rel[1], seed);
+        else
+            printf("# noise: none\n");
+        printf("# integrator: RK4, %zu steps per sample (h = %.6g s, fastest linearised mode "
+               "%.6g Hz), %zu located stick-slip and kink events (src/rig/rig_car.c)\n",
+               info.steps_per_cycle, info.h_s, info.f_max_hz, info.events);
+        printf("# units: t s; pads and displacements m; pitch, roll rad; accelerations m/s^2 "
+               "(rad/s^2); tire_force N (dynamic); all from static equilibrium\n");
+        printf("# t");
+    } else {
+        printf("t");
+    }
+    for (w = 0; w < s->nw; w++) printf(c->csv ? ",zr_%s" : " zr_%s", s->wheel[w]);
+    for (q = 0; q < no; q++) {
+        rf_output o;
+        rf_system_output(s, (size_t)outs[q], &o);
+        printf(c->csv ? ",%s" : " %s", o.name);
+    }
+    putchar('\n');
+    for (k = 0; k < ts.n; k++) {
+        cli_put_num(stdout, ts.t[k], c->csv, 1);
+        for (w = 0; w < s->nw; w++)
+            cli_put_num(stdout, ts.road[w][k] + (rel[1] > 0 ? rel[1] * sz[w] * rf_rng_normal(&gen) : 0),
+                        c->csv, 0);
+        for (q = 0; q < no; q++)
+            cli_put_num(stdout, y[(size_t)outs[q] * ts.n + k] +
+                                    (rel[0] > 0 ? rel[0] * sc[q] * rf_rng_normal(&gen) : 0),
+                        c->csv, 0);
+        putchar('\n');
+    }
+    free(y);
+    rf_timeseries_free(&ts);
+    if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
+    return 0;
+}
+
 int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *a)
 {
     static double amps[CLI_RIG_MAX_LIST], flist[CLI_RIG_MAX_LIST];
@@ -196,6 +286,20 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     if (rf_model_validate(&m, c->model_path, err, sizeof err) != RF_OK)
         return cli_fail("rig", "%s (after --effect)", err);
     if (rf_system_assemble(&m, &s) != RF_OK) return cli_fail("rig", "%s: cannot assemble", c->model_path);
+    if (a->series) {
+        if (a->grid || a->freqs || a->amps || a->inputs)
+            return cli_fail("rig", "--series drives the pads by a record: --amps, --grid, --freqs "
+                            "and --inputs do not apply");
+        if (a->outputs) {
+            if ((n = parse_names("--outputs", a->outputs, &s, 0, outs, RF_MAX_OUTPUT)) < 0)
+                return CLI_EXIT_USAGE;
+            no = (size_t)n;
+        } else {   /* every output */
+            for (no = 0; no < rf_system_output_count(&s); no++) outs[no] = (int)no;
+        }
+        if ((r = cli_rig_seed(a->seed, &seed)) != 0) return r;
+        return rig_car_series(c, &m, &s, a, fx, nfx, outs, no, seed);
+    }
     if ((r = cli_rig_points(a, "0.003,0.006", flist, &nf, amps, &namps)) != 0) return r;
     if ((n = parse_names("--inputs", ins, &s, 1, inputs, RF_PAD_COUNT)) < 0) return CLI_EXIT_USAGE;
     ni = (size_t)n;

@@ -16,8 +16,9 @@ typedef struct {
     const char *effects[CLI_RIG_MAX_EFFECTS];
     size_t neffects;
     const char *grid, *freqs, *amps, *outputs, *inputs, *noise, *seed;
+    const char *series;   /* half and full cars: driven by the record's pads */
     /* quarter car only */
-    const char *damper_table, *timeseries, *ts_cycles, *ts_rate, *ts_noise, *series, *release;
+    const char *damper_table, *timeseries, *ts_cycles, *ts_rate, *ts_noise, *release;
 } cli_rig_args;
 
 /* A comma-separated list of numbers (> 0 with positive), at most max;
