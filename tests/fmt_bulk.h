@@ -1,9 +1,10 @@
 /* Shared by tests/test_fmt_bulk_a.c and tests/test_fmt_bulk_b.c: rf_fmt_g
  * against snprintf on 10^8 doubles in all, in two programs that the test
  * runner overlaps with the rest of the suite (snprintf is the slow part).
+ * Each value also goes through rf_fmt_g_row as a row of one.
  * RIDEFRF_FMT_BULK=N scales the count (N values per program, default
  * FMT_BULK_DEFAULT). The first differences are printed; all of them are
- * left in $TMPDIR/ridefrf-fmt-bulk-XXXXXX ("prec %a printf ours"). */
+ * left in $TMPDIR/ridefrf-fmt-bulk-XXXXXX ("prec %a printf ours row"). */
 #ifndef RIDEFRF_FMT_BULK_H
 #define RIDEFRF_FMT_BULK_H
 
@@ -37,19 +38,24 @@ static long bulk_count, bulk_bad;
 static FILE *bulk_log;
 static char bulk_log_path[512];
 
+/* x through rf_fmt_g and through rf_fmt_g_row (its own fast path at 12
+ * digits), both against snprintf */
 static void bulk_one(double x, int prec)
 {
-    char want[64], got[RF_FMT_G_MAX];
-    size_t n;
+    char want[64], got[RF_FMT_G_MAX], row[RF_FMT_G_MAX + 1];
+    size_t n, nrow;
     snprintf(want, sizeof want, "%.*g", prec, x);
     n = rf_fmt_g(got, x, prec);
+    nrow = (size_t)(rf_fmt_g_row(row, &x, 1, prec, ' ') - row);
     bulk_count++;
-    if (n == strlen(want) && memcmp(want, got, n + 1) == 0) return;
+    if (n == strlen(want) && memcmp(want, got, n + 1) == 0 && nrow == n && memcmp(want, row, n) == 0)
+        return;
+    row[nrow < sizeof row ? nrow : sizeof row - 1] = '\0';
     if (bulk_bad < 10)
-        fprintf(stderr, "FAIL: %%.%dg of %a (%.17g): printf '%s', rf_fmt_g '%s'\n", prec, x, x,
-                want, got);
+        fprintf(stderr, "FAIL: %%.%dg of %a (%.17g): printf '%s', rf_fmt_g '%s', row '%s'\n", prec,
+                x, x, want, got, row);
     if (!bulk_log) bulk_log = scratch_open("fmt-bulk", bulk_log_path, sizeof bulk_log_path);
-    if (bulk_log) fprintf(bulk_log, "%d %a %s %s\n", prec, x, want, got);
+    if (bulk_log) fprintf(bulk_log, "%d %a %s %s %s\n", prec, x, want, got, row);
     bulk_bad++;
 }
 

@@ -83,7 +83,8 @@ size_t cli_mode_energy(const rf_system *s, const rf_mode *md, double *share);
 /* Magnitude and phase (degrees, in (−180, 180]) as two table columns. */
 void cli_put_magphase(FILE *f, double complex h, int csv);
 char *cli_fmt_magphase(char *p, double complex h, int csv);
-/* The same magnitude and phase as numbers (inf and nan for an infinite h). */
+/* The same magnitude and phase as numbers (inf and nan for an infinite h;
+ * never -0: the magnitude is >= +0 and a zero phase is +0). */
 void cli_magphase(double complex h, double *mag, double *phase_deg);
 
 /* Unit of an output per unit of input, for header comments. */

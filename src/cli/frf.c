@@ -342,9 +342,8 @@ char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout
     double v[1 + 2 * CLI_MAX_OUT];
     size_t i, n = 1;
     if (nout > CLI_MAX_OUT) nout = CLI_MAX_OUT;
-    v[0] = f_hz;
+    v[0] = f_hz == 0 ? 0.0 : f_hz;   /* no "-0" (cli_magphase gives none) */
     for (i = 0; i < nout; i++, n += 2) cli_magphase(h[i], &v[n], &v[n + 1]);
-    for (i = 0; i < n; i++) v[i] = v[i] == 0 ? 0.0 : v[i];   /* no "-0" */
     p = rf_fmt_g_row(p, v, n, 12, csv ? ',' : ' ');
     *p++ = '\n';
     return p;

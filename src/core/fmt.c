@@ -424,35 +424,22 @@ static const uint64_t ascii_zeros = 0x3030303030303030ull;
 static const unsigned char fmt_ones[32] = {
     255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255, 255};
 
-/* The %g text (without the sign) of the prec <= 12 digits q·10^(12−prec)
- * = u (10^11 <= u < 10^12) and the exponent E at p, NUL-terminated; returns
- * the end. Writes up to 26 bytes.
- *
- * Digits: three groups of 4 (scalar divisions by 10^4) spread over 16-bit
- * lanes, 4 lanes a group; each lane divides its group by 10^3, 10^2, 10, 1
- * with two high multiplies (floor(floor(4y·c/2^16)·t/2^16), checked for
- * every y < 10^4), and a digit is that quotient less 10 times its left
- * neighbour's (W. Muła's SSE2 conversion): 12 digit values, first in byte
- * 0, and four zeros.
- *
- * Layout, in the register, for the three forms:
- *   d.ddde±XX      E < −4 or E >= prec    z = 0,  k = 1
- *   ddd.ddd        0 <= E < prec          z = 0,  k = E + 1
- *   0.000ddd       −4 <= E < 0            z = −E, k = 1
- * D = the digits after z zero bytes (a 64-bit lane shift by 8z bits and
- * the carry across lanes) plus '0' in every byte, then D[0..k) '.'
- * D[k..) by a mask from fmt_ones, with no '.' when nothing follows it (D's
- * '0's pad the integer part). The 17th byte of 0.000dddddddddddd is D[15]:
- * D's high half is stored at p + 9 first. No branch on the form. */
-static FMT_INLINE char *fmt_text12_sse2(char *p, uint64_t u, int E, int prec)
+/* The 12 digits of u (10^11 <= u < 10^12: the prec <= 12 digits q times
+ * 10^(12−prec)) as byte values, first in byte 0, then four zeros; *nd gets
+ * the number of significant digits (%g drops trailing zeros). Three groups
+ * of 4 (scalar divisions by 10^4) spread over 16-bit lanes, 4 lanes a
+ * group; each lane divides its group by 10^3, 10^2, 10, 1 with two high
+ * multiplies (floor(floor(4y·c/2^16)·t/2^16), checked for every y < 10^4),
+ * and a digit is that quotient less 10 times its left neighbour's (W.
+ * Muła's SSE2 conversion). */
+static FMT_INLINE __m128i fmt_digits12_sse2(uint64_t u, int *nd)
 {
     const __m128i c = _mm_setr_epi16(8389, 5243, 13108, -32768, 8389, 5243, 13108, -32768);
     const __m128i t = _mm_setr_epi16(128, 2048, 8192, -32768, 128, 2048, 8192, -32768);
     const __m128i ten = _mm_set1_epi16(10);
-    uint64_t h = u / 10000u, l = u - h * 10000u, a = h / 10000u, b = h - a * 10000u, d8;
-    __m128i v = _mm_cvtsi64_si128((long long)(a | b << 16 | l << 32)), lo, hi, m0, m1, r;
+    uint64_t h = u / 10000u, l = u - h * 10000u, a = h / 10000u, b = h - a * 10000u;
+    __m128i v = _mm_cvtsi64_si128((long long)(a | b << 16 | l << 32)), lo, hi;
     unsigned nz;
-    int nd, fixed, neg, z, k, len;
     v = _mm_slli_epi16(v, 2);
     v = _mm_unpacklo_epi16(v, v);    /* a a b b l l 0 0 */
     lo = _mm_unpacklo_epi32(v, v);   /* a a a a b b b b */
@@ -463,15 +450,30 @@ static FMT_INLINE char *fmt_text12_sse2(char *p, uint64_t u, int E, int prec)
     hi = _mm_sub_epi16(hi, _mm_slli_epi64(_mm_mullo_epi16(hi, ten), 16));
     v = _mm_packus_epi16(lo, hi);
     nz = ~(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_setzero_si128())) & 0xfffu;
-    nd = 32 - __builtin_clz(nz);      /* significant digits: %g drops trailing zeros */
+    *nd = 32 - __builtin_clz(nz);     /* significant digits: %g drops trailing zeros */
+    return v;
+}
 
-    fixed = ((unsigned)(E + 4) >= (unsigned)(prec + 4)) - 1;   /* masks: all ones for the fixed forms, */
-    neg = -(E < 0);                   /* for a negative exponent */
-    z = -E & neg & fixed;
-    k = 1 + (E & ~neg & fixed);
-    len = nd + z - k;                 /* digits after the point */
+/* The %g text, without the sign, of the digits v (fmt_digits12_sse2; nd
+ * significant) with exponent E at p; returns the end (no NUL). Writes up
+ * to 25 bytes. The layout, in the register, for the three forms:
+ *   d.ddde±XX      E < −4 or E >= prec    z = 0,  k = 1
+ *   ddd.ddd        0 <= E < prec          z = 0,  k = E + 1
+ *   0.000ddd       −4 <= E < 0            z = −E, k = 1
+ * D = the digits after z zero bytes (a 64-bit lane shift by 8z bits and
+ * the carry across lanes) plus '0' in every byte, then D[0..k) '.'
+ * D[k..) by a mask from fmt_ones, with no '.' when nothing follows it (D's
+ * '0's pad the integer part). The 17th byte of 0.000dddddddddddd is D[15]:
+ * D's high half is stored at p + 9 first. No branch on the form. */
+static FMT_INLINE char *fmt_layout12_sse2(char *p, __m128i v, int nd, int E, int prec)
+{
+    __m128i m0, m1, r;
+    uint64_t d8;
+    int fixed = ((unsigned)(E + 4) >= (unsigned)(prec + 4)) - 1;   /* masks: all ones for the fixed forms, */
+    int neg = -(E < 0);               /* for a negative exponent */
+    int z = -E & neg & fixed, k = 1 + (E & ~neg & fixed);
+    int len = nd + z - k;             /* digits after the point */
     len = k + ((len + 1) & -(len > 0));
-
     v = _mm_or_si128(_mm_sll_epi64(v, _mm_cvtsi32_si128(8 * z)),
                      _mm_srl_epi64(_mm_slli_si128(v, 8), _mm_cvtsi32_si128(64 - 8 * z)));
     v = _mm_add_epi8(v, _mm_set1_epi8('0'));
@@ -484,9 +486,7 @@ static FMT_INLINE char *fmt_text12_sse2(char *p, uint64_t u, int E, int prec)
     _mm_storeu_si128((__m128i *)(void *)p, r);
     p += len;
     memcpy(p, fmt_exp_text[E + 324], 8);   /* "e+XX", "e-XXX"; length in byte 7 */
-    p += fmt_exp_text[E + 324][7] & ~fixed;
-    *p = '\0';
-    return p;
+    return p + (fmt_exp_text[E + 324][7] & ~fixed);
 }
 #endif
 
@@ -524,7 +524,12 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
         q = digits_exact(m, e, b, prec, &E);
 
 #if defined(FMT_SSE2)
-    if (prec <= 12) return (size_t)(fmt_text12_sse2(p, q * pow10_u64[12 - prec], E, prec) - buf);
+    if (prec <= 12) {
+        __m128i v = fmt_digits12_sse2(q * pow10_u64[12 - prec], &nd);
+        p = fmt_layout12_sse2(p, v, nd, E, prec);
+        *p = '\0';
+        return (size_t)(p - buf);
+    }
 #endif
     /* the digits: 16 (or 17 at prec 17), first in the lowest byte of w[0];
      * nd of them significant (%g drops trailing zeros) */
@@ -580,6 +585,51 @@ static FMT_INLINE size_t fmt_g(char *buf, double x, int prec)
     return (size_t)(p - buf);
 }
 
+#if defined(FMT_SSE2)
+static FMT_NOINLINE size_t fmt_g12_other(char *buf, double x) { return fmt_g(buf, x, 12); }
+
+/* The fast path's digits of x at 12 digits: 0 for zeros, subnormals,
+ * non-finite values and near-ties, which fmt_g12_other formats */
+static FMT_INLINE int fmt_g12_fast(double x, uint64_t *q, int *E)
+{
+    uint64_t bits;
+    int e;
+    memcpy(&bits, &x, sizeof bits);
+    e = (int)(bits >> 52 & 0x7ff);
+    return (unsigned)(e - 1) < 0x7feu && digits_fast(bits << 11 | 1ull << 63, e - 1023, 12, q, E);
+}
+
+/* fmt_g(p, x[i], 12) for the n >= 1 values, each followed by sep; returns
+ * the end. Software-pipelined: one pass of the loop finds the product with
+ * the power of ten for x[i + 1] and the digits and text of x[i], so that
+ * the processor's window holds two numbers' long chains of dependent
+ * instructions instead of one and a half (12.0 -> 9.7 ns a number on the
+ * 7-DOF table's values; pipelining the digits too was slower). */
+static FMT_INLINE char *fmt_g12_run(char *p, const double *x, size_t n, char sep)
+{
+    uint64_t q1 = 0;
+    int E1 = 0, ok1;
+    size_t i;
+    ok1 = fmt_g12_fast(x[0], &q1, &E1);
+    for (i = 0; i < n; i++) {
+        uint64_t q = q1, bits;
+        int E = E1, ok = ok1;
+        if (i + 1 < n) ok1 = fmt_g12_fast(x[i + 1], &q1, &E1);
+        memcpy(&bits, &x[i], sizeof bits);
+        if (__builtin_expect(ok, 1)) {
+            int nd;
+            __m128i v = fmt_digits12_sse2(q, &nd);
+            *p = '-';
+            p = fmt_layout12_sse2(p + (bits >> 63), v, nd, E, 12);
+        } else {
+            p += fmt_g12_other(p, x[i]);
+        }
+        *p++ = sep;
+    }
+    return p;
+}
+#endif
+
 size_t rf_fmt_g(char *buf, double x, int prec)
 {
     if (prec == 12) return fmt_g(buf, x, 12);
@@ -591,12 +641,16 @@ char *rf_fmt_g_row(char *out, const double *x, size_t n, int prec, char sep)
     size_t i;
     if (n == 0) return out;
     if (prec == 12) {   /* inlined with the constant: the tables' case */
+#if defined(FMT_SSE2)
+        return fmt_g12_run(out, x, n, sep) - 1;
+#else
         out += fmt_g(out, x[0], 12);
         for (i = 1; i < n; i++) {
             *out++ = sep;
             out += fmt_g(out, x[i], 12);
         }
         return out;
+#endif
     }
     out += rf_fmt_g(out, x[0], prec);
     for (i = 1; i < n; i++) {
