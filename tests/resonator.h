@@ -1,4 +1,4 @@
-/* Test helpers: deterministic Gaussian noise and a digital resonator whose
+/* Test helpers: deterministic Gaussian noise (noise.h) and a digital resonator whose
  * frequency response is known in closed form (the reference of the
  * frequency-response estimators' tests). The sample interval is DT, defined
  * by the including test. */
@@ -10,19 +10,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define PI 3.14159265358979323846
+#define NOISE_SEED 4242
+#include "noise.h"
 
-/* Deterministic Gaussian noise (splitmix64, Box-Muller). */
-static uint64_t rng_s = 4242;
-static double unif(void)
-{
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * PI * unif()); }
+
 
 typedef struct {
     double b[3], a[3];   /* a[0] = 1 */

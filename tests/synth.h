@@ -1,5 +1,6 @@
 /* Test helpers: synthetic rig time series (stepped sines with known
- * amplitudes, phases, harmonics and means; deterministic Gaussian noise),
+ * amplitudes, phases, harmonics and means; deterministic Gaussian noise,
+ * noise.h),
  * written as text in the format of ridefrf/timeseries.h. */
 #ifndef RIDEFRF_TEST_SYNTH_H
 #define RIDEFRF_TEST_SYNTH_H
@@ -13,7 +14,9 @@
 #include "ridefrf/model.h"
 #include "ridefrf/system.h"
 
-#define PI 3.14159265358979323846
+#define NOISE_SEED 12345
+#include "noise.h"
+
 
 /* The quarter car the synthetic records are measured on (exits on error). */
 static void synth_quarter(rf_system *sys)
@@ -55,17 +58,6 @@ static void sb_printf(sbuf *b, const char *fmt, ...)
     if (r > 0) b->n += (size_t)r;
 }
 
-/* ---- deterministic Gaussian noise ---------------------------------------- */
-static uint64_t rng_s = 12345;
-static double unif(void)
-{
-    uint64_t z = (rng_s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return ((double)(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * PI * unif()); }
 
 /* One synthetic output: mean + B sin(φ+θ) + h2 sin(2φ+θ2) + h3 sin(3φ+θ3). */
 typedef struct {

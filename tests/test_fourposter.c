@@ -22,19 +22,6 @@
 
 #define PI 3.14159265358979323846
 
-static rf_model full_car(void)
-{
-    rf_model m;
-    memset(&m, 0, sizeof m);
-    m.kind = RF_FULL;
-    set_key(&m, RF_K_MS, 1385); set_key(&m, RF_K_IX, 512); set_key(&m, RF_K_IY, 2140);
-    set_key(&m, RF_K_A, 1.185); set_key(&m, RF_K_B, 1.515); set_key(&m, RF_K_TF, 1.55);
-    set_key(&m, RF_K_TR, 1.53); set_key(&m, RF_K_MUF, 42); set_key(&m, RF_K_MUR, 38);
-    set_key(&m, RF_K_KSF, 27400); set_key(&m, RF_K_KSR, 23100); set_key(&m, RF_K_CSF, 2150);
-    set_key(&m, RF_K_CSR, 1880); set_key(&m, RF_K_KTF, 212000); set_key(&m, RF_K_KTR, 205000);
-    set_key(&m, RF_K_KARBF, 9100); set_key(&m, RF_K_KARBR, 4300);
-    return m;
-}
 
 static rf_model half_car(void)
 {
@@ -58,7 +45,7 @@ static double gauss(void) { return sqrt(-2 * log(unif())) * cos(2 * PI * unif())
 
 static void test_signs(void)
 {
-    rf_model m = full_car(), h = half_car();
+    rf_model m = fourposter_full_car(), h = half_car();
     rf_system s, sh;
     double g[RF_MAX_WHEEL];
     static const double want[4][4] = {{1, 1, 1, 1}, {1, 1, -1, -1}, {1, -1, 1, -1}, {1, -1, -1, 1}};
@@ -98,7 +85,7 @@ static void expect_error(const rf_model *m, const char *text, const char *want)
 
 static void test_parse(void)
 {
-    rf_model m = full_car(), h = half_car(), q = quarter_car(300, 40, 18000, 1200, 180000, 0);
+    rf_model m = fourposter_full_car(), h = half_car(), q = quarter_car(300, 40, 18000, 1200, 180000, 0);
     rf_measured meas;
     char err[512];
     CHECK(parse(&m, "# f_hz input road_amp_m output amp phase_deg\n"
@@ -139,7 +126,7 @@ static void test_parse(void)
  * period; and static limits (the body follows the pads). */
 static void test_predict(void)
 {
-    rf_model m = full_car();
+    rf_model m = fourposter_full_car();
     rf_system s;
     rf_frf *w;
     rf_measured meas;
@@ -185,7 +172,7 @@ static void test_predict(void)
     rf_measured_free(&meas);
     /* the body follows slow pads: heave z = A, pitch 2A/(a+b), roll 2A/t (tf = tr) */
     {
-        rf_model m2 = full_car();
+        rf_model m2 = fourposter_full_car();
         set_key(&m2, RF_K_TR, 1.55);
         CHECK(parse(&m2, "0.01 heave 0.002 z 1 0\n0.01 pitch 0.002 pitch 1 0\n"
                          "0.01 roll 0.002 roll 1 0\n0.01 warp 0.002 roll 1 0\n", &meas, err,
@@ -339,7 +326,7 @@ static int undetermined(const rf_fp_diagnosis *d, const char *name)
 static void test_blind(void)
 {
     static rf_fp_diagnosis d;
-    rf_model m = full_car(), t;
+    rf_model m = fourposter_full_car(), t;
     rf_model h = half_car();
     static const int hp[] = {RF_PAD_HEAVE, RF_PAD_PITCH};
 
@@ -464,7 +451,7 @@ static void test_corner(void)
     static const int hp[] = {RF_PAD_HEAVE, RF_PAD_PITCH};
     static const double amps_f[2] = {0.003, 0.006}, amps_h[2] = {0.004, 0.009};
     static const char *const sym[] = {"z_acc", "pitch_acc"};
-    rf_model m = full_car(), h = half_car();
+    rf_model m = fourposter_full_car(), h = half_car();
     rf_measured meas;
     rf_corner_effect fr = {RF_CORNER_FRICTION_SUSP, 2, {64, 0}};   /* rl */
     rf_corner_effect st = {RF_CORNER_TIRE_STIFFENING, 1, {1.5e9, 0}};   /* r */

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
+#include "records_suite.h"
 #include "vehicle.h"
 #include "ridefrf/records.h"
 
@@ -32,12 +33,6 @@ typedef struct {
     unsigned seed;
 } road_spec;
 
-static unsigned long long rng;
-static double urand(void)
-{
-    rng ^= rng >> 12; rng ^= rng << 25; rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
 
 #define NRAND 60
 static double rf_[NRAND], ra[NRAND], rp[NRAND];
@@ -73,8 +68,10 @@ static void road(const road_spec *x, double t, double *z, double *zd)
 }
 
 /* state (zs, zu, vs, vu); acc[2] the accelerations */
-static void deriv(const truth *q, const road_spec *x, double t, const double *s, double *d)
+static void deriv(const void *qv, const void *xv, double t, const double *s, double *d)
 {
+    const truth *q = qv;
+    const road_spec *x = xv;
     double zr, zrd, vrel = s[2] - s[3], fd, fs, ft;
     road(x, t, &zr, &zrd);
     fd = vrel < 0 ? q->c_comp * vrel : q->c_reb * vrel;
@@ -95,7 +92,7 @@ static void make_record(const truth *q, const road_spec *x, rec_buf *b)
 {
     double s[4] = {0, 0, 0, 0}, h = 1.0 / FS / SUB, t = 0;
     size_t k;
-    int j, i;
+    int j;
     road_init(x);
     for (k = 0; k < NS; k++) {
         double zr, zrd, d[4];
@@ -105,15 +102,7 @@ static void make_record(const truth *q, const road_spec *x, rec_buf *b)
         b->acc[k] = d[2] + 0.01 * (2 * urand() - 1);
         b->travel[k] = s[0] - s[1] + 10e-6 * (2 * urand() - 1);
         for (j = 0; j < SUB; j++) {
-            double k1[4], k2[4], k3[4], k4[4], y[4];
-            deriv(q, x, t, s, k1);
-            for (i = 0; i < 4; i++) y[i] = s[i] + 0.5 * h * k1[i];
-            deriv(q, x, t + 0.5 * h, y, k2);
-            for (i = 0; i < 4; i++) y[i] = s[i] + 0.5 * h * k2[i];
-            deriv(q, x, t + 0.5 * h, y, k3);
-            for (i = 0; i < 4; i++) y[i] = s[i] + h * k3[i];
-            deriv(q, x, t + h, y, k4);
-            for (i = 0; i < 4; i++) s[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+            qsim_rk4(deriv, q, x, t, h, s);
             t += h;
         }
     }
@@ -142,14 +131,6 @@ static void run(const truth *q, const road_spec *x, rf_records_diagnosis *d)
         rec[i] = bufs[i].r;
     }
     CHECK(rf_records_diagnose(&m, rec, 2, NULL, d) == RF_OK);
-}
-
-static const rf_update_param *param(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nparam; i++)
-        if (strcmp(d->up.p[i].name, name) == 0) return &d->up.p[i];
-    return NULL;
 }
 
 /* No linear term found besides the ones named (a ',' separated list). */

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
+#include "records_suite.h"
 #include "vehicle.h"
 #include "ridefrf/records.h"
 
@@ -28,12 +29,6 @@ typedef struct {
     unsigned seed;
 } excitation;
 
-static unsigned long long rng;
-static double urand(void)
-{
-    rng ^= rng >> 12; rng ^= rng << 25; rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
 
 static void road(const excitation *x, double t, double *z, double *zd)
 {
@@ -55,8 +50,10 @@ static double force(const excitation *x, double t)
 }
 
 /* state (zs, zu, vs, vu) */
-static void deriv(const truth *q, const excitation *x, double t, const double *s, double *d)
+static void deriv(const void *qv, const void *xv, double t, const double *s, double *d)
 {
+    const truth *q = qv;
+    const excitation *x = xv;
     double zr, zrd, F = force(x, t);
     double fs, ft;
     road(x, t, &zr, &zrd);
@@ -77,7 +74,7 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
 {
     double s[4] = {0, 0, 0, 0}, h = 1.0 / FS / 20, t = 0;
     size_t k;
-    int j, i;
+    int j;
     rng = 0x9E3779B97F4A7C15ull ^ (x->seed * 0x100000001B3ull);
     for (k = 0; k < NS; k++) {
         double zr, zrd;
@@ -88,15 +85,7 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
         b->zs[k] = s[0] + noise * (2 * urand() - 1);
         b->zu[k] = s[1] + noise * (2 * urand() - 1);
         for (j = 0; j < 20; j++) {   /* RK4 */
-            double k1[4], k2[4], k3[4], k4[4], y[4];
-            deriv(q, x, t, s, k1);
-            for (i = 0; i < 4; i++) y[i] = s[i] + 0.5 * h * k1[i];
-            deriv(q, x, t + 0.5 * h, y, k2);
-            for (i = 0; i < 4; i++) y[i] = s[i] + 0.5 * h * k2[i];
-            deriv(q, x, t + 0.5 * h, y, k3);
-            for (i = 0; i < 4; i++) y[i] = s[i] + h * k3[i];
-            deriv(q, x, t + h, y, k4);
-            for (i = 0; i < 4; i++) s[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+            qsim_rk4(deriv, q, x, t, h, s);
             t += h;
         }
     }
@@ -111,14 +100,6 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
     b->r.y[0] = b->zs;
     b->r.y[1] = b->zu;
     b->r.name = "synthetic";
-}
-
-static const rf_update_param *param(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nparam; i++)
-        if (strcmp(d->up.p[i].name, name) == 0) return &d->up.p[i];
-    return NULL;
 }
 
 static int is_term(const rf_records_diagnosis *d, const char *name)

@@ -20,17 +20,11 @@
 
 #define PI 3.14159265358979323846
 
+/* The four-poster suites' full car with front tire damping. */
 static rf_model full_car(void)
 {
-    rf_model m;
-    memset(&m, 0, sizeof m);
-    m.kind = RF_FULL;
-    set_key(&m, RF_K_MS, 1385); set_key(&m, RF_K_IX, 512); set_key(&m, RF_K_IY, 2140);
-    set_key(&m, RF_K_A, 1.185); set_key(&m, RF_K_B, 1.515); set_key(&m, RF_K_TF, 1.55);
-    set_key(&m, RF_K_TR, 1.53); set_key(&m, RF_K_MUF, 42); set_key(&m, RF_K_MUR, 38);
-    set_key(&m, RF_K_KSF, 27400); set_key(&m, RF_K_KSR, 23100); set_key(&m, RF_K_CSF, 2150);
-    set_key(&m, RF_K_CSR, 1880); set_key(&m, RF_K_KTF, 212000); set_key(&m, RF_K_KTR, 205000);
-    set_key(&m, RF_K_CTF, 95); set_key(&m, RF_K_KARBF, 9100); set_key(&m, RF_K_KARBR, 4300);
+    rf_model m = fourposter_full_car();
+    set_key(&m, RF_K_CTF, 95);
     return m;
 }
 

@@ -22,4 +22,19 @@ static inline rf_model quarter_car(double ms, double mu, double ks, double cs, d
     return m;
 }
 
+/* The full car of the four-poster suites (anti-roll bars, no tire damping). */
+static inline rf_model fourposter_full_car(void)
+{
+    rf_model m;
+    memset(&m, 0, sizeof m);
+    m.kind = RF_FULL;
+    set_key(&m, RF_K_MS, 1385); set_key(&m, RF_K_IX, 512); set_key(&m, RF_K_IY, 2140);
+    set_key(&m, RF_K_A, 1.185); set_key(&m, RF_K_B, 1.515); set_key(&m, RF_K_TF, 1.55);
+    set_key(&m, RF_K_TR, 1.53); set_key(&m, RF_K_MUF, 42); set_key(&m, RF_K_MUR, 38);
+    set_key(&m, RF_K_KSF, 27400); set_key(&m, RF_K_KSR, 23100); set_key(&m, RF_K_CSF, 2150);
+    set_key(&m, RF_K_CSR, 1880); set_key(&m, RF_K_KTF, 212000); set_key(&m, RF_K_KTR, 205000);
+    set_key(&m, RF_K_KARBF, 9100); set_key(&m, RF_K_KARBR, 4300);
+    return m;
+}
+
 #endif
