@@ -76,6 +76,25 @@ tr -d ' \n' <"$tmp/nl.json" | sed -n 's/.*"effects":\[{"effect":"friction_susp",
     awk '{exit !($1 > 190 && $1 < 210)}' && ok || bad "friction_susp F: $(tr -d ' \n' <"$tmp/nl.json" | head -c 400)"
 "$bin" diagnose $q "$tmp/fr0.006.ts" "$tmp/fr0.01.ts" | grep -q '^nonlinear candidates' && ok || bad "candidates line"
 
+# an actuator force proportional to the road: the two paths cannot be told
+# apart, so the gaps compare the response to the road with the actuator's
+# part left in on both sides (finite, not NaN), and the report is unsure
+for a in 0.006 0.01; do
+    awk 'NR == 1 {print "# t zr actuator"; next} {print $1, $2, 2000 * $2}' "$tmp/in$a.ts" >"$tmp/ca$a.ts"
+    "$bin" rig $q --series "$tmp/ca$a.ts" -s ks=25000 --outputs zs_acc,travel --noise 0.005 \
+        --seed 5 >"$tmp/col$a.ts"
+done
+"$bin" diagnose $q "$tmp/col0.006.ts" "$tmp/col0.01.ts" --json >"$tmp/col.json" && ok || bad "collinear records run"
+tr -d ' \n' <"$tmp/col.json" >"$tmp/col1.json"
+grep -q '"gap_before_db":[0-9]' "$tmp/col1.json" && grep -q '"gap_after_db":[0-9]' "$tmp/col1.json" &&
+    ok || bad "collinear inputs: gaps not finite: $(head -c 200 "$tmp/col1.json")"
+grep -q '"estimate_inputs":\["road"\]' "$tmp/col1.json" && ok || bad "collinear: estimate_inputs"
+grep -q '"unsure":true,"why":"theroadandactuatorinputsarenearlycollinear' "$tmp/col1.json" &&
+    ok || bad "collinear: not unsure"
+"$bin" diagnose $q "$tmp/col0.006.ts" "$tmp/col0.01.ts" | grep -q "nearly collinear: gaps from the response relative to the road" &&
+    ok || bad "collinear: text note"
+tr -d ' \n' <"$tmp/j" | grep -q '"estimate_inputs":\["road","actuator"\]' && ok || bad "labrig: estimate_inputs"
+
 # free-decay records: a drop of a quarter car whose damper is half the file's
 # (the rig's records: the CLI's plumbing; blind tests in tests/test_records_decay.c)
 awk 'BEGIN {print "# t zr"; for (k = 0; k < 2500; k++) printf "%.6f 0\n", k / 500}' >"$tmp/still.ts"

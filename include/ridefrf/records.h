@@ -98,6 +98,10 @@ typedef struct {
                                         (road/actuator, or a half car's pads; 1: one input) */
     int pads_separated;              /* half car: every fit record estimated per pad */
     size_t ref_pad;                  /* else the reference pad (wheel index) of the estimates */
+    int road_only;                   /* quarter car: road and actuator collinear, the
+                                        estimates relative to the road with the actuator's
+                                        part left in, against the same from the models'
+                                        simulated outputs */
     double nrmse_before, nrmse_after;    /* RMS over the fit records' outputs */
     int has_holdout;
     double holdout_gap_before_db, holdout_gap_after_db;

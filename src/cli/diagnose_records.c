@@ -168,6 +168,13 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
                   d->heldout_gap_after_db, o.name, s->nw > 1 ? s->wheel[d->gap_pad] : NULL,
                   d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
+    if (s->nw == 1 && rec[0].act) {
+        rf_json_key(&j, "estimate_inputs");
+        rf_json_begin_array(&j);
+        rf_json_string(&j, "road");
+        if (!d->road_only) rf_json_string(&j, "actuator");
+        rf_json_end_array(&j);
+    }
     if (s->nw > 1) {
         rf_json_key(&j, "gaps");
         rf_json_begin_array(&j);
@@ -352,7 +359,10 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                d->band_lo_hz, d->band_hi_hz, d->body_hz, d->wheel_hop_hz);
     if (l[0].rec.act)
         printf("inputs: road and actuator force, condition %.3g of their cross-spectral matrix "
-               "(median over the band; 1 = independent)\n", d->input_cond);
+               "(median over the band; 1 = independent)%s\n", d->input_cond,
+               d->road_only ? "; nearly collinear: gaps from the response relative to the road "
+               "with the actuator's part left in, the models' side from their outputs simulated "
+               "from both" : "");
     if (s->nw > 1 && isnan(d->band_lo_hz))
         ;   /* free decays only: no input */
     else if (s->nw > 1 && d->pads_separated)
@@ -478,11 +488,15 @@ static int write_holdout_table(const char *path, const rf_model *bare,
                 "# f_hz output input meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
                 "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
     else
-        fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the road (the "
-                "actuator's part separated)\n# units: amplitudes per metre of road; phases deg; "
-                "meas = local polynomial estimate from the record\n"
+        fprintf(f, "# ridefrf %s diagnose: held-out record %s, response to the road (%s)\n"
+                "# units: amplitudes per metre of road; phases deg; meas = local rational "
+                "estimate from the record%s\n"
                 "# f_hz output meas_amp meas_phase_deg bare_amp bare_phase_deg fitted_amp "
-                "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name);
+                "fitted_phase_deg coherence\n", RIDEFRF_VERSION_STRING, r->name,
+                !r->act ? "no actuator" : d->road_only ? "road and actuator nearly collinear: "
+                "the actuator's part left in" : "the actuator's part separated",
+                r->act && d->road_only ? "; bare, fitted = the same estimate from each model's "
+                "outputs simulated from the record's road and actuator" : "");
     for (i = 0; i < n; i++) {
         rf_output o;
         rf_system_output(s, r->out[rows[i].output], &o);

@@ -16,12 +16,18 @@
 
 /* Non-parametric estimates of one record: per column, the bins; and the
  * inputs they are relative to (pads = 0: the quarter car's road, and its
- * actuator when recorded; pads = 1: ni wheel pads of a half or full car). */
+ * actuator when recorded unless road_only; pads = 1: ni wheel pads of a
+ * half or full car). road_only: road and actuator proved collinear, so the
+ * estimate is relative to the road with the actuator's part left in (the
+ * gaps then compare it with the same estimate from the model's simulated
+ * outputs), and cond holds the two-input conditions of the bins. */
 typedef struct {
     rf_est_bin *bin[RF_UPDATE_MAX_OUT];
     size_t nbin[RF_UPDATE_MAX_OUT];
-    int pads;
+    int pads, road_only;
     size_t ni, pad[2];
+    double *cond;
+    size_t ncond;
 } est;
 
 static void est_free(est *e)
@@ -30,6 +36,15 @@ static void est_free(est *e)
     for (j = 0; j < RF_UPDATE_MAX_OUT; j++) free(e->bin[j]);
     memset(e->bin, 0, sizeof e->bin);
     memset(e->nbin, 0, sizeof e->nbin);
+    free(e->cond);
+    e->cond = NULL;
+    e->ncond = 0;
+}
+
+/* The model's side of a gap comes from its simulated outputs. */
+static int simulated(const est *e)
+{
+    return e->pads || e->road_only;
 }
 
 static size_t inputs(const rf_record *r, const est *e, const double **u)
@@ -41,7 +56,7 @@ static size_t inputs(const rf_record *r, const est *e, const double **u)
     }
     u[0] = r->u[0];
     u[1] = r->act;
-    return r->act ? 2 : 1;
+    return r->act && !e->road_only ? 2 : 1;
 }
 
 static double power(const double *u, size_t n)
@@ -114,6 +129,28 @@ static size_t reliable(const est *e, size_t nout)
     return n;
 }
 
+/* estimate() for a quarter car; with an actuator recorded, relative to the
+ * road alone (road_only) when the two inputs are nearly collinear over the
+ * band (median condition above RF_REC_COLLINEAR): their paths cannot be
+ * told apart, and the two-input estimate would be noise. */
+static rf_status est_quarter(const rf_record *r, double lo, double hi, est *e)
+{
+    rf_status st = estimate(r, lo, hi, e);
+    double *v, med;
+    size_t k, n = e->nbin[0];
+    if (st != RF_OK || !r->act || n == 0) return st;
+    if (!(v = malloc(n * sizeof *v))) return RF_ENOMEM;
+    for (k = 0; k < n; k++) v[k] = e->bin[0][k].cond;
+    med = median_of(v, n);
+    for (k = 0; k < n; k++) v[k] = e->bin[0][k].cond;   /* median_of sorted them */
+    if (!(med > RF_REC_COLLINEAR)) { free(v); return RF_OK; }
+    est_free(e);
+    e->road_only = 1;
+    e->cond = v;
+    e->ncond = n;
+    return estimate(r, lo, hi, e);
+}
+
 /* estimate() for a half car's two pads, falling back to the reference pad
  * alone (the pad that moves most) when they are nearly collinear over the
  * band (a pattern, a delayed road: median condition above
@@ -124,7 +161,8 @@ static rf_status est_settle(const rf_record *r, double lo, double hi, est *e)
     est one = *e;
     rf_status st;
     double med = INFINITY;
-    if (!e->pads || e->ni != 2) return estimate(r, lo, hi, e);
+    if (!e->pads) return est_quarter(r, lo, hi, e);
+    if (e->ni != 2) return estimate(r, lo, hi, e);
     one.ni = 1;
     one.pad[0] = power(r->u[1], r->ns) > power(r->u[0], r->ns) ? 1 : 0;
     if ((st = estimate(r, lo, hi, &one)) != RF_OK) { est_free(&one); return st; }
@@ -226,6 +264,8 @@ static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, doubl
     *es = *e;
     memset(es->bin, 0, sizeof es->bin);
     memset(es->nbin, 0, sizeof es->nbin);
+    es->cond = NULL;   /* e's own */
+    es->ncond = 0;
     if (!y) return RF_ENOMEM;
     if ((st = predict(m, fx, gain, r, y)) == RF_OK) {
         for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
@@ -742,7 +782,7 @@ static rf_status gap_model(const rf_model *m, const rf_rig_effects *fx, double g
                            gap_cnt *cnt)
 {
     if (r->x0) return decay_sums(m, fx, gain, r, band_lo, sum, count, ss, cnt);
-    if (has_effect(fx) || e->pads)
+    if (has_effect(fx) || simulated(e))
         return gap_sums_sim(m, fx, gain, r, e, lo, hi, band_lo, sum, count, ss, cnt);
     return gap_sums(m, r, e, band_lo, sum, count, ss, cnt);
 }
@@ -776,11 +816,15 @@ static double median_cond(const est *e, size_t n)
     double *v, med;
     size_t i, j, m = 0, tot = 0;
     for (i = 0; i < n; i++)
-        if (!e[i].pads || e[i].ni == 2) tot += e[i].nbin[0];
+        if (e[i].road_only) tot += e[i].ncond;
+        else if (!e[i].pads || e[i].ni == 2) tot += e[i].nbin[0];
     if (!tot || !(v = malloc(tot * sizeof *v))) return 1;
     for (i = 0; i < n; i++)
-        for (j = 0; j < e[i].nbin[0]; j++)
-            if (!e[i].pads || e[i].ni == 2) v[m++] = e[i].bin[0][j].cond;
+        if (e[i].road_only)
+            for (j = 0; j < e[i].ncond; j++) v[m++] = e[i].cond[j];
+        else
+            for (j = 0; j < e[i].nbin[0]; j++)
+                if (!e[i].pads || e[i].ni == 2) v[m++] = e[i].bin[0][j].cond;
     med = m ? median_of(v, m) : 1;
     free(v);
     return med;
@@ -851,6 +895,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         if (!rec[r].x0 && (st = est_settle(&rec[r], lo, hi, &e[r])) != RF_OK) goto done;
     out->input_cond = rec[0].act || nw > 1 ? median_cond(e, nrec) : 1.0;
     out->pads_separated = nw == 2;
+    for (r = 0; r < nrec; r++) out->road_only |= e[r].road_only;
     for (r = nrec; r-- > 0;)
         if (e[r].pads && e[r].ni == 1) {
             out->pads_separated = 0;
@@ -1066,13 +1111,14 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
     if (rf_system_assemble(bare, &sb) != RF_OK || rf_system_assemble(fitted, &sf) != RF_OK)
         return RF_EINVAL;
     if (sb.nw > 1) est_pads(r, sb.nw, &e);
-    sim = e.pads || has_effect(fx);
     if ((st = rf_estimate_band(u, inputs(r, &e, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
     if ((st = est_settle(r, lo, hi, &e)) != RF_OK) goto done;
+    sim = simulated(&e) || has_effect(fx);
     ni = e.pads ? e.ni : 1;
     if (sim) {
         if ((st = sim_estimate(fitted, fx, gain, r, &e, lo, hi, &es)) != RF_OK) goto done;
-        if (e.pads && (st = sim_estimate(bare, NULL, 1.0, r, &e, lo, hi, &eb)) != RF_OK) goto done;
+        if (simulated(&e) && (st = sim_estimate(bare, NULL, 1.0, r, &e, lo, hi, &eb)) != RF_OK)
+            goto done;
     }
     if (!e.pads && (rf_system_input(&sb, "road", 0, &ib) != RF_OK ||
                     rf_system_input(&sf, "road", 0, &inf) != RF_OK)) {
@@ -1098,8 +1144,8 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
                 q->meas = b->h[i];
                 q->coherence = b->coherence;
                 q->rel_err = b->rel_err[i];
-                if (e.pads && k < eb.nbin[j]) q->bare = eb.bin[j][k].h[i];
-                else if (e.pads) q->bare = NAN;
+                if (simulated(&e) && k < eb.nbin[j]) q->bare = eb.bin[j][k].h[i];
+                else if (simulated(&e)) q->bare = NAN;
                 else rf_frf_eval(wb, &ib, &ob, 1, b->f_hz, &q->bare);
                 if (sim && k < es.nbin[j]) q->fitted = es.bin[j][k].h[i];
                 else if (sim) q->fitted = NAN;
