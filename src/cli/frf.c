@@ -1,6 +1,7 @@
 /* ridefrf frf — frequency response table (doc/interface.md §4). */
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #include "cli.h"
 #include "ridefrf/fmt.h"
@@ -111,6 +112,10 @@ static void frf_binary_note(FILE *out, const rf_output *outs, size_t nout, size_
  * the grid. */
 enum { FRF_BLOCK = 512, FRF_BLOCKS_PER_THREAD = 2 };
 
+/* Progress on a terminal from this many rows (about a second of a 7-DOF
+ * table on one core); below it progress is noise. */
+#define FRF_PROGRESS_MIN_ROWS 2000000u
+
 typedef struct {
     const rf_grid *g;
     const rf_input *in;
@@ -166,7 +171,8 @@ static int frf_rows(const rf_system *s, const rf_grid *g, const rf_input *in,
     size_t nblocks = (end - begin + FRF_BLOCK - 1) / FRF_BLOCK, nrun, t, k;
     frf_run x = {g, in, outs, nout, begin, end, 0, binary, csv, NULL, NULL, 0, NULL, NULL, NULL, NULL};
     rf_parallel *pool = NULL;
-    int r = 0;
+    int r = 0, progress = isatty(STDERR_FILENO) && end - begin >= FRF_PROGRESS_MIN_ROWS;
+    time_t shown = time(NULL);
     if (nthreads > 1 && nblocks > 1 && !(pool = rf_parallel_alloc(nthreads)))
         return cli_fail("frf", "cannot start %u threads", nthreads);
     nthreads = rf_parallel_threads(pool);
@@ -191,7 +197,14 @@ static int frf_rows(const rf_system *s, const rf_grid *g, const rf_input *in,
             fwrite(x.text + k * x.cap, 1, x.len[k], stdout);
             *nsing += x.nsing[k];
         }
+        if (progress && time(NULL) != shown) {
+            size_t done = (x.first + nrun) * FRF_BLOCK;
+            shown = time(NULL);
+            fprintf(stderr, "\rridefrf frf: %zu/%zu rows", done < end - begin ? done : end - begin,
+                    end - begin);
+        }
     }
+    if (progress) fprintf(stderr, "\rridefrf frf: %zu/%zu rows\n", end - begin, end - begin);
 out:
     for (t = 0; x.w && t < nthreads; t++) rf_frf_free(x.w[t]);
     free(x.w);
