@@ -115,10 +115,11 @@ expect_error "unknown option '--shape' (did you mean '--shapes'?)" modes $q --sh
 
 # a long frf: quiet in pipes, progress on a terminal (util-linux script gives
 # stderr one), the table itself the same
-"$bin" frf $q --grid log:0.1:100:2000000 >"$tmp/long" 2>"$tmp/err" && [ ! -s "$tmp/err" ] && ok ||
-    bad "frf writes to stderr in a pipe"
+# (checksums: the table is ~150 MB)
+{ "$bin" frf $q --grid log:0.1:100:2000000 2>"$tmp/err"; echo "rc $?"; } | cksum >"$tmp/long" &&
+    [ ! -s "$tmp/err" ] && ok || bad "frf writes to stderr in a pipe"
 if command -v script >/dev/null 2>&1; then
-    timeout 120 script -qefc "$bin frf $q --grid log:0.1:100:2000000 -j 2 >$tmp/long2" \
+    timeout 120 script -qefc "{ $bin frf $q --grid log:0.1:100:2000000 -j 2; echo \"rc \$?\"; } | cksum >$tmp/long2" \
         "$tmp/tty" >/dev/null 2>&1 </dev/null
     grep -q 'ridefrf frf: 2000000/2000000 rows' "$tmp/tty" && ok || bad "frf: no progress on a terminal"
     cmp -s "$tmp/long" "$tmp/long2" && ok || bad "frf: the table differs under a terminal"
