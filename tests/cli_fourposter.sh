@@ -113,5 +113,21 @@ awk 'BEGIN {print "# t zr"; for (k = 0; k < 100; k++) print k * 0.01, 0}' >"$tmp
 expect_error "column 'zr': a half car has one road column per wheel pad" rig $h --series "$tmp/q.ts"
 expect_error "--release: quarter car only" rig $h --series "$tmp/still.ts" --release 0.01
 
-echo "$pass passed, $fail failed"
-[ $fail -eq 0 ]
+# progress of the rig's points on a terminal (script(1) gives stderr one): shown
+# once a run lasts over a second, and never in a pipe
+f=examples/sedan_full.car
+"$bin" rig $f --effect friction_susp_rl:F=60 --grid log:0.5:20:6 >/dev/null 2>"$tmp/e" &&
+    [ ! -s "$tmp/e" ] && ok || bad "rig writes to stderr in a pipe: $(cat "$tmp/e")"
+if command -v script >/dev/null 2>&1; then
+    t0=$(date +%s)
+    timeout 300 script -qefc "$bin rig $f --effect friction_susp_rl:F=60 --grid log:0.5:20:40 >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    t1=$(date +%s)
+    if tr '\r' '\n' <"$tmp/tty" | grep -q '^ridefrf rig: [0-9]*/320 points'; then ok
+    elif [ $((t1 - t0)) -le 2 ]; then skipped "rig progress: the run took under 2 s, nothing to show"
+    else bad "rig: no progress on a terminal after $((t1 - t0)) s"; fi
+else
+    bad "script (util-linux) missing: rig progress on a terminal not checked"
+fi
+
+summary

@@ -113,6 +113,19 @@ char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout
  * Prints the error and returns CLI_EXIT_USAGE for anything else. */
 int cli_threads(const char *verb, const char *jobs_text, unsigned *nthreads);
 
+/* Progress of a loop over points on stderr when it is a terminal: at most
+ * one "\rridefrf VERB: DONE/TOTAL UNIT" a second (so runs under a second
+ * show nothing), the line cleared by cli_progress_end. */
+typedef struct {
+    const char *verb, *unit;
+    size_t total;
+    int on, shown;
+    long last;
+} cli_progress;
+void cli_progress_start(cli_progress *p, const char *verb, const char *unit, size_t total);
+void cli_progress_step(cli_progress *p, size_t done);
+void cli_progress_end(cli_progress *p);
+
 int cli_frf(int argc, char **argv);
 int cli_diagnose(int argc, char **argv);
 int cli_modes(int argc, char **argv);

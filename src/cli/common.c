@@ -3,6 +3,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 #include "cli.h"
 #include "ridefrf/fmt.h"
 #include "ridefrf/parallel.h"
@@ -237,4 +239,29 @@ size_t cli_mode_energy(const rf_system *s, const rf_mode *md, double *share)
     }
     for (j = 0; j < s->n; j++) share[j] = sum > 0 ? share[j] / sum : 0;
     return dom;
+}
+
+void cli_progress_start(cli_progress *p, const char *verb, const char *unit, size_t total)
+{
+    p->verb = verb;
+    p->unit = unit;
+    p->total = total;
+    p->on = isatty(STDERR_FILENO);
+    p->shown = 0;
+    p->last = (long)time(NULL);
+}
+
+void cli_progress_step(cli_progress *p, size_t done)
+{
+    long now;
+    if (!p->on || (now = (long)time(NULL)) == p->last) return;
+    p->last = now;
+    p->shown = 1;
+    fprintf(stderr, "\rridefrf %s: %zu/%zu %s", p->verb, done, p->total, p->unit);
+}
+
+void cli_progress_end(cli_progress *p)
+{
+    if (p->shown) fputs("\r\033[K", stderr);
+    p->shown = 0;
 }

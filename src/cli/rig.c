@@ -599,6 +599,7 @@ static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_arg
     rf_rig_options ropt = rf_rig_options_default();
     rf_rng gen = rf_rng_init(p->seed), tsgen = rf_rng_init(p->seed + RIG_TS_SEED_OFFSET);
     rf_rig_harmonics *res = malloc(p->nf * RF_RIG_NOUT * sizeof *res);
+    cli_progress prog;
     int rc = 0;
     if (!res) return cli_fail("rig", "out of memory");
     setvbuf(stdout, buf, _IOFBF, sizeof buf);
@@ -610,10 +611,12 @@ static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_arg
             return CLI_EXIT_USAGE;
         }
     }
+    cli_progress_start(&prog, "rig", "points", p->namps * p->nf);
     for (j = 0; j < p->namps && !rc; j++) {
         for (i = 0; i < p->nf && !rc; i++) {
             rf_rig_harmonics *h = &res[i * RF_RIG_NOUT];
             rf_status st;
+            cli_progress_step(&prog, j * p->nf + i);
             if (tsf) {
                 blk.n = 0;
                 st = rf_rig_point_ex(m, &p->fx, &ropt, p->f_hz[i], p->amps[j], h, NULL,
@@ -630,6 +633,7 @@ static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_arg
                 st = rf_rig_point(m, &p->fx, NULL, p->f_hz[i], p->amps[j], h);
             }
             if (st == RF_ENOCONV) {   /* not periodic: the last cycles are still data */
+                cli_progress_end(&prog);
                 fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m did not settle "
                         "to a periodic response; its row reports the last cycles\n", p->f_hz[i],
                         p->amps[j]);
@@ -638,6 +642,7 @@ static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_arg
             }
             if (st != RF_OK) {
                 fflush(stdout);
+                cli_progress_end(&prog);
                 fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", p->f_hz[i],
                         p->amps[j], rf_strerror(st));
                 rc = CLI_EXIT_USAGE;
@@ -654,6 +659,7 @@ static int rig_stepped(const cli_common *c, const rf_model *m, const cli_rig_arg
                 cli_rig_put_row(c->csv, p->f_hz[i], NULL, p->amps[j], out_names[p->outsel[q]], &h);
             }
     }
+    cli_progress_end(&prog);
     free(res);
     free(blk.v);
     if (rc) {

@@ -272,6 +272,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     double noise_rel = 0, noise_ph = 0;
     unsigned long long seed = 1;
     rf_rig_harmonics *res;
+    cli_progress prog;
     char err[512];
     rf_rng gen;
     int full = m.kind == RF_FULL;
@@ -330,15 +331,18 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     } else {
         printf("f_hz,input,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
     }
+    cli_progress_start(&prog, "rig", "points", namps * ni * nf);
     for (j = 0; j < namps; j++)
         for (i = 0; i < ni; i++) {
             double sign[RF_MAX_WHEEL];
             size_t k;
             rf_pad_signs(&s, inputs[i], sign);
             for (k = 0; k < nf; k++) {
-                rf_status st = rf_rig_car_point(&m, fx, nfx, NULL, flist[k], amps[j], sign,
-                                                &res[k * nsys]);
+                rf_status st;
+                cli_progress_step(&prog, (j * ni + i) * nf + k);
+                st = rf_rig_car_point(&m, fx, nfx, NULL, flist[k], amps[j], sign, &res[k * nsys]);
                 if (st == RF_ENOCONV) {
+                    cli_progress_end(&prog);
                     fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m, input %s did "
                             "not settle to a periodic response; its rows report the last cycles\n",
                             flist[k], amps[j], rf_pad_name(&s, inputs[i]));
@@ -347,6 +351,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
                 }
                 if (st != RF_OK) {
                     fflush(stdout);
+                    cli_progress_end(&prog);
                     fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[k],
                             amps[j], rf_strerror(st));
                     free(res);
@@ -371,6 +376,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
                 }
             }
         }
+    cli_progress_end(&prog);
     if (ndropped && !c->csv)
         printf("# dropped %zu rows whose output the pattern does not move (below %g of the pads' "
                "scale), as a channel floor would\n", ndropped, RIG_CAR_QUIET);
