@@ -237,36 +237,84 @@ static long table_run(const char *bin, const char *model, const char *format, si
     return ru.ru_maxrss;
 }
 
-/* Wall time of one `ridefrf diagnose ...` run (stdout to /dev/null), or a
- * negative value when it fails. */
-static double diag_run(char *const *args)
+/* Wall time of one `ridefrf ...` run (stdout to out, NULL: /dev/null), or
+ * a negative value when it fails. */
+static double run_to(char *const *args, const char *out)
 {
     int status;
     double t0 = now();
     pid_t pid = fork();
     if (pid == 0) {
-        if (!freopen("/dev/null", "w", stdout)) _exit(127);
+        if (!freopen(out ? out : "/dev/null", "w", stdout)) _exit(127);
         execv(args[0], args);
         _exit(127);
     }
     if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
         WEXITSTATUS(status) != 0) {
-        fprintf(stderr, "bench: %s diagnose failed\n", args[0]);
+        fprintf(stderr, "bench: %s %s failed\n", args[0], args[1]);
         failed = 1;
         return -1;
     }
     return now() - t0;
 }
 
+static double diag_run(char *const *args)
+{
+    return run_to(args, NULL);
+}
+
+/* diagnose_records_nl: a 30 s, 500 Hz record of a quarter car with
+ * suspension friction (a 0.5-12.5 Hz chirp of 8 mm through `ridefrf rig
+ * --effect friction_susp:F=150` with 0.5 % noise), the nonlinear search on
+ * records (target 30 s); the files under TMPDIR. */
+static void diag_records_nl(char *bin, const char *examples)
+{
+    const char *tmpdir = getenv("TMPDIR");
+    char in[512], rec[512], model[512], verb_rig[] = "rig", verb[] = "diagnose",
+         series[] = "--series", eff[] = "--effect", effv[] = "friction_susp:F=150",
+         outs[] = "--outputs", outv[] = "zs_acc,travel", noise[] = "--noise", nv[] = "0.005",
+         mode[] = "--mode", mv[] = "record";
+    char *rig[] = {bin, verb_rig, model, series, in, eff, effv, outs, outv, noise, nv, NULL};
+    char *diag[] = {bin, verb, model, rec, mode, mv, NULL};
+    FILE *f;
+    int fd;
+    size_t k;
+    double t;
+    snprintf(model, sizeof model, "%s/rmit_quarter.car", examples);
+    snprintf(in, sizeof in, "%s/ridefrf-bench-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+    snprintf(rec, sizeof rec, "%s", in);
+    if ((fd = mkstemp(in)) < 0 || !(f = fdopen(fd, "w"))) {
+        fprintf(stderr, "bench: cannot write %s\n", in);
+        failed = 1;
+        return;
+    }
+    fprintf(f, "# t zr\n");
+    for (k = 0; k < 15000; k++) {
+        double tk = (double)k / 500, env = tk < 1 ? tk : 1;
+        fprintf(f, "%.6f %.9g\n", tk, 0.008 * env * sin(TWO_PI * (0.5 * tk + 0.2 * tk * tk)));
+    }
+    fclose(f);
+    if ((fd = mkstemp(rec)) >= 0) {
+        close(fd);
+        if (run_to(rig, rec) > 0 && (t = diag_run(diag)) > 0)
+            report("diagnose_records_nl", 1, t, "s", 30.0 / t, -1);
+        remove(rec);
+    } else {
+        failed = 1;
+    }
+    remove(in);
+}
+
 /* The diagnosis lines: two 30 s, 500 Hz chirp records and a held-out one of
- * the lab rig (target 30 s), a compound stepped-sine case (target 60 s) at
- * 1 and at 2 threads, the faster of two runs each, and a full car on a
+ * the lab rig (target 30 s), diagnose_records_nl (target 30 s), a compound
+ * stepped-sine case (target 60 s) at 1 and at 2 threads, the faster of two
+ * runs each, and a full car on a
  * four-poster rig (4 patterns x 30 frequencies x 2 pad amplitudes x 9
  * outputs, less the outputs a symmetric car does not move under a pattern:
  * 1795 rows; target 60 s); the ratio is target / time, so >= 1 meets it.
  * Then the speed-up of 2 threads over 1 on the compound case (target 1.7,
  * the ratio its value over the target). */
-static void diag_bench(const char *bin)
+static void diag_bench(const char *bin, const char *examples)
 {
     char b[512], c1[] = "tests/data/cases/labrig_chirp/model.car",
          r1[] = "tests/data/cases/labrig_chirp/rec_a.ts", r2[] = "tests/data/cases/labrig_chirp/rec_b.ts",
@@ -281,6 +329,7 @@ static void diag_bench(const char *bin)
     int j, rep;
     snprintf(b, sizeof b, "%s", bin);
     if ((t = diag_run(rec)) > 0) report("diagnose_records", 3, t, "s", 30.0 / t, -1);
+    diag_records_nl(b, examples);
     for (j = 0; j < 2; j++) {
         char *cmp[] = {b, verb, c2, m2, jopt, jn[j], NULL};
         for (rep = 0; rep < 2; rep++)
@@ -454,7 +503,7 @@ int main(int argc, char **argv)
         printf("# writing 1e7 rows costs %.3g times computing them as a table, "
                "%.3g times as --format binary\n", s7 / (tc * 10), b7 / (tc * 10));
     }
-    diag_bench(argv[1]);
+    diag_bench(argv[1], argv[2]);
     if (failed) fprintf(stderr, "bench: FAILED (difference above %g or a run failed)\n", TOL);
     return failed;
 }

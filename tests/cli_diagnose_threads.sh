@@ -1,7 +1,7 @@
 #!/bin/sh
 # diagnose -j N: the rig runs of the fits on N threads, the report (text,
 # --table and --json) byte-identical to one thread on every practice case,
-# the compound one included; progress only on a terminal; -j errors. Kept
+# the compound one and records included; progress only on a terminal; -j errors. Kept
 # out of cli_diagnose.sh, which CI also runs under valgrind: these are full
 # diagnoses with the virtual rig (seconds each natively).
 . tests/lib.sh
@@ -50,6 +50,16 @@ h=examples/hatchback_half.car
     --amps 0.003,0.006 >"$tmp/fp.tsv" && ok || bad "four-poster rig run"
 same 2 $h "$tmp/fp.tsv" --table "$tmp/t"
 grep -q '^effect: friction_susp_r F = ' "$tmp/s1" && ok || bad "four-poster: friction_susp_r not found"
+# the records route: the linear fit's candidates and the nonlinear search on
+# the pool (the lab rig's chirps with a held-out record; a record with
+# suspension friction, one 12 s chirp through the rig)
+c=$cases/labrig_chirp
+same "2 env" $c/model.car $c/rec_a.ts $c/rec_b.ts --holdout $c/rec_c.ts --json
+awk 'BEGIN {print "# t zr"; for (k = 0; k < 2400; k++) {t = k / 200;
+     printf "%.6f %.9g\n", t, 0.008 * (t < 1 ? t : 1) * sin(6.2831853 * (0.5 * t + 0.6 * t * t))}}' >"$tmp/in.ts"
+"$bin" rig examples/rmit_quarter.car --series "$tmp/in.ts" --effect friction_susp:F=150 \
+    --outputs zs_acc,travel --noise 0.005 >"$tmp/fr.ts" && ok || bad "rig --series"
+same 2 examples/rmit_quarter.car "$tmp/fr.ts" --mode record
 
 # progress on a terminal (util-linux script gives stderr one), none in a pipe
 c=$cases/tire_damping

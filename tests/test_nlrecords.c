@@ -130,7 +130,7 @@ static void run(const truth *q, const road_spec *x, rf_records_diagnosis *d)
         make_record(q, &x[i], &bufs[i]);
         rec[i] = bufs[i].r;
     }
-    CHECK(rf_records_diagnose(&m, rec, 2, NULL, d) == RF_OK);
+    CHECK(rf_records_diagnose(&m, rec, 2, NULL, NULL, d) == RF_OK);
 }
 
 /* No linear term found besides the ones named (a ',' separated list). */
@@ -154,10 +154,12 @@ static void test_friction_susp(void)
     truth q = nominal;
     q.f_susp = 150;
     run(&q, chirps, &d);
-    CHECK(d.nl.effect == RF_EFFECT_FRICTION_SUSP);
-    CHECK_CLOSE(d.nl.p[0], 150, 0, 0.05);
+    CHECK(d.nl.neffect == 1);   /* one effect, no second one beside it */
+    CHECK(d.nl.eff[0].effect == RF_EFFECT_FRICTION_SUSP);
+    CHECK_CLOSE(d.nl.eff[0].p[0], 150, 0, 0.05);
     CHECK(only_terms(&d, ""));
-    CHECK(!d.nl.at_bound[0]);
+    CHECK(!d.nl.eff[0].at_bound[0]);
+    CHECK(!d.unsure);
     CHECK(d.nrmse_after < 0.5 * d.nrmse_before);
 }
 
@@ -168,8 +170,9 @@ static void test_friction_body_random(void)
     truth q = nominal;
     q.f_body = 100;
     run(&q, x, &d);
-    CHECK(d.nl.effect == RF_EFFECT_FRICTION_BODY);
-    CHECK_CLOSE(d.nl.p[0], 100, 0, 0.05);
+    CHECK(d.nl.neffect == 1);
+    CHECK(d.nl.eff[0].effect == RF_EFFECT_FRICTION_BODY);
+    CHECK_CLOSE(d.nl.eff[0].p[0], 100, 0, 0.05);
     CHECK(only_terms(&d, ""));
 }
 
@@ -180,9 +183,10 @@ static void test_damper_asym(void)
     q.c_comp = 600;
     q.c_reb = 1800;
     run(&q, chirps, &d);
-    CHECK(d.nl.effect == RF_EFFECT_DAMPER_ASYM);
-    CHECK_CLOSE(d.nl.p[0], 600, 0, 0.05);
-    CHECK_CLOSE(d.nl.p[1], 1800, 0, 0.05);
+    CHECK(d.nl.neffect == 1);
+    CHECK(d.nl.eff[0].effect == RF_EFFECT_DAMPER_ASYM);
+    CHECK_CLOSE(d.nl.eff[0].p[0], 600, 0, 0.05);
+    CHECK_CLOSE(d.nl.eff[0].p[1], 1800, 0, 0.05);
     CHECK(only_terms(&d, ""));
 }
 
@@ -194,8 +198,9 @@ static void test_compound(void)
     q.f_susp = 120;
     q.kt = 1.3 * nominal.kt;
     run(&q, chirps, &d);
-    CHECK(d.nl.effect == RF_EFFECT_FRICTION_SUSP);
-    CHECK_CLOSE(d.nl.p[0], 120, 0, 0.05);
+    CHECK(d.nl.neffect == 1);
+    CHECK(d.nl.eff[0].effect == RF_EFFECT_FRICTION_SUSP);
+    CHECK_CLOSE(d.nl.eff[0].p[0], 120, 0, 0.05);
     CHECK(param(&d, "kt")->state == RF_UP_FOUND);
     CHECK_CLOSE(param(&d, "kt")->value, q.kt, 0, 0.05);
     if (!CHECK(only_terms(&d, "kt"))) {
@@ -205,12 +210,44 @@ static void test_compound(void)
     }
 }
 
+/* Two nonlinear effects at once: suspension friction and an asymmetric
+ * damper, both found (the one alone leaves a gap the other closes). */
+static void test_two_effects(void)
+{
+    static rf_records_diagnosis d;
+    const rf_nlrec_effect *fr = NULL, *da = NULL;
+    size_t i;
+    truth q = nominal;
+    q.f_susp = 140;
+    q.c_comp = 700;
+    q.c_reb = 1700;
+    run(&q, chirps, &d);
+    CHECK(d.nl.neffect == 2);
+    for (i = 0; i < d.nl.neffect; i++) {
+        if (d.nl.eff[i].effect == RF_EFFECT_FRICTION_SUSP) fr = &d.nl.eff[i];
+        if (d.nl.eff[i].effect == RF_EFFECT_DAMPER_ASYM) da = &d.nl.eff[i];
+    }
+    if (CHECK(fr && da)) {
+        CHECK_CLOSE(fr->p[0], 140, 0, 0.05);
+        CHECK_CLOSE(da->p[0], 700, 0, 0.05);
+        CHECK_CLOSE(da->p[1], 1700, 0, 0.05);
+    } else {
+        for (i = 0; i < d.nl.neffect; i++)
+            fprintf(stderr, "effect %s %g %g\n", rf_effect_name(d.nl.eff[i].effect),
+                    d.nl.eff[i].p[0], d.nl.eff[i].p[1]);
+    }
+    CHECK(d.nl.eff[0].importance >= d.nl.eff[1].importance);
+    CHECK(only_terms(&d, ""));
+    CHECK(d.nl.val_after < d.nl.cand[0].val_loss);   /* below the best single effect */
+    CHECK(!d.unsure);
+}
+
 /* The model is right: no effect, no term. */
 static void test_none(void)
 {
     static rf_records_diagnosis d;
     run(&nominal, chirps, &d);
-    CHECK(d.nl.effect == RF_EFFECT_NONE);
+    CHECK(d.nl.neffect == 0);
     CHECK(d.up.nterm == 0);
     CHECK(!d.unsure);
 }
@@ -221,6 +258,7 @@ int main(void)
     test_friction_body_random();
     test_damper_asym();
     test_compound();
+    test_two_effects();
     test_none();
     return check_summary();
 }

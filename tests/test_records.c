@@ -124,7 +124,7 @@ static void run(const truth *q, const excitation *x, size_t n, double noise,
         make_record(q, &x[i], noise, &bufs[i]);
         rec[i] = bufs[i].r;
     }
-    CHECK(rf_records_diagnose(&m, rec, n - 1, &rec[n - 1], d) == RF_OK);
+    CHECK(rf_records_diagnose(&m, rec, n - 1, &rec[n - 1], NULL, d) == RF_OK);
 }
 
 /* Two wrong parameters and a wrong actuator gain, held-out record at

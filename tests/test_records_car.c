@@ -169,7 +169,7 @@ static void run(const truth *q, const excitation *x, size_t n, rf_records_diagno
         make_record(q, &x[i], 20e-6, &bufs[i]);
         rec[i] = bufs[i].r;
     }
-    CHECK(rf_records_diagnose(&m, rec, n - 1, &rec[n - 1], d) == RF_OK);
+    CHECK(rf_records_diagnose(&m, rec, n - 1, &rec[n - 1], NULL, d) == RF_OK);
 }
 
 /* Rear springs 25 % softer: ksr found to 5 %, nothing else; chirp records

@@ -157,7 +157,7 @@ static void run(const car *truth, const car *file, rf_records_diagnosis *d)
             rec[i].x0 = bufs[i].x0;
     }
     CHECK_CLOSE(bufs[0].x0[0], 0.02, 0, 0.01);
-    CHECK(rf_records_diagnose(&m, rec, 2, &rec[2], d) == RF_OK);
+    CHECK(rf_records_diagnose(&m, rec, 2, &rec[2], NULL, d) == RF_OK);
 }
 
 static const car quarter = {0, 320, 0, 0, 0, {35, 0}, {21000, 0}, {900, 0}, {190000, 0}, {0, 0}};
@@ -174,7 +174,7 @@ static void test_linear_cs(void)
     CHECK(is_term(&d, "cs") && d.up.nterm == 1);
     CHECK_CLOSE(param(&d, "cs")->value, 1350, 0, 0.05);
     CHECK(param(&d, "ms")->state == RF_UP_FIXED);
-    CHECK(d.nl.effect == RF_EFFECT_NONE);
+    CHECK(d.nl.neffect == 0);
     CHECK(!d.friction_signature);
     CHECK(d.holdout_gap_before_db > 1 && d.holdout_gap_after_db < 0.2);
     CHECK(d.holdout_nrmse_after[0] < 0.02);
@@ -187,7 +187,7 @@ static void test_none(void)
 {
     static rf_records_diagnosis d;
     run(&quarter, &quarter, &d);
-    CHECK(d.up.nterm == 0 && d.nl.effect == RF_EFFECT_NONE);
+    CHECK(d.up.nterm == 0 && d.nl.neffect == 0);
     CHECK(!d.friction_signature && !d.unsure);
     CHECK(d.holdout_gap_after_db < 0.2);
 }
@@ -202,8 +202,8 @@ static void test_friction(void)
     t.fr[0] = 40;
     run(&t, &f, &d);
     CHECK(d.friction_signature);
-    CHECK(d.nl.effect == RF_EFFECT_FRICTION_SUSP);
-    CHECK_CLOSE(d.nl.p[0], 40, 0, 0.1);
+    CHECK(d.nl.neffect == 1 && d.nl.eff[0].effect == RF_EFFECT_FRICTION_SUSP);
+    CHECK_CLOSE(d.nl.eff[0].p[0], 40, 0, 0.1);
     CHECK(d.holdout_nrmse_after[0] < 0.05);
 }
 

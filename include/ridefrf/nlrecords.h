@@ -15,9 +15,13 @@
  * update.h (leave one record out; alternate time blocks of one record). The
  * best candidate is kept when its validation loss is below (1 −
  * RF_UPDATE_MIN_GAIN) times that of the linear fit and the fall exceeds
- * RF_NLREC_NOISE_SHARE of what sensor noise alone gives. Candidates run in
- * parallel (rf_parallel_*); each job owns its buffers and the result does
- * not depend on the number of threads. */
+ * RF_NLREC_NOISE_SHARE of what sensor noise alone gives. While a gap is
+ * left (validation loss above RF_NLREC_SEEK times the noise's), a second
+ * effect is sought the same way beside the kept one (both fitted jointly,
+ * from the first one's fit) and kept by the same rule against the
+ * one-effect model. Candidates run in parallel (rf_parallel_*); each job
+ * owns its buffers and the result does not depend on the number of
+ * threads. */
 #ifndef RIDEFRF_NLRECORDS_H
 #define RIDEFRF_NLRECORDS_H
 
@@ -30,6 +34,8 @@ extern "C" {
 #endif
 
 #define RF_NLREC_NCAND 6
+/* Nonlinear effects in one model at the most. */
+#define RF_NLREC_MAX_EFFECTS 2
 /* The fall of the validation loss that keeps an effect must exceed this
  * share of the sensor-noise loss of the validation data. */
 #define RF_NLREC_NOISE_SHARE 0.1
@@ -54,39 +60,49 @@ typedef struct {
                                 (owned; rf_nlrec_free) */
 } rf_nlrec_candidate;
 
+/* A kept effect. */
 typedef struct {
-    int sought;                          /* 0: the linear fit left no gap to explain */
-    rf_effect effect;                    /* the kept effect, RF_EFFECT_NONE if none */
+    rf_effect effect;
     double p[RF_EFFECT_MAX_PARAMS], sigma[RF_EFFECT_MAX_PARAMS];
     int at_bound[RF_EFFECT_MAX_PARAMS];
-    double importance;                   /* loss increase without it */
-    rf_model fitted;                     /* the linear keys refitted with it */
-    rf_rig_effects fx;                   /* its rig effects */
+    double importance;                   /* loss increase without it, the rest kept */
+} rf_nlrec_effect;
+
+typedef struct {
+    int sought;                          /* 0: the linear fit left no gap to explain */
+    size_t neffect;                      /* effects kept, 0 .. RF_NLREC_MAX_EFFECTS */
+    rf_nlrec_effect eff[RF_NLREC_MAX_EFFECTS];   /* most important first */
+    rf_model fitted;                     /* the linear keys refitted with them */
+    rf_rig_effects fx;                   /* their rig effects */
     double gain;                         /* actuator gain (1 without a force record) */
     double loss_after;                   /* training loss on all data */
-    double val_lin, val_after, noise_val;
+    double val_lin, val_after, noise_val;   /* validation loss: linear, final; noise's */
+    rf_nlrec_model *fold;                /* with an effect: the final model's fits
+                                            without each fold (owned) */
     size_t ncand;
-    rf_nlrec_candidate cand[RF_NLREC_NCAND];   /* best first */
+    rf_nlrec_candidate cand[RF_NLREC_NCAND];   /* each effect alone, best first */
+    size_t ncand2;                       /* with one effect kept: each other effect */
+    rf_nlrec_candidate cand2[RF_NLREC_NCAND];  /* beside it (effect: the other), best first */
 } rf_nlrec_result;
 
 typedef struct {
-    unsigned threads;   /* 0: RIDEFRF_THREADS or the cores */
+    unsigned threads;   /* 0: the cores */
 } rf_nlrec_options;
 
-/* Seek a nonlinear effect on top of the linear update up (rf_update_fit of
- * model m on the same records, giving lin_fitted; not sought when its
- * validation loss is within RF_NLREC_SEEK of the noise, nor when one of its
- * parameters is at a search limit). With an effect kept,
- * the linear keys of up's terms are refitted with it and up->p[] (value,
- * sigma, state, importance) and up->term[] are updated; out->fitted and
- * out->gain are the final model either way. The records start at rest.
+/* Seek nonlinear effects (one, then a second beside it) on top of the
+ * linear update up (rf_update_fit of model m on the same records, giving
+ * lin_fitted; not sought when its validation loss is within RF_NLREC_SEEK
+ * of the noise). With an effect kept, the linear keys of up's terms are
+ * refitted with it and up->p[] (value, sigma, state, importance) and
+ * up->term[] are updated; out->fitted, out->fx and out->gain are the final
+ * model either way. The records start at rest.
  * RF_EINVAL for bad arguments or a model that is not a quarter car,
  * RF_ENOMEM. Call rf_nlrec_free(out) afterwards, whatever the status. */
 rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_result *up,
                        const rf_record *rec, size_t nrec, const rf_nlrec_options *opt,
                        rf_nlrec_result *out);
 
-/* Free the candidates' fold models (the result itself is the caller's). */
+/* Free the fold models (the result itself is the caller's). */
 void rf_nlrec_free(rf_nlrec_result *r);
 
 /* Outputs of model m with rig effects fx, driven by record r (road and

@@ -82,8 +82,8 @@ int rf_decay_friction(const rf_decay_shape *d);
 
 typedef struct {
     rf_update_result up;
-    rf_nlrec_result nl;          /* the nonlinear effect sought on top (its fold
-                                    models are freed: nl.cand[i].fold is NULL) */
+    rf_nlrec_result nl;          /* the nonlinear effects sought on top (their
+                                    fold models are freed: the fold pointers are NULL) */
     rf_model fitted;             /* the final model's linear part */
     rf_rig_effects fx;           /* its nonlinear effect (none: linear) */
     double gap_before_db, gap_after_db;
@@ -127,11 +127,17 @@ typedef struct {
     char why[256];
 } rf_records_diagnosis;
 
+typedef struct {
+    unsigned threads;   /* the fits' candidates on this many threads (0: the
+                           cores); the result does not depend on it */
+} rf_records_options;
+
 /* Diagnose model m (any kind) on nrec records, predicting holdout (may be
- * NULL). RF_EINVAL for bad arguments or records the model cannot take
- * (an output it does not have), RF_ENOMEM. */
+ * NULL); opt may be NULL (the cores). RF_EINVAL for bad arguments or records
+ * the model cannot take (an output it does not have), RF_ENOMEM. */
 rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
-                              const rf_record *holdout, rf_records_diagnosis *out);
+                              const rf_record *holdout, const rf_records_options *opt,
+                              rf_records_diagnosis *out);
 
 /* Samples over which a free-decay record's released state is estimated
  * (at least 4): x(t) = x0 + c·t² by least squares (at rest at the release, so

@@ -106,6 +106,9 @@ typedef struct {
     const char *const *candidates;   /* names to consider (NULL: every key + gain) */
     size_t ncandidates;
     size_t max_terms;                /* at most this many terms (0: no limit) */
+    unsigned threads;                /* the candidates of each term on this many
+                                        threads (0: the cores); the result does not
+                                        depend on it */
 } rf_update_options;
 
 rf_update_options rf_update_options_default(void);

@@ -423,7 +423,8 @@ int cli_diagnose(int argc, char **argv)
             return cli_fail("diagnose", "%s only apply to MEASURED tables and stepped or swept "
                             "sines, not to records of any excitation",
                             cand_list ? "--candidates" : "--table");
-        return cli_diagnose_records(&c, &m, &s, data, ndata, holdout, htable, hseries, json);
+        return cli_diagnose_records(&c, &m, &s, data, ndata, holdout, htable, hseries, json,
+                                    opt.nthreads);
     }
     if (ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
     if (m.kind != RF_QUARTER) {

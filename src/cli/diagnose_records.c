@@ -83,24 +83,38 @@ static void json_effect(rf_json *j, const rf_update_param *p)
     rf_json_end_object(j);
 }
 
-/* The nonlinear effect as an entry of effects/ranking. */
-static void json_nl_effect(rf_json *j, const rf_nlrec_result *nl, int sigma)
+/* A nonlinear effect as an entry of effects/ranking (left open). */
+static void json_nl_effect(rf_json *j, const rf_nlrec_effect *e, int sigma)
 {
     rf_json_begin_object(j);
-    rf_json_key(j, "effect"); rf_json_string(j, rf_effect_name(nl->effect));
-    rf_json_key(j, "params"); cli_json_effect_params(j, nl->effect, nl->p);
-    if (sigma) { rf_json_key(j, "params_sigma"); cli_json_effect_params(j, nl->effect, nl->sigma); }
+    rf_json_key(j, "effect"); rf_json_string(j, rf_effect_name(e->effect));
+    rf_json_key(j, "params"); cli_json_effect_params(j, e->effect, e->p);
+    if (sigma) { rf_json_key(j, "params_sigma"); cli_json_effect_params(j, e->effect, e->sigma); }
 }
 
-/* Where the nonlinear effect goes among the linear terms (by importance):
- * before term index nl_at; u->nterm when last; SIZE_MAX when there is none. */
-static size_t nl_position(const rf_records_diagnosis *d)
-{
+/* The terms of the final model, most important first: nonlinear effects
+ * (nl set, i into d->nl.eff) and linear terms (i into d->up.p). */
+typedef struct {
+    int nl;
     size_t i;
-    if (d->nl.effect == RF_EFFECT_NONE) return SIZE_MAX;
-    for (i = 0; i < d->up.nterm; i++)
-        if (d->nl.importance >= d->up.p[d->up.term[i]].importance) return i;
-    return d->up.nterm;
+} term_ref;
+
+static size_t terms_of(const rf_records_diagnosis *d, term_ref *t)
+{
+    size_t a = 0, b = 0, n = 0;
+    while (a < d->nl.neffect || b < d->up.nterm) {
+        int nl = a < d->nl.neffect &&
+                 (b == d->up.nterm || d->nl.eff[a].importance >= d->up.p[d->up.term[b]].importance);
+        t[n].nl = nl;
+        t[n++].i = nl ? a++ : d->up.term[b++];
+    }
+    return n;
+}
+
+/* A term that is a finding (an at-bound key is not). */
+static int is_finding(const rf_records_diagnosis *d, const term_ref *t)
+{
+    return t->nl || d->up.p[t->i].state == RF_UP_FOUND;
 }
 
 static const char *state_name(rf_up_state st)
@@ -160,7 +174,8 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     rf_json j;
     rf_output o;
     const rf_update_result *u = &d->up;
-    size_t i;
+    term_ref t[RF_NLREC_MAX_EFFECTS + RF_UPDATE_MAX_PARAMS];
+    size_t i, nt;
     rf_system_output(s, d->gap_output, &o);
     rf_json_init(&j, stdout);
     rf_json_begin_object(&j);
@@ -200,11 +215,14 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
         rf_json_end_array(&j);
         rf_system_output(s, d->gap_output, &o);
     }
-    if (nl_position(d) == 0) {
-        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(d->nl.effect));
-        rf_json_key(&j, "params"); cli_json_effect_params(&j, d->nl.effect, d->nl.p);
-    } else if (u->nterm) {
-        const rf_update_param *p = &u->p[u->term[0]];
+    nt = terms_of(d, t);
+    for (i = 0; i < nt && !is_finding(d, &t[i]); i++) continue;
+    if (i < nt && t[i].nl) {   /* "effect" and "params": the first of "effects" */
+        const rf_nlrec_effect *e = &d->nl.eff[t[i].i];
+        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(e->effect));
+        rf_json_key(&j, "params"); cli_json_effect_params(&j, e->effect, e->p);
+    } else if (i < nt) {
+        const rf_update_param *p = &u->p[t[i].i];
         char nm[RF_NAME_MAX + 8];
         rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
         rf_json_key(&j, "params");
@@ -225,36 +243,35 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
     for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 1);
-    for (i = 0; i <= u->nterm; i++) {
-        if (i == nl_position(d)) {
-            json_nl_effect(&j, &d->nl, 1);
+    for (i = 0; i < nt; i++) {
+        if (!is_finding(d, &t[i])) continue;
+        if (t[i].nl) {
+            json_nl_effect(&j, &d->nl.eff[t[i].i], 1);
             rf_json_end_object(&j);
+        } else {
+            json_effect(&j, &u->p[t[i].i]);
         }
-        if (i < u->nterm && u->p[u->term[i]].state == RF_UP_FOUND) json_effect(&j, &u->p[u->term[i]]);
     }
     rf_json_end_array(&j);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
     for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 0);
-    for (i = 0; i <= u->nterm; i++) {
-        const rf_update_param *p;
-        char nm[RF_NAME_MAX + 8];
-        if (i == nl_position(d)) {
-            json_nl_effect(&j, &d->nl, 0);
-            rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
-            rf_json_key(&j, "importance"); rf_json_number(&j, d->nl.importance);
+    for (i = 0; i < nt; i++) {
+        if (t[i].nl) {
+            json_nl_effect(&j, &d->nl.eff[t[i].i], 0);
+        } else {
+            const rf_update_param *p = &u->p[t[i].i];
+            char nm[RF_NAME_MAX + 8];
+            rf_json_begin_object(&j);
+            rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
+            rf_json_key(&j, "params");
+            rf_json_begin_object(&j);
+            rf_json_key(&j, p->name); rf_json_number(&j, p->value);
             rf_json_end_object(&j);
         }
-        if (i == u->nterm) break;
-        p = &u->p[u->term[i]];
-        rf_json_begin_object(&j);
-        rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        rf_json_key(&j, p->name); rf_json_number(&j, p->value);
-        rf_json_end_object(&j);
         rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
-        rf_json_key(&j, "importance"); rf_json_number(&j, p->importance);
+        rf_json_key(&j, "importance");
+        rf_json_number(&j, t[i].nl ? d->nl.eff[t[i].i].importance : u->p[t[i].i].importance);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
@@ -263,8 +280,12 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     rf_json_begin_array(&j);
     for (i = 0; i < u->nparam; i++)
         if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(&j, u->p[i].name);
-    for (i = 0; i < rf_effect_nparams(d->nl.effect); i++)
-        if (d->nl.at_bound[i]) rf_json_string(&j, rf_effect_param_name(d->nl.effect, i));
+    for (i = 0; i < d->nl.neffect; i++) {
+        size_t k;
+        for (k = 0; k < rf_effect_nparams(d->nl.eff[i].effect); k++)
+            if (d->nl.eff[i].at_bound[k])
+                rf_json_string(&j, rf_effect_param_name(d->nl.eff[i].effect, k));
+    }
     for (i = 0; i < d->ncorner; i++)
         if (d->corner_at_bound[i]) {
             char nm[RF_NAME_MAX + 16];
@@ -339,12 +360,24 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     return rf_json_finish(&j) == RF_OK ? 0 : cli_fail("diagnose", "write error on stdout");
 }
 
+/* The rest of a line of candidates: name and validation loss each. */
+static void candidates(const rf_nlrec_candidate *c, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (isfinite(c[i].val_loss)) printf(" %s %.4g", rf_effect_name(c[i].effect), c[i].val_loss);
+        else printf(" %s (screened out)", rf_effect_name(c[i].effect));
+    }
+    printf("\n");
+}
+
 static void write_text(const rf_records_diagnosis *d, const rf_system *s, const char *model,
                        const loaded *l, size_t n, const loaded *hold)
 {
     const rf_update_result *u = &d->up;
     rf_output o;
-    size_t i;
+    term_ref t[RF_NLREC_MAX_EFFECTS + RF_UPDATE_MAX_PARAMS];
+    size_t i, nt;
     rf_system_output(s, d->gap_output, &o);
     printf("# ridefrf %s diagnose (records of any excitation)\n# model: %s\n", RIDEFRF_VERSION_STRING, model);
     for (i = 0; i < n; i++)
@@ -381,7 +414,7 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
            s->nw > 1 ? " relative to pad " : "", s->nw > 1 ? s->wheel[d->gap_pad] : "",
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
     printf("effects (most important first):%s\n",
-           u->nterm || d->nl.effect != RF_EFFECT_NONE || d->ncorner ? "" : " none");
+           u->nterm || d->nl.neffect || d->ncorner ? "" : " none");
     for (i = 0; i < d->ncorner; i++) {
         char nm[RF_NAME_MAX + 16];
         printf("  %s: F = %.6g +/- %.2g%s  (fitted through the four-poster rig on the free "
@@ -389,18 +422,20 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                corner_name(d, s, i, nm, sizeof nm), d->corner[i].p[0], d->corner_sigma[i],
                d->corner_at_bound[i] ? " AT A SEARCH LIMIT" : "");
     }
-    for (i = 0; i <= u->nterm; i++) {
+    nt = terms_of(d, t);
+    for (i = 0; i < nt; i++) {
         const rf_update_param *p;
-        if (i == nl_position(d)) {
-            size_t k, np = rf_effect_nparams(d->nl.effect);
-            printf("  %s:", rf_effect_name(d->nl.effect));
+        if (t[i].nl) {
+            const rf_nlrec_effect *e = &d->nl.eff[t[i].i];
+            size_t k, np = rf_effect_nparams(e->effect);
+            printf("  %s:", rf_effect_name(e->effect));
             for (k = 0; k < np; k++)
-                printf("%s %s = %.6g +/- %.2g%s", k ? "," : "", rf_effect_param_name(d->nl.effect, k),
-                       d->nl.p[k], d->nl.sigma[k], d->nl.at_bound[k] ? " AT A SEARCH LIMIT" : "");
+                printf("%s %s = %.6g +/- %.2g%s", k ? "," : "", rf_effect_param_name(e->effect, k),
+                       e->p[k], e->sigma[k], e->at_bound[k] ? " AT A SEARCH LIMIT" : "");
             printf("  (fitted through the rig on the records)\n");
+            continue;
         }
-        if (i == u->nterm) break;
-        p = &u->p[u->term[i]];
+        p = &u->p[t[i].i];
         printf("  param_%s: %s = %.6g +/- %.2g (model file %.6g)%s\n", p->name, p->name,
                p->value, p->sigma, p->file_value,
                p->state == RF_UP_AT_BOUND ? "  AT A SEARCH LIMIT: not a finding" : "");
@@ -421,13 +456,13 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     if (d->nl.sought) {
         printf("nonlinear candidates (through the rig; cross-validated loss, linear fit %.4g):",
                d->nl.val_lin);
-        for (i = 0; i < d->nl.ncand; i++) {
-            if (isfinite(d->nl.cand[i].val_loss))
-                printf(" %s %.4g", rf_effect_name(d->nl.cand[i].effect), d->nl.cand[i].val_loss);
-            else
-                printf(" %s (screened out)", rf_effect_name(d->nl.cand[i].effect));
+        candidates(d->nl.cand, d->nl.ncand);
+        if (d->nl.ncand2) {
+            printf("second effect beside %s (cross-validated loss, %s alone %.4g):",
+                   rf_effect_name(d->nl.cand[0].effect), rf_effect_name(d->nl.cand[0].effect),
+                   d->nl.cand[0].val_loss);
+            candidates(d->nl.cand2, d->nl.ncand2);
         }
-        printf("\n");
     }
     for (i = 0; i < d->ndecay; i++) {
         const rf_decay_shape *a = &d->decay[i].meas, *b = &d->decay[i].before,
@@ -523,7 +558,7 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
     rf_status st;
     if (!y) return cli_fail("diagnose", "out of memory");
     if ((st = d->ncorner ? rf_records_car_predict(&d->fitted, d->corner, d->ncorner, r, y)
-              : d->nl.effect != RF_EFFECT_NONE ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
+              : d->nl.neffect ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
                                              : rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
         free(y);
         return cli_fail("diagnose", "--holdout-series: %s", rf_strerror(st));
@@ -556,8 +591,10 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
 
 int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system *s,
                          const char *const *data, size_t ndata, const char *holdout,
-                         const char *holdout_table, const char *holdout_series, int json)
+                         const char *holdout_table, const char *holdout_series, int json,
+                         unsigned threads)
 {
+    rf_records_options ro;
     loaded *l = calloc(ndata + 1, sizeof *l), *hold = NULL;
     rf_records_diagnosis *d = malloc(sizeof *d);
     rf_record *rec = calloc(ndata ? ndata : 1, sizeof *rec);
@@ -648,7 +685,8 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
             goto out;
         }
     }
-    st = rf_records_diagnose(m, rec, nl, hold ? &hold->rec : NULL, d);
+    ro.threads = threads;
+    st = rf_records_diagnose(m, rec, nl, hold ? &hold->rec : NULL, &ro, d);
     if (st != RF_OK) {
         r = cli_fail("diagnose", "%s: %s", data[0], rf_strerror(st));
         goto out;

@@ -10,7 +10,7 @@
 #include "ridefrf/parallel.h"
 #include "ridefrf/rig.h"
 
-#define NL_MAX_Q (RF_EFFECT_MAX_PARAMS + RF_UPDATE_MAX_PARAMS)
+#define NL_MAX_Q (RF_NLREC_MAX_EFFECTS * RF_EFFECT_MAX_PARAMS + RF_UPDATE_MAX_PARAMS)
 #define NL_SCAN 8          /* log-spaced start values of the effect's first parameter */
 #define NL_REFINE 10       /* golden-section steps between the best one's neighbours */
 #define NL_LM_ITER 12      /* iterations of the joint fit on all data */
@@ -37,41 +37,43 @@ typedef struct {
     int key[RF_UPDATE_MAX_PARAMS];       /* the keys the data determine */
 } nlctx;
 
-/* One candidate's fit: parameters θ = (log effect parameters, keys (log of
- * value / file value, or value / ref from 0), gain). */
+/* One candidate's fit: parameters θ = (log parameters of each effect, keys
+ * (log of value / file value, or value / ref from 0), gain). */
 typedef struct {
     const nlctx *c;
-    rf_effect e;
+    size_t neff;
+    rf_effect e[RF_NLREC_MAX_EFFECTS];
+    size_t e0[RF_NLREC_MAX_EFFECTS + 1]; /* effect i's parameters at θ[e0[i] .. e0[i + 1]) */
     size_t ne, nk, q;
     int on[RF_UPDATE_MAX_PARAMS];        /* key i is fitted (else at the file value) */
     size_t nfree, free_ix[NL_MAX_Q];     /* the fitted parameters */
     int key[RF_UPDATE_MAX_PARAMS], klin[RF_UPDATE_MAX_PARAMS];
     double kref[RF_UPDATE_MAX_PARAMS];
     double lo[NL_MAX_Q], hi[NL_MAX_Q];
-    int drop_effect;                     /* simulate without the effect */
+    size_t drop;                         /* simulate without this effect (SIZE_MAX: none) */
     double *y;                           /* RF_RIG_NOUT x ns per record */
     size_t *off;
     double *act;                         /* scaled actuator force */
 } fit;
 
-static void model_of(const fit *f, const double *th, rf_model *m, rf_rig_effects *fx,
-                     double *gain)
+static rf_status model_of(const fit *f, const double *th, rf_model *m, rf_rig_effects *fx,
+                          double *gain)
 {
     rf_model k = *f->c->base;
-    double p[RF_EFFECT_MAX_PARAMS];
-    size_t i;
+    rf_effect_term t[RF_NLREC_MAX_EFFECTS];
+    size_t i, j, n = 0;
     for (i = 0; i < f->nk; i++) {
         k.v[f->key[i]] = f->klin[i] ? f->kref[i] * th[f->ne + i] : f->kref[i] * exp(th[f->ne + i]);
         k.set[f->key[i]] = 1;
     }
-    for (i = 0; i < f->ne; i++) p[i] = exp(th[i]);
-    if (f->drop_effect) {
-        *m = k;
-        *fx = rf_rig_effects_none();
-    } else {
-        rf_effect_apply(f->e, p, &k, m, fx);
+    for (i = 0; i < f->neff; i++) {
+        if (i == f->drop) continue;
+        t[n].effect = f->e[i];
+        for (j = f->e0[i]; j < f->e0[i + 1]; j++) t[n].p[j - f->e0[i]] = exp(th[j]);
+        n++;
     }
     *gain = f->c->has_act ? th[f->q - 1] : 1.0;
+    return rf_effect_apply_terms(t, n, &k, m, fx);
 }
 
 rf_status rf_nlrec_predict(const rf_model *m, const rf_rig_effects *fx, double gain,
@@ -115,8 +117,8 @@ static rf_status simulate(fit *f, const double *th)
     double g;
     size_t r, k;
     rf_status st;
-    model_of(f, th, &m, &fx, &g);
-    if (rf_model_validate(&m, NULL, NULL, 0) != RF_OK) return RF_EINVAL;
+    if (model_of(f, th, &m, &fx, &g) != RF_OK || rf_model_validate(&m, NULL, NULL, 0) != RF_OK)
+        return RF_EINVAL;
     for (r = 0; r < f->c->nrec; r++) {
         const rf_record *R = &f->c->rec[r];
         rf_rig_record rr;
@@ -283,67 +285,76 @@ static double start_loss(fit *f, const double *th, size_t fold, rf_status *st)
     return *st == RF_OK ? loss_of(f, fold, 1, NULL, NULL) : INFINITY;
 }
 
-/* Start values: keys and gain at the linear fit, the effect's first
+/* Start values of the last effect, the rest of th given: its first
  * parameter the best of a log-spaced scan over its range (damper_asym:
- * both coefficients at the fitted cs, where the loss is the linear one). */
-static rf_status start(fit *f, double *th, size_t fold)
+ * both coefficients at cs0, the damper of the fit it joins, where the loss
+ * is that fit's). */
+static rf_status start(fit *f, double *th, size_t fold, double cs0)
 {
-    size_t i;
+    size_t i, a = f->e0[f->neff - 1];
     double best = INFINITY, bv = 0;
     rf_status st;
-    for (i = 0; i < f->nk; i++) th[f->ne + i] = 0;   /* the file values */
-    if (f->c->has_act) th[f->q - 1] = f->c->lin_gain;
-    if (f->e == RF_EFFECT_DAMPER_ASYM) {
-        th[0] = th[1] = log(f->c->lin->v[RF_K_CS]);   /* the linear fit's damper */
+    if (f->e[f->neff - 1] == RF_EFFECT_DAMPER_ASYM) {
+        th[a] = th[a + 1] = log(cs0);
         return RF_OK;
     }
-    for (i = 0; i < f->ne; i++) th[i] = 0.5 * (f->lo[i] + f->hi[i]);
+    for (i = a; i < f->ne; i++) th[i] = 0.5 * (f->lo[i] + f->hi[i]);
     for (i = 0; i < NL_SCAN; i++) {
         double l;
-        th[0] = f->lo[0] + (f->hi[0] - f->lo[0]) * (double)i / (NL_SCAN - 1);
-        if ((l = start_loss(f, th, fold, &st)) < best) { best = l; bv = th[0]; }
+        th[a] = f->lo[a] + (f->hi[a] - f->lo[a]) * (double)i / (NL_SCAN - 1);
+        if ((l = start_loss(f, th, fold, &st)) < best) { best = l; bv = th[a]; }
         if (st == RF_ENOMEM) return st;
     }
     if (!isfinite(best)) return RF_EINVAL;
     {   /* golden section between the best point's neighbours: the loss of a
          * stick-slip effect is rough (a free decay's stop), and LM from a
          * scan point a factor 2.5 away can end in the wrong dip */
-        const double g = 0.6180339887498949, step = (f->hi[0] - f->lo[0]) / (NL_SCAN - 1);
-        double a = fmax(f->lo[0], bv - step), b = fmin(f->hi[0], bv + step);
-        double x1 = b - g * (b - a), x2 = a + g * (b - a), l1, l2;
-        th[0] = x1;
+        const double g = 0.6180339887498949, step = (f->hi[a] - f->lo[a]) / (NL_SCAN - 1);
+        double u = fmax(f->lo[a], bv - step), v = fmin(f->hi[a], bv + step);
+        double x1 = v - g * (v - u), x2 = u + g * (v - u), l1, l2;
+        th[a] = x1;
         l1 = start_loss(f, th, fold, &st);
-        th[0] = x2;
+        th[a] = x2;
         l2 = start_loss(f, th, fold, &st);
         for (i = 0; i < NL_REFINE && st != RF_ENOMEM; i++) {
-            if (l1 < l2) { b = x2; x2 = x1; l2 = l1; x1 = b - g * (b - a); th[0] = x1; l1 = start_loss(f, th, fold, &st); }
-            else { a = x1; x1 = x2; l1 = l2; x2 = a + g * (b - a); th[0] = x2; l2 = start_loss(f, th, fold, &st); }
+            if (l1 < l2) { v = x2; x2 = x1; l2 = l1; x1 = v - g * (v - u); th[a] = x1; l1 = start_loss(f, th, fold, &st); }
+            else { u = x1; x1 = x2; l1 = l2; x2 = u + g * (v - u); th[a] = x2; l2 = start_loss(f, th, fold, &st); }
         }
         if (st == RF_ENOMEM) return st;
         if (fmin(l1, l2) < best) bv = l1 < l2 ? x1 : x2;
     }
-    th[0] = bv;
+    th[a] = bv;
     return RF_OK;
 }
 
-static rf_status fit_init(fit *f, const nlctx *c, rf_effect e)
+/* The fit of effects e[0..neff) with the keys c determines. */
+static rf_status fit_init(fit *f, const nlctx *c, const rf_effect *e, size_t neff)
 {
     double lo[RF_EFFECT_MAX_PARAMS], hi[RF_EFFECT_MAX_PARAMS];
-    size_t i, r, tot = 0;
+    size_t i, j, r, tot = 0;
+    int asym = 0;
     memset(f, 0, sizeof *f);
     f->c = c;
-    f->e = e;
-    f->ne = rf_effect_nparams(e);
-    if (f->ne == 0 || f->ne > RF_EFFECT_MAX_PARAMS) return RF_EINVAL;
-    rf_effect_bounds(e, c->lin, lo, hi);
-    for (i = 0; i < f->ne; i++) {
-        f->lo[i] = log(lo[i]);
-        f->hi[i] = log(hi[i]);
+    f->drop = SIZE_MAX;
+    if (neff == 0 || neff > RF_NLREC_MAX_EFFECTS) return RF_EINVAL;
+    for (f->neff = 0; f->neff < neff; f->neff++) {
+        size_t np = rf_effect_nparams(e[f->neff]);
+        if (np == 0 || np > RF_EFFECT_MAX_PARAMS) return RF_EINVAL;
+        f->e[f->neff] = e[f->neff];
+        f->e0[f->neff] = f->ne;
+        rf_effect_bounds(e[f->neff], c->lin, lo, hi);
+        for (j = 0; j < np; j++) {
+            f->lo[f->ne + j] = log(lo[j]);
+            f->hi[f->ne + j] = log(hi[j]);
+        }
+        f->ne += np;
+        asym |= e[f->neff] == RF_EFFECT_DAMPER_ASYM;
     }
+    f->e0[neff] = f->ne;
     for (i = 0; i < c->nkey; i++) {
         int k = c->key[i];
         double file = c->base->v[k];
-        if (e == RF_EFFECT_DAMPER_ASYM && k == RF_K_CS) continue;   /* replaced by the effect */
+        if (asym && k == RF_K_CS) continue;   /* replaced by the effect */
         f->key[f->nk] = k;
         if (file > 0) {
             f->kref[f->nk] = file;
@@ -380,11 +391,18 @@ static void fit_free(fit *f)
     free(f->act);
 }
 
-/* The candidates' work: screening (the effect's parameters alone, keys
- * and gain at the linear fit, on all data), then for the best ones the
- * joint fit on all data and the cross-validated loss. */
+/* A round of candidates: each effect of cands[] alone (neff 1) or beside
+ * the kept one (neff 2), screened (the effects' parameters and the gain,
+ * the rest at the start), then for the best ones the joint fit on all data
+ * and the cross-validated loss. */
 typedef struct {
     const nlctx *c;
+    size_t neff;
+    rf_effect first;            /* neff 2: the kept effect; its fit: */
+    const double *th1;          /*   its θ (its parameters first) */
+    const rf_model *m1;         /*   its model (the keys' start; NULL: the file's) */
+    const int *on1;             /*   the keys it fits, by rf_key (NULL: none) */
+    double g1, cs0;             /* the start gain; the damper damper_asym starts from */
     rf_nlrec_candidate *out;
     double *th;                 /* NL_MAX_Q per candidate: the all-data fit */
     double *screen;             /* screening loss per candidate */
@@ -392,19 +410,51 @@ typedef struct {
     rf_status *st;
 } nl_jobs;
 
+/* Candidate index's effects; 0 when it is no candidate of this round (the
+ * kept effect itself, or one that sets what the kept one sets). */
+static size_t effects_of(const nl_jobs *j, size_t index, rf_effect *e)
+{
+    rf_effect_term t[2] = {{RF_EFFECT_NONE, {1, 1}}, {RF_EFFECT_NONE, {1, 1}}};
+    rf_model m;
+    rf_rig_effects fx;
+    e[j->neff - 1] = cands[index];
+    if (j->neff == 1) return 1;
+    e[0] = t[0].effect = j->first;
+    t[1].effect = cands[index];
+    return rf_effect_apply_terms(t, 2, j->c->base, &m, &fx) == RF_OK ? 2 : 0;
+}
+
+/* The keys fitted from the start: those of the kept effect's fit. */
+static void keys_on(fit *f, const nl_jobs *j)
+{
+    size_t i;
+    for (i = 0; i < f->nk; i++) f->on[i] = j->on1 && j->on1[f->key[i]];
+    set_free(f);
+}
+
 static int screen_job(void *ctx, size_t index, unsigned thread)
 {
     nl_jobs *j = ctx;
     double *th = j->th + index * NL_MAX_Q;
+    rf_effect e[RF_NLREC_MAX_EFFECTS];
+    size_t ne = effects_of(j, index, e), i;
     fit f;
-    rf_status st;
+    rf_status st = RF_EINVAL;
     (void)thread;
     j->out[index].effect = cands[index];
     j->out[index].val_loss = INFINITY;
     j->screen[index] = INFINITY;
-    if ((st = fit_init(&f, j->c, cands[index])) == RF_OK &&
-        (st = start(&f, th, NL_ALL)) == RF_OK) {
-        j->screen[index] = lm(&f, th, NL_ALL, NL_SCREEN_ITER, &st);
+    memset(&f, 0, sizeof f);
+    if (ne && (st = fit_init(&f, j->c, e, ne)) == RF_OK) {
+        keys_on(&f, j);
+        for (i = 0; i < f.nk; i++) {   /* the keys at the kept fit's values */
+            double v = j->m1 ? j->m1->v[f.key[i]] : j->c->base->v[f.key[i]];
+            th[f.ne + i] = f.klin[i] ? v / f.kref[i] : log(v / f.kref[i]);
+        }
+        if (j->th1) memcpy(th, j->th1, f.e0[1] * sizeof *th);
+        if (j->c->has_act) th[f.q - 1] = j->g1;
+        if ((st = start(&f, th, NL_ALL, j->cs0)) == RF_OK)
+            j->screen[index] = lm(&f, th, NL_ALL, NL_SCREEN_ITER, &st);
     }
     if (st == RF_EINVAL) st = RF_OK;   /* the rig refused every start: not a candidate */
     fit_free(&f);
@@ -422,7 +472,8 @@ static double cv_of(fit *f, const double *th0, rf_nlrec_model *fm, rf_status *st
         memcpy(th, th0, f->q * sizeof *th);
         lm(f, th, fold, NL_FOLD_ITER, st);
         if (*st != RF_OK) return INFINITY;
-        if (fm) model_of(f, th, &fm[fold].m, &fm[fold].fx, &fm[fold].gain);
+        if (fm && (*st = model_of(f, th, &fm[fold].m, &fm[fold].fx, &fm[fold].gain)) != RF_OK)
+            return INFINITY;
         total += loss_of(f, fold, 0, NULL, NULL);
     }
     return total;
@@ -474,11 +525,13 @@ static int full_job(void *ctx, size_t index, unsigned thread)
     nl_jobs *j = ctx;
     rf_nlrec_candidate *o = &j->out[index];
     double *th0 = j->th + index * NL_MAX_Q, th[NL_MAX_Q], cur;
-    size_t nadd, i;
+    rf_effect e[RF_NLREC_MAX_EFFECTS];
+    size_t nadd, i, ne = effects_of(j, index, e);
     fit f;
     rf_status st;
     (void)thread;
-    if ((st = fit_init(&f, j->c, cands[index])) != RF_OK) goto done;
+    if ((st = fit_init(&f, j->c, e, ne)) != RF_OK) goto done;
+    keys_on(&f, j);
     lm(&f, th0, NL_ALL, NL_LM_ITER, &st);
     if (st != RF_OK) goto done;
     cur = cv_of(&f, th0, NULL, &st);
@@ -513,7 +566,7 @@ static int full_job(void *ctx, size_t index, unsigned thread)
         memcpy(th0, th, f.q * sizeof *th);
     }
     if (st != RF_OK) goto done;
-    for (i = 0; i < f.ne; i++) o->p[i] = exp(th0[i]);
+    for (i = f.e0[f.neff - 1]; i < f.ne; i++) o->p[i - f.e0[f.neff - 1]] = exp(th0[i]);
     for (i = 0; i < f.nk; i++) j->on[index * RF_UPDATE_MAX_PARAMS + i] = f.on[i];
     o->fold = calloc(rf_update_nfolds(j->c->nrec), sizeof *o->fold);
     if (!o->fold) { st = RF_ENOMEM; goto done; }
@@ -555,8 +608,9 @@ static int up_index(const rf_update_result *up, int key)
     return -1;
 }
 
-/* The final fit of the kept effect on all data, standard errors, the
- * linear parameters' new states and every term's importance. */
+/* The final fit of the kept effects on all data, standard errors, the
+ * linear parameters' new states and every term's importance; the effects
+ * to out->eff, most important first. */
 static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
                            rf_nlrec_result *out)
 {
@@ -569,17 +623,33 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
 #define VAR(x) (pos[x] < q ? cov[pos[x] * q + pos[x]] : NAN)
     if ((st = simulate(f, th)) != RF_OK) return st;
     out->loss_after = loss_of(f, NL_ALL, 1, NULL, NULL);
-    model_of(f, th, &out->fitted, &out->fx, &g);
+    if ((st = model_of(f, th, &out->fitted, &out->fx, &g)) != RF_OK) return st;
     out->gain = g;
     J = calloc((n ? n : 1) * (q ? q : 1), sizeof *J);
     r0 = calloc(n ? n : 1, sizeof *r0);
     if (!J || !r0) { st = RF_ENOMEM; goto done; }
     if ((st = jacobian(f, th, NL_ALL, J, r0, n)) != RF_OK) goto done;
     if ((st = rf_lm_covariance(J, r0, n, q, cov)) != RF_OK) goto done;
-    for (i = 0; i < f->ne; i++) {
-        out->p[i] = exp(th[i]);
-        out->sigma[i] = out->p[i] * sqrt(VAR(i));
-        out->at_bound[i] = rf_lm_at_bound(th[i], f->lo[i], f->hi[i]);
+    out->neffect = f->neff;
+    for (t = 0; t < f->neff; t++) {
+        rf_nlrec_effect *e = &out->eff[t];
+        memset(e, 0, sizeof *e);
+        e->effect = f->e[t];
+        for (i = f->e0[t]; i < f->e0[t + 1]; i++) {
+            e->p[i - f->e0[t]] = exp(th[i]);
+            e->sigma[i - f->e0[t]] = exp(th[i]) * sqrt(VAR(i));
+            e->at_bound[i - f->e0[t]] = rf_lm_at_bound(th[i], f->lo[i], f->hi[i]);
+        }
+    }
+    for (i = 0; i < up->nparam; i++) {   /* a key the effects replace (cs by damper_asym) */
+        rf_update_param *p = &up->p[i];
+        size_t k;
+        int in = 0;
+        for (k = 0; k < f->nk; k++) in |= f->key[k] == p->key;
+        if (p->key < 0 || p->state == RF_UP_FIXED || in) continue;
+        p->value = p->file_value;
+        p->sigma = NAN;
+        p->state = RF_UP_UNCHANGED;
     }
     for (i = 0; i < f->nk; i++) {
         size_t c = f->ne + i;
@@ -588,7 +658,7 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
         if (pi < 0) continue;
         p = &up->p[pi];
         p->value = out->fitted.v[f->key[i]];
-        if (!f->on[i]) {   /* not needed beside the effect */
+        if (!f->on[i]) {   /* not needed beside the effects */
             p->value = p->file_value;
             p->sigma = NAN;
             p->state = RF_UP_UNCHANGED;
@@ -608,24 +678,29 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
         }
     }
 #undef VAR
-    /* importance: the loss with the term undone, the rest kept */
-    for (i = 0; i <= f->nk; i++) {
+    /* importance: the loss with the term undone (a key at its file value,
+     * an effect left out), the rest kept */
+    for (i = 0; i < f->nk + f->neff; i++) {
         double t2[NL_MAX_Q], l;
         if (i < f->nk && !f->on[i]) continue;
         memcpy(t2, th, f->q * sizeof *th);
-        if (i == f->nk) f->drop_effect = 1;
+        if (i >= f->nk) f->drop = i - f->nk;
         else t2[f->ne + i] = 0;   /* the file value */
         st = simulate(f, t2);
-        f->drop_effect = 0;
+        f->drop = SIZE_MAX;
         if (st != RF_OK) goto done;
         l = loss_of(f, NL_ALL, 1, NULL, NULL) - out->loss_after;
-        if (i == f->nk) out->importance = l;
+        if (i >= f->nk) out->eff[i - f->nk].importance = l;
         else {
             int pi = up_index(up, f->key[i]);
             if (pi >= 0) up->p[pi].importance = l;
         }
     }
     st = simulate(f, th);
+    for (i = 1; i < out->neffect; i++)
+        for (t = i; t > 0 && out->eff[t].importance > out->eff[t - 1].importance; t--) {
+            rf_nlrec_effect x = out->eff[t]; out->eff[t] = out->eff[t - 1]; out->eff[t - 1] = x;
+        }
     /* terms: found (and at-bound) linear entries, most important first */
     up->nterm = 0;
     for (i = 0; i < up->nparam; i++)
@@ -649,8 +724,69 @@ void rf_nlrec_free(rf_nlrec_result *r)
     if (!r) return;
     for (i = 0; i < RF_NLREC_NCAND; i++) {
         free(r->cand[i].fold);
-        r->cand[i].fold = NULL;
+        free(r->cand2[i].fold);
+        r->cand[i].fold = r->cand2[i].fold = NULL;
     }
+    free(r->fold);
+    r->fold = NULL;
+}
+
+/* One round of jobs j over every candidate on pool: screening, then the
+ * NL_FULL best whose screening loss is below (1 − RF_UPDATE_MIN_GAIN)
+ * ref_loss fitted in full and cross-validated; *best the lowest validation
+ * loss among them (RF_NLREC_NCAND: none). */
+static rf_status round_of(nl_jobs *j, rf_parallel *pool, double ref_loss, size_t *best)
+{
+    size_t order[RF_NLREC_NCAND], nfull = 0, i, t;
+    full_ctx fc;
+    *best = RF_NLREC_NCAND;
+    rf_parallel_run(pool, RF_NLREC_NCAND, screen_job, j);
+    for (i = 0; i < RF_NLREC_NCAND; i++)
+        if (j->st[i] != RF_OK) return j->st[i];
+    for (i = 0; i < RF_NLREC_NCAND; i++) order[i] = i;
+    for (i = 1; i < RF_NLREC_NCAND; i++)
+        for (t = i; t > 0 && j->screen[order[t]] < j->screen[order[t - 1]]; t--) {
+            size_t x = order[t]; order[t] = order[t - 1]; order[t - 1] = x;
+        }
+    for (i = 0; i < NL_FULL; i++)
+        if (j->screen[order[i]] < (1 - RF_UPDATE_MIN_GAIN) * ref_loss) nfull++;
+    fc.j = j;
+    fc.order = order;
+    rf_parallel_run(pool, nfull, full_job_of, &fc);
+    for (i = 0; i < nfull; i++)
+        if (j->st[order[i]] != RF_OK) return j->st[order[i]];
+    for (i = 0; i < nfull; i++)
+        if (*best == RF_NLREC_NCAND || j->out[order[i]].val_loss < j->out[*best].val_loss)
+            *best = order[i];
+    for (i = 0; i < RF_NLREC_NCAND; i++) j->out[i].train_loss = j->screen[i];
+    return RF_OK;
+}
+
+/* Candidate best of a round is kept against the validation loss ref: below
+ * (1 − RF_UPDATE_MIN_GAIN) ref, by more than RF_NLREC_NOISE_SHARE of the
+ * noise's. */
+static int kept(const rf_nlrec_candidate *cand, size_t best, double ref, double noise_val)
+{
+    return best < RF_NLREC_NCAND && cand[best].val_loss < (1 - RF_UPDATE_MIN_GAIN) * ref &&
+           ref - cand[best].val_loss > RF_NLREC_NOISE_SHARE * noise_val;
+}
+
+/* The final fit of round j's candidate best (its all-data θ, its keys) and
+ * its fold models to out. */
+static rf_status keep(const nl_jobs *j, size_t best, rf_update_result *up, rf_nlrec_result *out,
+                      fit *f)
+{
+    rf_effect e[RF_NLREC_MAX_EFFECTS];
+    size_t ne = effects_of(j, best, e), i;
+    rf_status st = fit_init(f, j->c, e, ne);
+    if (st != RF_OK) return st;
+    for (i = 0; i < f->nk; i++) f->on[i] = j->on[best * RF_UPDATE_MAX_PARAMS + i];
+    set_free(f);
+    out->val_after = j->out[best].val_loss;
+    free(out->fold);
+    out->fold = j->out[best].fold;
+    j->out[best].fold = NULL;
+    return final_fit(f, &j->th[best * NL_MAX_Q], up, out);
 }
 
 rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_result *up,
@@ -658,13 +794,12 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
                        rf_nlrec_result *out)
 {
     nlctx c;
-    rf_status st = RF_OK, sts[RF_NLREC_NCAND];
+    rf_status st = RF_OK;
     size_t r, i;
     if (!out) return RF_EINVAL;
     memset(out, 0, sizeof *out);
     if (!m || !lin_fitted || !up || !rec || !nrec) return RF_EINVAL;
     if (m->kind != RF_QUARTER || rf_model_has_seat(m)) return RF_EINVAL;
-    out->effect = RF_EFFECT_NONE;
     out->fitted = *lin_fitted;
     out->fx = rf_rig_effects_none();
     out->gain = up->gain;
@@ -688,58 +823,66 @@ rf_status rf_nlrec_fit(const rf_model *m, const rf_model *lin_fitted, rf_update_
     for (i = 0; i < up->nparam; i++)
         if (up->p[i].key >= 0 && up->p[i].state != RF_UP_FIXED) c.key[c.nkey++] = up->p[i].key;
     {
-        double th[RF_NLREC_NCAND * NL_MAX_Q], screen[RF_NLREC_NCAND];
-        int on[RF_NLREC_NCAND * RF_UPDATE_MAX_PARAMS];
-        size_t order[RF_NLREC_NCAND], nfull = 0, best = RF_NLREC_NCAND, t;
-        nl_jobs jobs;
-        rf_parallel *pool;
+        double th[2][RF_NLREC_NCAND * NL_MAX_Q], screen[2][RF_NLREC_NCAND];
+        int on[2][RF_NLREC_NCAND * RF_UPDATE_MAX_PARAMS], onkey[RF_KEY_COUNT] = {0};
+        rf_status sts[2][RF_NLREC_NCAND];
+        size_t best;
+        nl_jobs j1, j2;
+        rf_parallel *pool = rf_parallel_alloc(opt ? opt->threads : 0);
         memset(th, 0, sizeof th);
         memset(on, 0, sizeof on);
-        jobs.on = on;
-        jobs.c = &c;
-        jobs.out = out->cand;
-        jobs.th = th;
-        jobs.screen = screen;
-        jobs.st = sts;
-        pool = rf_parallel_alloc(opt ? opt->threads : 0);
-        rf_parallel_run(pool, RF_NLREC_NCAND, screen_job, &jobs);
-        for (i = 0; i < RF_NLREC_NCAND; i++)
-            if (sts[i] != RF_OK) { rf_parallel_free(pool); return sts[i]; }
-        /* the best NL_FULL by screening loss that beat the linear fit */
-        for (i = 0; i < RF_NLREC_NCAND; i++) order[i] = i;
-        for (i = 1; i < RF_NLREC_NCAND; i++)
-            for (t = i; t > 0 && screen[order[t]] < screen[order[t - 1]]; t--) {
-                size_t x = order[t]; order[t] = order[t - 1]; order[t - 1] = x;
-            }
-        for (i = 0; i < NL_FULL; i++)
-            if (screen[order[i]] < (1 - RF_UPDATE_MIN_GAIN) * up->loss_before) nfull++;
-        {
-            full_ctx fc;
-            fc.j = &jobs;
-            fc.order = order;
-            rf_parallel_run(pool, nfull, full_job_of, &fc);
-        }
-        rf_parallel_free(pool);
-        for (i = 0; i < nfull; i++)
-            if (sts[order[i]] != RF_OK) return sts[order[i]];
-        for (i = 0; i < nfull; i++)
-            if (best == RF_NLREC_NCAND || out->cand[order[i]].val_loss < out->cand[best].val_loss)
-                best = order[i];
+        memset(&j1, 0, sizeof j1);
+        j1.c = &c;
+        j1.neff = 1;
+        j1.g1 = c.lin_gain;
+        j1.cs0 = lin_fitted->v[RF_K_CS];   /* the linear fit's damper */
+        j1.out = out->cand;
+        j1.th = th[0];
+        j1.screen = screen[0];
+        j1.on = on[0];
+        j1.st = sts[0];
         out->ncand = RF_NLREC_NCAND;
-        for (i = 0; i < RF_NLREC_NCAND; i++) out->cand[i].train_loss = screen[i];
-        if (best < RF_NLREC_NCAND &&
-            out->cand[best].val_loss < (1 - RF_UPDATE_MIN_GAIN) * out->val_lin &&
-            out->val_lin - out->cand[best].val_loss > RF_NLREC_NOISE_SHARE * out->noise_val) {
+        st = round_of(&j1, pool, up->loss_before, &best);
+        if (st == RF_OK && kept(out->cand, best, out->val_lin, out->noise_val)) {
             fit f;
-            if ((st = fit_init(&f, &c, cands[best])) == RF_OK) {
-                for (i = 0; i < f.nk; i++) f.on[i] = on[best * RF_UPDATE_MAX_PARAMS + i];
-                set_free(&f);
-                out->effect = cands[best];
-                out->val_after = out->cand[best].val_loss;
-                st = final_fit(&f, &th[best * NL_MAX_Q], up, out);
+            double val1;
+            st = keep(&j1, best, up, out, &f);
+            /* a second effect beside it, while a gap is left */
+            if (st == RF_OK && out->val_after > RF_NLREC_SEEK * out->noise_val) {
+                size_t best2;
+                for (i = 0; i < f.nk; i++) onkey[f.key[i]] = f.on[i];
+                j2 = j1;
+                j2.neff = 2;
+                j2.first = cands[best];
+                j2.th1 = &th[0][best * NL_MAX_Q];
+                j2.m1 = &out->fitted;
+                j2.on1 = onkey;
+                j2.g1 = out->gain;
+                j2.cs0 = out->fitted.v[RF_K_CS];
+                j2.out = out->cand2;
+                j2.th = th[1];
+                j2.screen = screen[1];
+                j2.on = on[1];
+                j2.st = sts[1];
+                val1 = out->val_after;
+                st = round_of(&j2, pool, out->loss_after, &best2);
+                if (st == RF_OK && kept(out->cand2, best2, val1, out->noise_val)) {
+                    fit f2;
+                    st = keep(&j2, best2, up, out, &f2);
+                    fit_free(&f2);
+                }
+                /* the second round's candidates: those that could join */
+                for (i = 0; i < RF_NLREC_NCAND; i++) {
+                    rf_effect e[RF_NLREC_MAX_EFFECTS];
+                    if (effects_of(&j2, i, e)) out->cand2[out->ncand2++] = out->cand2[i];
+                    else free(out->cand2[i].fold);
+                }
+                for (i = out->ncand2; i < RF_NLREC_NCAND; i++) out->cand2[i].fold = NULL;
+                qsort(out->cand2, out->ncand2, sizeof *out->cand2, candidate_cmp);
             }
             fit_free(&f);
         }
+        rf_parallel_free(pool);
         /* candidates best first (the screened-out ones by screening loss, after) */
         qsort(out->cand, out->ncand, sizeof *out->cand, candidate_cmp);
     }

@@ -850,8 +850,11 @@ static void because(rf_records_diagnosis *out, const char *why)
 }
 
 rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
-                              const rf_record *holdout, rf_records_diagnosis *out)
+                              const rf_record *holdout, const rf_records_options *opt,
+                              rf_records_diagnosis *out)
 {
+    rf_update_options uo = rf_update_options_default();
+    rf_nlrec_options no;
     est *e = NULL, eh;
     double band_lo[RF_BAND_COUNT + 1], lo = INFINITY, hi = 0;
     double s0 = 0, c0 = 0, s1 = 0, c1 = 0, val;
@@ -927,12 +930,13 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     /* model updating, a nonlinear effect on top (quarter cars), then the
      * gaps of the final model */
     out->fx = rf_rig_effects_none();
-    if ((st = rf_update_fit(m, rec, nrec, NULL, &out->up, &out->fitted)) != RF_OK) goto done;
+    uo.threads = no.threads = opt ? opt->threads : 0;
+    if ((st = rf_update_fit(m, rec, nrec, &uo, &out->up, &out->fitted)) != RF_OK) goto done;
     if (m->kind == RF_QUARTER) {
-        st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, NULL, &out->nl);
+        st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, &no, &out->nl);
         if (st != RF_OK) goto done;
     }
-    if (out->nl.effect != RF_EFFECT_NONE) {
+    if (out->nl.neffect) {
         out->fitted = out->nl.fitted;
         out->fx = out->nl.fx;
     }
@@ -957,12 +961,12 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         if (out->up.p[t].state == RF_UP_FOUND || out->up.p[t].state == RF_UP_AGREES ||
             out->up.p[t].state == RF_UP_AT_BOUND)
             names[nnames++] = out->up.p[t].name;
-    if (nrec > 1 && out->nl.effect != RF_EFFECT_NONE) {   /* the fold fits of the effect */
+    if (nrec > 1 && out->nl.neffect) {   /* the fold fits of the effects */
         double sh = 0, ch = 0;
-        const rf_nlrec_candidate *cb = &out->nl.cand[0];
+        const rf_nlrec_model *fm = out->nl.fold;
         for (r = 0; r < nrec && st == RF_OK; r++)
-            st = gap_model(&cb->fold[r].m, &cb->fold[r].fx, cb->fold[r].gain, &rec[r], &e[r],
-                           band_lo, lo, hi, &sh, &ch, NULL, NULL);
+            st = gap_model(&fm[r].m, &fm[r].fx, fm[r].gain, &rec[r], &e[r], band_lo, lo, hi,
+                           &sh, &ch, NULL, NULL);
         if (st != RF_OK) goto done;
         out->heldout_gap_after_db = rms_db(sh, ch);
     } else if (nrec > 1) {   /* each record predicted by the model fitted without it */
@@ -1031,20 +1035,22 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                      RF_UPDATE_RANGE);
             because(out, why);
         }
-    for (t = 0; t < rf_effect_nparams(out->nl.effect); t++)
-        if (out->nl.at_bound[t]) {
-            snprintf(why, sizeof why, "%s: %s ended at its search limit (%.6g): not a finding",
-                     rf_effect_name(out->nl.effect), rf_effect_param_name(out->nl.effect, t),
-                     out->nl.p[t]);
-            because(out, why);
-        }
+    for (b = 0; b < out->nl.neffect; b++)
+        for (t = 0; t < rf_effect_nparams(out->nl.eff[b].effect); t++)
+            if (out->nl.eff[b].at_bound[t]) {
+                const rf_nlrec_effect *x = &out->nl.eff[b];
+                snprintf(why, sizeof why, "%s: %s ended at its search limit (%.6g): not a "
+                         "finding", rf_effect_name(x->effect),
+                         rf_effect_param_name(x->effect, t), x->p[t]);
+                because(out, why);
+            }
     for (t = 0; t < out->ncorner; t++)
         if (out->corner_at_bound[t]) {
             snprintf(why, sizeof why, "friction_susp_%s ended at its search limit (%.6g N): not "
                      "a finding", sys.wheel[out->corner[t].wheel], out->corner[t].p[0]);
             because(out, why);
         }
-    if (out->friction_signature && out->nl.effect == RF_EFFECT_NONE && !out->ncorner) {
+    if (out->friction_signature && !out->nl.neffect && !out->ncorner) {
         snprintf(why, sizeof why, "the decay shows friction's signature (a decrement that grows "
                  "as the amplitude falls, or the body stopping off its rest position) that %s",
                  m->kind == RF_QUARTER ? "no effect of the catalogue fitted through the rig "
@@ -1060,8 +1066,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                  out->input_cond);
         because(out, why);
     }
-    /* the final model's cross-validated loss: the effect's when one is kept */
-    val = out->nl.effect != RF_EFFECT_NONE ? out->nl.val_after
+    /* the final model's cross-validated loss: the effects' when any is kept */
+    val = out->nl.neffect ? out->nl.val_after
         : out->ncorner ? out->up.loss_after   /* the corners' fit is not cross-validated */
                        : out->up.val_loss_after;
     if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
@@ -1074,7 +1080,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     if (out->up.loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
         snprintf(why, sizeof why, "a gap remains that %s (NRMSE %.3g %%, sensor noise alone "
                  "%.3g %%): an unmodelled effect", out->nl.sought ?
-                 "neither the model's linear parameters nor one effect of the catalogue explain" :
+                 "neither the model's linear parameters nor up to two effects of the catalogue "
+                 "explain" :
                  "the model's linear parameters do not explain", 100 * out->nrmse_after,
                  100 * sqrt(out->up.noise_loss / (double)(rec[0].nout * nrec)));
         because(out, why);

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "diagnose/diag_util.h"
 #include "diagnose/lm.h"
+#include "ridefrf/parallel.h"
 #include "ridefrf/simulate.h"
 #include "ridefrf/update.h"
 
@@ -468,11 +469,65 @@ static rf_status ctx_init(fitctx *c, const rf_model *m, const rf_record *rec, si
     return RF_OK;
 }
 
+/* Fit contexts for the threads of a pool: ws[0] is the caller's, the
+ * others own their simulation buffers. */
+typedef struct {
+    rf_parallel *pool;
+    fitctx *ws;
+    unsigned n;
+} fit_pool;
+
+static void pool_free(fit_pool *p)
+{
+    unsigned t;
+    for (t = 1; p->ws && t < p->n; t++) ctx_free(&p->ws[t]);
+    free(p->ws);
+    rf_parallel_free(p->pool);
+    memset(p, 0, sizeof *p);
+}
+
+static rf_status pool_init(fit_pool *p, fitctx *c, unsigned threads)
+{
+    unsigned t;
+    rf_status st = RF_OK;
+    memset(p, 0, sizeof *p);
+    p->pool = rf_parallel_alloc(threads);
+    p->n = rf_parallel_threads(p->pool);
+    if (!(p->ws = calloc(p->n, sizeof *p->ws))) { p->n = 0; return RF_ENOMEM; }
+    p->ws[0] = *c;
+    for (t = 1; t < p->n && st == RF_OK; t++) st = ctx_init(&p->ws[t], c->base, c->rec, c->nrec);
+    return st;
+}
+
+/* One forward-selection candidate: the selected terms and cand[index]. */
+typedef struct {
+    fitctx *ws;
+    const rf_update_param *all;
+    const size_t *sel, *cand;
+    size_t nsel;
+    double *loss;
+    size_t *iters;
+    rf_status *st;
+} sel_jobs;
+
+static int sel_job(void *ctx, size_t index, unsigned thread)
+{
+    sel_jobs *x = ctx;
+    size_t s[RF_UPDATE_MAX_PARAMS];
+    memcpy(s, x->sel, x->nsel * sizeof *s);
+    s[x->nsel] = x->cand[index];
+    x->iters[index] = 0;
+    x->loss[index] = cv_loss(&x->ws[thread], x->all, s, x->nsel + 1, &x->iters[index],
+                             &x->st[index]);
+    return x->st[index] != RF_OK;
+}
+
 rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
                         const rf_update_options *opt, rf_update_result *res,
                         rf_model *fitted)
 {
     fitctx c;
+    fit_pool pool = {NULL, NULL, 0};
     rf_update_options o = opt ? *opt : rf_update_options_default();
     rf_update_param *all;
     size_t r, j, nall = 0, sel[RF_UPDATE_MAX_PARAMS] = {0}, nsel = 0;
@@ -522,22 +577,34 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
     cur = cv_loss(&c, all, sel, 0, &res->iterations, &st);
     res->val_loss_before = cur;
     if (st != RF_OK) goto out;
-    /* forward selection, one term at a time */
+    /* forward selection, one term at a time, the candidates on the pool */
+    if ((st = pool_init(&pool, &c, o.threads)) != RF_OK) goto out;
     for (;;) {
-        size_t best = nall, i;
-        double bl = INFINITY;
+        size_t best = nall, i, ncand = 0, cand[RF_UPDATE_MAX_PARAMS], it[RF_UPDATE_MAX_PARAMS];
+        double bl = INFINITY, l[RF_UPDATE_MAX_PARAMS];
+        rf_status sts[RF_UPDATE_MAX_PARAMS];
+        sel_jobs x;
         if (o.max_terms && nsel >= o.max_terms) break;
         for (i = 0; i < nall; i++) {
-            double l;
             size_t t;
             int dup = 0;
             if (all[i].key < 0 || all[i].state == RF_UP_FIXED) continue;
             for (t = 0; t < nsel; t++) dup |= sel[t] == i;
-            if (dup) continue;
-            sel[nsel] = i;
-            l = cv_loss(&c, all, sel, nsel + 1, &res->iterations, &st);
-            if (st != RF_OK) goto out;
-            if (l < bl) { bl = l; best = i; }
+            if (!dup) cand[ncand++] = i;
+        }
+        x.ws = pool.ws;
+        x.all = all;
+        x.sel = sel;
+        x.nsel = nsel;
+        x.cand = cand;
+        x.loss = l;
+        x.iters = it;
+        x.st = sts;
+        rf_parallel_run(pool.pool, ncand, sel_job, &x);
+        for (i = 0; i < ncand; i++) {
+            res->iterations += it[i];
+            if ((st = sts[i]) != RF_OK) goto out;
+            if (l[i] < bl) { bl = l[i]; best = cand[i]; }
         }
         if (best == nall || !(bl < (1 - RF_UPDATE_MIN_GAIN) * cur)) break;
         sel[nsel++] = best;
@@ -607,6 +674,7 @@ rf_status rf_update_fit(const rf_model *m, const rf_record *rec, size_t nrec,
             }
     }
 out:
+    pool_free(&pool);
     ctx_free(&c);
     return st;
 }
