@@ -73,6 +73,14 @@ if command -v script >/dev/null 2>&1; then
     grep -q 'ridefrf diagnose: 1/[0-9]* param_' "$tmp/tty" &&
         grep -q 'ridefrf diagnose: [0-9]*/[0-9]* friction_susp_r' "$tmp/tty" &&
         ok || bad "four-poster: no progress on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"
+    # records of any excitation: one step per stage
+    l=$cases/labrig_chirp
+    timeout 300 script -qefc "$bin diagnose $l/model.car $l/rec_a.ts $l/rec_b.ts --holdout $l/rec_c.ts >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    grep -q 'ridefrf diagnose: 1/6 model updating' "$tmp/tty" &&
+        grep -q 'ridefrf diagnose: 4/6 held-out record' "$tmp/tty" &&
+        grep -q 'ridefrf diagnose: 6/6' "$tmp/tty" &&
+        ok || bad "records: no progress on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"
 else
     bad "script (util-linux) missing: progress on a terminal not checked"
 fi

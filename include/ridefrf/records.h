@@ -130,6 +130,12 @@ typedef struct {
 typedef struct {
     unsigned threads;   /* the fits' candidates on this many threads (0: the
                            cores); the result does not depend on it */
+    /* called on the caller's thread as each stage starts (model updating,
+     * nonlinear effects, cross-validation, the held-out record, free decays
+     * and the unsure checks) and at the end, also of a failed run (done ==
+     * total); may be NULL */
+    void (*progress)(void *ctx, size_t done, size_t total, const char *stage);
+    void *ctx;
 } rf_records_options;
 
 /* Diagnose model m (any kind) on nrec records, predicting holdout (may be

@@ -4,6 +4,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
 #include "diagnose_records.h"
 #include "diagnose_report.h"
@@ -686,6 +687,8 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
         }
     }
     ro.threads = threads;
+    ro.progress = isatty(STDERR_FILENO) ? cli_diag_progress : NULL;
+    ro.ctx = NULL;
     st = rf_records_diagnose(m, rec, nl, hold ? &hold->rec : NULL, &ro, d);
     if (st != RF_OK) {
         r = cli_fail("diagnose", "%s: %s", data[0], rf_strerror(st));

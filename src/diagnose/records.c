@@ -849,6 +849,14 @@ static void because(rf_records_diagnosis *out, const char *why)
     snprintf(out->why, sizeof out->why, "%s", why);
 }
 
+/* Progress stages of rf_records_diagnose, the last one the end. */
+enum { REC_STAGES = 6 };
+
+static void stage(const rf_records_options *opt, size_t done, const char *name)
+{
+    if (opt && opt->progress) opt->progress(opt->ctx, done, REC_STAGES, name);
+}
+
 rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nrec,
                               const rf_record *holdout, const rf_records_options *opt,
                               rf_records_diagnosis *out)
@@ -931,8 +939,10 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
      * gaps of the final model */
     out->fx = rf_rig_effects_none();
     uo.threads = no.threads = opt ? opt->threads : 0;
+    stage(opt, 1, "model updating");
     if ((st = rf_update_fit(m, rec, nrec, &uo, &out->up, &out->fitted)) != RF_OK) goto done;
     if (m->kind == RF_QUARTER) {
+        stage(opt, 2, "nonlinear effects");
         st = rf_nlrec_fit(m, &out->fitted, &out->up, rec, nrec, &no, &out->nl);
         if (st != RF_OK) goto done;
     }
@@ -961,6 +971,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         if (out->up.p[t].state == RF_UP_FOUND || out->up.p[t].state == RF_UP_AGREES ||
             out->up.p[t].state == RF_UP_AT_BOUND)
             names[nnames++] = out->up.p[t].name;
+    stage(opt, 3, "cross-validation");
     if (nrec > 1 && out->nl.neffect) {   /* the fold fits of the effects */
         double sh = 0, ch = 0;
         const rf_nlrec_model *fm = out->nl.fold;
@@ -991,6 +1002,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     }
     if (holdout) {
         double hb = 0, hc = 0, ha = 0, hd = 0;
+        stage(opt, 4, "held-out record");
         out->has_holdout = 1;
         if (!holdout->x0 && (st = est_settle(holdout, lo, hi, &eh)) != RF_OK) goto done;
         if ((st = gap_model(m, NULL, 1.0, holdout, &eh, band_lo, lo, hi, &hb, &hc, NULL, NULL)) !=
@@ -1006,6 +1018,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     }
 
     /* free decays: their shapes, and friction's signature */
+    stage(opt, 5, "decays and checks");
     for (r = 0; r < nrec + (holdout ? 1 : 0); r++) {
         const rf_record *R = r < nrec ? &rec[r] : holdout;
         size_t q0 = out->ndecay, q;
@@ -1087,6 +1100,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         because(out, why);
     }
 done:
+    stage(opt, REC_STAGES, "");   /* the end, also of a failed run */
     rf_nlrec_free(&out->nl);
     for (r = 0; e && r < nrec; r++) est_free(&e[r]);
     free(e);
