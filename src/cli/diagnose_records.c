@@ -218,7 +218,16 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     }
     nt = terms_of(d, t);
     for (i = 0; i < nt && !is_finding(d, &t[i]); i++) continue;
-    if (i < nt && t[i].nl) {   /* "effect" and "params": the first of "effects" */
+    /* "effect" and "params": the first of "effects" (the corners, then the
+       findings in order) */
+    if (d->ncorner) {
+        char nm[RF_NAME_MAX + 16];
+        rf_json_key(&j, "effect"); rf_json_string(&j, corner_name(d, s, 0, nm, sizeof nm));
+        rf_json_key(&j, "params");
+        rf_json_begin_object(&j);
+        rf_json_key(&j, "F"); rf_json_number(&j, d->corner[0].p[0]);
+        rf_json_end_object(&j);
+    } else if (i < nt && t[i].nl) {
         const rf_nlrec_effect *e = &d->nl.eff[t[i].i];
         rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(e->effect));
         rf_json_key(&j, "params"); cli_json_effect_params(&j, e->effect, e->p);
@@ -229,13 +238,6 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
         rf_json_key(&j, "params");
         rf_json_begin_object(&j);
         rf_json_key(&j, p->name); rf_json_number(&j, p->value);
-        rf_json_end_object(&j);
-    } else if (d->ncorner) {
-        char nm[RF_NAME_MAX + 16];
-        rf_json_key(&j, "effect"); rf_json_string(&j, corner_name(d, s, 0, nm, sizeof nm));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        rf_json_key(&j, "F"); rf_json_number(&j, d->corner[0].p[0]);
         rf_json_end_object(&j);
     } else {
         rf_json_key(&j, "effect"); rf_json_string(&j, "none");
