@@ -253,27 +253,13 @@ static rf_status fold_loss(void *ctx, const double *th, double *loss)
  * parameters, at most maxit iterations; th in/out; the loss. */
 static double lm(fit *f, double *th, size_t fold, size_t maxit, rf_status *st)
 {
-    fold_fit x;
-    rf_lm_problem p;
-    double loss;
+    fold_fit x = {.f = f, .fold = fold, .n = count_set(f->c, fold)};
+    rf_lm_problem p = {.m = f->q, .q = f->nfree, .col = f->free_ix, .lo = f->lo, .hi = f->hi,
+                       .n = x.n, .max_iter = maxit, .tol = NL_LM_TOL,
+                       .lambda_max = NL_LAMBDA_MAX, .jacobian = fold_jacobian,
+                       .loss = fold_loss, .ctx = &x};
     int conv;
-    x.f = f;
-    x.fold = fold;
-    x.n = count_set(f->c, fold);
-    memset(&p, 0, sizeof p);
-    p.m = f->q;
-    p.q = f->nfree;
-    p.col = f->free_ix;
-    p.lo = f->lo;
-    p.hi = f->hi;
-    p.n = x.n;
-    p.max_iter = maxit;
-    p.tol = NL_LM_TOL;
-    p.lambda_max = NL_LAMBDA_MAX;
-    p.jacobian = fold_jacobian;
-    p.loss = fold_loss;
-    p.ctx = &x;
-    loss = rf_lm_run(&p, th, NULL, &conv, st);
+    double loss = rf_lm_run(&p, th, NULL, &conv, st);
     if (*st == RF_OK) *st = simulate(f, th);
     return loss;
 }

@@ -288,25 +288,13 @@ static rf_status fold_loss(void *ctx, const double *th, double *loss)
 static double lm_fit(fitctx *c, double *th, size_t f, double *g, size_t *iters, int *conv,
                      rf_status *status)
 {
-    fold_fit x;
-    rf_lm_problem p;
-    double loss;
-    x.c = c;
-    x.f = f;
-    memset(&p, 0, sizeof p);
-    p.m = c->np;
-    p.q = c->np ? c->np + (c->has_act ? 1 : 0) : 0;
-    p.col = NULL;   /* the gain's column (last) is past θ */
-    p.lo = c->lo;
-    p.hi = c->hi;
-    p.n = count_set(c, f, 1);
-    p.max_iter = LM_MAX_ITER;
-    p.tol = LM_TOL;
-    p.lambda_max = LM_LAMBDA_MAX;
-    p.jacobian = fold_jacobian;
-    p.loss = fold_loss;
-    p.ctx = &x;
-    loss = rf_lm_run(&p, th, iters, conv, status);
+    fold_fit x = {.c = c, .f = f};
+    /* col NULL: the gain's column (last) is past θ */
+    rf_lm_problem p = {.m = c->np, .q = c->np ? c->np + (c->has_act ? 1 : 0) : 0, .col = NULL,
+                       .lo = c->lo, .hi = c->hi, .n = count_set(c, f, 1),
+                       .max_iter = LM_MAX_ITER, .tol = LM_TOL, .lambda_max = LM_LAMBDA_MAX,
+                       .jacobian = fold_jacobian, .loss = fold_loss, .ctx = &x};
+    double loss = rf_lm_run(&p, th, iters, conv, status);
     if (!isfinite(loss) && *status != RF_OK) return INFINITY;
     simulate_all(c, th);
     *g = c->has_act ? gain_at(c, f) : 1.0;
