@@ -129,6 +129,13 @@ awk '{exit !(NF == 3 && $1 > 3 && $2 < 0.5 && $3 < 0.02)}' "$tmp/h" && ok || bad
 tr -d '\n ' <"$tmp/j" | grep -q '"ms":{"value":300,"sigma":[^,]*,"model_value":300,"state":"notdeterminedbythedata"}' && ok || bad "halfcar_drop: the mass scale kept"
 grep '^#' "$tmp/dhs" | tail -1 | grep -qx '# t z pitch zu_f zu_r travel_f travel_r z_acc pitch_acc' && ok || bad "halfcar_drop series header"
 [ "$(grep -vc '^#' "$tmp/dhs")" -eq 3001 ] && ok || bad "halfcar_drop series: the record's samples"
+# ... with the file's front spring 9 % stiff as well: friction and ksf fitted jointly
+"$bin" diagnose $c/model.car $c/drop_20mm.ts $c/drop_40mm.ts --holdout $c/drop_30mm.ts --json \
+    -s ksf=17500 >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop ksf run: $(cat "$tmp/e")"
+awk -v a="$(fr f)" -v b="$(fr r)" 'BEGIN {exit !(a > 14.25 && a < 15.75 && b > 14.25 && b < 15.75)}' && ok || bad "halfcar_drop ksf: friction $(fr f) $(fr r)"
+k=$(tr -d '\n ' <"$tmp/j" | sed -n 's/.*"effects":\[.*{"effect":"param_ksf","params":{"ksf":\([-0-9.e+]*\)}.*/\1/p' | head -1)
+awk -v k="$k" 'BEGIN {exit !(k > 15200 && k < 16800)}' && ok || bad "halfcar_drop ksf: ksf $k"
+grep -q '"unsure": false' "$tmp/j" && ok || bad "halfcar_drop ksf: not unsure"
 
 
 # a half car on a four-poster rig: chirp records of a road at speed from an

@@ -119,10 +119,13 @@ typedef struct {
         rf_decay_shape meas, before, after;   /* measured; bare and final model's */
     } decay[RF_REC_MAX_DECAY];
     int friction_signature;      /* a fit record's body output shows it */
-    size_t ncorner;              /* half/full cars' free decays: friction_susp per corner */
+    size_t ncorner;              /* half/full cars' free decays: friction_susp per corner,
+                                    fitted jointly with the linear keys it needs (up) */
     rf_corner_effect corner[RF_RIG_CAR_MAX_EFFECTS];
     double corner_sigma[RF_RIG_CAR_MAX_EFFECTS];
     int corner_at_bound[RF_RIG_CAR_MAX_EFFECTS];
+    int corner_sides;            /* a full car: left and right fitted apart (the decays
+                                    roll); else one F per axle */
     int unsure;
     char why[256];
 } rf_records_diagnosis;

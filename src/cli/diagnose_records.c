@@ -421,9 +421,10 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     for (i = 0; i < d->ncorner; i++) {
         char nm[RF_NAME_MAX + 16];
         printf("  %s: F = %.6g +/- %.2g%s  (fitted through the four-poster rig on the free "
-               "decays' sliding part, the linear keys at the file's values)\n",
+               "decays' sliding part, %s)\n",
                corner_name(d, s, i, nm, sizeof nm), d->corner[i].p[0], d->corner_sigma[i],
-               d->corner_at_bound[i] ? " AT A SEARCH LIMIT" : "");
+               d->corner_at_bound[i] ? " AT A SEARCH LIMIT" : "",
+               u->nterm ? "jointly with the keys below" : "the linear keys at the file's values");
     }
     nt = terms_of(d, t);
     for (i = 0; i < nt; i++) {

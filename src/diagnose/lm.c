@@ -111,3 +111,16 @@ void rf_lm_param_state(rf_update_param *p, int at_bound, double ref)
     else
         p->state = RF_UP_AGREES;
 }
+
+void rf_lm_terms(rf_update_result *up)
+{
+    size_t i, t;
+    up->nterm = 0;
+    for (i = 0; i < up->nparam; i++)
+        if (up->p[i].state == RF_UP_FOUND || up->p[i].state == RF_UP_AT_BOUND)
+            up->term[up->nterm++] = i;
+    for (i = 1; i < up->nterm; i++)
+        for (t = i; t > 0 && up->p[up->term[t]].importance > up->p[up->term[t - 1]].importance; t--) {
+            size_t x = up->term[t]; up->term[t] = up->term[t - 1]; up->term[t - 1] = x;
+        }
+}

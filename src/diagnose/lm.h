@@ -55,4 +55,7 @@ int rf_lm_at_bound(double th, double lo, double hi);
  * |file value| and ref (the scale of a key fitted from 0), else agrees. */
 void rf_lm_param_state(rf_update_param *p, int at_bound, double ref);
 
+/* up's terms: its found and at-bound entries, most important first. */
+void rf_lm_terms(rf_update_result *up);
+
 #endif

@@ -688,14 +688,7 @@ static rf_status final_fit(fit *f, const double *th0, rf_update_result *up,
             rf_nlrec_effect x = out->eff[t]; out->eff[t] = out->eff[t - 1]; out->eff[t - 1] = x;
         }
     /* terms: found (and at-bound) linear entries, most important first */
-    up->nterm = 0;
-    for (i = 0; i < up->nparam; i++)
-        if (up->p[i].state == RF_UP_FOUND || up->p[i].state == RF_UP_AT_BOUND)
-            up->term[up->nterm++] = i;
-    for (i = 1; i < up->nterm; i++)
-        for (t = i; t > 0 && up->p[up->term[t]].importance > up->p[up->term[t - 1]].importance; t--) {
-            size_t x = up->term[t]; up->term[t] = up->term[t - 1]; up->term[t - 1] = x;
-        }
+    rf_lm_terms(up);
     up->loss_after = out->loss_after;
     up->gain = g;
 done:

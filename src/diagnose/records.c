@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "diagnose/carfric.h"
 #include "diagnose/diag_util.h"
 #include "ridefrf/estimate.h"
 #include "ridefrf/frf.h"
@@ -473,19 +474,6 @@ rf_status rf_records_car_predict(const rf_model *m, const rf_corner_effect *fx, 
     return st;
 }
 
-/* Friction fit state: per axle (0 front, 1 rear) one F at its corners. */
-typedef struct {
-    const rf_model *m;
-    const rf_record *rec;
-    size_t nrec, nw, axle[RF_MAX_WHEEL];
-    size_t *kend;                /* per record: the sliding part's end (below) */
-    double *floor2;              /* per record and column: the least mean square a column
-                                    is normalised by, (RF_REC_DECAY_SNR·σ)²: a column
-                                    of noise alone (a symmetric drop's pitch) says "no
-                                    motion" without its noise setting the loss's scale */
-    double *y;                   /* scratch: the largest record's outputs */
-} car_fric;
-
 /* The sliding part of a decay: up to the end of the body heave's last
  * half-cycle above CAR_SLIDE of the first. Where friction holds the body,
  * a regularised law (real seals, or a simulator's F·tanh(v/v0)) creeps
@@ -504,186 +492,6 @@ static size_t slide_end(const rf_record *r)
         if (hc[i].amp < CAR_SLIDE * hc[0].amp) { end = hc[i].k0; break; }
     free(hc);
     return end;
-}
-
-static size_t corners(const car_fric *c, const double *logF, rf_corner_effect *fx)
-{
-    size_t w, n = 0;
-    for (w = 0; w < c->nw; w++) {
-        fx[n].kind = RF_CORNER_FRICTION_SUSP;
-        fx[n].wheel = w;
-        fx[n].p[0] = exp(logF[c->axle[w]]);
-        fx[n].p[1] = 0;
-        n++;
-    }
-    return n;
-}
-
-/* Σ NRMSE² (offsets removed) over the records; the residual into res when
- * given (weighted as the loss). */
-static double car_loss(const car_fric *c, const double *logF, double *res)
-{
-    rf_corner_effect fx[RF_RIG_CAR_MAX_EFFECTS];
-    size_t nfx = corners(c, logF, fx), r, j, k, q = 0;
-    double loss = 0;
-    for (r = 0; r < c->nrec; r++) {
-        const rf_record *R = &c->rec[r];
-        size_t ne = c->kend[r];
-        if (rf_records_car_predict(c->m, fx, nfx, R, c->y) != RF_OK) return INFINITY;
-        for (j = 0; j < R->nout; j++) {
-            double mean = 0, v = 0, e = 0, w;
-            for (k = 0; k < ne; k++) {
-                mean += R->y[j][k] - c->y[j * R->ns + k];
-                v += R->y[j][k] * R->y[j][k];
-            }
-            mean /= (double)ne;
-            v = fmax(v, (double)ne * c->floor2[r * RF_UPDATE_MAX_OUT + j]);
-            w = v > 0 ? 1 / v : 0;
-            for (k = 0; k < ne; k++) {
-                double d = R->y[j][k] - c->y[j * R->ns + k] - mean;
-                e += d * d;
-                if (res) res[q++] = sqrt(w) * d;
-            }
-            loss += w * e;
-        }
-    }
-    return loss;
-}
-
-/* The loss at the search variables u: the axles' common log F and the log of
- * the rear's over the front's (a drop at the CG of a symmetric car sees the
- * sum of the axles' friction far better than their split: the loss is a
- * narrow valley along the diagonal that a search per axle cannot follow). */
-static double car_loss_u(const car_fric *c, const double *u)
-{
-    double lf[2] = {u[0] - 0.5 * u[1], u[0] + 0.5 * u[1]};
-    return car_loss(c, lf, NULL);
-}
-
-/* Golden section of the loss in u[i] over [a, b]; u[i] set to the best. */
-static double car_golden(const car_fric *c, double *logF, size_t i, double a, double b,
-                         double best)
-{
-    const double g = 0.6180339887498949;
-    double x1 = b - g * (b - a), x2 = a + g * (b - a), l1, l2, bv = logF[i];
-    size_t it;
-    logF[i] = x1;
-    l1 = car_loss_u(c, logF);
-    logF[i] = x2;
-    l2 = car_loss_u(c, logF);
-    for (it = 0; it < 14; it++) {
-        if (l1 < l2) { b = x2; x2 = x1; l2 = l1; x1 = b - g * (b - a); logF[i] = x1; l1 = car_loss_u(c, logF); }
-        else { a = x1; x1 = x2; l1 = l2; x2 = a + g * (b - a); logF[i] = x2; l2 = car_loss_u(c, logF); }
-    }
-    if (fmin(l1, l2) < best) {
-        bv = l1 < l2 ? x1 : x2;
-        best = fmin(l1, l2);
-    }
-    logF[i] = bv;
-    return best;
-}
-
-/* Fit friction_susp per axle to the free decays rec[0..nrec) of half or full
- * car m (linear keys at m's values): each axle's F scanned over its range
- * (as rf_effect_bounds: 5e-4 to 0.3 of the axle's static wheel load, 8
- * log-spaced points), refined by a golden section, two sweeps; standard
- * errors from the Gauss-Newton covariance as in update.h. Returns the loss. */
-static double car_friction_fit(const rf_model *m, const rf_record *rec, size_t nrec,
-                               rf_records_diagnosis *out, rf_status *st)
-{
-    car_fric c;
-    rf_system s;
-    double logF[2], lo[2], hi[2], best, ns = 0;
-    size_t w, i, r, sweep, nmax = 0, nres = 0;
-    *st = RF_OK;
-    memset(&c, 0, sizeof c);
-    if (rf_system_assemble(m, &s) != RF_OK) { *st = RF_EINVAL; return INFINITY; }
-    c.m = m;
-    c.rec = rec;
-    c.nrec = nrec;
-    c.nw = s.nw;
-    lo[0] = lo[1] = INFINITY;
-    hi[0] = hi[1] = 0;
-    for (w = 0; w < s.nw; w++) {
-        c.axle[w] = s.wheel_x[w] < 0 ? 1 : 0;
-        lo[c.axle[w]] = fmin(lo[c.axle[w]], log(5e-4 * s.static_load[w]));
-        hi[c.axle[w]] = fmax(hi[c.axle[w]], log(0.3 * s.static_load[w]));
-    }
-    c.kend = malloc(nrec * sizeof *c.kend);
-    c.floor2 = calloc(nrec * RF_UPDATE_MAX_OUT, sizeof *c.floor2);
-    if (!c.kend || !c.floor2) { free(c.kend); free(c.floor2); *st = RF_ENOMEM; return INFINITY; }
-    for (r = 0; r < nrec; r++) {
-        size_t j;
-        for (j = 0; j < rec[r].nout; j++) {
-            double sg = RF_REC_DECAY_SNR * rf_diag_noise_sigma(rec[r].y[j], rec[r].ns);
-            c.floor2[r * RF_UPDATE_MAX_OUT + j] = sg * sg;
-        }
-        c.kend[r] = slide_end(&rec[r]);
-        nmax = rec[r].nout * rec[r].ns > nmax ? rec[r].nout * rec[r].ns : nmax;
-        nres += rec[r].nout * c.kend[r];
-    }
-    if (!(c.y = malloc((nmax ? nmax : 1) * sizeof *c.y))) {
-        free(c.kend);
-        free(c.floor2);
-        *st = RF_ENOMEM;
-        return INFINITY;
-    }
-    {
-        double u[2], ulo[2] = {fmin(lo[0], lo[1]), -log(10.0)}, uhi[2] = {fmax(hi[0], hi[1]), log(10.0)};
-        u[0] = 0.5 * (ulo[0] + uhi[0]);
-        u[1] = 0;
-        best = car_loss_u(&c, u);
-        for (sweep = 0; sweep < 2; sweep++)
-            for (i = 0; i < 2; i++) {
-                double step = (uhi[i] - ulo[i]) / 7, bv = u[i];
-                size_t k;
-                for (k = 0; k < 8; k++) {
-                    double l;
-                    u[i] = ulo[i] + step * (double)k;
-                    if ((l = car_loss_u(&c, u)) < best) { best = l; bv = u[i]; }
-                }
-                u[i] = bv;
-                best = car_golden(&c, u, i, fmax(ulo[i], bv - step), fmin(uhi[i], bv + step), best);
-            }
-        logF[0] = u[0] - 0.5 * u[1];
-        logF[1] = u[0] + 0.5 * u[1];
-    }
-    {   /* standard errors: J by central differences of the residual in log F */
-        double *res = malloc(3 * nres * sizeof *res), A[4] = {0}, s2 = 0, r1 = 0, rho, det;
-        size_t k;
-        if (!res) { free(c.y); free(c.kend); free(c.floor2); *st = RF_ENOMEM; return INFINITY; }
-        car_loss(&c, logF, res);
-        for (i = 0; i < 2; i++) {
-            double t[2] = {logF[0], logF[1]}, *J = res + (1 + i) * nres;
-            t[i] += 1e-3;
-            car_loss(&c, t, J);
-            for (k = 0; k < nres; k++) J[k] = (J[k] - res[k]) / 1e-3;
-        }
-        for (k = 0; k < nres; k++) {
-            s2 += res[k] * res[k];
-            if (k) r1 += res[k] * res[k - 1];
-            A[0] += res[nres + k] * res[nres + k];
-            A[1] += res[nres + k] * res[2 * nres + k];
-            A[3] += res[2 * nres + k] * res[2 * nres + k];
-        }
-        A[2] = A[1];
-        rho = s2 > 0 ? fmin(0.999, r1 / s2) : 0;
-        ns = (double)nres;
-        s2 = s2 / (ns > 2 ? ns - 2 : 1) * (rho > 0 ? (1 + rho) / (1 - rho) : 1.0);
-        det = A[0] * A[3] - A[1] * A[2];
-        out->ncorner = corners(&c, logF, out->corner);
-        for (w = 0; w < out->ncorner; w++) {
-            size_t a = c.axle[out->corner[w].wheel];
-            double var = det > 0 ? (a ? A[0] : A[3]) / det * s2 : NAN;
-            out->corner_sigma[w] = sqrt(var) * out->corner[w].p[0];
-            out->corner_at_bound[w] = logF[a] <= lo[a] + 1e-3 || logF[a] >= hi[a] - 1e-3;
-        }
-        free(res);
-    }
-    free(c.y);
-    free(c.kend);
-    free(c.floor2);
-    return best;
 }
 
 static double rms_db(double sum, double count)
@@ -707,70 +515,86 @@ static void nrmse_y(const rf_record *r, const double *y, double *nrmse)
     }
 }
 
-/* The friction fit on free decays of a half or full car and, when kept, the
- * final model's gaps, NRMSE and decay shapes from the rig with it (the
- * held-out gap of the fit records is then that of the fit: not
- * cross-validated). */
+/* Predictions of the corner model fm of the free decay R into y: its decay
+ * sums (into ss/cnt when given) and, when nr is given, its NRMSE. */
+static rf_status car_decay(const rf_carfric_model *fm, const rf_record *R, double *y,
+                           const double *band_lo, double *s, double *c, gap_ss *ss,
+                           gap_cnt *cnt, double *nr)
+{
+    rf_status st = rf_records_car_predict(&fm->m, fm->fx, fm->nfx, R, y);
+    if (st != RF_OK) return st;
+    decay_sums_y(R, y, band_lo, s, c, ss, cnt);
+    if (nr) nrmse_y(R, y, nr);
+    return RF_OK;
+}
+
+/* Friction fitted jointly with the linear keys on free decays of a half or
+ * full car (carfric.h) and, when kept, the final model's gaps, NRMSE and
+ * decay shapes from the rig with it; the held-out gap of the fit records
+ * from the fold fits (each record predicted by the model fitted without
+ * it). *val and *noise: the final model's cross-validated loss and the
+ * noise's, in the same units as up.loss_after then. */
 static rf_status car_friction_after(const rf_model *m, const rf_record *rec, size_t nrec,
                                     const rf_record *holdout, const double *band_lo,
-                                    rf_records_diagnosis *out)
+                                    rf_records_diagnosis *out, double *val, double *noise)
 {
+    rf_carfric_result cf;
     rf_status st;
-    double lf = car_friction_fit(m, rec, nrec, out, &st), s1 = 0, c1 = 0, sq = 0, nq = 0;
-    gap_ss *ss;
-    gap_cnt *cnt;
-    double *y;
-    size_t r, t, q, nmax = 0;
-    if (st != RF_OK) return st;
-    if (!(lf < (1 - RF_UPDATE_MIN_GAIN) * out->up.loss_after)) {
-        out->ncorner = 0;
-        return RF_OK;
-    }
-    for (t = 0; t < out->up.nterm; t++) {   /* friction explains what they stood for */
-        rf_update_param *p = &out->up.p[out->up.term[t]];
-        p->state = RF_UP_UNCHANGED;
-        p->value = p->file_value;
-        p->sigma = NAN;
-    }
-    out->up.nterm = 0;
-    out->up.loss_after = lf;
-    out->fitted = *m;
+    double s1 = 0, c1 = 0, sq = 0, nq = 0, hs = 0, hc = 0;
+    gap_ss *ss = calloc(1, sizeof *ss);
+    gap_cnt *cnt = calloc(1, sizeof *cnt);
+    size_t *kend = malloc(nrec * sizeof *kend), r, q, nmax = 0;
+    double *y = NULL;
+    memset(&cf, 0, sizeof cf);
+    if (!ss || !cnt || !kend) { st = RF_ENOMEM; goto done; }
+    for (r = 0; r < nrec; r++) kend[r] = slide_end(&rec[r]);
+    if ((st = rf_carfric_fit(m, rec, nrec, kend, &out->up, &cf)) != RF_OK || !cf.kept) goto done;
+    out->ncorner = cf.final.nfx;
+    memcpy(out->corner, cf.final.fx, sizeof out->corner);
+    memcpy(out->corner_sigma, cf.sigma, sizeof out->corner_sigma);
+    memcpy(out->corner_at_bound, cf.at_bound, sizeof out->corner_at_bound);
+    out->corner_sides = cf.sides;
+    out->up.loss_after = cf.loss_after;
+    *val = cf.val_after;
+    *noise = cf.noise_val;
+    out->fitted = cf.final.m;
     for (r = 0; r <= nrec; r++) {
         const rf_record *R = r < nrec ? &rec[r] : holdout;
         if (R && R->nout * R->ns > nmax) nmax = R->nout * R->ns;
     }
-    ss = calloc(1, sizeof *ss);
-    cnt = calloc(1, sizeof *cnt);
-    y = malloc((nmax ? nmax : 1) * sizeof *y);
-    if (!ss || !cnt || !y) { st = RF_ENOMEM; goto done; }
+    if (!(y = malloc((nmax ? nmax : 1) * sizeof *y))) { st = RF_ENOMEM; goto done; }
     for (r = 0; r <= nrec; r++) {
         const rf_record *R = r < nrec ? &rec[r] : holdout;
-        double nr[RF_UPDATE_MAX_OUT], hs = 0, hc = 0;
+        double nr[RF_UPDATE_MAX_OUT] = {0}, hb = 0, hd = 0;
         size_t j;
         if (!R) continue;
-        if ((st = rf_records_car_predict(m, out->corner, out->ncorner, R, y)) != RF_OK) goto done;
-        if (r < nrec) {
-            decay_sums_y(R, y, band_lo, &s1, &c1, ss, cnt);
-            nrmse_y(R, y, nr);
+        if (r < nrec && nrec > 1 &&
+            (st = car_decay(&cf.fold[r], R, y, band_lo, &hs, &hc, NULL, NULL, NULL)) != RF_OK)
+            goto done;
+        if ((st = car_decay(&cf.final, R, y, band_lo, r < nrec ? &s1 : &hb, r < nrec ? &c1 : &hd,
+                            r < nrec ? ss : NULL, r < nrec ? cnt : NULL,
+                            r < nrec ? nr : out->holdout_nrmse_after)) != RF_OK)
+            goto done;
+        if (r < nrec)
             for (j = 0; j < R->nout; j++) { sq += nr[j] * nr[j]; nq++; }
-        } else {
-            decay_sums_y(R, y, band_lo, &hs, &hc, NULL, NULL);
-            out->holdout_gap_after_db = rms_db(hs, hc);
-            nrmse_y(R, y, out->holdout_nrmse_after);
-        }
+        else
+            out->holdout_gap_after_db = rms_db(hb, hd);
         for (q = 0; q < out->ndecay; q++)
             if (out->decay[q].record == r)
                 out->decay[q].after = rf_decay_shape_of(y + out->decay[q].column * R->ns, R->ns,
                                                         R->dt_s);
     }
-    out->gap_after_db = out->heldout_gap_after_db = rms_db(s1, c1);
+    out->gap_after_db = rms_db(s1, c1);
+    out->heldout_gap_after_db = nrec > 1 ? rms_db(hs, hc) : out->gap_after_db;
     out->nrmse_after = nq > 0 ? sqrt(sq / nq) : NAN;
     for (q = 0; q < out->ngaps; q++)
         out->gaps[q].after_db = rms_db((*ss)[out->gaps[q].output][out->gaps[q].pad][out->gaps[q].band],
                                        (double)(*cnt)[out->gaps[q].output][out->gaps[q].pad][out->gaps[q].band]);
 done:
+    rf_carfric_free(&cf);
     free(ss);
     free(cnt);
+    free(kend);
     free(y);
     return st;
 }
@@ -865,7 +689,7 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     rf_nlrec_options no;
     est *e = NULL, eh;
     double band_lo[RF_BAND_COUNT + 1], lo = INFINITY, hi = 0;
-    double s0 = 0, c0 = 0, s1 = 0, c1 = 0, val;
+    double s0 = 0, c0 = 0, s1 = 0, c1 = 0, val, cval = 0, cnoise = 0;
     gap_ss *ss = NULL, *ss1 = NULL;
     gap_cnt *cnt = NULL, *cnt1 = NULL;
     size_t r, j, b, t, w, nw;
@@ -1031,12 +855,13 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     }
 
     /* half and full cars' free decays with friction's signature: friction_susp
-     * per axle through the four-poster rig, the linear keys at the file's
-     * values, kept when it lowers the loss below the linear fit's */
+     * per axle through the four-poster rig with the linear keys it needs,
+     * kept when its cross-validated loss beats the linear model's */
     if (m->kind != RF_QUARTER && out->friction_signature) {
         int all = holdout ? holdout->x0 != NULL : 1;
         for (r = 0; r < nrec; r++) all &= rec[r].x0 != NULL;
-        if (all && (st = car_friction_after(m, rec, nrec, holdout, band_lo, out)) != RF_OK)
+        if (all && (st = car_friction_after(m, rec, nrec, holdout, band_lo, out, &cval,
+                                            &cnoise)) != RF_OK)
             goto done;
     }
 
@@ -1063,6 +888,12 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                      "a finding", sys.wheel[out->corner[t].wheel], out->corner[t].p[0]);
             because(out, why);
         }
+    if (out->ncorner && m->kind == RF_FULL && !out->corner_sides) {
+        snprintf(why, sizeof why, "friction_susp is fitted per axle, the same F left and right: "
+                 "the decays do not roll, so the data cannot tell a corner from its mirror "
+                 "(%s from %s)", sys.wheel[0], sys.wheel[1]);
+        because(out, why);
+    }
     if (out->friction_signature && !out->nl.neffect && !out->ncorner) {
         snprintf(why, sizeof why, "the decay shows friction's signature (a decrement that grows "
                  "as the amplitude falls, or the body stopping off its rest position) that %s",
@@ -1080,11 +911,9 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
         because(out, why);
     }
     /* the final model's cross-validated loss: the effects' when any is kept */
-    val = out->nl.neffect ? out->nl.val_after
-        : out->ncorner ? out->up.loss_after   /* the corners' fit is not cross-validated */
-                       : out->up.val_loss_after;
+    val = out->nl.neffect ? out->nl.val_after : out->ncorner ? cval : out->up.val_loss_after;
     if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
-        val > RF_REC_UNEXPLAINED * out->up.noise_loss) {
+        val > RF_REC_UNEXPLAINED * (out->ncorner ? cnoise : out->up.noise_loss)) {
         snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
                  "the model fitted to the others than the fit itself", val /
                  (out->up.loss_after > 0 ? out->up.loss_after : 1));
