@@ -372,13 +372,22 @@ static void test_blind(void)
     blind("half none", &h, &t, hp, 2, "none", 0, &d);
 }
 
+/* A harmonic as a DFT reads it: the true one plus complex noise of RMS
+ * 0.5 % of the fundamental amp. */
+static double noisy_harmonic(double h, double amp)
+{
+    double re = h + 0.005 * amp * gauss() / sqrt(2.0), im = 0.005 * amp * gauss() / sqrt(2.0);
+    return sqrt(re * re + im * im);
+}
+
 /* Stepped sines from the four-poster rig with an effect at one corner:
  * nf frequencies 0.5-20 Hz, pads amps[0..2), the patterns and outputs
- * given; 1 % / 0.5 deg noise on the fundamentals (the harmonics are not
- * given: the fit reads fundamentals). */
-static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, const double *amps,
-                    const int *pats, size_t npat, const char *const *outs, size_t nout,
-                    rf_measured *meas)
+ * given; 1 % / 0.5 deg noise on the fundamentals; with harm, the mean and
+ * the 2nd and 3rd harmonics too, with noise of 0.5 % of the fundamental
+ * (without, the fit reads fundamentals). */
+static int rig_data_h(const rf_model *m, const rf_corner_effect *fx, size_t nf, const double *amps,
+                      const int *pats, size_t npat, const char *const *outs, size_t nout,
+                      int harm, rf_measured *meas)
 {
     rf_system s;
     size_t i, p, q, a, k, idx[RF_MAX_OUTPUT];
@@ -393,6 +402,7 @@ static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, co
     meas->n = 0;
     meas->has = (1u << RF_COL_F_HZ) | (1u << RF_COL_ROAD_AMP) | (1u << RF_COL_OUTPUT) |
                 (1u << RF_COL_AMP) | (1u << RF_COL_PHASE) | (1u << RF_COL_INPUT);
+    if (harm) meas->has |= (1u << RF_COL_MEAN) | (1u << RF_COL_H2) | (1u << RF_COL_H3);
     if (!meas->rows) return 0;
     for (a = 0; a < 2; a++)
         for (p = 0; p < npat; p++)
@@ -401,7 +411,7 @@ static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, co
                 rf_rig_harmonics h[RF_MAX_OUTPUT];
                 rf_status st;
                 rf_pad_signs(&s, pats[p], g);
-                st = rf_rig_car_point(m, fx, 1, NULL, f, amps[a], g, h);
+                st = rf_rig_car_point(m, fx, fx ? 1 : 0, NULL, f, amps[a], g, h);
                 if (st != RF_OK && st != RF_ENOCONV) return 0;
                 for (q = 0; q < nout; q++) {
                     rf_meas_row *r = &meas->rows[meas->n];
@@ -413,10 +423,22 @@ static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, co
                     r->amp = h[idx[q]].amp * (1 + 0.01 * gauss());
                     r->phase_deg = h[idx[q]].phase_deg + 0.5 * gauss();
                     r->mean = r->h2_amp = r->h3_amp = NAN;
+                    if (harm) {
+                        r->mean = h[idx[q]].mean + 0.005 * h[idx[q]].amp * gauss();
+                        r->h2_amp = noisy_harmonic(h[idx[q]].h2_amp, h[idx[q]].amp);
+                        r->h3_amp = noisy_harmonic(h[idx[q]].h3_amp, h[idx[q]].amp);
+                    }
                     r->line = ++meas->n;
                 }
             }
     return 1;
+}
+
+static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, const double *amps,
+                    const int *pats, size_t npat, const char *const *outs, size_t nout,
+                    rf_measured *meas)
+{
+    return rig_data_h(m, fx, nf, amps, pats, npat, outs, nout, 0, meas);
 }
 
 /* Diagnose m against rig data with effect fx: the chosen effect must be
@@ -465,15 +487,17 @@ static void test_corner(void)
     double load_f;
     rf_system_assemble(&h, &hs);
     load_f = hs.static_load[0];
-    if (CHECK(rig_data(&m, &fr, 8, amps_f, all4, 4, full_outs, 9, &meas)) &&
+    /* with the means and harmonics, which damper_asym_C also explains in part */
+    if (CHECK(rig_data_h(&m, &fr, 8, amps_f, all4, 4, full_outs, 9, 1, &meas)) &&
         CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, NULL, &d) == RF_OK)) {
         CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0);
         CHECK_CLOSE(d.cand[0].value, 64, 0, 0.05);
         CHECK(!d.unsure && d.amp_dependence_z > 3 && d.nscreened > 0);
         CHECK(d.final_heldout_gap_after_db < 0.3 * d.heldout_gap_before_db);
         if (getenv("FP_VERBOSE"))
-            fprintf(stderr, "friction_susp_rl: %s = %g, runner-up %s\n", d.cand[0].effect.name,
-                    d.cand[0].value, d.cand[1].effect.name);
+            fprintf(stderr, "friction_susp_rl: %s = %g, harmonic z %g, floor %g, runner-up %s\n",
+                    d.cand[0].effect.name, d.cand[0].value, d.harmonic_z, d.noise_floor_rel,
+                    d.cand[1].effect.name);
     }
     rf_measured_free(&meas);
     if (CHECK(rig_data(&h, &st, 8, amps_h, hp, 2, half_outs, 6, &meas)) &&
@@ -506,6 +530,59 @@ static void test_corner(void)
     rf_measured_free(&meas);
 }
 
+/* An asymmetric damper at one corner: its fundamental sees only the mean
+ * of c_comp and c_reb, its mean and second harmonic tell them apart; data
+ * from the rig with noise on all of them. The right corner, both
+ * coefficients to 5 %. */
+static void test_damper_asym(void)
+{
+    static rf_fp_diagnosis d;
+    static const double amps[2] = {0.003, 0.006};
+    rf_model m = fourposter_full_car();
+    rf_corner_effect da = {RF_CORNER_DAMPER_ASYM, 2, {1210, 3170}};   /* rl */
+    rf_measured meas;
+    if (CHECK(rig_data_h(&m, &da, 8, amps, all4, 4, full_outs, 9, 1, &meas)) &&
+        CHECK(rf_fourposter_diagnose(&m, &meas, NULL, 0, NULL, &d) == RF_OK)) {
+        int ok = CHECK(strcmp(d.cand[0].effect.name, "damper_asym_rl") == 0);
+        ok &= CHECK_CLOSE(d.cand[0].value, 1210, 0, 0.05);
+        ok &= CHECK_CLOSE(d.cand[0].value2, 3170, 0, 0.05);
+        ok &= CHECK(!d.unsure && !d.cand[0].at_bound && d.harmonic_z > 3);
+        ok &= CHECK(d.final_heldout_gap_after_db < 0.5 * d.heldout_gap_before_db);
+        for (size_t k = 1; k < d.ncand; k++)   /* the other corners fit worse */
+            if (strncmp(d.cand[k].effect.name, "damper_asym_", 12) == 0)
+                ok &= CHECK(d.cand[k].score > d.cand[0].score + 10);
+        if (!ok || getenv("FP_VERBOSE"))
+            fprintf(stderr, "damper_asym_rl: %s = %g, %g (+/- %g, %g), z %g, hz %g, gap %g -> %g dB, "
+                    "runner-up %s\n", d.cand[0].effect.name, d.cand[0].value, d.cand[0].value2,
+                    d.cand[0].sigma, d.cand[0].sigma2, d.amp_dependence_z, d.harmonic_z,
+                    d.heldout_gap_before_db, d.final_heldout_gap_after_db,
+                    d.ncand > 1 ? d.cand[1].effect.name : "-");
+    }
+    rf_measured_free(&meas);
+    /* no effect: the harmonics at the noise floor do not call for the
+     * nonlinear search, and asked for by name, equal coefficients fit no
+     * better than none */
+    {
+        rf_model h = half_car();
+        static const int hp[] = {RF_PAD_HEAVE, RF_PAD_PITCH};
+        rf_fp_effect c[3];
+        if (CHECK(rig_data_h(&h, NULL, 8, amps, hp, 2, half_outs, 6, 1, &meas)) &&
+            CHECK(rf_fourposter_diagnose(&h, &meas, NULL, 0, NULL, &d) == RF_OK)) {
+            CHECK(strcmp(d.cand[0].effect.name, "none") == 0 && d.harmonic_z < 3 && !d.unsure);
+            CHECK(rf_fourposter_effect_find(&h, "none", &c[0]) == RF_OK &&
+                  rf_fourposter_effect_find(&h, "damper_asym_f", &c[1]) == RF_OK &&
+                  rf_fourposter_effect_find(&h, "damper_asym_r", &c[2]) == RF_OK);
+            if (CHECK(rf_fourposter_diagnose(&h, &meas, c, 3, NULL, &d) == RF_OK) &&
+                (!CHECK(strcmp(d.cand[0].effect.name, "none") == 0) || getenv("FP_VERBOSE")))
+                fprintf(stderr, "asym none: %s = %g, %g; runner-up %s = %g, %g, score +%g\n",
+                        d.cand[0].effect.name, d.cand[0].value, d.cand[0].value2,
+                        d.cand[1].effect.name, d.cand[1].value, d.cand[1].value2,
+                        d.cand[1].score - d.cand[0].score);
+        }
+        rf_measured_free(&meas);
+    }
+}
+
 int main(void)
 {
     test_signs();
@@ -513,5 +590,6 @@ int main(void)
     test_predict();
     test_blind();
     test_corner();
+    test_damper_asym();
     return check_summary();
 }

@@ -47,20 +47,24 @@ extern "C" {
 /* An effect: none, one model key set to a value (param_KEY; tire damping
  * missing on one axle, tire_damping_f / tire_damping_r, sets ctf / ctr), or
  * an effect at one corner (rig_car.h: friction_susp_fl, friction_body_rr,
- * damper_topmount_f, tire_liftoff_rl, tire_stiffening_fr; one parameter). */
+ * damper_topmount_f, tire_liftoff_rl, tire_stiffening_fr, one parameter;
+ * damper_asym_rl, two: c_comp and c_reb). */
 typedef struct {
     char name[RF_FP_NAME_MAX];    /* "none", "param_ksr", "tire_damping_r", "friction_susp_fl" */
     int key;                      /* rf_key it sets, -1 otherwise */
     int corner;                   /* rf_corner_kind at one corner, -1 otherwise */
     int wheel;                    /* that corner's wheel */
     const char *param;            /* its parameter's name ("ksr", "ct", "F"), NULL for none */
+    const char *param2;           /* its second parameter's ("c_reb"), NULL for one */
 } rf_fp_effect;
 
 typedef struct {
     rf_fp_effect effect;
     double value, sigma;          /* fitted on all rows (rank 1) or = train_value */
     double train_value;           /* fitted without the held-out rows */
-    double lo, hi;                /* search range */
+    double lo, hi;                /* search range (of both parameters) */
+    /* the second parameter (damper_asym's c_reb; NaN for one-parameter effects) */
+    double value2, sigma2, train_value2;
     double loss_heldout, score;
     double gap_after_db, heldout_gap_after_db;
     double band_gap_db[RF_BAND_COUNT];
@@ -93,6 +97,11 @@ typedef struct {
     double noise_amp_rel, noise_phase_deg;
     int scatter_assumed;
     double amp_dependence_db, amp_dependence_z;   /* as in rf_diagnosis */
+    /* rows with mean or harmonic columns: the noise floor of the harmonics and
+     * the scatter of the mean relative to the fundamental (as in
+     * rf_diagnosis), and the bare model's RMS harmonic residual in those
+     * units, sqrt(loss / terms) (NaN without such columns; noise alone ~1) */
+    double noise_floor_rel, noise_mean_rel, harmonic_z;
     double heldout_amp_m;                         /* NaN when only frequencies */
     size_t n_rows, n_heldout;
     size_t ncand;
@@ -110,6 +119,8 @@ typedef struct {
     rf_fp_effect effects[RF_FP_MAX_EFFECTS];
     double effect_value[RF_FP_MAX_EFFECTS];
     double effect_sigma[RF_FP_MAX_EFFECTS];   /* 1-sigma, the other term held at its fit */
+    double effect_value2[RF_FP_MAX_EFFECTS];  /* second parameters (NaN: none), */
+    double effect_sigma2[RF_FP_MAX_EFFECTS];  /* as rf_fp_candidate's */
     int effects_at_bound;
     double final_gap_after_db, final_heldout_gap_after_db;
     double final_band_gap_db[RF_BAND_COUNT];

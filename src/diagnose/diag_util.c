@@ -175,3 +175,45 @@ double rf_diag_noise_sigma(const double *y, size_t n)
     free(d);
     return med / 0.6744897501960817 / sqrt(20.0);
 }
+
+double rf_diag_harmonic_loss(const rf_meas_row *r, const rf_rig_harmonics *h, double floor_rel,
+                             double mean_rel)
+{
+    double L = 0, fl = floor_rel * r->amp;
+    if (isfinite(r->mean)) L += rf_diag_huber((h->mean - r->mean) / (mean_rel * r->amp));
+    if (isfinite(r->h2_amp))
+        L += rf_diag_huber(0.5 * log((h->h2_amp * h->h2_amp + fl * fl) /
+                                     (r->h2_amp * r->h2_amp + fl * fl)) / RF_DIAG_SIGMA_HARM);
+    if (isfinite(r->h3_amp))
+        L += rf_diag_huber(0.5 * log((h->h3_amp * h->h3_amp + fl * fl) /
+                                     (r->h3_amp * r->h3_amp + fl * fl)) / RF_DIAG_SIGMA_HARM);
+    return L;
+}
+
+size_t rf_diag_harmonic_terms(const rf_meas_row *r)
+{
+    return (isfinite(r->mean) ? 1u : 0u) + (isfinite(r->h2_amp) ? 1u : 0u) +
+           (isfinite(r->h3_amp) ? 1u : 0u);
+}
+
+/* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
+ * s·sqrt(−ln 0.75). */
+#define DIAG_RAYLEIGH_Q25 0.536328
+#define DIAG_MIN_FLOOR_REL 1e-6
+
+void rf_diag_harmonic_scatter(const rf_measured *m, const unsigned char *acc, double *floor_rel,
+                              double *mean_rel, double *work)
+{
+    size_t i, nh = 0, nm = 0;
+    double *hv = work, *mv = work + 2 * m->n;
+    for (i = 0; i < m->n; i++) {
+        const rf_meas_row *r = &m->rows[i];
+        if (isfinite(r->h2_amp)) hv[nh++] = r->h2_amp / r->amp;
+        if (isfinite(r->h3_amp)) hv[nh++] = r->h3_amp / r->amp;
+        if (isfinite(r->mean) && acc[r->output]) mv[nm++] = fabs(r->mean / r->amp);
+    }
+    *floor_rel = nh ? rf_diag_quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
+    *mean_rel = nm ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(mv, nm, 0.5) : *floor_rel;
+    if (!(*floor_rel >= DIAG_MIN_FLOOR_REL)) *floor_rel = DIAG_MIN_FLOOR_REL;
+    if (!(*mean_rel >= DIAG_MIN_FLOOR_REL)) *mean_rel = DIAG_MIN_FLOOR_REL;
+}

@@ -6,6 +6,8 @@
 #define RIDEFRF_DIAG_UTIL_H
 
 #include <stddef.h>
+#include "ridefrf/measured.h"
+#include "ridefrf/rig.h"
 
 /* Huber threshold, in units of the scatter: quadratic within, linear beyond,
  * so a few outliers cannot drag a fit. */
@@ -58,5 +60,25 @@ double rf_diag_noise_sigma(const double *y, size_t n);
  * r (n entries): A = JᵀJ (q×q), rhs = −Jᵀr. */
 void rf_diag_normal_eq(const double *J, const double *r, size_t n, size_t q, double *A,
                        double *rhs);
+
+/* The mean and the harmonics of a row (those its table gives) against a
+ * prediction h: the mean in units of mean_rel·amp, each harmonic's
+ * amplitude in ln over the noise floor fl = floor_rel·amp,
+ * ½·ln((h² + fl²)/(r² + fl²)), in units of RF_DIAG_SIGMA_HARM (harmonics are
+ * small differences of large signals and less repeatable than fundamentals).
+ * Returns their robust loss. */
+#define RF_DIAG_SIGMA_HARM 0.5
+double rf_diag_harmonic_loss(const rf_meas_row *r, const rf_rig_harmonics *h, double floor_rel,
+                             double mean_rel);
+/* How many such terms row r has (0 to 3). */
+size_t rf_diag_harmonic_terms(const rf_meas_row *r);
+/* The harmonics' noise floor relative to the fundamental (their 25th
+ * percentile over a Rayleigh law's, since noise alone gives a Rayleigh
+ * amplitude) and the mean's scatter relative to it (the MAD of the means of
+ * accelerations, zero in any periodic steady state; the floor when no
+ * acceleration has one), each at least 1e-6. acc[o] != 0 marks output o
+ * an acceleration; work holds 3·m->n doubles. */
+void rf_diag_harmonic_scatter(const rf_measured *m, const unsigned char *acc, double *floor_rel,
+                              double *mean_rel, double *work);
 
 #endif

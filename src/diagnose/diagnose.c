@@ -8,14 +8,9 @@
 #include "ridefrf/parallel.h"
 #include "internal.h"
 
-/* Scatter of a harmonic amplitude in log units once above the noise floor:
- * harmonics are small differences of large signals and less repeatable than
- * fundamentals. */
-#define DIAG_SIGMA_HARM 0.5
 /* Lower bounds on the estimated scatter, so noise-free data stay finite. */
 #define DIAG_MIN_AMP_REL 1e-4
 #define DIAG_MIN_PHASE_DEG 0.01
-#define DIAG_MIN_FLOOR_REL 1e-6
 /* A model amplitude below this fraction of the measured one counts as this
  * (−120 dB): a locked element must not make the loss infinite. */
 #define DIAG_AMP_TINY 1e-6
@@ -47,9 +42,6 @@
 #define DIAG_COMPOUND_MIN_REDUCED 3.0
 #define DIAG_RIG_STEADY_TOL 1e-4
 #define DIAG_RIG_MAX_TIME_S 40.0
-/* Rayleigh quantile: the 25th percentile of |complex noise| of RMS s is
- * s·sqrt(−ln 0.75). */
-#define DIAG_RAYLEIGH_Q25 0.536328
 
 static const char *const band_names[RF_BAND_COUNT] = {
     "below_body", "body", "between", "wheel_hop", "above_wheel_hop"};
@@ -176,17 +168,10 @@ static double loss(const diag *d, int set)
     for (i = 0; i < d->meas->n; i++) {
         const rf_meas_row *r = &d->meas->rows[i];
         const rf_rig_harmonics *h = &d->pred[d->row_pt[i] * RF_RIG_NOUT + r->output];
-        double fl = d->floor * r->amp;
         if (!in_set(d, i, set)) continue;
         L += rf_diag_huber(log(fmax(h->amp, DIAG_AMP_TINY * r->amp) / r->amp) / d->sa);
         if (isfinite(r->phase_deg)) L += rf_diag_huber(rf_diag_wrap_deg(h->phase_deg - r->phase_deg) / d->sp);
-        if (isfinite(r->mean)) L += rf_diag_huber((h->mean - r->mean) / (d->sm * r->amp));
-        if (isfinite(r->h2_amp))
-            L += rf_diag_huber(0.5 * log((h->h2_amp * h->h2_amp + fl * fl) /
-                                 (r->h2_amp * r->h2_amp + fl * fl)) / DIAG_SIGMA_HARM);
-        if (isfinite(r->h3_amp))
-            L += rf_diag_huber(0.5 * log((h->h3_amp * h->h3_amp + fl * fl) /
-                                 (r->h3_amp * r->h3_amp + fl * fl)) / DIAG_SIGMA_HARM);
+        L += rf_diag_harmonic_loss(r, h, d->floor, d->sm);
     }
     return isfinite(L) ? L : HUGE_VAL;
 }
@@ -197,8 +182,7 @@ static size_t count_terms(const diag *d, int set)
     for (i = 0; i < d->meas->n; i++) {
         const rf_meas_row *r = &d->meas->rows[i];
         if (!in_set(d, i, set)) continue;
-        n += 1u + (isfinite(r->phase_deg) ? 1u : 0u) + (isfinite(r->mean) ? 1u : 0u) +
-             (isfinite(r->h2_amp) ? 1u : 0u) + (isfinite(r->h3_amp) ? 1u : 0u);
+        n += 1u + (isfinite(r->phase_deg) ? 1u : 0u) + rf_diag_harmonic_terms(r);
     }
     return n;
 }
@@ -283,8 +267,9 @@ static int same_series(const rf_meas_row *a, const rf_meas_row *b)
 static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
 {
     const rf_measured *m = d->meas;
-    size_t i, na = 0, np = 0, nh = 0, nm = 0;
-    double *da = work, *dp = work + m->n, *hv = work + 2 * m->n, *mv = work + 4 * m->n;
+    size_t i, na = 0, np = 0;
+    double *da = work, *dp = work + m->n;
+    unsigned char acc[RF_MAX_OUTPUT] = {0};
     for (i = 1; i + 1 < m->n; i++) {
         const rf_meas_row *a = &m->rows[order[i - 1]], *b = &m->rows[order[i]],
                           *c = &m->rows[order[i + 1]];
@@ -296,23 +281,13 @@ static rf_status estimate_scatter(diag *d, const size_t *order, double *work)
             dp[np++] = fabs(rf_diag_wrap_deg(pb - 0.5 * (pa + pc)));
         }
     }
-    for (i = 0; i < m->n; i++) {
-        const rf_meas_row *r = &m->rows[i];
-        if (isfinite(r->h2_amp)) hv[nh++] = r->h2_amp / r->amp;
-        if (isfinite(r->h3_amp)) hv[nh++] = r->h3_amp / r->amp;
-        /* the mean of an acceleration is zero in any periodic steady state */
-        if (isfinite(r->mean) && (r->output == RF_RIG_ZS_ACC || r->output == RF_RIG_ZU_ACC))
-            mv[nm++] = fabs(r->mean / r->amp);
-    }
     d->sa = na ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(da, na, 0.5) / sqrt(1.5) : DIAG_ASSUMED_AMP_REL;
     d->sp = np ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(dp, np, 0.5) / sqrt(1.5) : DIAG_ASSUMED_PHASE_DEG;
     d->assumed = na == 0 || np == 0;
-    d->floor = nh ? rf_diag_quantile(hv, nh, 0.25) / DIAG_RAYLEIGH_Q25 : DIAG_MIN_FLOOR_REL;
-    d->sm = nm ? RF_DIAG_MAD_TO_SIGMA * rf_diag_quantile(mv, nm, 0.5) : d->floor;
+    acc[RF_RIG_ZS_ACC] = acc[RF_RIG_ZU_ACC] = 1;
+    rf_diag_harmonic_scatter(m, acc, &d->floor, &d->sm, work + 2 * m->n);
     if (!(d->sa >= DIAG_MIN_AMP_REL)) d->sa = DIAG_MIN_AMP_REL;
     if (!(d->sp >= DIAG_MIN_PHASE_DEG)) d->sp = DIAG_MIN_PHASE_DEG;
-    if (!(d->floor >= DIAG_MIN_FLOOR_REL)) d->floor = DIAG_MIN_FLOOR_REL;
-    if (!(d->sm >= DIAG_MIN_FLOOR_REL)) d->sm = DIAG_MIN_FLOOR_REL;
     return RF_OK;
 }
 

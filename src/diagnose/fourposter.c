@@ -34,6 +34,15 @@
  * (a tenth of a squared scatter unit) or more. */
 #define FP_PAIR_RESTARTS 8
 #define FP_PAIR_TOL 0.1
+/* A two-parameter corner effect (an asymmetric damper) on the rig: Newton
+ * steps from the describing functions' optimum, at most FP_TWO_NEWTON_ITER
+ * (the start is within a few per cent), each at most FP_TWO_MAX_STEP in ln
+ * and halved up to FP_TWO_HALVINGS times, derivatives from differences of
+ * FP_TWO_H. */
+#define FP_TWO_NEWTON_ITER 4
+#define FP_TWO_MAX_STEP 0.3
+#define FP_TWO_HALVINGS 3
+#define FP_TWO_H 0.02
 /* Search range of a key the model gives: ×¼ to ×4. Of a key the model
  * leaves at 0: tire damping from 1e-3 to 1 times the wheel's critical
  * damping 2·sqrt(kt·mu), an anti-roll bar from 1e-3 to 3 times the axle's
@@ -105,8 +114,8 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
     {
         static const rf_corner_kind kinds[] = {
             RF_CORNER_DAMPER_TOPMOUNT, RF_CORNER_FRICTION_SUSP, RF_CORNER_FRICTION_BODY,
-            RF_CORNER_TIRE_LIFTOFF, RF_CORNER_TIRE_STIFFENING};
-        static const char *const pn[] = {"kb", "F", "F", "static_load", "k3"};
+            RF_CORNER_TIRE_LIFTOFF, RF_CORNER_TIRE_STIFFENING, RF_CORNER_DAMPER_ASYM};
+        static const char *const pn[] = {"kb", "F", "F", "static_load", "k3", "c_comp"};
         rf_system s;
         size_t i, w;
         if (rf_system_assemble(m, &s) != RF_OK) return n;
@@ -118,6 +127,7 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
                 e->corner = (int)kinds[i];
                 e->wheel = (int)w;
                 e->param = pn[i];
+                if (kinds[i] == RF_CORNER_DAMPER_ASYM) e->param2 = "c_reb";
                 snprintf(e->name, sizeof e->name, "%s_%s", rf_corner_kind_name(kinds[i]), s.wheel[w]);
             }
     }
@@ -150,23 +160,26 @@ rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_e
 
 /* Corner effects: friction 0.05-30 % of the static load at that wheel,
  * kb 0.3-3000 times the axle's spring, lift-off load 2-300 % of the static
- * load, k3 = kt/d²·[1e-4, 1e4] with d the static tire deflection (the
+ * load, k3 = kt/d²·[1e-4, 1e4] with d the static tire deflection, both
+ * coefficients of an asymmetric damper 0.1-10 times the axle's cs (the
  * quarter-car route's ranges, at the corner). */
 static void corner_bounds(const rf_model *m, const rf_fp_effect *e, double *lo, double *hi)
 {
     rf_system s;
-    double load, kt, ks, d;
+    double load, kt, ks, cs, d;
     int front;
     rf_system_assemble(m, &s);
     load = s.static_load[e->wheel];
     front = s.wheel_x[e->wheel] > 0;
     kt = m->v[front ? RF_K_KTF : RF_K_KTR];
     ks = m->v[front ? RF_K_KSF : RF_K_KSR];
+    cs = m->v[front ? RF_K_CSF : RF_K_CSR];
     d = load / kt;
     switch (e->corner) {
     case RF_CORNER_DAMPER_TOPMOUNT: *lo = 0.3 * ks; *hi = 3000 * ks; break;
     case RF_CORNER_TIRE_LIFTOFF: *lo = 0.02 * load; *hi = 3 * load; break;
     case RF_CORNER_TIRE_STIFFENING: *lo = 1e-4 * kt / (d * d); *hi = 1e4 * kt / (d * d); break;
+    case RF_CORNER_DAMPER_ASYM: *lo = 0.1 * cs; *hi = 10 * cs; break;
     default: *lo = 5e-4 * load; *hi = 0.3 * load; break;
     }
 }
@@ -358,13 +371,19 @@ typedef struct {
     const rf_measured *meas;
     predictor p;
     double *amp, *ph;             /* current prediction of every row */
+    double *mean, *h2, *h3;       /* ... its mean and harmonics (0 for a linear model) */
     unsigned char *held;          /* row held out of every fit */
     double sa, sp;                /* scatter: ln amplitude, phase deg */
+    double floor, sm;             /* harmonics' noise floor, mean's scatter (of amp) */
+    /* the loss reads the rows' means and harmonics: off while describing
+     * functions that predict none screen the nonlinear effects */
+    int harm;
     /* the effects held fixed while another is fitted */
     rf_fp_effect fixed;
     double fixed_value;
     int nfixed;
-    /* the effect being fitted */
+    /* the effect being fitted; its second parameter along a 1-D fit equals
+     * the first (a damper's c_comp = c_reb) */
     const rf_fp_effect *e;
     int set;
     rf_status st;
@@ -438,22 +457,24 @@ static int corner_row(const rf_system *s, int corner, int wheel, double complex 
 /* Describing-function gain of a corner element at |S| (its force F_e = N·S
  * along −g, on top of the linear model): friction j·4F/(π|S|) (slipping
  * all cycle), the top mount's series impedance minus the damper it
- * replaces (exact), lift-off (kt + jωct)·(ρ − 1) with ρ = 1/2 +
+ * replaces (exact), an asymmetric damper jω((c_comp + c_reb)/2 − cs) (its
+ * fundamental, any |S|), lift-off (kt + jωct)·(ρ − 1) with ρ = 1/2 +
  * (asin r + r·sqrt(1 − r²))/π, r = L/(|kt + jωct|·|S|) < 1 the tire force's
  * fundamental share in contact, a progressive tire ¾·k3·|S|². */
-static double complex df_gain(const rf_model *m, const rf_system *s, int corner, int wheel,
-                              double v, double w, double S)
+static double complex df_gain(const rf_model *m, const rf_system *s, const rf_corner_effect *x,
+                              double w, double S)
 {
-    int front = s->wheel_x[wheel] > 0;
+    int front = s->wheel_x[x->wheel] > 0;
     double cs = m->v[front ? RF_K_CSF : RF_K_CSR], kt = m->v[front ? RF_K_KTF : RF_K_KTR];
-    double ct = m->v[front ? RF_K_CTF : RF_K_CTR];
-    switch (corner) {
+    double ct = m->v[front ? RF_K_CTF : RF_K_CTR], v = x->p[0];
+    switch (x->kind) {
     case RF_CORNER_FRICTION_SUSP:
     case RF_CORNER_FRICTION_BODY: return I * 4 * v / (RF_PI * fmax(S, 1e-300));
     case RF_CORNER_DAMPER_TOPMOUNT: {
         double complex z = I * w * cs;
         return z * v / (v + z) - z;
     }
+    case RF_CORNER_DAMPER_ASYM: return I * w * (0.5 * (v + x->p[1]) - cs);
     case RF_CORNER_TIRE_LIFTOFF: {
         double complex kc = kt + I * w * ct;
         double r = v / (cabs(kc) * fmax(S, 1e-300));
@@ -463,10 +484,64 @@ static double complex df_gain(const rf_model *m, const rf_system *s, int corner,
     }
 }
 
+/* Gains that do not depend on |S|: exact from the first pass. */
+static int df_fixed_gain(rf_corner_kind k)
+{
+    return k == RF_CORNER_DAMPER_TOPMOUNT || k == RF_CORNER_DAMPER_ASYM;
+}
+
+/* Output o's response y to DOF motion X and pads U at w (0 for a mean). */
+static double complex df_output(const rf_output *o, const rf_system *s, const double complex *X,
+                                const double complex *U, double w)
+{
+    double complex y = 0, jw = I * w;
+    size_t i;
+    for (i = 0; i < s->n; i++) y += (o->ck[i] + jw * o->cc[i]) * X[i];
+    for (i = 0; U && i < s->nw; i++) y += (o->dk[i] + jw * o->dc[i]) * U[i];
+    return o->deriv == 2 ? -w * w * y : y;
+}
+
+/* The mean and second harmonic of the outputs of point k from an
+ * asymmetric damper whose travel moves at velocity amplitude V: its force
+ * c_m·s' + (Δ/2)|s'| (Δ = c_reb − c_comp) has the mean ΔV/π and a second
+ * harmonic of amplitude 2ΔV/(3π) (|sin| = 2/π − 4cos 2θ/(3π) − ...), each
+ * through the linear model (at 0 and 2ω, the damper's own c_m at 2ω) along
+ * −g. First order in Δ: a start for the rig's fit. */
+static rf_status df_asym_harmonics(fp *d, const rf_system *s, const rf_model *mm,
+                                   const rf_corner_effect *x, const double complex *g,
+                                   double w, double V, size_t k)
+{
+    size_t n = s->n, i, j, row, perm[RF_MAX_DOF];
+    double complex A[RF_MAX_DOF * RF_MAX_DOF], X0[RF_MAX_DOF], X2[RF_MAX_DOF];
+    double complex n2 = df_gain(mm, s, x, 2 * w, V);
+    double dlt = x->p[1] - x->p[0], w2 = 2 * w;
+    for (i = 0; i < n; i++) {
+        X0[i] = -g[i] * dlt * V / RF_PI;
+        X2[i] = -g[i] * 2 * dlt * V / (3 * RF_PI);
+        for (j = 0; j < n; j++) A[i * n + j] = s->k[i * n + j];
+    }
+    if (rf_linalg_lu_decomp(n, A, perm, NULL) != RF_OK) return RF_EINVAL;
+    rf_linalg_lu_solve(n, A, perm, 1, X0);
+    for (i = 0; i < n; i++)
+        for (j = 0; j < n; j++)
+            A[i * n + j] = s->k[i * n + j] - w2 * w2 * s->m[i * n + j] +
+                           I * w2 * s->c[i * n + j] + n2 * g[i] * g[j];
+    if (rf_linalg_lu_decomp(n, A, perm, NULL) != RF_OK) return RF_EINVAL;
+    rf_linalg_lu_solve(n, A, perm, 1, X2);
+    for (row = 0; row < d->meas->n; row++) {
+        rf_output o;
+        if (d->row_pt[row] != k) continue;
+        rf_system_output(s, d->meas->rows[row].output, &o);
+        d->mean[row] += o.deriv == 2 ? 0 : creal(df_output(&o, s, X0, NULL, 0));
+        d->h2[row] += cabs(df_output(&o, s, X2, NULL, w2));
+    }
+    return RF_OK;
+}
+
 /* Rows by describing functions (exact for the top mount): at each point the
- * linear system with the elements' gains, iterated on their |S|. */
-static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const double *cv,
-                        size_t nce)
+ * linear system with the elements' gains, iterated on their |S|; the
+ * asymmetric damper's mean and second harmonic to first order. */
+static rf_status df_run(fp *d, const rf_model *mm, const rf_corner_effect *fx, size_t nce)
 {
     rf_system s;
     size_t k, i, j, q, n, nw, row;
@@ -477,7 +552,7 @@ static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const
     n = s.n;
     nw = s.nw;
     for (q = 0; q < nce; q++)
-        if (!corner_row(&s, ce[q].corner, ce[q].wheel, g[q], &tire[q])) return RF_EINVAL;
+        if (!corner_row(&s, (int)fx[q].kind, (int)fx[q].wheel, g[q], &tire[q])) return RF_EINVAL;
     for (k = 0; k < d->npt; k++) {
         double w = 2 * RF_PI * d->pt_f[k], sign[RF_MAX_WHEEL], S[2], Snew[2];
         double complex A[RF_MAX_DOF * RF_MAX_DOF], b[RF_MAX_DOF], U[RF_MAX_WHEEL], X[RF_MAX_DOF];
@@ -495,12 +570,11 @@ static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const
                 for (j = 0; j < nw; j++) b[i] += (s.kr[i * nw + j] + I * w * s.cr[i * nw + j]) * U[j];
             }
             for (q = 0; q < nce; q++) {
-                N[q] = S[q] < 0 ? (ce[q].corner == RF_CORNER_DAMPER_TOPMOUNT
-                                       ? df_gain(mm, &s, ce[q].corner, ce[q].wheel, cv[q], w, 1) : 0)
-                                : df_gain(mm, &s, ce[q].corner, ce[q].wheel, cv[q], w, S[q]);
+                N[q] = S[q] >= 0 ? df_gain(mm, &s, &fx[q], w, S[q])
+                                 : df_fixed_gain(fx[q].kind) ? df_gain(mm, &s, &fx[q], w, 1) : 0;
                 for (i = 0; i < n; i++) {
                     for (j = 0; j < n; j++) A[i * n + j] += N[q] * g[q][i] * g[q][j];
-                    if (tire[q]) b[i] -= N[q] * g[q][i] * U[ce[q].wheel];
+                    if (tire[q]) b[i] -= N[q] * g[q][i] * U[fx[q].wheel];
                 }
             }
             if (rf_linalg_lu_decomp(n, A, perm, NULL) != RF_OK) return RF_EINVAL;
@@ -511,7 +585,7 @@ static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const
                 for (q = 0; q < nce; q++) {
                     double complex z = 0;
                     for (i = 0; i < n; i++) z += g[q][i] * X[i];
-                    if (tire[q]) z += U[ce[q].wheel];
+                    if (tire[q]) z += U[fx[q].wheel];
                     Sc[q] = z;
                     Snew[q] = cabs(z);
                     if (S[q] >= 0 && fabs(Snew[q] - S[q]) > FP_DF_TOL * fmax(Snew[q], 1e-300)) done = 0;
@@ -524,19 +598,22 @@ static rf_status df_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const
         for (row = 0; row < d->meas->n; row++) {
             const rf_meas_row *r = &d->meas->rows[row];
             rf_output o;
-            double complex y = 0, jw = I * w;
+            double complex y;
             if (d->row_pt[row] != k) continue;
             rf_system_output(&s, r->output, &o);
-            for (i = 0; i < n; i++) y += (o.ck[i] + jw * o.cc[i]) * X[i];
-            for (j = 0; j < nw; j++) y += (o.dk[j] + jw * o.dc[j]) * U[j];
-            if (o.deriv == 2) y *= -w * w;
+            y = df_output(&o, &s, X, U, w);
             for (q = 0; q < nce; q++)   /* the tire force as the pad feels it */
                 if (tire[q] && strncmp(o.name, "tire_force_", 11) == 0 &&
-                    strcmp(o.name + 11, s.wheel[ce[q].wheel]) == 0)
+                    strcmp(o.name + 11, s.wheel[fx[q].wheel]) == 0)
                     y += N[q] * Sc[q];
             d->amp[row] = cabs(y);
             d->ph[row] = carg(y) * (180.0 / RF_PI);
+            d->mean[row] = d->h2[row] = d->h3[row] = 0;
         }
+        for (q = 0; q < nce; q++)
+            if (fx[q].kind == RF_CORNER_DAMPER_ASYM &&
+                (st = df_asym_harmonics(d, &s, mm, &fx[q], g[q], w, w * cabs(Sc[q]), k)) != RF_OK)
+                return st;
     }
     return RF_OK;
 }
@@ -565,20 +642,12 @@ static int rig_point(void *ctx, size_t k, unsigned thread)
     return 0;
 }
 
-static rf_status rig_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, const double *cv,
-                         size_t nce)
+static rf_status rig_run(fp *d, const rf_model *mm, const rf_corner_effect *fx, size_t nce)
 {
     rf_system s;
-    rf_corner_effect fx[2];
-    size_t k, i, q;
+    size_t k, i;
     rf_status st;
     if ((st = rf_system_assemble(mm, &s)) != RF_OK) return st;
-    for (q = 0; q < nce; q++) {
-        fx[q].kind = (rf_corner_kind)ce[q].corner;
-        fx[q].wheel = (size_t)ce[q].wheel;
-        fx[q].p[0] = cv[q];
-        fx[q].p[1] = NAN;
-    }
     memset(d->pt_need, 0, d->npt);
     for (i = 0; i < d->meas->n; i++)
         if (in_set(d, i, d->set)) d->pt_need[d->row_pt[i]] = 1;
@@ -593,36 +662,57 @@ static rf_status rig_run(fp *d, const rf_model *mm, const rf_fp_effect *ce, cons
         if ((st = d->pt_st[k]) != RF_OK && st != RF_ENOCONV) return st;
         for (i = 0; i < d->meas->n; i++)
             if (d->row_pt[i] == k) {
-                d->amp[i] = h[d->meas->rows[i].output].amp;
-                d->ph[i] = h[d->meas->rows[i].output].phase_deg;
+                const rf_rig_harmonics *ho = &h[d->meas->rows[i].output];
+                d->amp[i] = ho->amp;
+                d->ph[i] = ho->phase_deg;
+                d->mean[i] = ho->mean;
+                d->h2[i] = ho->h2_amp;
+                d->h3[i] = ho->h3_amp;
             }
     }
     return RF_OK;
 }
 
-/* The rows' prediction with the fixed term and e at v: the linear model by
- * its FRF; corner effects by describing functions (d->df, and the linear top
- * mount always) or by the rig. */
-static rf_status predict(fp *d, const rf_fp_effect *e, double v)
+/* The rows' prediction with the fixed term and e at (v, v2): the linear
+ * model by its FRF; corner effects by describing functions (d->df, and the
+ * linear top mount always) or by the rig. v2 is the second parameter of a
+ * two-parameter effect (ignored otherwise). */
+static rf_status predict(fp *d, const rf_fp_effect *e, double v, double v2)
 {
-    rf_fp_effect t[2], ce[2];
-    double tv[2] = {0, 0}, cv[2] = {0, 0};
+    rf_fp_effect t[2];
+    rf_corner_effect fx[2];
+    double tv[2] = {0, 0}, tv2[2] = {NAN, NAN};
     size_t n = 0, nce = 0, i;
     int nonlin = 0;
-    memset(t, 0, sizeof t);
     rf_model mm;
     rf_status st;
+    memset(t, 0, sizeof t);
     if (d->nfixed) { t[n] = d->fixed; tv[n++] = d->fixed_value; }
-    if (e && !is_none(e)) { t[n] = *e; tv[n++] = v; }
+    if (e && !is_none(e)) { t[n] = *e; tv2[n] = v2; tv[n++] = v; }
     for (i = 0; i < n; i++)
         if (t[i].corner >= 0) {
-            ce[nce] = t[i];
-            cv[nce++] = tv[i];
+            fx[nce].kind = (rf_corner_kind)t[i].corner;
+            fx[nce].wheel = (size_t)t[i].wheel;
+            fx[nce].p[0] = tv[i];
+            fx[nce++].p[1] = t[i].param2 ? tv2[i] : NAN;
             nonlin |= is_nonlinear(&t[i]);
         }
     if ((st = apply(d->m, t, tv, n, &mm)) != RF_OK) return st;
-    if (nce == 0) return predictor_run(&d->p, &mm, d->amp, d->ph);
-    return d->df || !nonlin ? df_run(d, &mm, ce, cv, nce) : rig_run(d, &mm, ce, cv, nce);
+    if (nce == 0) {
+        memset(d->mean, 0, 3 * d->meas->n * sizeof *d->mean);
+        return predictor_run(&d->p, &mm, d->amp, d->ph);
+    }
+    return d->df || !nonlin ? df_run(d, &mm, fx, nce) : rig_run(d, &mm, fx, nce);
+}
+
+/* The loss of row i's mean and harmonics, where its table gives them. */
+static double harmonic_loss(const fp *d, size_t i)
+{
+    rf_rig_harmonics h;
+    h.mean = d->mean[i];
+    h.h2_amp = d->h2[i];
+    h.h3_amp = d->h3[i];
+    return rf_diag_harmonic_loss(&d->meas->rows[i], &h, d->floor, d->sm);
 }
 
 static double loss(const fp *d, int set)
@@ -636,6 +726,7 @@ static double loss(const fp *d, int set)
         L += rf_diag_huber(log(fmax(d->amp[i], FP_AMP_TINY * r->amp) / r->amp) / d->sa);
         if (isfinite(r->phase_deg))
             L += rf_diag_huber(rf_diag_wrap_deg(d->ph[i] - r->phase_deg) / d->sp);
+        if (d->harm) L += harmonic_loss(d, i);
     }
     return isfinite(L) ? L : HUGE_VAL;
 }
@@ -644,7 +735,9 @@ static size_t count_terms(const fp *d, int set)
 {
     size_t i, n = 0;
     for (i = 0; i < d->meas->n; i++)
-        if (in_set(d, i, set)) n += 1u + (isfinite(d->meas->rows[i].phase_deg) ? 1u : 0u);
+        if (in_set(d, i, set))
+            n += 1u + (isfinite(d->meas->rows[i].phase_deg) ? 1u : 0u) +
+                 (d->harm ? rf_diag_harmonic_terms(&d->meas->rows[i]) : 0u);
     return n;
 }
 
@@ -696,6 +789,7 @@ static rf_status estimate_scatter(fp *d)
     size_t n = d->meas->n, i, *sid = malloc(n * sizeof *sid);
     row_key *k = malloc(n * sizeof *k);
     double *ra = malloc(3 * n * sizeof *ra), *rp = ra ? ra + n : NULL, *w = ra ? ra + 2 * n : NULL;
+    unsigned char acc[RF_MAX_OUTPUT] = {0};
     if (!sid || !k || !ra) {
         free(sid);
         free(k);
@@ -716,10 +810,28 @@ static rf_status estimate_scatter(fp *d)
     }
     d->sa = rf_diag_second_diff_sigma(ra, sid, n, 0, w);
     d->sp = rf_diag_second_diff_sigma(rp, sid, n, 1, w);
+    for (i = 0; i < d->p.nuo; i++) {
+        rf_output o;
+        if (rf_system_output(&d->p.s, d->p.uo[i], &o) == RF_OK) acc[d->p.uo[i]] = o.deriv == 2;
+    }
+    rf_diag_harmonic_scatter(d->meas, acc, &d->floor, &d->sm, ra);
     free(sid);
     free(k);
     free(ra);
     return RF_OK;
+}
+
+/* The bare model's RMS harmonic residual in scatter units (NaN when the
+ * rows have no mean or harmonic columns). */
+static double harmonic_z(const fp *d)
+{
+    size_t i, nt = 0;
+    double L = 0;
+    for (i = 0; i < d->meas->n; i++) {
+        L += harmonic_loss(d, i);
+        nt += rf_diag_harmonic_terms(&d->meas->rows[i]);
+    }
+    return nt ? sqrt(L / (double)nt) : NAN;
 }
 
 /* Hold out the middle road amplitude whole (the larger of two) and every
@@ -891,16 +1003,62 @@ static int mirror_blind(const fp *d)
 
 /* ---- fitting ------------------------------------------------------------- */
 
-static double eval_u(void *ctx, double u)
+static double eval_at(fp *d, double v, double v2)
 {
-    fp *d = ctx;
-    rf_status st = predict(d, d->e, exp(u));
+    rf_status st = predict(d, d->e, v, v2);
     if (st == RF_EINVAL) return HUGE_VAL;   /* outside the valid models */
     if (st != RF_OK) {
         d->st = st;
         return HUGE_VAL;
     }
     return loss(d, d->set);
+}
+
+static double eval_u(void *ctx, double u)
+{
+    return eval_at(ctx, exp(u), exp(u));
+}
+
+/* Loss at (ln v, ln v2) of d->e's two parameters. */
+static double eval_u2(void *ctx, const double *u)
+{
+    return eval_at(ctx, exp(u[0]), exp(u[1]));
+}
+
+/* Nelder–Mead in two dimensions restarted from its best vertex while that
+ * lowers the loss by FP_PAIR_TOL (a collapsed simplex); returns the loss. */
+static double nelder_mead_restarts(double (*f)(void *ctx, const double *u), void *ctx, double *u,
+                                   const double *h, const double *lo, const double *hi)
+{
+    double L = rf_diag_nelder_mead2(f, ctx, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
+    int r;
+    for (r = 0; r < FP_PAIR_RESTARTS; r++) {
+        double L2 = rf_diag_nelder_mead2(f, ctx, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
+        if (L - L2 < FP_PAIR_TOL) return fmin(L, L2);
+        L = L2;
+    }
+    return L;
+}
+
+/* Fit both parameters of a two-parameter effect on set from (*v, *v2) by
+ * Nelder–Mead in their logarithms, first steps step; returns the loss. */
+static double fit_two(fp *d, const rf_fp_candidate *c, int set, double step, double *v,
+                      double *v2, int *at_bound)
+{
+    double u[2], h[2], lo[2], hi[2], L;
+    d->e = &c->effect;
+    d->set = set;
+    u[0] = log(*v);
+    u[1] = log(*v2);
+    h[0] = h[1] = step;
+    lo[0] = lo[1] = log(c->lo);
+    hi[0] = hi[1] = log(c->hi);
+    L = nelder_mead_restarts(eval_u2, d, u, h, lo, hi);
+    *v = exp(u[0]);
+    *v2 = exp(u[1]);
+    *at_bound = u[0] - lo[0] < 2 * FP_TOL_LOG || hi[0] - u[0] < 2 * FP_TOL_LOG ||
+                u[1] - lo[1] < 2 * FP_TOL_LOG || hi[1] - u[1] < 2 * FP_TOL_LOG;
+    return L;
 }
 
 /* Fit e on set from a coarse grid (or around start), golden section after;
@@ -973,6 +1131,93 @@ static double uncertainty(fp *d, const rf_fp_candidate *c, double v, double L0, 
     return curv > 0 ? v * sqrt(2.0 * scale / curv) : INFINITY;
 }
 
+/* The loss's gradient and Hessian in (ln v, ln v2) at u, where it is L0, by
+ * central differences of FP_TWO_H (the cross term from the diagonal pair);
+ * best receives the lowest of the stencil's points, *Lbest its loss. */
+static void hessian2(fp *d, const double *u, double L0, double *g, double *H, double *best,
+                     double *Lbest)
+{
+    static const double dir[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}};
+    double L[6];
+    int k;
+    *Lbest = L0;
+    best[0] = u[0];
+    best[1] = u[1];
+    for (k = 0; k < 6; k++) {
+        double t[2] = {u[0] + FP_TWO_H * dir[k][0], u[1] + FP_TWO_H * dir[k][1]};
+        L[k] = eval_u2(d, t);
+        if (L[k] < *Lbest) {
+            *Lbest = L[k];
+            best[0] = t[0];
+            best[1] = t[1];
+        }
+    }
+    g[0] = (L[0] - L[1]) / (2 * FP_TWO_H);
+    g[1] = (L[2] - L[3]) / (2 * FP_TWO_H);
+    H[0] = (L[0] - 2 * L0 + L[1]) / (FP_TWO_H * FP_TWO_H);
+    H[3] = (L[2] - 2 * L0 + L[3]) / (FP_TWO_H * FP_TWO_H);
+    H[1] = H[2] = (L[4] + L[5] - L[0] - L[1] - L[2] - L[3] + 2 * L0) / (2 * FP_TWO_H * FP_TWO_H);
+}
+
+/* Fit both parameters of a two-parameter candidate on set from (*v, *v2)
+ * by Newton steps in their logarithms (each rig run costs: from a close
+ * start a few steps of seven runs, where Nelder–Mead needs dozens), halved
+ * while they raise the loss, until one would lower it by less than
+ * FP_PAIR_TOL or move less than FP_TOL_LOG; where the loss is not convex,
+ * to the best point of the difference stencil. H receives the last
+ * Hessian (for the uncertainty). Returns the loss. */
+static double newton_two(fp *d, const rf_fp_candidate *c, int set, double *v, double *v2,
+                         int *at_bound, double *H)
+{
+    double u[2] = {log(*v), log(*v2)}, lo = log(c->lo), hi = log(c->hi), L, g[2];
+    int it;
+    d->e = &c->effect;
+    d->set = set;
+    L = eval_u2(d, u);
+    for (it = 0; it < FP_TWO_NEWTON_ITER && d->st == RF_OK; it++) {
+        double det, du[2], t[2], Lt = HUGE_VAL, sz, best[2], Lb;
+        int half;
+        hessian2(d, u, L, g, H, best, &Lb);
+        det = H[0] * H[3] - H[1] * H[2];
+        if (!(det > 0 && H[0] > 0)) {
+            if (!(Lb < L)) break;
+            u[0] = best[0];
+            u[1] = best[1];
+            L = Lb;
+            continue;
+        }
+        du[0] = -(H[3] * g[0] - H[1] * g[1]) / det;
+        du[1] = -(H[0] * g[1] - H[2] * g[0]) / det;
+        sz = fmax(fabs(du[0]), fabs(du[1]));
+        if (sz < FP_TOL_LOG || -0.5 * (g[0] * du[0] + g[1] * du[1]) < FP_PAIR_TOL) break;
+        for (half = 0; half < FP_TWO_HALVINGS; half++) {
+            double k = fmin(1.0, FP_TWO_MAX_STEP / sz) / (double)(1 << half);
+            t[0] = fmin(hi, fmax(lo, u[0] + k * du[0]));
+            t[1] = fmin(hi, fmax(lo, u[1] + k * du[1]));
+            if ((Lt = eval_u2(d, t)) < L) break;
+        }
+        if (!(Lt < L) && !(Lb < L)) break;
+        if (!(Lt <= Lb)) { t[0] = best[0]; t[1] = best[1]; Lt = Lb; }
+        u[0] = t[0];
+        u[1] = t[1];
+        L = Lt;
+    }
+    *v = exp(u[0]);
+    *v2 = exp(u[1]);
+    *at_bound = u[0] - lo < 2 * FP_TOL_LOG || hi - u[0] < 2 * FP_TOL_LOG ||
+                u[1] - lo < 2 * FP_TOL_LOG || hi - u[1] < 2 * FP_TOL_LOG;
+    return L;
+}
+
+/* Both parameters' 1-σ from the Hessian H of the loss in their logarithms:
+ * covariance 2·scale·H⁻¹ (the loss a χ² in scatter units). */
+static void uncertainty2(rf_fp_candidate *c, const double *H, double scale)
+{
+    double det = H[0] * H[3] - H[1] * H[2];
+    c->sigma = det > 0 && H[3] > 0 ? c->value * sqrt(2.0 * scale * H[3] / det) : INFINITY;
+    c->sigma2 = det > 0 && H[0] > 0 ? c->value2 * sqrt(2.0 * scale * H[0] / det) : INFINITY;
+}
+
 static int by_score(const void *pa, const void *pb)
 {
     const rf_fp_candidate *a = pa, *b = pb;
@@ -981,7 +1226,7 @@ static int by_score(const void *pa, const void *pb)
 
 static size_t nparams(const rf_fp_candidate *c)
 {
-    return is_none(&c->effect) ? 0 : 1;
+    return is_none(&c->effect) ? 0 : c->effect.param2 ? 2 : 1;
 }
 
 /* a is simpler than b: fewer parameters, then linear before nonlinear. */
@@ -1014,7 +1259,7 @@ static double fit_pair(fp *d, const rf_fp_candidate *a, double *va, const rf_fp_
 {
     pair_ctx c = {d, a, b};
     double u[2], h[2] = {FP_PAIR_STEP, FP_PAIR_STEP}, lo[2], hi[2], L;
-    int bb = 0, r;
+    int bb = 0;
     d->nfixed = 1;
     d->fixed = a->effect;
     d->fixed_value = *va;
@@ -1024,15 +1269,7 @@ static double fit_pair(fp *d, const rf_fp_candidate *a, double *va, const rf_fp_
     lo[0] = log(a->lo); hi[0] = log(a->hi);
     lo[1] = log(b->lo); hi[1] = log(b->hi);
     d->set = set;
-    L = rf_diag_nelder_mead2(eval_pair, &c, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
-    for (r = 0; r < FP_PAIR_RESTARTS; r++) {   /* a collapsed simplex: start afresh */
-        double L2 = rf_diag_nelder_mead2(eval_pair, &c, u, h, lo, hi, FP_TOL_LOG, FP_PAIR_MAX_ITER);
-        if (L - L2 < FP_PAIR_TOL) {
-            L = fmin(L, L2);
-            break;
-        }
-        L = L2;
-    }
+    L = nelder_mead_restarts(eval_pair, &c, u, h, lo, hi);
     *va = exp(u[0]);
     *vb = exp(u[1]);
     d->fixed_value = *va;
@@ -1055,6 +1292,9 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
     out->effects[0] = c0->effect;
     out->effect_value[0] = c0->value;
     out->effect_sigma[0] = c0->sigma;
+    out->effect_value2[0] = c0->value2;
+    out->effect_sigma2[0] = c0->sigma2;
+    out->effect_value2[1] = out->effect_sigma2[1] = NAN;   /* pairs are of linear keys */
     out->effects_at_bound = c0->at_bound;
     out->final_gap_after_db = c0->gap_after_db;
     out->final_heldout_gap_after_db = c0->heldout_gap_after_db;
@@ -1072,7 +1312,7 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
         fit_pair(d, c0, &v1, c2, &v2, SET_TRAIN, &ab);
         if (d->st != RF_OK) break;
         d->fixed_value = v1;
-        if ((d->st = predict(d, &c2->effect, v2)) != RF_OK) break;
+        if ((d->st = predict(d, &c2->effect, v2, NAN)) != RF_OK) break;
         score = loss(d, SET_HELD) / scale + RF_DIAG_PARAM_COST * 2;
         if (score < best_score) {
             best_score = score;
@@ -1085,7 +1325,7 @@ static rf_status compound(fp *d, rf_fp_diagnosis *out, double scale, size_t nter
     if (d->st == RF_OK && best) {
         fit_pair(d, c0, &b1, &out->cand[best], &b2, SET_ALL, &ab);
         d->fixed_value = b1;
-        if (d->st == RF_OK && (d->st = predict(d, &out->cand[best].effect, b2)) == RF_OK) {
+        if (d->st == RF_OK && (d->st = predict(d, &out->cand[best].effect, b2, NAN)) == RF_OK) {
             out->neffects = 2;
             out->effect_value[0] = b1;
             out->effects[1] = out->cand[best].effect;
@@ -1146,13 +1386,145 @@ static void report(const rf_fp_options *opt, size_t done, size_t ncand, const ch
     if (opt && opt->progress) opt->progress(opt->ctx, done, FP_STEPS(ncand), name);
 }
 
+/* The held-out loss and the gaps of candidate cd at its train values. */
+static rf_status score_train(fp *d, rf_fp_candidate *cd, const rf_fp_diagnosis *out)
+{
+    rf_status st;
+    size_t i;
+    d->set = SET_ALL;
+    if ((st = predict(d, &cd->effect, cd->train_value, cd->train_value2)) != RF_OK) return st;
+    cd->loss_heldout = loss(d, SET_HELD);
+    cd->heldout_gap_after_db = gap_db(d, SET_HELD, out->band_lo, -1, -1, 0);
+    cd->value = cd->train_value;
+    cd->value2 = cd->train_value2;
+    cd->gap_after_db = gap_db(d, SET_ALL, out->band_lo, -1, -1, 0);
+    for (i = 0; i < RF_BAND_COUNT; i++)
+        cd->band_gap_db[i] = gap_db(d, SET_ALL, out->band_lo, (int)i, -1, 0);
+    return RF_OK;
+}
+
+/* Candidate e fitted on the train rows (a nonlinear one by describing
+ * functions, reading fundamentals only, a two-parameter one along equal
+ * parameters) and appended to the ranking, or to the undetermined keys. */
+static rf_status screen(fp *d, const rf_fp_effect *e, rf_fp_diagnosis *out)
+{
+    rf_fp_candidate *cd = &out->cand[out->ncand];
+    double spread;
+    rf_status st;
+    memset(cd, 0, sizeof *cd);
+    cd->effect = *e;
+    cd->sigma = cd->sigma2 = NAN;
+    if (!is_none(e)) bounds(d->m, e, &cd->lo, &cd->hi);
+    d->df = is_nonlinear(e);
+    d->harm = !d->df;
+    fit(d, cd, SET_TRAIN, NULL, &cd->train_value, &cd->at_bound, &spread);
+    d->harm = 1;
+    cd->train_value2 = e->param2 ? cd->train_value : NAN;
+    if (d->st != RF_OK || (!is_none(e) && spread < FP_UNDETERMINED)) {
+        d->df = 0;
+        if (d->st == RF_OK) out->undetermined[out->nundetermined++] = *e;
+        return d->st;
+    }
+    st = score_train(d, cd, out);
+    d->df = 0;
+    if (st == RF_OK) out->ncand++;
+    return st;
+}
+
+/* A nonlinear candidate refitted on the train rows with the rig, from its
+ * describing-function optimum: a one-parameter one by a local grid and
+ * golden section; a two-parameter one first by describing functions with
+ * its mean and second harmonic (which the fundamental leaves free), then by
+ * Nelder–Mead on the rig. */
+static void refit_train(fp *d, rf_fp_candidate *cd)
+{
+    double H[4];
+    if (cd->effect.param2) {
+        d->df = 1;
+        fit_two(d, cd, SET_TRAIN, FP_PAIR_STEP, &cd->train_value, &cd->train_value2, &cd->at_bound);
+        d->df = 0;
+        if (d->st == RF_OK)
+            newton_two(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value2, &cd->at_bound, H);
+        return;
+    }
+    d->refine_step = FP_DF_REACH * (log(cd->hi) - log(cd->lo)) / (FP_GRID - 1);
+    fit(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value, &cd->at_bound, NULL);
+    d->refine_step = 0.25;
+}
+
+/* The best RF_FP_EXACT nonlinear candidates refitted with the rig; the
+ * others leave the ranking (counted in nscreened). */
+static rf_status refit_exact(fp *d, rf_fp_diagnosis *out, const rf_fp_options *opt, size_t ncand)
+{
+    unsigned char picked[RF_FP_MAX_CAND] = {0};
+    size_t k, c, w = 0, nrefit = 0;
+    rf_status st = RF_OK;
+    for (k = 0; k < RF_FP_EXACT; k++) {
+        size_t b = out->ncand;
+        for (c = 0; c < out->ncand; c++)
+            if (is_nonlinear(&out->cand[c].effect) && !picked[c] &&
+                (b == out->ncand || out->cand[c].loss_heldout < out->cand[b].loss_heldout))
+                b = c;
+        if (b == out->ncand) break;
+        picked[b] = 1;
+    }
+    for (c = 0; c < out->ncand && st == RF_OK; c++) {
+        rf_fp_candidate cd = out->cand[c];
+        if (is_nonlinear(&cd.effect)) {
+            if (!picked[c]) {
+                out->nscreened++;
+                continue;
+            }
+            report(opt, ncand + nrefit++, ncand, cd.effect.name);
+            refit_train(d, &cd);
+            if ((st = d->st) == RF_OK) st = score_train(d, &cd, out);
+        }
+        out->cand[w++] = cd;
+    }
+    out->ncand = w;
+    return st;
+}
+
+/* The chosen candidate refitted on every row, with its uncertainty, and
+ * left predicted. */
+static rf_status refit_chosen(fp *d, rf_fp_diagnosis *out)
+{
+    rf_fp_candidate *cd = &out->cand[0];
+    int has = !is_none(&cd->effect);
+    double L, H[4];
+    rf_status st;
+    size_t i;
+    if (cd->effect.param2) {
+        L = newton_two(d, cd, SET_ALL, &cd->value, &cd->value2, &cd->at_bound, H);
+    } else {
+        if (is_nonlinear(&cd->effect)) d->refine_step = 0.1;   /* the rig: each step costs */
+        L = fit(d, cd, SET_ALL, has ? &cd->train_value : NULL, &cd->value, &cd->at_bound, NULL);
+        d->refine_step = 0.25;
+    }
+    d->set = SET_ALL;
+    if ((st = d->st) != RF_OK) return st;
+    if ((st = predict(d, &cd->effect, cd->value, cd->value2)) != RF_OK) return st;
+    cd->gap_after_db = gap_db(d, SET_ALL, out->band_lo, -1, -1, 0);
+    for (i = 0; i < RF_BAND_COUNT; i++)
+        cd->band_gap_db[i] = gap_db(d, SET_ALL, out->band_lo, (int)i, -1, 0);
+    if (has) {
+        double sc = fmax(1.0, L / (double)count_terms(d, SET_ALL));
+        if (cd->effect.param2)
+            uncertainty2(cd, H, sc);
+        else
+            cd->sigma = uncertainty(d, cd, cd->value, L, sc);
+    }
+    if ((st = d->st) != RF_OK) return st;
+    return predict(d, &cd->effect, cd->value, cd->value2);
+}
+
 rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                                  const rf_fp_effect *cands, size_t ncand,
                                  const rf_fp_options *opt, rf_fp_diagnosis *out)
 {
     rf_fp_effect all[RF_FP_MAX_CAND];
     size_t n, c, nterms_held, i;
-    double scale = 1, Lall;
+    double scale = 1;
     int auto_cands = 0, nonlinear_ok;
     fp d;
     rf_status st;
@@ -1170,11 +1542,15 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     d.meas = meas;
     n = meas->n;
     if ((st = predictor_init(&d.p, m, meas)) != RF_OK) return st;
-    d.amp = malloc(2 * n * sizeof *d.amp);
+    d.amp = malloc(5 * n * sizeof *d.amp);
     d.held = malloc(n);
     st = RF_ENOMEM;
     if (!d.amp || !d.held) goto done;
     d.ph = d.amp + n;
+    d.mean = d.amp + 2 * n;
+    d.h2 = d.amp + 3 * n;
+    d.h3 = d.amp + 4 * n;
+    d.harm = 1;
     memset(d.held, 0, n);
     if ((st = make_points(&d)) != RF_OK) goto done;
     /* without threads (none wanted, or none to be had) on this one: the
@@ -1191,7 +1567,7 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     if ((st = bands(m, &d.p.s, out)) != RF_OK) goto done;
 
     /* the bare model */
-    if ((st = predict(&d, NULL, 0)) != RF_OK) goto done;
+    if ((st = predict(&d, NULL, 0, NAN)) != RF_OK) goto done;
     out->gap_before_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
     out->heldout_gap_before_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
     for (i = 0; i < RF_BAND_COUNT; i++)
@@ -1204,6 +1580,9 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     d.sp = fmax(d.sp, FP_MIN_PHASE_DEG);
     out->noise_amp_rel = d.sa;
     out->noise_phase_deg = d.sp;
+    out->noise_floor_rel = d.floor;
+    out->noise_mean_rel = d.sm;
+    out->harmonic_z = harmonic_z(&d);
     locate(&d, out);
     amplitude_dependence(&d, out);
     series_gaps(&d, out, 0);
@@ -1211,76 +1590,17 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
 
     /* each candidate on the train rows; nonlinear corner effects screened by
      * describing functions, and only when the residual depends on the pad
-     * amplitude (unless asked for by name) */
+     * amplitude or the rows' harmonics exceed the scatter (unless asked for
+     * by name) */
     nonlinear_ok = !auto_cands || (isfinite(out->heldout_amp_m) &&
-                                   out->amp_dependence_z > FP_NONLINEAR_Z);
+                                   out->amp_dependence_z > FP_NONLINEAR_Z) ||
+                   out->harmonic_z > FP_NONLINEAR_Z;
     for (c = 0; c < ncand; c++) {
-        rf_fp_candidate *cd = &out->cand[out->ncand];
-        double spread;
         report(opt, c, ncand, cands[c].name);
         if (is_nonlinear(&cands[c]) && !nonlinear_ok) continue;
-        memset(cd, 0, sizeof *cd);
-        cd->effect = cands[c];
-        if (!is_none(&cd->effect)) bounds(m, &cd->effect, &cd->lo, &cd->hi);
-        d.df = is_nonlinear(&cd->effect);
-        fit(&d, cd, SET_TRAIN, NULL, &cd->train_value, &cd->at_bound, &spread);
-        if ((st = d.st) != RF_OK) goto done;
-        if (!is_none(&cd->effect) && spread < FP_UNDETERMINED) {
-            out->undetermined[out->nundetermined++] = cd->effect;
-            d.df = 0;
-            continue;
-        }
-        d.set = SET_ALL;
-        if ((st = predict(&d, &cd->effect, cd->train_value)) != RF_OK) goto done;
-        d.df = 0;
-        cd->loss_heldout = loss(&d, SET_HELD);
-        cd->heldout_gap_after_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
-        cd->value = cd->train_value;
-        cd->sigma = NAN;
-        cd->gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
-        for (i = 0; i < RF_BAND_COUNT; i++)
-            cd->band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
-        out->ncand++;
+        if ((st = screen(&d, &cands[c], out)) != RF_OK) goto done;
     }
-    /* the best RF_FP_EXACT nonlinear ones refitted with the rig, from their
-     * describing-function optimum; the others leave the ranking */
-    {
-        unsigned char picked[RF_FP_MAX_CAND] = {0};
-        size_t k, w = 0, nrefit = 0;
-        for (k = 0; k < RF_FP_EXACT; k++) {
-            size_t b = out->ncand;
-            for (c = 0; c < out->ncand; c++)
-                if (is_nonlinear(&out->cand[c].effect) && !picked[c] &&
-                    (b == out->ncand || out->cand[c].loss_heldout < out->cand[b].loss_heldout))
-                    b = c;
-            if (b == out->ncand) break;
-            picked[b] = 1;
-        }
-        for (c = 0; c < out->ncand; c++) {
-            rf_fp_candidate cd = out->cand[c];
-            if (is_nonlinear(&cd.effect)) {
-                if (!picked[c]) {
-                    out->nscreened++;
-                    continue;
-                }
-                report(opt, ncand + nrefit++, ncand, cd.effect.name);
-                d.refine_step = FP_DF_REACH * (log(cd.hi) - log(cd.lo)) / (FP_GRID - 1);
-                fit(&d, &cd, SET_TRAIN, &cd.train_value, &cd.train_value, &cd.at_bound, NULL);
-                d.refine_step = 0.25;
-                if ((st = d.st) != RF_OK) goto done;
-                d.set = SET_ALL;
-                if ((st = predict(&d, &cd.effect, cd.train_value)) != RF_OK) goto done;
-                cd.loss_heldout = loss(&d, SET_HELD);
-                cd.heldout_gap_after_db = gap_db(&d, SET_HELD, out->band_lo, -1, -1, 0);
-                cd.value = cd.train_value;
-                cd.gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
-                for (i = 0; i < RF_BAND_COUNT; i++)
-                    cd.band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
-            }
-            out->cand[w++] = cd;
-        }
-        out->ncand = w;
-    }
+    if ((st = refit_exact(&d, out, opt, ncand)) != RF_OK) goto done;
     if (out->ncand == 0) { st = RF_EINVAL; goto done; }
 
     /* rank; the simplest among the indistinguishable first */
@@ -1329,26 +1649,8 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                       "on one side, would", a->name, side[0], side[1] == 'l' ? 'r' : 'l');
         }
     }
-    /* the chosen one on every row, with its uncertainty */
-    {
-        rf_fp_candidate *cd = &out->cand[0];
-        int has = !is_none(&cd->effect);
-        report(opt, ncand + RF_FP_EXACT, ncand, cd->effect.name);
-        if (is_nonlinear(&cd->effect)) d.refine_step = 0.1;   /* the rig: each step costs */
-        Lall = fit(&d, cd, SET_ALL, has ? &cd->train_value : NULL, &cd->value, &cd->at_bound, NULL);
-        d.refine_step = 0.25;
-        d.set = SET_ALL;
-        if ((st = d.st) != RF_OK) goto done;
-        if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
-        cd->gap_after_db = gap_db(&d, SET_ALL, out->band_lo, -1, -1, 0);
-        for (i = 0; i < RF_BAND_COUNT; i++)
-            cd->band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
-        if (has)
-            cd->sigma = uncertainty(&d, cd, cd->value, Lall,
-                                    fmax(1.0, Lall / (double)count_terms(&d, SET_ALL)));
-        if ((st = d.st) != RF_OK) goto done;
-        if ((st = predict(&d, &cd->effect, cd->value)) != RF_OK) goto done;
-    }
+    report(opt, ncand + RF_FP_EXACT, ncand, out->cand[0].effect.name);
+    if ((st = refit_chosen(&d, out)) != RF_OK) goto done;
     report(opt, ncand + RF_FP_EXACT + 1, ncand, "compound");
     if ((st = compound(&d, out, scale, nterms_held)) != RF_OK) goto done;
     /* the final model's prediction, for the gaps per series */
@@ -1357,7 +1659,8 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     d.fixed = out->effects[0];
     d.fixed_value = out->effect_value[0];
     if ((st = predict(&d, out->neffects ? &out->effects[out->neffects - 1] : NULL,
-                      out->neffects ? out->effect_value[out->neffects - 1] : 0)) != RF_OK)
+                      out->neffects ? out->effect_value[out->neffects - 1] : 0,
+                      out->neffects ? out->effect_value2[out->neffects - 1] : NAN)) != RF_OK)
         goto done;
     for (i = 0; i < RF_BAND_COUNT; i++)
         out->final_band_gap_db[i] = gap_db(&d, SET_ALL, out->band_lo, (int)i, -1, 0);
