@@ -18,10 +18,16 @@
  * model (the seat's position excepted), `tire_damping_f` / `_r` where the
  * model has no tire damping on that axle and `damper_topmount_C` at each
  * corner C (linear: exact in the frequency domain); when the residual
- * depends on the pad amplitude (more than 3 times what the scatter gives),
- * also the nonlinear effects at each corner, screened by describing
- * functions and the best RF_FP_EXACT of them fitted with the four-poster rig
- * (rig_car.h). A key the data barely depend on (roll inertia or an
+ * depends on the pad amplitude (more than 3 times what the scatter gives)
+ * or the rows' means and harmonics exceed their scatter 3 times
+ * (harmonic_z), also the nonlinear effects at each corner, screened by
+ * describing functions and the best RF_FP_EXACT of them fitted with the
+ * four-poster rig (rig_car.h). The loss reads the rows' mean and 2nd and 3rd
+ * harmonics where the table gives them, as the quarter-car route does; an
+ * asymmetric damper (damper_asym_C, c_comp and c_reb) is screened along
+ * c_comp = c_reb (the fundamental sees only their mean), then fitted to the
+ * mean and second harmonic by describing functions and Newton steps on the
+ * rig. A key the data barely depend on (roll inertia or an
  * anti-roll bar under heave and pitch alone) is listed as undetermined
  * instead of ranked. */
 #ifndef RIDEFRF_FOURPOSTER_H

@@ -45,14 +45,30 @@ static int parse_candidates(const rf_model *m, const char *list, rf_fp_effect *o
     return r;
 }
 
-static void json_param(rf_json *j, const rf_fp_effect *e, double v)
+static void json_param(rf_json *j, const rf_fp_effect *e, double v, double v2)
 {
     rf_json_begin_object(j);
     if (e->param) {
         rf_json_key(j, e->param);
         rf_json_number(j, v);
     }
+    if (e->param2) {
+        rf_json_key(j, e->param2);
+        rf_json_number(j, v2);
+    }
     rf_json_end_object(j);
+}
+
+/* " P = V[ +/- S][, P2 = V2[ +/- S2]]" of an effect's parameters. */
+static void print_params(const rf_fp_effect *e, double v, double s, double v2, double s2,
+                         int sigma)
+{
+    if (!e->param) return;
+    printf(" %s = %.6g", e->param, v);
+    if (sigma) printf(" +/- %.2g", s);
+    if (!e->param2) return;
+    printf(", %s = %.6g", e->param2, v2);
+    if (sigma) printf(" +/- %.2g", s2);
 }
 
 static const char *out_name(const rf_system *s, size_t i, rf_output *o)
@@ -75,23 +91,28 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "effect"); rf_json_string(&j, best->effect.name);
     /* the final model's first term (the chosen candidate unless a pair was refitted) */
     rf_json_key(&j, "params");
-    json_param(&j, &best->effect, d->neffects ? d->effect_value[0] : best->value);
+    json_param(&j, &best->effect, d->neffects ? d->effect_value[0] : best->value, best->value2);
     rf_json_key(&j, "params_sigma");
-    json_param(&j, &best->effect, d->neffects ? d->effect_sigma[0] : best->sigma);
+    json_param(&j, &best->effect, d->neffects ? d->effect_sigma[0] : best->sigma, best->sigma2);
     cli_json_unsure(&j, d->unsure, d->why);
     rf_json_key(&j, "effects");
     rf_json_begin_array(&j);
     for (i = 0; i < d->neffects; i++) {
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, d->effects[i].name);
-        rf_json_key(&j, "params"); json_param(&j, &d->effects[i], d->effect_value[i]);
-        rf_json_key(&j, "params_sigma"); json_param(&j, &d->effects[i], d->effect_sigma[i]);
+        rf_json_key(&j, "params");
+        json_param(&j, &d->effects[i], d->effect_value[i], d->effect_value2[i]);
+        rf_json_key(&j, "params_sigma");
+        json_param(&j, &d->effects[i], d->effect_sigma[i], d->effect_sigma2[i]);
         rf_json_end_object(&j);
     }
     rf_json_end_array(&j);
     rf_json_key(&j, "at_bound");
     rf_json_begin_array(&j);
-    for (i = 0; d->effects_at_bound && i < d->neffects; i++) rf_json_string(&j, d->effects[i].param);
+    for (i = 0; d->effects_at_bound && i < d->neffects; i++) {
+        rf_json_string(&j, d->effects[i].param);
+        if (d->effects[i].param2) rf_json_string(&j, d->effects[i].param2);
+    }
     rf_json_end_array(&j);
     rf_json_key(&j, "undetermined");
     rf_json_begin_array(&j);
@@ -121,8 +142,16 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
     rf_json_key(&j, "roll_hz"); rf_json_number(&j, d->roll_hz);
     rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_lo_hz);
     rf_json_key(&j, "wheel_hop_hi_hz"); rf_json_number(&j, d->wheel_hop_hi_hz);
-    cli_json_scatter(&j, d->amp_dependence_db, d->amp_dependence_z, d->noise_amp_rel,
-                     d->noise_phase_deg, NULL, d->scatter_assumed);
+    {   /* the harmonics' scatter where the rows give means or harmonics */
+        const double fm[2] = {d->noise_floor_rel, d->noise_mean_rel};
+        int harm = isfinite(d->harmonic_z);
+        cli_json_scatter(&j, d->amp_dependence_db, d->amp_dependence_z, d->noise_amp_rel,
+                         d->noise_phase_deg, harm ? fm : NULL, d->scatter_assumed);
+        if (harm) {
+            rf_json_key(&j, "harmonic_z");
+            rf_json_number(&j, d->harmonic_z);
+        }
+    }
     cli_json_rows(&j, d->n_rows, d->n_heldout, d->heldout_amp_m);
     rf_json_key(&j, "ranking");
     rf_json_begin_array(&j);
@@ -130,7 +159,7 @@ static int write_json(const rf_fp_diagnosis *d, const rf_system *s)
         const rf_fp_candidate *c = &d->cand[i];
         rf_json_begin_object(&j);
         rf_json_key(&j, "effect"); rf_json_string(&j, c->effect.name);
-        rf_json_key(&j, "params"); json_param(&j, &c->effect, c->value);
+        rf_json_key(&j, "params"); json_param(&j, &c->effect, c->value, c->value2);
         cli_json_rank_scores(&j, c->heldout_gap_after_db, c->gap_after_db, c->score, c->at_bound);
         rf_json_end_object(&j);
     }
@@ -159,16 +188,21 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
     if (isfinite(d->heldout_amp_m))
         cli_diag_print_amp_dependence(d->amp_dependence_db, d->amp_dependence_z);
+    if (isfinite(d->harmonic_z))
+        printf("means and harmonics: the bare model's residual %.3g times their scatter\n",
+               d->harmonic_z);
     printf("\neffect: %s", best->effect.name);
-    if (best->effect.param) printf(" %s = %.6g +/- %.2g", best->effect.param, best->value, best->sigma);
+    print_params(&best->effect, best->value, best->sigma, best->value2, best->sigma2, 1);
     if (d->unsure) printf("   (UNSURE: %s)", d->why);
     printf("\n");
     if (best->at_bound) printf("  note: its parameter ended on its search bound: not a finding\n");
     if (d->neffects > 1) {
         cli_diag_print_compound();
-        for (i = 0; i < d->neffects; i++)
-            printf("%s %s %s = %.6g +/- %.2g", i ? ";" : "", d->effects[i].name,
-                   d->effects[i].param, d->effect_value[i], d->effect_sigma[i]);
+        for (i = 0; i < d->neffects; i++) {
+            printf("%s %s", i ? ";" : "", d->effects[i].name);
+            print_params(&d->effects[i], d->effect_value[i], d->effect_sigma[i],
+                         d->effect_value2[i], d->effect_sigma2[i], 1);
+        }
         printf("\n  (each +/- with the other effect held at its fit)\n");
     }
     cli_diag_print_gap("after", d->final_gap_after_db, d->final_heldout_gap_after_db);
@@ -184,7 +218,7 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
                "best fitted with the four-poster rig\n", d->nscreened);
     if (second) {
         printf("runner-up: %s", second->effect.name);
-        if (second->effect.param) printf(" %s = %.6g", second->effect.param, second->value);
+        print_params(&second->effect, second->value, 0, second->value2, 0, 0);
         printf(", held-out gap %.4g dB (the chosen: %.4g dB), score %.4g higher\n",
                second->heldout_gap_after_db, best->heldout_gap_after_db,
                second->score - best->score);
@@ -201,7 +235,7 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
         const rf_fp_candidate *c = &d->cand[i];
         cli_diag_print_rank(i + 1, c->effect.name, c->score, c->heldout_gap_after_db,
                             c->gap_after_db);
-        if (c->effect.param) printf(" %s = %.6g", c->effect.param, c->value);
+        print_params(&c->effect, c->value, 0, c->value2, 0, 0);
         printf("\n");
     }
 }
