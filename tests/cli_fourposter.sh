@@ -111,7 +111,31 @@ grep -q '^# truth: friction_body_f:F=80' "$tmp/s" && ok || bad "series truth lin
 expect_error "--series drives the pads by a record: --amps" rig $h --series "$tmp/still.ts" --amps 0.01
 awk 'BEGIN {print "# t zr"; for (k = 0; k < 100; k++) print k * 0.01, 0}' >"$tmp/q.ts"
 expect_error "column 'zr': a half car has one road column per wheel pad" rig $h --series "$tmp/q.ts"
-expect_error "--release: quarter car only" rig $h --series "$tmp/still.ts" --release 0.01
+# released from the body lifted 20 mm (no pitch), each wheel hanging at rest
+# under it, ks/(ks + kt) of the lift (statics: ksf 27000, ksr 30000, kt 268000),
+# on still pads: the energy decays and the car returns to equilibrium
+awk 'BEGIN {print "# t zr_f zr_r"; for (k = 0; k < 1600; k++) print k * 0.005, 0, 0}' >"$tmp/still8.ts"
+"$bin" rig $h --series "$tmp/still8.ts" --release 0.02 --outputs z,pitch,zu_f,zu_r,travel_f \
+    >"$tmp/rel" 2>"$tmp/e" && ok || bad "release: $(cat "$tmp/e")"
+grep -q '^# start: released from rest at z = 0.02 m, zu_f = 0.00183050847458 m, zu_r = 0.00201342281879 m' \
+    "$tmp/rel" && ok || bad "release start line: $(grep '^# start' "$tmp/rel")"
+awk '!/^#/ {print; exit}' "$tmp/rel" | awk '{d = 0.02 * 27000 / 295000;
+    exit !($4 == 0.02 && $5 == 0 && ($6 - d < 0 ? d - $6 : $6 - d) < 1e-13 &&
+           ($7 - 0.02 * 30000 / 298000 < 0 ? 0.02 * 30000 / 298000 - $7 : $7 - 0.02 * 30000 / 298000) < 1e-13 &&
+           ($8 - (0.02 - d) < 0 ? 0.02 - d - $8 : $8 - (0.02 - d)) < 1e-13)}' && ok ||
+    bad "release: first row not the released state: $(grep -v '^#' "$tmp/rel" | head -1)"
+awk '!/^#/ {a = $4 < 0 ? -$4 : $4; if ($1 >= 1 && a > m1) m1 = a; if ($1 >= 4 && a > m4) m4 = a}
+     END {exit !(m1 < 0.1 * 0.02 && m4 < 0.01 * m1)}' "$tmp/rel" && ok || bad "release: no free decay"
+# the full car: every wheel at the given ZU, no roll
+awk 'BEGIN {print "# t zr_fl zr_fr zr_rl zr_rr"; for (k = 0; k < 200; k++) print k * 0.005, 0, 0, 0, 0}' >"$tmp/still4.ts"
+"$bin" rig examples/sedan_full.car --series "$tmp/still4.ts" --release 0.015,0.001 \
+    --outputs z,pitch,roll,zu_fl,zu_rr --format csv >"$tmp/relf" && ok || bad "full-car release"
+sed -n 2p "$tmp/relf" | awk -F, '{exit !($6 == 0.015 && $7 == 0 && $8 == 0 && $9 == 0.001 && $10 == 0.001)}' &&
+    ok || bad "full-car release: first row $(sed -n 2p "$tmp/relf")"
+expect_error "--release needs --series" rig $h --release 0.01
+expect_error "--release: 'x' is not a number" rig $h --series "$tmp/still.ts" --release x
+expect_error "--release '0.01,11': offsets must be within 10 m" rig $h --series "$tmp/still.ts" --release 0.01,11
+expect_error "--release: at most 2 values" rig $h --series "$tmp/still.ts" --release 0.01,0.02,0.03
 
 # progress of the rig's points on a terminal (script(1) gives stderr one): shown
 # once a run lasts over a second, and never in a pipe

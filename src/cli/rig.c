@@ -50,7 +50,9 @@ static void rig_help(void)
            "corner's travel. --series FILE: the same rig driven by the record's pads\n"
            "(# t zr_f zr_r / zr_fl zr_fr zr_rl zr_rr, linear between samples) from rest,\n"
            "printing '# t PADS OUTPUTS' (default every output); --noise REL[,IN_REL] as\n"
-           "below. --damper-table, --timeseries, --release: quarter car only.\n\n");
+           "below; --release ZS[,ZU]: from the body lifted ZS in heave, every wheel at ZU\n"
+           "(default hanging at rest, ks ZS/(ks+kt) of its axle). --damper-table,\n"
+           "--timeseries: quarter car only.\n\n");
     printf("Quarter car:\n"
            "Virtual test rig: time-domain simulation of the quarter car on a road\n"
            "actuator zr = A sin(2 pi f t), run to steady state at each (f, A); prints\n"
@@ -723,7 +725,7 @@ int cli_rig(int argc, char **argv)
     if (m.kind != RF_QUARTER) {   /* the four-poster rig */
         const char *qonly = ra.damper_table ? "--damper-table" : ra.timeseries ? "--timeseries"
                           : ra.ts_cycles ? "--ts-cycles" : ra.ts_rate ? "--ts-rate"
-                          : ra.ts_noise ? "--ts-noise" : ra.release ? "--release" : NULL;
+                          : ra.ts_noise ? "--ts-noise" : NULL;
         if (qonly) return cli_fail("rig", "%s: quarter car only (this is a %s car)", qonly,
                                    rf_model_kind_name(m.kind));
         return cli_rig_car(&c, &m, &ra);

@@ -172,6 +172,30 @@ static int parse_names(const char *opt, const char *text, const rf_system *s, in
     return n ? (int)n : -1;
 }
 
+/* --release ZS[,ZU] on a half or full car: the body lifted ZS in heave (no
+ * pitch, no roll, a seat with it), every wheel at ZU or hanging at rest
+ * under it, ks·ZS/(ks + kt) with its axle's spring and tire; x0 in system
+ * DOF order. */
+static int release_state(const rf_model *m, const rf_system *s, const char *text, double *x0)
+{
+    double v[2];
+    size_t nv, w;
+    int r;
+    if ((r = cli_rig_list("rig", "--release", text, v, &nv, 2, 0)) != 0) return r;
+    memset(x0, 0, s->n * sizeof *x0);
+    x0[0] = v[0];
+    for (w = 0; w < s->nw; w++) {
+        int front = s->wheel_x[w] > 0;
+        double ks = m->v[front ? RF_K_KSF : RF_K_KSR], kt = m->v[front ? RF_K_KTF : RF_K_KTR];
+        x0[s->nbody + w] = nv > 1 ? v[1] : ks * v[0] / (ks + kt);
+        if (!(fabs(x0[s->nbody + w]) <= 10)) break;
+    }
+    if (s->nseat) x0[s->nbody + s->nw] = v[0];
+    if (!(fabs(v[0]) <= 10) || w < s->nw)
+        return cli_fail("rig", "--release '%s': offsets must be within 10 m", text);
+    return 0;
+}
+
 /* rig --series on a half or full car: m with effects fx driven by the pads
  * of the record in path, outputs outs[0..no), noise REL[,IN_REL]. */
 static int rig_car_series(const cli_common *c, const rf_model *m, const rf_system *s,
@@ -181,7 +205,7 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     rf_timeseries ts;
     rf_rig_car_record rec;
     rf_rig_info info;
-    double rel[2] = {0, 0}, *y, sc[RF_MAX_OUTPUT], sz[RF_MAX_WHEEL], dt;
+    double rel[2] = {0, 0}, *y, sc[RF_MAX_OUTPUT], sz[RF_MAX_WHEEL], dt, x0[RF_MAX_DOF];
     size_t k, q, w, nn = 0, nsys = rf_system_output_count(s);
     char err[512];
     rf_rng gen;
@@ -192,6 +216,7 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
         if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
             return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", a->noise);
     }
+    if (a->release && (r = release_state(m, s, a->release, x0)) != 0) return r;
     if (rf_timeseries_load_inputs(a->series, s, &ts, err, sizeof err) != RF_OK)
         return cli_fail("rig", "--series %s", err);
     dt = (ts.t[ts.n - 1] - ts.t[0]) / (double)(ts.n - 1);
@@ -199,6 +224,7 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     rec.ns = ts.n;
     rec.dt_s = dt;
     for (w = 0; w < s->nw; w++) rec.zr[w] = ts.road[w];
+    rec.x0 = a->release ? x0 : NULL;
     y = malloc(nsys * ts.n * sizeof *y);
     if (!y) {
         rf_timeseries_free(&ts);
@@ -222,7 +248,13 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
         printf("# truth:");
         for (k = 0; k < a->neffects; k++) printf(" %s", a->effects[k]);
         printf("%s\n", a->neffects ? "" : " the linear model");
-        printf("# start: at rest in static equilibrium\n");
+        if (a->release) {
+            printf("# start: released from rest at z = %.12g m", x0[0]);
+            for (w = 0; w < s->nw; w++) printf(", zu_%s = %.12g m", s->wheel[w], x0[s->nbody + w]);
+            printf(" (no pitch or roll; free decay)\n");
+        } else {
+            printf("# start: at rest in static equilibrium\n");
+        }
         if (a->noise)
             printf("# noise: outputs + %.12g x their RMS N(0,1), pads + %.12g x their RMS N(0,1); "
                    "seed %llu\n", rel[0], rel[1], seed);
@@ -287,6 +319,7 @@ int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *
     if (rf_model_validate(&m, c->model_path, err, sizeof err) != RF_OK)
         return cli_fail("rig", "%s (after --effect)", err);
     if (rf_system_assemble(&m, &s) != RF_OK) return cli_fail("rig", "%s: cannot assemble", c->model_path);
+    if (a->release && !a->series) return cli_fail("rig", "--release needs --series FILE");
     if (a->series) {
         if (a->grid || a->freqs || a->amps || a->inputs)
             return cli_fail("rig", "--series drives the pads by a record: --amps, --grid, --freqs "
