@@ -8,6 +8,10 @@
 #      ports picked free): study.sbatch submitted as a job array with
 #      sbatch --wait, merged, compared with the single-machine result;
 #   3. the same shards through GNU parallel.
+# The same three for a batch of diagnoses (diagnose --batch, diagnose.sbatch,
+# merge.sh with the diag extension): shards by hand in several splits, the
+# job array and GNU parallel all equal the unsharded batch, and that equals
+# each line diagnosed on its own; -j 2 changes no byte.
 # Without the packages (Debian slurm-wlm, munge, parallel; .ci/run installs
 # them) 2 and 3 are counted and printed as skipped. Every wait has a
 # timeout; the daemons are stopped (by their pid files) and the scratch dir
@@ -26,12 +30,51 @@ if sh examples/slurm/merge.sh 5 "$tmp/shards" | cmp -s - "$tmp/one.dat"; then ok
 rm "$tmp/shards/00003.dat"
 if sh examples/slurm/merge.sh 5 "$tmp/shards" >/dev/null 2>&1; then bad "missing shard not reported"; else ok; fi
 
+# ---- 1b. diagnose --batch, sharded by hand ----------------------------------
+list=examples/diagnose_batch.txt
+"$bin" diagnose --batch $list -j 1 >"$tmp/batch.txt" || bad "diagnose --batch failed"
+"$bin" diagnose --batch $list --json -j 1 >"$tmp/batch.jsonl" || bad "diagnose --batch --json failed"
+# what the batch must equal: each line as its own diagnose run, under its header
+k=0; n=0
+while IFS= read -r line; do
+    n=$((n + 1))
+    words=$(printf '%s\n' "$line" | sed 's/^[[:blank:]]*#.*//; s/[[:blank:]]#.*//')
+    set -f; set -- $words; set +f
+    [ $# -eq 0 ] && continue
+    k=$((k + 1))
+    [ $k -gt 1 ] && echo
+    echo "# case $k ($list line $n): $*"
+    "$bin" diagnose "$@" -j 1
+done <$list >"$tmp/expect.txt"
+ncase=$k
+if [ "$ncase" -ge 7 ] && cmp -s "$tmp/batch.txt" "$tmp/expect.txt"; then ok
+else bad "diagnose --batch ($ncase cases) differs from its lines run one by one"; fi
+if [ "$(grep -c '^{"batch": {"case": [0-9]*, "list": "examples/diagnose_batch.txt", "line": [0-9]*, "args": \[.*\], "status": 0}, "[a-z_]*": ' "$tmp/batch.jsonl")" -eq "$ncase" ] &&
+   [ "$(wc -l <"$tmp/batch.jsonl")" -eq "$ncase" ]; then ok
+else bad "diagnose --batch --json: not one JSON line per case: $(head -c 300 "$tmp/batch.jsonl")"; fi
+"$bin" diagnose --batch $list -j 2 | cmp -s - "$tmp/batch.txt" && ok || bad "diagnose --batch: -j 2 differs from -j 1"
+for split in 3 4 10; do   # 10 > the cases: some shards are empty
+    mkdir -p "$tmp/d$split"
+    i=1
+    while [ $i -le $split ]; do
+        "$bin" diagnose --batch $list --shard $i/$split -j 1 >"$tmp/d$split/$(printf %05d $i).diag"
+        "$bin" diagnose --batch $list --json --shard $i/$split -j 1 >"$tmp/d$split/$(printf %05d $i).json"
+        i=$((i + 1))
+    done
+    sh examples/slurm/merge.sh $split "$tmp/d$split" diag | cmp -s - "$tmp/batch.txt" &&
+        ok || bad "diagnose --batch: $split merged shards differ"
+    sh examples/slurm/merge.sh $split "$tmp/d$split" json | cmp -s - "$tmp/batch.jsonl" &&
+        ok || bad "diagnose --batch --json: $split merged shards differ"
+done
+rm "$tmp/d3/00002.diag"
+if sh examples/slurm/merge.sh 3 "$tmp/d3" diag >/dev/null 2>&1; then bad "missing diagnosis shard not reported"; else ok; fi
+
 abs_bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
 repo=$(pwd)
 # the jobs run in a scratch dir where examples/ is the repository's, so that
 # their arguments (and the model path in the header) are the same as above
 work="$tmp/work"
-mkdir -p "$work" && ln -s "$repo/examples" "$work/examples"
+mkdir -p "$work" && ln -s "$repo/examples" "$work/examples" && ln -s "$repo/tests" "$work/tests"
 
 # ---- 2. Slurm -------------------------------------------------------------
 slurm_dir="$tmp/slurm"
@@ -138,6 +181,15 @@ else
     fi
     n=$(ls "$work"/shard-*.log 2>/dev/null | wc -l)
     if [ "$n" -eq 5 ]; then ok; else bad "Slurm job array: $n task logs, want 5"; fi
+    if (cd "$work" && RIDEFRF="$abs_bin" timeout 300 sbatch --wait --quiet --array=1-3 \
+            --output="$work/diagnose-%a.log" examples/slurm/diagnose.sbatch $list) \
+            >"$tmp/sbatch.out" 2>&1; then
+        if sh examples/slurm/merge.sh 3 "$work/shards" diag | cmp -s - "$tmp/batch.txt"; then ok
+        else bad "Slurm job array: merged diagnoses differ from the single-machine batch"; fi
+    else
+        bad "Slurm diagnosis array failed or timed out: $(head -c 300 "$tmp/sbatch.out")"
+        cat "$work"/diagnose-*.log >&2 2>/dev/null; cluster_logs
+    fi
 fi
 stop_cluster
 
@@ -153,6 +205,14 @@ else
         else bad "GNU parallel: merged shards differ from the single-machine sweep"; fi
     else
         bad "GNU parallel run failed: $(head -c 300 "$tmp/par.err")"
+    fi
+    if (cd "$work" && seq 4 | timeout 120 parallel --will-cite -j 2 --halt now,fail=1 \
+            "$abs_bin diagnose --batch $list --shard {}/4 -j 1 > $tmp/par/\$(printf %05d {}).diag") 2>"$tmp/par.err"
+    then
+        if sh examples/slurm/merge.sh 4 "$tmp/par" diag | cmp -s - "$tmp/batch.txt"; then ok
+        else bad "GNU parallel: merged diagnoses differ from the single-machine batch"; fi
+    else
+        bad "GNU parallel diagnosis run failed: $(head -c 300 "$tmp/par.err")"
     fi
 fi
 summary

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli.h"
+#include "diagnose_batch.h"
 #include "diagnose_fourposter.h"
 #include "diagnose_report.h"
 #include "diagnose_records.h"
@@ -16,7 +17,8 @@
 static const char *const diag_opts[] = {"--json", "--table", "--candidates", "--holdout",
                                         "--holdout-table", "--holdout-series", "--mode",
                                         "--settle", "--min-cycles", "--max-road-noise",
-                                        "--max-amp-uncert", "--window", "-j", "--help", NULL};
+                                        "--max-amp-uncert", "--window", "-j", "--batch", "--shard",
+                                        "--help", NULL};
 #define DIAG_MAX_DATA 64
 
 static void diag_help(void)
@@ -374,96 +376,181 @@ static int records_route(const char *const *data, size_t ndata, int holdout,
     return yes;
 }
 
-int cli_diagnose(int argc, char **argv)
+/* A diagnose command line, parsed. */
+typedef struct {
+    cli_common c;
+    const char *table, *cand_list, *holdout, *htable, *hseries, *jobs_text, *data[DIAG_MAX_DATA];
+    size_t ndata;
+    cli_extract_options xo;
+    int json;
+} diag_args;
+
+/* Returns 0 when parsed, -1 after --help, else the exit status (message printed). */
+static int parse_args(int argc, char **argv, diag_args *p)
 {
     cli_args a = {argc, 1, argv, "diagnose"};
-    cli_common c = {0};
-    const char *meas_path = NULL, *table = NULL, *cand_list = NULL, *v, *holdout = NULL,
-               *htable = NULL, *hseries = NULL, *jobs_text = NULL, *data[DIAG_MAX_DATA];
-    size_t ndata = 0;
-    cli_extract_options xo = cli_extract_defaults();
-    rf_effect cands[RF_EFFECT_COUNT];
-    size_t ncand = 0;
-    int json = 0, r;
-    rf_model m;
-    rf_system s;
-    rf_measured meas;
-    rf_diagnosis d;
-    rf_diag_options opt = rf_diag_options_default();
-    char err[512], note[600];
-    rf_status st;
-
+    const char *v;
+    int r;
+    memset(p, 0, sizeof *p);
+    p->xo = cli_extract_defaults();
     while (a.i < argc) {
-        if (cli_opt(&a, "--help", 0, &v) > 0) { diag_help(); return 0; }
-        if (cli_opt(&a, "--json", 0, &v) > 0) { json = 1; continue; }
-        if ((r = cli_opt(&a, "--table", 1, &table)) || (r = cli_opt(&a, "--candidates", 1, &cand_list)) ||
-            (r = cli_opt(&a, "--holdout", 1, &holdout)) ||
-            (r = cli_opt(&a, "--holdout-table", 1, &htable)) ||
-            (r = cli_opt(&a, "--holdout-series", 1, &hseries)) ||
-            (r = cli_opt(&a, "-j", 1, &jobs_text)) || (r = cli_extract_arg(&a, &xo, 0))) {
+        if (cli_opt(&a, "--help", 0, &v) > 0) { diag_help(); return -1; }
+        if (cli_opt(&a, "--json", 0, &v) > 0) { p->json = 1; continue; }
+        if ((r = cli_opt(&a, "--table", 1, &p->table)) ||
+            (r = cli_opt(&a, "--candidates", 1, &p->cand_list)) ||
+            (r = cli_opt(&a, "--holdout", 1, &p->holdout)) ||
+            (r = cli_opt(&a, "--holdout-table", 1, &p->htable)) ||
+            (r = cli_opt(&a, "--holdout-series", 1, &p->hseries)) ||
+            (r = cli_opt(&a, "-j", 1, &p->jobs_text)) || (r = cli_extract_arg(&a, &p->xo, 0))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
-        if (c.model_path && argv[a.i][0] != '-') {
-            if (ndata == DIAG_MAX_DATA)
+        if (cli_opt(&a, "--shard", 1, &v))
+            return cli_fail("diagnose", "--shard i/n applies to --batch LIST");
+        if (p->c.model_path && argv[a.i][0] != '-') {
+            if (p->ndata == DIAG_MAX_DATA)
                 return cli_fail("diagnose", "more than %d DATA files", DIAG_MAX_DATA);
-            data[ndata++] = argv[a.i++];
-            if (!meas_path) meas_path = data[0];
+            p->data[p->ndata++] = argv[a.i++];
             continue;
         }
-        if ((r = cli_common_arg(&a, &c)) != 0) {
+        if ((r = cli_common_arg(&a, &p->c)) != 0) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
         return cli_unknown(&a, diag_opts);
     }
-    if ((r = cli_threads("diagnose", jobs_text, &opt.nthreads)) != 0) return r;
-    if ((r = cli_load("diagnose", &c, &m, &s)) != 0) return r;
-    if (!meas_path) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
-    if (records_route(data, ndata, holdout || htable || hseries, &xo, &s, &r)) {
-        if (r) return r;
-        if (cand_list || table)
-            return cli_fail("diagnose", "%s only apply to MEASURED tables and stepped or swept "
-                            "sines, not to records of any excitation",
-                            cand_list ? "--candidates" : "--table");
-        return cli_diagnose_records(&c, &m, &s, data, ndata, holdout, htable, hseries, json,
-                                    opt.nthreads);
+    return 0;
+}
+
+/* --batch checks a case's records before any case runs: each must load. */
+static int check_records(const diag_args *p, const rf_system *s)
+{
+    char err[1024];
+    rf_timeseries ts;
+    if ((p->htable || p->hseries) && !p->holdout)
+        return cli_fail("diagnose", "%s needs --holdout DATA",
+                        p->htable ? "--holdout-table" : "--holdout-series");
+    for (size_t i = 0; i <= p->ndata; i++) {
+        const char *path = i < p->ndata ? p->data[i] : p->holdout;
+        if (!path) continue;
+        if (rf_timeseries_load(path, s, &ts, err, sizeof err) != RF_OK)
+            return cli_fail("diagnose", "%s", err);
+        rf_timeseries_free(&ts);
     }
-    if (ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
-    if (m.kind != RF_QUARTER) {
-        if (xo.sines.mode != RF_SINES_AUTO || xo.record)
-            return cli_fail("diagnose", "--mode applies to time series, not to a "
-                                  "four-poster MEASURED table");
-        return cli_diagnose_fourposter(&c, &m, &s, meas_path, cand_list, table, json,
-                                       opt.nthreads);
-    }
-    if (cand_list && (r = parse_candidates(cand_list, cands, &ncand)) != 0) return r;
-    if (rf_model_has_seat(&m))
-        return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
-                        "(remove seat_m, seat_k, seat_c)", c.model_path);
-    if (cli_measured_load("diagnose", meas_path, &s, &xo.sines, &meas, note, sizeof note, err,
-                          sizeof err) != RF_OK) {
+    return 0;
+}
+
+/* Loads a MEASURED table; with check (diagnose --batch) frees it again. */
+static int load_table(const char *path, const rf_system *s, const rf_sines_options *so,
+                      rf_measured *meas, char *note, size_t note_len, int check)
+{
+    char err[512];
+    int r;
+    if (cli_measured_load("diagnose", path, s, so, meas, note, note_len, err, sizeof err) !=
+        RF_OK) {
         fprintf(stderr, "ridefrf diagnose: %s\n", err);
         return CLI_EXIT_USAGE;
     }
-    if ((r = cli_diag_enough_rows(meas_path, &meas)) != 0) return r;
+    r = cli_diag_enough_rows(path, meas);
+    if (check || r) rf_measured_free(meas);
+    return r;
+}
+
+/* Stepped or swept sines on a quarter car. */
+static int diagnose_quarter(const diag_args *p, const rf_model *m, const rf_system *s,
+                            rf_diag_options *opt, int check)
+{
+    rf_effect cands[RF_EFFECT_COUNT];
+    size_t ncand = 0;
+    rf_measured meas;
+    rf_diagnosis d;
+    char note[600];
+    rf_status st;
+    int r;
+    if (p->cand_list && (r = parse_candidates(p->cand_list, cands, &ncand)) != 0) return r;
+    if (rf_model_has_seat(m))
+        return cli_fail("diagnose", "%s: diagnosis works on models without a seat for now "
+                        "(remove seat_m, seat_k, seat_c)", p->c.model_path);
+    if ((r = load_table(p->data[0], s, &p->xo.sines, &meas, note, sizeof note, check)) != 0 || check)
+        return r;
     if (ncand) {
-        opt.candidates = cands;
-        opt.ncandidates = ncand;
+        opt->candidates = cands;
+        opt->ncandidates = ncand;
     }
-    if (isatty(STDERR_FILENO)) opt.progress = cli_diag_progress;
-    st = rf_diagnose(&m, &meas, &opt, &d);
+    if (isatty(STDERR_FILENO)) opt->progress = cli_diag_progress;
+    st = rf_diagnose(m, &meas, opt, &d);
     if (st != RF_OK) {
         rf_measured_free(&meas);
-        return cli_fail("diagnose", "%s: %s", meas_path, rf_strerror(st));
+        return cli_fail("diagnose", "%s: %s", p->data[0], rf_strerror(st));
     }
-    if (table && (r = write_table(table, &m, &s, &meas, &d, &opt.rig)) != 0) {
+    if (p->table && (r = write_table(p->table, m, s, &meas, &d, &opt->rig)) != 0) {
         rf_measured_free(&meas);
         return r;
     }
-    if (json) r = write_json(&d, &s, note);
-    else write_text(&d, &s, &meas, c.model_path, meas_path, note);
+    if (p->json) r = write_json(&d, s, note);
+    else write_text(&d, s, &meas, p->c.model_path, p->data[0], note);
     rf_measured_free(&meas);
-    if (json) return r;
+    if (p->json) return r;
     return fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
+}
+
+/* The options of --batch's command line apply to every case: no MODEL,
+ * DATA or file one case writes. */
+static int batch_options(const diag_args *p)
+{
+    const char *per_case = p->table ? "--table" : p->htable ? "--holdout-table"
+                           : p->hseries ? "--holdout-series" : NULL;
+    if (p->c.model_path)
+        return cli_fail("diagnose", "--batch: '%s': MODEL and DATA come from the lines of "
+                        "the list", p->c.model_path);
+    if (per_case)
+        return cli_fail("diagnose", "--batch: %s names a file of one case: give it on "
+                        "that case's line", per_case);
+    return 0;
+}
+
+int cli_diagnose_case(int argc, char **argv, cli_diag_stage stage)
+{
+    diag_args p;
+    rf_model m;
+    rf_system s;
+    rf_diag_options opt = rf_diag_options_default();
+    int check = stage == CLI_DIAG_CHECK, r = parse_args(argc, argv, &p);
+    if (r) return r < 0 ? 0 : r;
+    if (stage == CLI_DIAG_ARGS) return batch_options(&p);
+    if ((r = cli_threads("diagnose", p.jobs_text, &opt.nthreads)) != 0) return r;
+    if ((r = cli_load("diagnose", &p.c, &m, &s)) != 0) return r;
+    if (!p.ndata) return cli_fail("diagnose", "no MEASURED file given (see ridefrf diagnose --help)");
+    if (records_route(p.data, p.ndata, p.holdout || p.htable || p.hseries, &p.xo, &s, &r)) {
+        if (r) return r;
+        if (p.cand_list || p.table)
+            return cli_fail("diagnose", "%s only apply to MEASURED tables and stepped or swept "
+                            "sines, not to records of any excitation",
+                            p.cand_list ? "--candidates" : "--table");
+        if (check) return check_records(&p, &s);
+        return cli_diagnose_records(&p.c, &m, &s, p.data, p.ndata, p.holdout, p.htable,
+                                    p.hseries, p.json, opt.nthreads);
+    }
+    if (p.ndata > 1) return cli_fail("diagnose", "several DATA files: only time series");
+    if (m.kind == RF_QUARTER) return diagnose_quarter(&p, &m, &s, &opt, check);
+    if (p.xo.sines.mode != RF_SINES_AUTO || p.xo.record)
+        return cli_fail("diagnose", "--mode applies to time series, not to a "
+                              "four-poster MEASURED table");
+    if (check) {
+        rf_measured meas;
+        char note[600];
+        if (p.cand_list && (r = cli_diagnose_fourposter_candidates(&m, p.cand_list)) != 0)
+            return r;
+        return load_table(p.data[0], &s, &p.xo.sines, &meas, note, sizeof note, 1);
+    }
+    return cli_diagnose_fourposter(&p.c, &m, &s, p.data[0], p.cand_list, p.table, p.json,
+                                   opt.nthreads);
+}
+
+int cli_diagnose(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--batch") == 0 || strncmp(argv[i], "--batch=", 8) == 0)
+            return cli_diagnose_batch(argc, argv);
+    return cli_diagnose_case(argc, argv, CLI_DIAG_RUN);
 }

@@ -324,3 +324,10 @@ int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_sys
     rf_measured_free(&meas);
     return r;
 }
+
+int cli_diagnose_fourposter_candidates(const rf_model *m, const char *cand_list)
+{
+    rf_fp_effect cands[RF_FP_MAX_CAND];
+    size_t n;
+    return parse_candidates(m, cand_list, cands, &n);
+}

@@ -14,4 +14,8 @@ int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_sys
                             const char *meas_path, const char *cand_list, const char *table,
                             int json, unsigned nthreads);
 
+/* Checks cand_list as cli_diagnose_fourposter would (diagnose --batch does
+ * before any case runs); returns the exit status (message printed). */
+int cli_diagnose_fourposter_candidates(const rf_model *m, const char *cand_list);
+
 #endif
