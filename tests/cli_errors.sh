@@ -318,4 +318,64 @@ expect_error "$t/dir.car: cannot read" $R --damper-table "$t/dir.car"
 expect_error "$t/none.txt: cannot open" $R --damper-table "$t/none.txt"
 expect_error "option --damper-table needs a value" $R --damper-table
 
+
+# ---- diagnose --batch: every line checked before any case runs ---------------
+c=tests/data/cases; tm="$c/tire_damping/model.car $c/tire_damping/measured.tsv"
+good="$tm --candidates none,param_cs"
+L="$t/batch.txt"
+bl() { { echo "# a comment"; echo "$good"; echo; echo "$1"; } >"$L"; }   # the bad line is line 4
+bl "$tm --candidate none"
+expect_error "$L:4: unknown option '--candidate' (did you mean '--candidates'?)" diagnose --batch "$L"
+bl "$c/tire_damping/model.car $t/none.tsv"
+expect_error "$L:4: $t/none.tsv: cannot open" diagnose --batch "$L"
+bl "$t/none.car $c/tire_damping/measured.tsv"
+expect_error "$L:4: $t/none.car: cannot open" diagnose --batch "$L"
+bl "$c/tire_damping/model.car $t/m_cols.txt"
+expect_error "$L:4: $t/m_cols.txt:6: 4 columns, expected 5" diagnose --batch "$L"
+bl "$tm -s cs=-5"
+expect_error "$L:4: $c/tire_damping/model.car: key 'cs': must be >= 0" diagnose --batch "$L"
+bl "$tm --candidates none,tire_dampng"
+expect_error "$L:4: --candidates: unknown effect 'tire_dampng' (did you mean 'tire_damping'?)" diagnose --batch "$L"
+bl "$c/fourposter_ksr/model.car $c/fourposter_ksr/measured.tsv --candidates param_kxr"
+expect_error "$L:4: --candidates: 'param_kxr' is not an effect of this full car (did you mean 'param_ksr'?)" diagnose --batch "$L"
+bl "$c/halfcar_drop/model.car $c/halfcar_drop/drop_20mm.ts --holdout $t/none.ts"
+expect_error "$L:4: $t/none.ts: cannot open" diagnose --batch "$L"
+bl "$c/halfcar_drop/model.car $c/halfcar_drop/drop_20mm.ts --holdout-table $t/h.dat"
+expect_error "$L:4: --holdout-table needs --holdout DATA" diagnose --batch "$L"
+bl "$tm -j 0"
+expect_error "$L:4: -j '0': must be a whole number from 1 to 256" diagnose --batch "$L"
+for w in --json --shard=1/2 --batch --help; do
+    bl "$tm $w"
+    expect_error "$L:4: ${w%%=*} applies to the whole batch: give it on the command line" diagnose --batch "$L"
+done
+bl "$c/tire_damping/model.car"
+expect_error "$L:4: no MEASURED file given" diagnose --batch "$L"
+{ echo "$tm --candidate none"; echo "$good"; echo "$tm --mode stepd"; } >"$L"
+expect_error "$L:1: unknown option '--candidate'" diagnose --batch "$L"
+grep -qF "$L:3: --mode 'stepd'" "$tmp/err" && ok || bad "diagnose --batch: not every bad line reported: $(cat "$tmp/err")"
+echo "$good" >"$L"
+for sh in 0/3 4/3 3 x/2 1/0; do expect_error "--shard '$sh'" diagnose --batch "$L" --shard $sh; done
+expect_error "unknown option '--shrd' (did you mean '--shard'?)" diagnose --batch "$L" --shrd 1/2
+expect_error "--shard i/n applies to --batch LIST" diagnose $tm --shard 1/2
+expect_error "--batch: --table names a file of one case" diagnose --batch "$L" --table "$t/x.dat"
+expect_error "--batch: '$q': MODEL and DATA come from the lines of the list" diagnose --batch "$L" $q
+expect_error "--batch $t/none.txt: cannot open" diagnose --batch "$t/none.txt"
+expect_error "option --batch needs a value" diagnose --batch
+printf '# only comments\n\n   # and blanks\n' >"$L"
+expect_error "$L: no diagnoses (every line blank or a comment)" diagnose --batch "$L"
+awk 'BEGIN { printf "x "; for (i = 0; i < 70000; i++) printf "y"; print "" }' >"$L"
+expect_error "$L:1: line longer than 65536 bytes" diagnose --batch "$L"
+# a case that fails only when it runs (its --table cannot be written): the
+# others still run, it is marked in the output, and the exit status is 2
+{ echo "$good"; echo "$good --table $t/nodir/x.dat"; echo "$good"; } >"$L"
+"$bin" diagnose --batch "$L" -j 1 >"$tmp/out" 2>"$tmp/err"; rc=$?
+if [ $rc -eq 2 ] && [ "$(grep -c '^# case [123] (' "$tmp/out")" -eq 3 ] &&
+   grep -q '^# case 2 failed with exit status 2 ' "$tmp/out" && [ "$(grep -c '^effect: ' "$tmp/out")" -eq 2 ] &&
+   grep -qF "$t/nodir/x.dat: cannot write" "$tmp/err" && grep -qF "$L:2: case 2 failed" "$tmp/err"; then ok
+else bad "diagnose --batch, a failing case: exit $rc: $(cat "$tmp/err")"; fi
+"$bin" diagnose --batch "$L" --json -j 1 >"$tmp/out" 2>/dev/null
+if [ "$(sed -n 2p "$tmp/out")" = "{\"batch\": {\"case\": 2, \"list\": \"$L\", \"line\": 2, \"args\": [\"$c/tire_damping/model.car\", \"$c/tire_damping/measured.tsv\", \"--candidates\", \"none,param_cs\", \"--table\", \"$t/nodir/x.dat\"], \"status\": 2}}" ] &&
+   [ "$(grep -c '"status": 0}, "gap_before_db": ' "$tmp/out")" -eq 2 ]; then ok
+else bad "diagnose --batch --json, a failing case: $(cut -c 1-300 "$tmp/out")"; fi
+
 summary

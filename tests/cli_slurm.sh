@@ -66,6 +66,20 @@ for split in 3 4 10; do   # 10 > the cases: some shards are empty
     sh examples/slurm/merge.sh $split "$tmp/d$split" json | cmp -s - "$tmp/batch.jsonl" &&
         ok || bad "diagnose --batch --json: $split merged shards differ"
 done
+# progress: a line per case on a terminal (util-linux script gives stderr
+# one), nothing in a pipe; shard 2/3 of the 7 cases holds cases 4 and 5
+if command -v script >/dev/null 2>&1; then
+    timeout 120 script -qefc "$bin diagnose --batch $list --shard 2/3 -j 1 >/dev/null" \
+        "$tmp/tty" >/dev/null 2>&1 </dev/null
+    if grep -q "ridefrf diagnose: case 4 of $ncase ($list line 13)" "$tmp/tty" &&
+       grep -q "ridefrf diagnose: case 5 of $ncase ($list line 14)" "$tmp/tty" &&
+       ! grep -q "case [1-36-9] of" "$tmp/tty"; then ok
+    else bad "diagnose --batch: no progress per case on a terminal: $(tr '\r' '\n' <"$tmp/tty" | tail -3)"; fi
+else
+    bad "script (util-linux) missing: progress on a terminal not checked"
+fi
+"$bin" diagnose --batch $list --shard 2/3 -j 1 >/dev/null 2>"$tmp/err"
+[ -s "$tmp/err" ] && bad "diagnose --batch: stderr in a pipe: $(head -c 200 "$tmp/err")" || ok
 rm "$tmp/d3/00002.diag"
 if sh examples/slurm/merge.sh 3 "$tmp/d3" diag >/dev/null 2>&1; then bad "missing diagnosis shard not reported"; else ok; fi
 

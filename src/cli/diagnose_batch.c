@@ -31,43 +31,37 @@ static int blank(char ch) { return ch == ' ' || ch == '\t' || ch == '\r' || ch =
 /* Appends the case of list line lineno (nothing for a blank or comment line). */
 static int add_case(batch_list *l, const char *line, size_t lineno, char *const *opts, int nopt)
 {
-    size_t maxw = (strlen(line) + 1) / 2;
-    batch_case *c;
-    char *p;
+    char *text = strdup(line), *p;
+    char **argv = malloc(((size_t)nopt + (strlen(line) + 1) / 2 + 1) * sizeof *argv);
     int n = 0;
-    if (l->n == l->cap) {
+    if (text && argv && l->n == l->cap) {
         size_t cap = l->cap ? 2 * l->cap : 16;
         batch_case *g = realloc(l->c, cap * sizeof *g);
-        if (!g) return cli_fail("diagnose", "out of memory");
-        l->c = g;
-        l->cap = cap;
+        if (g) {
+            l->c = g;
+            l->cap = cap;
+        }
     }
-    c = &l->c[l->n];
-    c->text = strdup(line);
-    c->argv = malloc(((size_t)nopt + maxw + 1) * sizeof *c->argv);
-    if (!c->text || !c->argv) {
-        free(c->text);
-        free(c->argv);
+    if (!text || !argv || l->n == l->cap) {
+        free(text);
+        free(argv);
         return cli_fail("diagnose", "out of memory");
     }
-    while (n < nopt) { c->argv[n] = opts[n]; n++; }
-    for (p = c->text; *p;) {   /* a word starting with '#' comments out the rest */
+    while (n < nopt) { argv[n] = opts[n]; n++; }
+    for (p = text; *p;) {   /* a word starting with '#' comments out the rest */
         while (blank(*p)) p++;
         if (!*p || *p == '#') break;
-        c->argv[n++] = p;
+        argv[n++] = p;
         while (*p && !blank(*p)) p++;
         if (*p) *p++ = '\0';
     }
+    argv[n] = NULL;
     if (n == nopt) {
-        free(c->text);
-        free(c->argv);
+        free(text);
+        free(argv);
         return 0;
     }
-    c->argv[n] = NULL;
-    c->argc = n;
-    c->nopt = nopt - 1;
-    c->line = lineno;
-    l->n++;
+    l->c[l->n++] = (batch_case){lineno, text, argv, n, nopt - 1};
     return 0;
 }
 
@@ -269,7 +263,7 @@ int cli_diagnose_batch(int argc, char **argv)
     const char *shard_text = NULL;
     char **opts = malloc((size_t)argc * sizeof *opts), err[512];
     batch_list l = {NULL, NULL, 0, 0};
-    size_t shard = 1, nshard = 1, begin, end, k;
+    size_t shard = 1, nshard = 1, begin = 0, end = 0, k;
     int nopt = 1, json = 0, help = 0, r;
     if (!opts) return cli_fail("diagnose", "out of memory");
     opts[0] = argv[0];
@@ -288,8 +282,8 @@ int cli_diagnose_batch(int argc, char **argv)
                rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK) {
         r = cli_fail("diagnose", "%s", err);
     } else if ((r = read_list(&l, opts, nopt)) == 0 && (r = check_list(&l)) == 0) {
-        rf_sweep_shard(l.n, shard, nshard, &begin, &end);
-        r = run_cases(&l, begin, end, json);
+        if (l.c && rf_sweep_shard(l.n, shard, nshard, &begin, &end) == RF_OK)
+            r = run_cases(&l, begin, end, json);
     }
     for (k = 0; k < l.n; k++) {
         free(l.c[k].text);
