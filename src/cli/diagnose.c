@@ -90,10 +90,11 @@ static void diag_help(void)
            "--batch LIST: the diagnoses of LIST, one a line: 'MODEL DATA... [options]',\n"
            "the words of a lone run, split at blanks ('#' comments to the end of the\n"
            "line; paths relative to where the batch runs). Options given with --batch\n"
-           "apply to every line (a line's own options win). Every line is checked (its model,\n"
-           "its data) before any output; a bad one is reported as LIST:LINE. Each\n"
-           "report follows a line '# case K (LIST line N): WORDS'; with --json one\n"
-           "line per case, {\"batch\": {\"case\": K, ...}, the report's keys}.\n"
+           "apply to every line (a line's own options win). Every line is checked\n"
+           "(its model, its data) before any output; a bad one is reported as\n"
+           "LIST:LINE. Each report follows a line '# case K (LIST line N): WORDS';\n"
+           "with --json one line per case, {\"batch\": {\"case\": K, ...}, the\n"
+           "report's keys}.\n"
            "  --shard i/n       only the i-th of n contiguous parts of the cases; the\n"
            "                    shards' outputs concatenated in order equal the whole\n"
            "                    batch's (examples/slurm/diagnose.sbatch)\n\n"
@@ -433,20 +434,36 @@ static int parse_args(int argc, char **argv, diag_args *p)
     return 0;
 }
 
-/* --batch checks a case's records before any case runs: each must load. */
+/* --batch checks a case's records before any case runs: each loads, and
+ * measures the outputs (and actuator) of the first. */
 static int check_records(const diag_args *p, const rf_system *s)
 {
     char err[1024];
     rf_timeseries ts;
+    size_t nout = 0, out[RF_TS_MAX_OUT];
+    int act = 0;
     if ((p->htable || p->hseries) && !p->holdout)
         return cli_fail("diagnose", "%s needs --holdout DATA",
                         p->htable ? "--holdout-table" : "--holdout-series");
     for (size_t i = 0; i <= p->ndata; i++) {
         const char *path = i < p->ndata ? p->data[i] : p->holdout;
+        int same;
         if (!path) continue;
+        if (i < p->ndata && p->holdout && strcmp(path, p->holdout) == 0)
+            return cli_fail("diagnose", "%s: given both as a fit record and as --holdout", path);
         if (rf_timeseries_load(path, s, &ts, err, sizeof err) != RF_OK)
             return cli_fail("diagnose", "%s", err);
+        if (i == 0) {
+            nout = ts.nout;
+            memcpy(out, ts.out, nout * sizeof *out);
+            act = ts.act != NULL;
+        }
+        same = ts.nout == nout && (ts.act != NULL) == act &&
+               memcmp(ts.out, out, nout * sizeof *out) == 0;
         rf_timeseries_free(&ts);
+        if (!same)
+            return cli_fail("diagnose", "%s: other columns than %s: every record must measure "
+                            "the same outputs", path, p->data[0]);
     }
     return 0;
 }
