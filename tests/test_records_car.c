@@ -15,9 +15,12 @@
 #define FS 200.0
 #define DUR 20.0
 #define NS 4000   /* FS · DUR */
+static double dur = DUR;   /* a record's length (shorter for the rig's friction fits) */
 #define NY 4      /* z pitch zu_f zu_r */
 
-typedef struct { double ms, iy, a, b, muf, mur, ksf, ksr, csf, csr, ktf, ktr; } truth;
+/* frf, frr: Coulomb friction across each suspension, F·tanh(v/V0) */
+typedef struct { double ms, iy, a, b, muf, mur, ksf, ksr, csf, csr, ktf, ktr, frf, frr; } truth;
+#define V0 1e-3
 typedef struct {
     int kind;            /* 0: chirp f0..f1 on the front pad, delayed on the rear;
                             1: independent multisines */
@@ -25,7 +28,8 @@ typedef struct {
     unsigned seed;
 } excitation;
 
-static const truth nominal = {420, 310, 1.1, 1.3, 38, 34, 19000, 17000, 1400, 1300, 180000, 170000};
+static const truth nominal = {420, 310, 1.1, 1.3, 38, 34, 19000, 17000, 1400, 1300, 180000, 170000,
+                              0, 0};
 
 static unsigned long long rng;
 static double urand(void)
@@ -36,7 +40,7 @@ static double urand(void)
 
 static double chirp(const excitation *x, double t)
 {
-    double k = (x->f1 - x->f0) / DUR, env = t < 0.5 ? t / 0.5 : 1.0;
+    double k = (x->f1 - x->f0) / dur, env = t < 0.5 ? t / 0.5 : 1.0;
     if (t < 0) return 0;
     return x->amp * env * sin(2 * PI * (x->f0 * t + 0.5 * k * t * t));
 }
@@ -72,8 +76,9 @@ static double pad_road(const excitation *x, double t, int pad)
 static void deriv(const truth *q, const excitation *x, double t, const double *s, double *d)
 {
     double uf = pad_road(x, t, 0), ur = pad_road(x, t, 1);
-    double ff = q->ksf * (s[0] + q->a * s[1] - s[2]) + q->csf * (s[4] + q->a * s[5] - s[6]);
-    double fr = q->ksr * (s[0] - q->b * s[1] - s[3]) + q->csr * (s[4] - q->b * s[5] - s[7]);
+    double vf = s[4] + q->a * s[5] - s[6], vr = s[4] - q->b * s[5] - s[7];
+    double ff = q->ksf * (s[0] + q->a * s[1] - s[2]) + q->csf * vf + q->frf * tanh(vf / V0);
+    double fr = q->ksr * (s[0] - q->b * s[1] - s[3]) + q->csr * vr + q->frr * tanh(vr / V0);
     int i;
     for (i = 0; i < 4; i++) d[i] = s[4 + i];
     d[4] = (-ff - fr) / q->ms;
@@ -94,7 +99,7 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
     int i, n;
     multisine_phases(x->seed);
     rng = 0x9E3779B97F4A7C15ull ^ (x->seed * 0x100000001B3ull);
-    for (k = 0; k < NS; k++) {
+    for (k = 0; k < (size_t)(dur * FS); k++) {
         for (j = 0; j < 2; j++) b->u[j][k] = pad_road(x, (double)k / FS, (int)j);
         for (j = 0; j < NY; j++)   /* pitch noise scaled by a typical arm of 1 m */
             b->y[j][k] = s[j] + noise * (2 * urand() - 1);
@@ -112,7 +117,7 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
         }
     }
     memset(&b->r, 0, sizeof b->r);
-    b->r.ns = NS;
+    b->r.ns = (size_t)(dur * FS);
     b->r.dt_s = 1.0 / FS;
     b->r.u[0] = b->u[0];
     b->r.u[1] = b->u[1];
@@ -215,9 +220,62 @@ static void test_none_independent(void)
     CHECK(!d.unsure);
 }
 
+/* The held-out table with the corners (rf_records_table_car): its fitted
+ * column over the reliable rows gives the held-out gap after, its bare column
+ * the gap before. */
+static void table_gap(const rf_records_diagnosis *d, const rf_record *r)
+{
+    rf_model bare = half_model(&nominal);
+    rf_records_row *rows = NULL;
+    size_t n = 0, i;
+    double sb = 0, sf = 0, c = 0;
+    CHECK(rf_records_table_car(&bare, &d->fitted, d->corner, d->ncorner, r, &rows, &n) == RF_OK);
+    for (i = 0; i < n; i++) {
+        double b = 20 * log10(cabs(rows[i].bare) / cabs(rows[i].meas));
+        double f = 20 * log10(cabs(rows[i].fitted) / cabs(rows[i].meas));
+        if (!(rows[i].rel_err <= RF_REC_BIN_ERR) || !isfinite(b) || !isfinite(f)) continue;
+        sb += b * b;
+        sf += f * f;
+        c++;
+    }
+    free(rows);
+    CHECK(c > 0);
+    CHECK_CLOSE(sqrt(sf / c), d->holdout_gap_after_db, 1e-9, 1e-9);
+    CHECK_CLOSE(sqrt(sb / c), d->holdout_gap_before_db, 1e-9, 1e-9);
+}
+
+/* Friction across both suspensions on chirp records (no free decay, no
+ * signature to see): the linear fit leaves a gap, friction_susp_f and _r
+ * are fitted through the four-poster rig to 5 % (the simulator's law is
+ * regularised, the rig's exact), the held-out record predicted; 10 s
+ * records. */
+static void test_friction_chirp(void)
+{
+    truth q = nominal;
+    excitation x[3] = {{0, 0.006, 0.5, 16, 0.20, 1}, {0, 0.003, 0.5, 16, 0.12, 2},
+                       {0, 0.0045, 0.5, 16, 0.16, 3}};
+    static rf_records_diagnosis d;
+    q.frf = 40;
+    q.frr = 30;
+    dur = 0.5 * DUR;
+    run(&q, x, 3, &d);
+    dur = DUR;
+    CHECK(!d.friction_signature);
+    CHECK(d.ncorner == 2);
+    if (d.ncorner == 2) {
+        CHECK_CLOSE(d.corner[0].p[0], q.frf, 0, 0.05);
+        CHECK_CLOSE(d.corner[1].p[0], q.frr, 0, 0.05);
+    }
+    CHECK(d.up.nterm == 0);
+    CHECK(d.holdout_gap_before_db > 2 * d.holdout_gap_after_db);
+    CHECK(d.holdout_nrmse_after[0] < 0.05);
+    table_gap(&d, &bufs[2].r);
+}
+
 int main(void)
 {
     test_ksr_chirp();
     test_none_independent();
+    test_friction_chirp();
     return check_summary();
 }

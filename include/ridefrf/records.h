@@ -186,6 +186,13 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
                            const rf_rig_effects *fx, double gain, const rf_record *r,
                            rf_records_row **rows, size_t *n);
 
+/* rf_records_table for a half or full car whose fitted model carries the
+ * corner effects fx[0..nfx) (rf_records_diagnosis.corner): its column is the
+ * estimate from its outputs on the four-poster rig (rf_records_car_predict). */
+rf_status rf_records_table_car(const rf_model *bare, const rf_model *fitted,
+                               const rf_corner_effect *fx, size_t nfx, const rf_record *r,
+                               rf_records_row **rows, size_t *n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -512,7 +512,9 @@ static int write_holdout_table(const char *path, const rf_model *bare,
     rf_records_row *rows;
     size_t n, i;
     FILE *f;
-    rf_status st = rf_records_table(bare, &d->fitted, &d->fx, d->up.gain, r, &rows, &n);
+    rf_status st = d->ncorner ? rf_records_table_car(bare, &d->fitted, d->corner, d->ncorner, r,
+                                                     &rows, &n)
+                              : rf_records_table(bare, &d->fitted, &d->fx, d->up.gain, r, &rows, &n);
     if (st != RF_OK) return cli_fail("diagnose", "--holdout-table: %s", rf_strerror(st));
     if (!(f = fopen(path, "w"))) {
         free(rows);

@@ -253,49 +253,71 @@ static rf_status predict(const rf_model *m, const rf_rig_effects *fx, double gai
                           : rf_update_predict(m, gain, r, 0, y);
 }
 
+/* es: empty, with e's estimator and inputs. */
+static void est_like(const est *e, est *es)
+{
+    *es = *e;
+    memset(es->bin, 0, sizeof es->bin);
+    memset(es->nbin, 0, sizeof es->nbin);
+    es->cond = NULL;   /* e's own */
+    es->ncond = 0;
+}
+
+/* The estimate, by the estimator and inputs of e, of record r's response
+ * with the outputs y (nout·ns) in place of the measured ones. */
+static rf_status estimate_of_y(const rf_record *r, const double *y, const est *e, double lo,
+                               double hi, est *es)
+{
+    rf_record s = *r;
+    size_t j;
+    est_like(e, es);
+    for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
+    return estimate(&s, lo, hi, es);
+}
+
 /* The estimate of the response of model m (with rig effects fx; NULL or
  * none: linear) driven by record r, by the estimator and inputs of e. */
 static rf_status sim_estimate(const rf_model *m, const rf_rig_effects *fx, double gain,
                               const rf_record *r, const est *e, double lo, double hi, est *es)
 {
     double *y = malloc(r->nout * r->ns * sizeof *y);
-    rf_record s = *r;
-    size_t j;
     rf_status st;
-    *es = *e;
-    memset(es->bin, 0, sizeof es->bin);
-    memset(es->nbin, 0, sizeof es->nbin);
-    es->cond = NULL;   /* e's own */
-    es->ncond = 0;
+    est_like(e, es);
     if (!y) return RF_ENOMEM;
-    if ((st = predict(m, fx, gain, r, y)) == RF_OK) {
-        for (j = 0; j < r->nout; j++) s.y[j] = y + j * r->ns;
-        st = estimate(&s, lo, hi, es);
-    }
+    if ((st = predict(m, fx, gain, r, y)) == RF_OK) st = estimate_of_y(r, y, e, lo, hi, es);
     free(y);
     return st;
 }
 
+/* gap_sums of the estimate es from a model's simulated outputs against the
+ * measured one e: per input of e. */
+static rf_status gap_bins(const rf_record *r, const est *e, const est *es, const double *band_lo,
+                          double *sum, double *count, gap_ss *ss, gap_cnt *cnt)
+{
+    size_t j, k, i, ni = e->pads ? e->ni : 1;
+    for (j = 0; j < r->nout; j++) {
+        if (es->nbin[j] != e->nbin[j]) return RF_EINVAL;
+        for (k = 0; k < e->nbin[j]; k++)
+            for (i = 0; i < ni; i++) {
+                const rf_est_bin *b = &e->bin[j][k];
+                if (!(b->rel_err[i] <= RF_REC_BIN_ERR)) continue;
+                add_bin(b->f_hz, es->bin[j][k].h[i], b->h[i], r->out[j], e->pads ? e->pad[i] : 0,
+                        band_lo, sum, count, ss, cnt);
+            }
+    }
+    return RF_OK;
+}
+
 /* gap_sums against the estimate from model m's simulated outputs (a
- * nonlinear effect fx, or a half or full car): per input of e. */
+ * nonlinear effect fx, or a half or full car). */
 static rf_status gap_sums_sim(const rf_model *m, const rf_rig_effects *fx, double gain,
                               const rf_record *r, const est *e, double lo, double hi,
                               const double *band_lo, double *sum, double *count, gap_ss *ss,
                               gap_cnt *cnt)
 {
     est es;
-    size_t j, k, i, ni = e->pads ? e->ni : 1;
     rf_status st = sim_estimate(m, fx, gain, r, e, lo, hi, &es);
-    for (j = 0; st == RF_OK && j < r->nout; j++) {
-        if (es.nbin[j] != e->nbin[j]) { st = RF_EINVAL; break; }
-        for (k = 0; k < e->nbin[j]; k++)
-            for (i = 0; i < ni; i++) {
-                const rf_est_bin *b = &e->bin[j][k];
-                if (!(b->rel_err[i] <= RF_REC_BIN_ERR)) continue;
-                add_bin(b->f_hz, es.bin[j][k].h[i], b->h[i], r->out[j], e->pads ? e->pad[i] : 0,
-                        band_lo, sum, count, ss, cnt);
-            }
-    }
+    if (st == RF_OK) st = gap_bins(r, e, &es, band_lo, sum, count, ss, cnt);
     est_free(&es);
     return st;
 }
@@ -515,27 +537,39 @@ static void nrmse_y(const rf_record *r, const double *y, double *nrmse)
     }
 }
 
-/* Predictions of the corner model fm of the free decay R into y: its decay
- * sums (into ss/cnt when given) and, when nr is given, its NRMSE. */
-static rf_status car_decay(const rf_carfric_model *fm, const rf_record *R, double *y,
-                           const double *band_lo, double *s, double *c, gap_ss *ss,
-                           gap_cnt *cnt, double *nr)
+/* The corner model fm's outputs on record R into y, its gap sums (a free
+ * decay's per half-cycle, else against R's estimate E over [lo, hi]; into
+ * ss/cnt when given) and, when nr is given, its NRMSE. */
+static rf_status car_gap(const rf_carfric_model *fm, const rf_record *R, const est *E, double lo,
+                         double hi, double *y, const double *band_lo, double *s, double *c,
+                         gap_ss *ss, gap_cnt *cnt, double *nr)
 {
+    est es;
     rf_status st = rf_records_car_predict(&fm->m, fm->fx, fm->nfx, R, y);
     if (st != RF_OK) return st;
-    decay_sums_y(R, y, band_lo, s, c, ss, cnt);
+    if (R->x0) {
+        decay_sums_y(R, y, band_lo, s, c, ss, cnt);
+    } else {
+        if ((st = estimate_of_y(R, y, E, lo, hi, &es)) == RF_OK)
+            st = gap_bins(R, E, &es, band_lo, s, c, ss, cnt);
+        est_free(&es);
+        if (st != RF_OK) return st;
+    }
     if (nr) nrmse_y(R, y, nr);
     return RF_OK;
 }
 
-/* Friction fitted jointly with the linear keys on free decays of a half or
- * full car (carfric.h) and, when kept, the final model's gaps, NRMSE and
- * decay shapes from the rig with it; the held-out gap of the fit records
- * from the fold fits (each record predicted by the model fitted without
- * it). *val and *noise: the final model's cross-validated loss and the
- * noise's, in the same units as up.loss_after then. */
+/* Friction fitted jointly with the linear keys on the records of a half or
+ * full car (carfric.h; a free decay's sliding part, a forced record whole)
+ * and, when kept, the final model's gaps (against the estimates e and eh
+ * over [lo, hi] for forced records), NRMSE and decay shapes from the rig
+ * with it; the held-out gap of the fit records from the fold fits (each
+ * record predicted by the model fitted without it). *val and *noise: the
+ * final model's cross-validated loss and the noise's, in the same units as
+ * up.loss_after then. */
 static rf_status car_friction_after(const rf_model *m, const rf_record *rec, size_t nrec,
-                                    const rf_record *holdout, const double *band_lo,
+                                    const rf_record *holdout, const est *e, const est *eh,
+                                    double lo, double hi, const double *band_lo,
                                     rf_records_diagnosis *out, double *val, double *noise)
 {
     rf_carfric_result cf;
@@ -547,7 +581,7 @@ static rf_status car_friction_after(const rf_model *m, const rf_record *rec, siz
     double *y = NULL;
     memset(&cf, 0, sizeof cf);
     if (!ss || !cnt || !kend) { st = RF_ENOMEM; goto done; }
-    for (r = 0; r < nrec; r++) kend[r] = slide_end(&rec[r]);
+    for (r = 0; r < nrec; r++) kend[r] = rec[r].x0 ? slide_end(&rec[r]) : rec[r].ns;
     if ((st = rf_carfric_fit(m, rec, nrec, kend, &out->up, &cf)) != RF_OK || !cf.kept) goto done;
     out->ncorner = cf.final.nfx;
     memcpy(out->corner, cf.final.fx, sizeof out->corner);
@@ -569,9 +603,11 @@ static rf_status car_friction_after(const rf_model *m, const rf_record *rec, siz
         size_t j;
         if (!R) continue;
         if (r < nrec && nrec > 1 &&
-            (st = car_decay(&cf.fold[r], R, y, band_lo, &hs, &hc, NULL, NULL, NULL)) != RF_OK)
+            (st = car_gap(&cf.fold[r], R, &e[r], lo, hi, y, band_lo, &hs, &hc, NULL, NULL,
+                          NULL)) != RF_OK)
             goto done;
-        if ((st = car_decay(&cf.final, R, y, band_lo, r < nrec ? &s1 : &hb, r < nrec ? &c1 : &hd,
+        if ((st = car_gap(&cf.final, R, r < nrec ? &e[r] : eh, lo, hi, y, band_lo,
+                          r < nrec ? &s1 : &hb, r < nrec ? &c1 : &hd,
                             r < nrec ? ss : NULL, r < nrec ? cnt : NULL,
                             r < nrec ? nr : out->holdout_nrmse_after)) != RF_OK)
             goto done;
@@ -854,14 +890,17 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
                 out->friction_signature = 1;
     }
 
-    /* half and full cars' free decays with friction's signature: friction_susp
-     * per axle through the four-poster rig with the linear keys it needs,
-     * kept when its cross-validated loss beats the linear model's */
-    if (m->kind != RF_QUARTER && out->friction_signature) {
-        int all = holdout ? holdout->x0 != NULL : 1;
-        for (r = 0; r < nrec; r++) all &= rec[r].x0 != NULL;
-        if (all && (st = car_friction_after(m, rec, nrec, holdout, band_lo, out, &cval,
-                                            &cnoise)) != RF_OK)
+    /* half and full cars: friction_susp through the four-poster rig with the
+     * linear keys it needs, sought on friction's signature in a free decay or
+     * while the linear fit leaves a gap in a forced record, kept when its
+     * cross-validated loss beats the linear model's */
+    if (m->kind != RF_QUARTER) {
+        int forced = 0;
+        for (r = 0; r < nrec; r++) forced |= rec[r].x0 == NULL;
+        if ((out->friction_signature ||
+             (forced && out->up.val_loss_after > RF_NLREC_SEEK * out->up.noise_loss)) &&
+            (st = car_friction_after(m, rec, nrec, holdout, e, &eh, lo, hi, band_lo, out, &cval,
+                                     &cnoise)) != RF_OK)
             goto done;
     }
 
@@ -939,9 +978,26 @@ done:
     return st;
 }
 
-rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
-                           const rf_rig_effects *fx, double gain, const rf_record *r,
-                           rf_records_row **rows, size_t *n)
+/* The fitted model's side of the table: the estimate from its outputs, a
+ * half or full car with corner effects cfx[0..ncfx) through its rig. */
+static rf_status fitted_estimate(const rf_model *fitted, const rf_rig_effects *fx, double gain,
+                                 const rf_corner_effect *cfx, size_t ncfx, const rf_record *r,
+                                 const est *e, double lo, double hi, est *es)
+{
+    double *y;
+    rf_status st;
+    if (!ncfx) return sim_estimate(fitted, fx, gain, r, e, lo, hi, es);
+    est_like(e, es);
+    if (!(y = malloc(r->nout * r->ns * sizeof *y))) return RF_ENOMEM;
+    if ((st = rf_records_car_predict(fitted, cfx, ncfx, r, y)) == RF_OK)
+        st = estimate_of_y(r, y, e, lo, hi, es);
+    free(y);
+    return st;
+}
+
+static rf_status table(const rf_model *bare, const rf_model *fitted, const rf_rig_effects *fx,
+                       double gain, const rf_corner_effect *cfx, size_t ncfx, const rf_record *r,
+                       rf_records_row **rows, size_t *n)
 {
     est e, eb, es;
     double lo, hi;
@@ -963,10 +1019,11 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
     if (sb.nw > 1) est_pads(r, sb.nw, &e);
     if ((st = rf_estimate_band(u, inputs(r, &e, u), r->ns, r->dt_s, &lo, &hi)) != RF_OK) return st;
     if ((st = est_settle(r, lo, hi, &e)) != RF_OK) goto done;
-    sim = simulated(&e) || has_effect(fx);
+    sim = simulated(&e) || has_effect(fx) || ncfx;
     ni = e.pads ? e.ni : 1;
     if (sim) {
-        if ((st = sim_estimate(fitted, fx, gain, r, &e, lo, hi, &es)) != RF_OK) goto done;
+        if ((st = fitted_estimate(fitted, fx, gain, cfx, ncfx, r, &e, lo, hi, &es)) != RF_OK)
+            goto done;
         if (simulated(&e) && (st = sim_estimate(bare, NULL, 1.0, r, &e, lo, hi, &eb)) != RF_OK)
             goto done;
     }
@@ -1010,6 +1067,21 @@ done:
     est_free(&es);
     if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
     return st;
+}
+
+rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
+                           const rf_rig_effects *fx, double gain, const rf_record *r,
+                           rf_records_row **rows, size_t *n)
+{
+    return table(bare, fitted, fx, gain, NULL, 0, r, rows, n);
+}
+
+rf_status rf_records_table_car(const rf_model *bare, const rf_model *fitted,
+                               const rf_corner_effect *fx, size_t nfx, const rf_record *r,
+                               rf_records_row **rows, size_t *n)
+{
+    if (nfx && !fx) return RF_EINVAL;
+    return table(bare, fitted, NULL, 1.0, fx, nfx, r, rows, n);
 }
 
 rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double *x0,
