@@ -7,7 +7,7 @@
  * discretisation, not the FRF the fit uses) with 1 % / 0.5 deg noise;
  * effects at one corner from the four-poster rig (the right corner and
  * effect, the parameter to 5 %), and a corner the data cannot tell from
- * its mirror said to be unsure. */
+ * its mirror said to be unsure because the two corners' fits tie. */
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
@@ -524,6 +524,10 @@ static void test_corner(void)
         CHECK(strcmp(d.cand[0].effect.name, "friction_susp_rl") == 0 ||
               strcmp(d.cand[0].effect.name, "friction_susp_rr") == 0);
         CHECK(d.unsure && strstr(d.why, "other side of the axle") != NULL);
+        /* ... because the fits tie: the other corner next, within the scatter */
+        CHECK(d.ncand == 3 && strncmp(d.cand[1].effect.name, "friction_susp_r", 15) == 0 &&
+              strcmp(d.cand[1].effect.name, d.cand[0].effect.name) != 0 &&
+              d.cand[1].score <= d.cand[0].score + RF_DIAG_PARSIMONY);
         if (getenv("FP_VERBOSE"))
             fprintf(stderr, "symmetric: %s, unsure: %s\n", d.cand[0].effect.name, d.why);
     }

@@ -978,29 +978,6 @@ static void amplitude_dependence(const fp *d, rf_fp_diagnosis *out)
     out->amp_dependence_z = out->amp_dependence_db / (sqrt(2.0) * d->sa * 20 / log(10.0));
 }
 
-/* Whether the data cannot tell the left corner of an axle from the right:
- * the car is left-right symmetric (any model without a seat off its centre
- * line), every row drives a symmetric pattern (heave, pitch) and reads an
- * output the mirror image leaves unchanged (bounce, pitch and their
- * accelerations): then an effect at fl and its mirror at fr give the same
- * rows. Roll or warp rows, single wheels, roll or any one-sided output
- * break the tie. */
-static int mirror_blind(const fp *d)
-{
-    size_t i;
-    if (d->p.s.nw < 4 || d->m->v[RF_K_SEAT_Y] != 0) return 0;
-    for (i = 0; i < d->meas->n; i++) {
-        const rf_meas_row *r = &d->meas->rows[i];
-        rf_output o;
-        if (r->input != RF_PAD_HEAVE && r->input != RF_PAD_PITCH) return 0;
-        if (rf_system_output(&d->p.s, r->output, &o) != RF_OK) return 0;
-        if (strcmp(o.name, "z") != 0 && strcmp(o.name, "z_acc") != 0 &&
-            strcmp(o.name, "pitch") != 0 && strcmp(o.name, "pitch_acc") != 0)
-            return 0;
-    }
-    return 1;
-}
-
 /* ---- fitting ------------------------------------------------------------- */
 
 static double eval_at(fp *d, double v, double v2)
@@ -1436,20 +1413,49 @@ static rf_status screen(fp *d, const rf_fp_effect *e, rf_fp_diagnosis *out)
  * golden section; a two-parameter one first by describing functions with
  * its mean and second harmonic (which the fundamental leaves free), then by
  * Nelder–Mead on the rig. */
-static void refit_train(fp *d, rf_fp_candidate *cd)
+static double refit_train(fp *d, rf_fp_candidate *cd)
 {
-    double H[4];
+    double H[4], L = HUGE_VAL;
     if (cd->effect.param2) {
         d->df = 1;
         fit_two(d, cd, SET_TRAIN, FP_PAIR_STEP, &cd->train_value, &cd->train_value2, &cd->at_bound);
         d->df = 0;
         if (d->st == RF_OK)
-            newton_two(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value2, &cd->at_bound, H);
-        return;
+            L = newton_two(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value2, &cd->at_bound, H);
+        return L;
     }
     d->refine_step = FP_DF_REACH * (log(cd->hi) - log(cd->lo)) / (FP_GRID - 1);
-    fit(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value, &cd->at_bound, NULL);
+    L = fit(d, cd, SET_TRAIN, &cd->train_value, &cd->train_value, &cd->at_bound, NULL);
     d->refine_step = 0.25;
+    return L;
+}
+
+/* The exact fits as starts for each other: candidate b of the same kind as
+ * a (another corner) at a's train values, kept when its train loss is lower
+ * there. The rig's loss is rough (steps where an element sticks), so two
+ * searches can end in different dips where the data cannot tell the
+ * corners apart (a mirror corner of a symmetric car has the same loss); so
+ * such corners end tied and the ranking says it is unsure. */
+static rf_status cross_starts(fp *d, rf_fp_diagnosis *out, const size_t *ix, double *Ltrain,
+                              size_t nx)
+{
+    size_t i, j;
+    rf_status st = RF_OK;
+    for (i = 0; i < nx && st == RF_OK; i++)
+        for (j = 0; j < nx && st == RF_OK; j++) {
+            rf_fp_candidate *a = &out->cand[ix[i]], *b = &out->cand[ix[j]];
+            double L;
+            if (i == j || a->effect.corner != b->effect.corner) continue;
+            d->e = &b->effect;
+            d->set = SET_TRAIN;
+            L = eval_at(d, a->train_value, a->train_value2);
+            if ((st = d->st) != RF_OK || !(L < Ltrain[j])) continue;
+            b->train_value = a->train_value;
+            b->train_value2 = a->train_value2;
+            Ltrain[j] = L;
+            st = score_train(d, b, out);
+        }
+    return st;
 }
 
 /* The best RF_FP_EXACT nonlinear candidates refitted with the rig; the
@@ -1457,7 +1463,8 @@ static void refit_train(fp *d, rf_fp_candidate *cd)
 static rf_status refit_exact(fp *d, rf_fp_diagnosis *out, const rf_fp_options *opt, size_t ncand)
 {
     unsigned char picked[RF_FP_MAX_CAND] = {0};
-    size_t k, c, w = 0, nrefit = 0;
+    size_t k, c, w = 0, nrefit = 0, ix[RF_FP_EXACT];
+    double Ltrain[RF_FP_EXACT];
     rf_status st = RF_OK;
     for (k = 0; k < RF_FP_EXACT; k++) {
         size_t b = out->ncand;
@@ -1475,14 +1482,15 @@ static rf_status refit_exact(fp *d, rf_fp_diagnosis *out, const rf_fp_options *o
                 out->nscreened++;
                 continue;
             }
-            report(opt, ncand + nrefit++, ncand, cd.effect.name);
-            refit_train(d, &cd);
+            report(opt, ncand + nrefit, ncand, cd.effect.name);
+            Ltrain[nrefit] = refit_train(d, &cd);
+            ix[nrefit++] = w;
             if ((st = d->st) == RF_OK) st = score_train(d, &cd, out);
         }
         out->cand[w++] = cd;
     }
     out->ncand = w;
-    return st;
+    return st == RF_OK ? cross_starts(d, out, ix, Ltrain, nrefit) : st;
 }
 
 /* The chosen candidate refitted on every row, with its uncertainty, and
@@ -1638,16 +1646,6 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                     rf_errorf(out->why, sizeof out->why, "%s explains the data as well as %s, "
                               "within the scatter", b->name, a->name);
             }
-        /* a corner the data cannot tell from its mirror, whatever the fits say */
-        if (!out->unsure && out->cand[0].effect.corner >= 0 && mirror_blind(&d)) {
-            const rf_fp_effect *a = &out->cand[0].effect;
-            const char *side = d.p.s.wheel[a->wheel];
-            out->unsure = 1;
-            rf_errorf(out->why, sizeof out->why, "%s could as well sit on the other side of the "
-                      "axle (%c%c): a left-right symmetric car under heave and pitch, seen through "
-                      "bounce and pitch only, cannot tell them apart; roll or warp rows, or outputs "
-                      "on one side, would", a->name, side[0], side[1] == 'l' ? 'r' : 'l');
-        }
     }
     report(opt, ncand + RF_FP_EXACT, ncand, out->cand[0].effect.name);
     if ((st = refit_chosen(&d, out)) != RF_OK) goto done;
