@@ -95,6 +95,10 @@ rf_status rf_timeseries_sniff_file(const char *path, int *yes, char *err, size_t
 /* Line of sample k in the source. */
 size_t rf_timeseries_line(const rf_timeseries *ts, size_t k);
 
+/* 1 when every road column of ts holds one value throughout (the road is
+ * still: with no actuator, a free-decay record), else 0. */
+int rf_timeseries_road_still(const rf_timeseries *ts);
+
 #ifdef __cplusplus
 }
 #endif

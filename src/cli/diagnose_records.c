@@ -67,15 +67,21 @@ static const char *effect_name(const rf_update_param *p, char *buf, size_t len)
     return buf;
 }
 
-static void json_effect(rf_json *j, const rf_update_param *p)
+/* "effect" and "params" of linear term p (the object left open). */
+static void json_param_head(rf_json *j, const rf_update_param *p)
 {
     char nm[RF_NAME_MAX + 8];
-    rf_json_begin_object(j);
     rf_json_key(j, "effect"); rf_json_string(j, effect_name(p, nm, sizeof nm));
     rf_json_key(j, "params");
     rf_json_begin_object(j);
     rf_json_key(j, p->name); rf_json_number(j, p->value);
     rf_json_end_object(j);
+}
+
+static void json_effect(rf_json *j, const rf_update_param *p)
+{
+    rf_json_begin_object(j);
+    json_param_head(j, p);
     rf_json_key(j, "params_sigma");
     rf_json_begin_object(j);
     rf_json_key(j, p->name); rf_json_number(j, p->sigma);
@@ -134,16 +140,23 @@ static const char *corner_name(const rf_records_diagnosis *d, const rf_system *s
     return buf;
 }
 
-static void json_corner(rf_json *j, const rf_records_diagnosis *d, const rf_system *s, size_t i,
-                        int sigma)
+/* "effect" and "params" of corner i. */
+static void json_corner_head(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                             size_t i)
 {
     char nm[RF_NAME_MAX + 16];
-    rf_json_begin_object(j);
     rf_json_key(j, "effect"); rf_json_string(j, corner_name(d, s, i, nm, sizeof nm));
     rf_json_key(j, "params");
     rf_json_begin_object(j);
     rf_json_key(j, "F"); rf_json_number(j, d->corner[i].p[0]);
     rf_json_end_object(j);
+}
+
+static void json_corner(rf_json *j, const rf_records_diagnosis *d, const rf_system *s, size_t i,
+                        int sigma)
+{
+    rf_json_begin_object(j);
+    json_corner_head(j, d, s, i);
     if (sigma) {
         rf_json_key(j, "params_sigma");
         rf_json_begin_object(j);
@@ -169,196 +182,235 @@ static void json_shape(rf_json *j, const char *key, const rf_decay_shape *d)
     rf_json_end_object(j);
 }
 
+/* A half or full car's gaps per output and pad, and the pads the estimate
+ * takes. */
+static void json_car_gaps(rf_json *j, const rf_records_diagnosis *d, const rf_system *s)
+{
+    rf_output o;
+    size_t i;
+    rf_json_key(j, "gaps");
+    rf_json_begin_array(j);
+    for (i = 0; i < d->ngaps; i++) {
+        rf_system_output(s, d->gaps[i].output, &o);
+        rf_json_begin_object(j);
+        rf_json_key(j, "output"); rf_json_string(j, o.name);
+        rf_json_key(j, "input"); rf_json_string(j, s->wheel[d->gaps[i].pad]);
+        rf_json_key(j, "band"); rf_json_string(j, rf_band_name(d->gaps[i].band));
+        rf_json_key(j, "gap_before_db"); rf_json_number(j, d->gaps[i].before_db);
+        rf_json_key(j, "gap_after_db"); rf_json_number(j, d->gaps[i].after_db);
+        rf_json_end_object(j);
+    }
+    rf_json_end_array(j);
+    rf_json_key(j, "estimate_inputs");
+    rf_json_begin_array(j);
+    if (d->pads_separated) {
+        rf_json_string(j, s->wheel[0]);
+        rf_json_string(j, s->wheel[1]);
+    } else {
+        rf_json_string(j, s->wheel[d->ref_pad]);
+    }
+    rf_json_end_array(j);
+}
+
+/* The gaps, and the inputs the estimate relative to which they are taken. */
+static void json_gaps(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                      const rf_record *rec)
+{
+    rf_output o;
+    rf_system_output(s, d->gap_output, &o);
+    cli_json_gaps(j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
+                  d->heldout_gap_after_db, o.name, s->nw > 1 ? s->wheel[d->gap_pad] : NULL,
+                  d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
+    if (s->nw == 1 && rec[0].act) {
+        rf_json_key(j, "estimate_inputs");
+        rf_json_begin_array(j);
+        rf_json_string(j, "road");
+        if (!d->road_only) rf_json_string(j, "actuator");
+        rf_json_end_array(j);
+    }
+    if (s->nw > 1) json_car_gaps(j, d, s);
+}
+
+/* "effect" and "params": the first of "effects" (the corners, then the
+ * findings in order). */
+static void json_first_effect(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                              const term_ref *t, size_t nt)
+{
+    size_t i;
+    for (i = 0; i < nt && !is_finding(d, &t[i]); i++) continue;
+    if (d->ncorner) {
+        json_corner_head(j, d, s, 0);
+    } else if (i < nt && t[i].nl) {
+        const rf_nlrec_effect *e = &d->nl.eff[t[i].i];
+        rf_json_key(j, "effect"); rf_json_string(j, rf_effect_name(e->effect));
+        rf_json_key(j, "params"); cli_json_effect_params(j, e->effect, e->p);
+    } else if (i < nt) {
+        json_param_head(j, &d->up.p[t[i].i]);
+    } else {
+        rf_json_key(j, "effect"); rf_json_string(j, "none");
+        rf_json_key(j, "params"); rf_json_begin_object(j); rf_json_end_object(j);
+    }
+}
+
+/* "effects" (the findings) and "ranking" (every term). */
+static void json_effects(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                         const term_ref *t, size_t nt)
+{
+    const rf_update_result *u = &d->up;
+    size_t i;
+    rf_json_key(j, "effects");
+    rf_json_begin_array(j);
+    for (i = 0; i < d->ncorner; i++) json_corner(j, d, s, i, 1);
+    for (i = 0; i < nt; i++) {
+        if (!is_finding(d, &t[i])) continue;
+        if (t[i].nl) {
+            json_nl_effect(j, &d->nl.eff[t[i].i], 1);
+            rf_json_end_object(j);
+        } else {
+            json_effect(j, &u->p[t[i].i]);
+        }
+    }
+    rf_json_end_array(j);
+    rf_json_key(j, "ranking");
+    rf_json_begin_array(j);
+    for (i = 0; i < d->ncorner; i++) json_corner(j, d, s, i, 0);
+    for (i = 0; i < nt; i++) {
+        if (t[i].nl) {
+            json_nl_effect(j, &d->nl.eff[t[i].i], 0);
+        } else {
+            rf_json_begin_object(j);
+            json_param_head(j, &u->p[t[i].i]);
+        }
+        rf_json_key(j, "heldout_gap_after_db"); rf_json_number(j, d->heldout_gap_after_db);
+        rf_json_key(j, "importance");
+        rf_json_number(j, t[i].nl ? d->nl.eff[t[i].i].importance : u->p[t[i].i].importance);
+        rf_json_end_object(j);
+    }
+    rf_json_end_array(j);
+}
+
+/* Every fitted parameter at a search limit: keys, effects' parameters,
+ * corners. */
+static void json_at_bound(rf_json *j, const rf_records_diagnosis *d, const rf_system *s)
+{
+    const rf_update_result *u = &d->up;
+    size_t i, k;
+    rf_json_key(j, "at_bound");
+    rf_json_begin_array(j);
+    for (i = 0; i < u->nparam; i++)
+        if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(j, u->p[i].name);
+    for (i = 0; i < d->nl.neffect; i++)
+        for (k = 0; k < rf_effect_nparams(d->nl.eff[i].effect); k++)
+            if (d->nl.eff[i].at_bound[k])
+                rf_json_string(j, rf_effect_param_name(d->nl.eff[i].effect, k));
+    for (i = 0; i < d->ncorner; i++)
+        if (d->corner_at_bound[i]) {
+            char nm[RF_NAME_MAX + 16];
+            rf_json_string(j, corner_name(d, s, i, nm, sizeof nm));
+        }
+    rf_json_end_array(j);
+}
+
+/* "parameters", the fit's figures and the modes. */
+static void json_fit(rf_json *j, const rf_records_diagnosis *d)
+{
+    const rf_update_result *u = &d->up;
+    size_t i;
+    rf_json_key(j, "parameters");
+    rf_json_begin_object(j);
+    for (i = 0; i < u->nparam; i++) {
+        const rf_update_param *p = &u->p[i];
+        rf_json_key(j, p->name);
+        rf_json_begin_object(j);
+        rf_json_key(j, "value"); rf_json_number(j, p->value);
+        rf_json_key(j, "sigma"); rf_json_number(j, p->sigma);
+        rf_json_key(j, "model_value"); rf_json_number(j, p->file_value);
+        rf_json_key(j, "state"); rf_json_string(j, state_name(p->state));
+        rf_json_end_object(j);
+    }
+    rf_json_end_object(j);
+    rf_json_key(j, "nrmse_before"); rf_json_number(j, d->nrmse_before);
+    rf_json_key(j, "nrmse_after"); rf_json_number(j, d->nrmse_after);
+    rf_json_key(j, "noise_nrmse");
+    rf_json_number(j, sqrt(u->noise_loss));
+    rf_json_key(j, "excited_band_hz");
+    rf_json_begin_array(j);
+    rf_json_number(j, d->band_lo_hz);
+    rf_json_number(j, d->band_hi_hz);
+    rf_json_end_array(j);
+    rf_json_key(j, "input_condition"); rf_json_number(j, d->input_cond);
+    rf_json_key(j, "body_hz"); rf_json_number(j, d->body_hz);
+    rf_json_key(j, "wheel_hop_hz"); rf_json_number(j, d->wheel_hop_hz);
+    rf_json_key(j, "converged"); rf_json_bool(j, u->converged);
+}
+
+/* The free decays' shapes: measured, bare model, fitted model. */
+static void json_decays(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                        const rf_record *rec, size_t nrec, const rf_record *hold)
+{
+    size_t i;
+    rf_json_key(j, "friction_signature"); rf_json_bool(j, d->friction_signature);
+    rf_json_key(j, "decay");
+    rf_json_begin_array(j);
+    for (i = 0; i < d->ndecay; i++) {
+        const rf_record *R = d->decay[i].record < nrec ? &rec[d->decay[i].record] : hold;
+        rf_output o;
+        rf_system_output(s, R->out[d->decay[i].column], &o);
+        rf_json_begin_object(j);
+        rf_json_key(j, "record"); rf_json_string(j, R->name);
+        rf_json_key(j, "output"); rf_json_string(j, o.name);
+        json_shape(j, "measured", &d->decay[i].meas);
+        json_shape(j, "bare", &d->decay[i].before);
+        json_shape(j, "fitted", &d->decay[i].after);
+        rf_json_end_object(j);
+    }
+    rf_json_end_array(j);
+}
+
+/* key: {output: value, ...} over the held-out record's outputs. */
+static void json_per_output(rf_json *j, const char *key, const rf_system *s,
+                            const rf_record *hold, const double *v)
+{
+    size_t i;
+    rf_json_key(j, key);
+    rf_json_begin_object(j);
+    for (i = 0; i < hold->nout; i++) {
+        rf_output o;
+        rf_system_output(s, hold->out[i], &o);
+        rf_json_key(j, o.name); rf_json_number(j, v[i]);
+    }
+    rf_json_end_object(j);
+}
+
+static void json_holdout(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                         const rf_record *hold)
+{
+    rf_json_key(j, "holdout");
+    rf_json_begin_object(j);
+    rf_json_key(j, "gap_before_db"); rf_json_number(j, d->holdout_gap_before_db);
+    rf_json_key(j, "gap_after_db"); rf_json_number(j, d->holdout_gap_after_db);
+    json_per_output(j, "nrmse_before", s, hold, d->holdout_nrmse_before);
+    json_per_output(j, "nrmse_after", s, hold, d->holdout_nrmse_after);
+    rf_json_end_object(j);
+}
+
 static int write_json(const rf_records_diagnosis *d, const rf_system *s, const rf_record *rec,
                       size_t nrec, const rf_record *hold)
 {
     rf_json j;
-    rf_output o;
-    const rf_update_result *u = &d->up;
     term_ref t[RF_NLREC_MAX_EFFECTS + RF_UPDATE_MAX_PARAMS];
-    size_t i, nt;
-    rf_system_output(s, d->gap_output, &o);
+    size_t nt = terms_of(d, t);
     rf_json_init(&j, stdout);
     rf_json_begin_object(&j);
     rf_json_key(&j, "method"); rf_json_string(&j, "records");
-    cli_json_gaps(&j, d->gap_before_db, d->gap_after_db, d->heldout_gap_before_db,
-                  d->heldout_gap_after_db, o.name, s->nw > 1 ? s->wheel[d->gap_pad] : NULL,
-                  d->gap_f_lo_hz, d->gap_f_hi_hz, d->gap_band);
-    if (s->nw == 1 && rec[0].act) {
-        rf_json_key(&j, "estimate_inputs");
-        rf_json_begin_array(&j);
-        rf_json_string(&j, "road");
-        if (!d->road_only) rf_json_string(&j, "actuator");
-        rf_json_end_array(&j);
-    }
-    if (s->nw > 1) {
-        rf_json_key(&j, "gaps");
-        rf_json_begin_array(&j);
-        for (i = 0; i < d->ngaps; i++) {
-            rf_system_output(s, d->gaps[i].output, &o);
-            rf_json_begin_object(&j);
-            rf_json_key(&j, "output"); rf_json_string(&j, o.name);
-            rf_json_key(&j, "input"); rf_json_string(&j, s->wheel[d->gaps[i].pad]);
-            rf_json_key(&j, "band"); rf_json_string(&j, rf_band_name(d->gaps[i].band));
-            rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->gaps[i].before_db);
-            rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->gaps[i].after_db);
-            rf_json_end_object(&j);
-        }
-        rf_json_end_array(&j);
-        rf_json_key(&j, "estimate_inputs");
-        rf_json_begin_array(&j);
-        if (d->pads_separated) {
-            rf_json_string(&j, s->wheel[0]);
-            rf_json_string(&j, s->wheel[1]);
-        } else {
-            rf_json_string(&j, s->wheel[d->ref_pad]);
-        }
-        rf_json_end_array(&j);
-        rf_system_output(s, d->gap_output, &o);
-    }
-    nt = terms_of(d, t);
-    for (i = 0; i < nt && !is_finding(d, &t[i]); i++) continue;
-    /* "effect" and "params": the first of "effects" (the corners, then the
-       findings in order) */
-    if (d->ncorner) {
-        char nm[RF_NAME_MAX + 16];
-        rf_json_key(&j, "effect"); rf_json_string(&j, corner_name(d, s, 0, nm, sizeof nm));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        rf_json_key(&j, "F"); rf_json_number(&j, d->corner[0].p[0]);
-        rf_json_end_object(&j);
-    } else if (i < nt && t[i].nl) {
-        const rf_nlrec_effect *e = &d->nl.eff[t[i].i];
-        rf_json_key(&j, "effect"); rf_json_string(&j, rf_effect_name(e->effect));
-        rf_json_key(&j, "params"); cli_json_effect_params(&j, e->effect, e->p);
-    } else if (i < nt) {
-        const rf_update_param *p = &u->p[t[i].i];
-        char nm[RF_NAME_MAX + 8];
-        rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
-        rf_json_key(&j, "params");
-        rf_json_begin_object(&j);
-        rf_json_key(&j, p->name); rf_json_number(&j, p->value);
-        rf_json_end_object(&j);
-    } else {
-        rf_json_key(&j, "effect"); rf_json_string(&j, "none");
-        rf_json_key(&j, "params"); rf_json_begin_object(&j); rf_json_end_object(&j);
-    }
-    rf_json_key(&j, "effects");
-    rf_json_begin_array(&j);
-    for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 1);
-    for (i = 0; i < nt; i++) {
-        if (!is_finding(d, &t[i])) continue;
-        if (t[i].nl) {
-            json_nl_effect(&j, &d->nl.eff[t[i].i], 1);
-            rf_json_end_object(&j);
-        } else {
-            json_effect(&j, &u->p[t[i].i]);
-        }
-    }
-    rf_json_end_array(&j);
-    rf_json_key(&j, "ranking");
-    rf_json_begin_array(&j);
-    for (i = 0; i < d->ncorner; i++) json_corner(&j, d, s, i, 0);
-    for (i = 0; i < nt; i++) {
-        if (t[i].nl) {
-            json_nl_effect(&j, &d->nl.eff[t[i].i], 0);
-        } else {
-            const rf_update_param *p = &u->p[t[i].i];
-            char nm[RF_NAME_MAX + 8];
-            rf_json_begin_object(&j);
-            rf_json_key(&j, "effect"); rf_json_string(&j, effect_name(p, nm, sizeof nm));
-            rf_json_key(&j, "params");
-            rf_json_begin_object(&j);
-            rf_json_key(&j, p->name); rf_json_number(&j, p->value);
-            rf_json_end_object(&j);
-        }
-        rf_json_key(&j, "heldout_gap_after_db"); rf_json_number(&j, d->heldout_gap_after_db);
-        rf_json_key(&j, "importance");
-        rf_json_number(&j, t[i].nl ? d->nl.eff[t[i].i].importance : u->p[t[i].i].importance);
-        rf_json_end_object(&j);
-    }
-    rf_json_end_array(&j);
+    json_gaps(&j, d, s, rec);
+    json_first_effect(&j, d, s, t, nt);
+    json_effects(&j, d, s, t, nt);
     cli_json_unsure(&j, d->unsure, d->why);
-    rf_json_key(&j, "at_bound");
-    rf_json_begin_array(&j);
-    for (i = 0; i < u->nparam; i++)
-        if (u->p[i].state == RF_UP_AT_BOUND) rf_json_string(&j, u->p[i].name);
-    for (i = 0; i < d->nl.neffect; i++) {
-        size_t k;
-        for (k = 0; k < rf_effect_nparams(d->nl.eff[i].effect); k++)
-            if (d->nl.eff[i].at_bound[k])
-                rf_json_string(&j, rf_effect_param_name(d->nl.eff[i].effect, k));
-    }
-    for (i = 0; i < d->ncorner; i++)
-        if (d->corner_at_bound[i]) {
-            char nm[RF_NAME_MAX + 16];
-            rf_json_string(&j, corner_name(d, s, i, nm, sizeof nm));
-        }
-    rf_json_end_array(&j);
-    rf_json_key(&j, "parameters");
-    rf_json_begin_object(&j);
-    for (i = 0; i < u->nparam; i++) {
-        const rf_update_param *p = &u->p[i];
-        rf_json_key(&j, p->name);
-        rf_json_begin_object(&j);
-        rf_json_key(&j, "value"); rf_json_number(&j, p->value);
-        rf_json_key(&j, "sigma"); rf_json_number(&j, p->sigma);
-        rf_json_key(&j, "model_value"); rf_json_number(&j, p->file_value);
-        rf_json_key(&j, "state"); rf_json_string(&j, state_name(p->state));
-        rf_json_end_object(&j);
-    }
-    rf_json_end_object(&j);
-    rf_json_key(&j, "nrmse_before"); rf_json_number(&j, d->nrmse_before);
-    rf_json_key(&j, "nrmse_after"); rf_json_number(&j, d->nrmse_after);
-    rf_json_key(&j, "noise_nrmse");
-    rf_json_number(&j, sqrt(u->noise_loss));
-    rf_json_key(&j, "excited_band_hz");
-    rf_json_begin_array(&j);
-    rf_json_number(&j, d->band_lo_hz);
-    rf_json_number(&j, d->band_hi_hz);
-    rf_json_end_array(&j);
-    rf_json_key(&j, "input_condition"); rf_json_number(&j, d->input_cond);
-    rf_json_key(&j, "body_hz"); rf_json_number(&j, d->body_hz);
-    rf_json_key(&j, "wheel_hop_hz"); rf_json_number(&j, d->wheel_hop_hz);
-    rf_json_key(&j, "converged"); rf_json_bool(&j, u->converged);
-    if (d->ndecay) {
-        rf_json_key(&j, "friction_signature"); rf_json_bool(&j, d->friction_signature);
-        rf_json_key(&j, "decay");
-        rf_json_begin_array(&j);
-        for (i = 0; i < d->ndecay; i++) {
-            const rf_record *R = d->decay[i].record < nrec ? &rec[d->decay[i].record] : hold;
-            rf_system_output(s, R->out[d->decay[i].column], &o);
-            rf_json_begin_object(&j);
-            rf_json_key(&j, "record"); rf_json_string(&j, R->name);
-            rf_json_key(&j, "output"); rf_json_string(&j, o.name);
-            json_shape(&j, "measured", &d->decay[i].meas);
-            json_shape(&j, "bare", &d->decay[i].before);
-            json_shape(&j, "fitted", &d->decay[i].after);
-            rf_json_end_object(&j);
-        }
-        rf_json_end_array(&j);
-    }
-    if (d->has_holdout) {
-        rf_json_key(&j, "holdout");
-        rf_json_begin_object(&j);
-        rf_json_key(&j, "gap_before_db"); rf_json_number(&j, d->holdout_gap_before_db);
-        rf_json_key(&j, "gap_after_db"); rf_json_number(&j, d->holdout_gap_after_db);
-        rf_json_key(&j, "nrmse_before");
-        rf_json_begin_object(&j);
-        for (i = 0; i < hold->nout; i++) {
-            rf_system_output(s, hold->out[i], &o);
-            rf_json_key(&j, o.name); rf_json_number(&j, d->holdout_nrmse_before[i]);
-        }
-        rf_json_end_object(&j);
-        rf_json_key(&j, "nrmse_after");
-        rf_json_begin_object(&j);
-        for (i = 0; i < hold->nout; i++) {
-            rf_system_output(s, hold->out[i], &o);
-            rf_json_key(&j, o.name); rf_json_number(&j, d->holdout_nrmse_after[i]);
-        }
-        rf_json_end_object(&j);
-        rf_json_end_object(&j);
-    }
+    json_at_bound(&j, d, s);
+    json_fit(&j, d);
+    if (d->ndecay) json_decays(&j, d, s, rec, nrec, hold);
+    if (d->has_holdout) json_holdout(&j, d, s, hold);
     rf_json_end_object(&j);
     return rf_json_finish(&j) == RF_OK ? 0 : cli_fail("diagnose", "write error on stdout");
 }
@@ -374,13 +426,12 @@ static void candidates(const rf_nlrec_candidate *c, size_t n)
     printf("\n");
 }
 
-static void write_text(const rf_records_diagnosis *d, const rf_system *s, const char *model,
-                       const loaded *l, size_t n, const loaded *hold)
+/* The records, the band and modes, the inputs, the noise and the gap before. */
+static void text_head(const rf_records_diagnosis *d, const rf_system *s, const char *model,
+                      const loaded *l, size_t n, const loaded *hold)
 {
-    const rf_update_result *u = &d->up;
     rf_output o;
-    term_ref t[RF_NLREC_MAX_EFFECTS + RF_UPDATE_MAX_PARAMS];
-    size_t i, nt;
+    size_t i;
     rf_system_output(s, d->gap_output, &o);
     printf("# ridefrf %s diagnose (records of any excitation)\n# model: %s\n", RIDEFRF_VERSION_STRING, model);
     for (i = 0; i < n; i++)
@@ -409,13 +460,21 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                "pad %s (the model's side from its outputs simulated from every pad)\n", s->nw,
                s->wheel[d->ref_pad]);
     printf("sensor noise (estimated from the data): NRMSE %.3g %% over all outputs\n",
-           100 * sqrt(u->noise_loss / (double)(l[0].rec.nout * n)));
+           100 * sqrt(d->up.noise_loss / (double)(l[0].rec.nout * n)));
     printf("gap before: %.4g dB RMS (%s), NRMSE %.4g %% in time\n", d->gap_before_db,
            d->ndecay ? "road FRF against the estimate; free decays: amplitude per half-cycle"
                      : "road FRF against the estimate", 100 * d->nrmse_before);
     printf("gap is largest in %s%s%s, band %s (%.4g-%.4g Hz)\n\n", o.name,
            s->nw > 1 ? " relative to pad " : "", s->nw > 1 ? s->wheel[d->gap_pad] : "",
            rf_band_name(d->gap_band), d->gap_f_lo_hz, d->gap_f_hi_hz);
+}
+
+/* The effects, most important first, then the keys that are no finding. */
+static void text_effects(const rf_records_diagnosis *d, const rf_system *s)
+{
+    const rf_update_result *u = &d->up;
+    term_ref t[RF_NLREC_MAX_EFFECTS + RF_UPDATE_MAX_PARAMS];
+    size_t i, nt;
     printf("effects (most important first):%s\n",
            u->nterm || d->nl.neffect || d->ncorner ? "" : " none");
     for (i = 0; i < d->ncorner; i++) {
@@ -457,6 +516,13 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                    "cross-validated loss by %g %%)\n", p->name, p->file_value,
                    100 * RF_UPDATE_MIN_GAIN);
     }
+}
+
+/* The nonlinear candidates and the free decays' shapes. */
+static void text_search(const rf_records_diagnosis *d, const rf_system *s, const loaded *l,
+                        size_t n, const loaded *hold)
+{
+    size_t i;
     if (d->nl.sought) {
         printf("nonlinear candidates (through the rig; cross-validated loss, linear fit %.4g):",
                d->nl.val_lin);
@@ -472,6 +538,7 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
         const rf_decay_shape *a = &d->decay[i].meas, *b = &d->decay[i].before,
                              *c = &d->decay[i].after;
         const loaded *R = d->decay[i].record < n ? &l[d->decay[i].record] : hold;
+        rf_output o;
         rf_system_output(s, R->rec.out[d->decay[i].column], &o);
         printf("decay %s %s: %zu half-cycles, %.4g Hz, decrement %.3g -> %.3g, rest %.3g%s "
                "(bare model %.4g Hz, %.3g -> %.3g; fitted %.4g Hz, %.3g -> %.3g)\n", R->rec.name,
@@ -480,7 +547,13 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
                b->decrement_early, b->decrement_late, c->f_hz, c->decrement_early,
                c->decrement_late);
     }
-    if (d->unsure) printf("UNSURE: %s\n", d->why);
+}
+
+/* The gaps after, per series and on the held-out record. */
+static void text_after(const rf_records_diagnosis *d, const rf_system *s, const loaded *hold)
+{
+    rf_output o;
+    size_t i;
     printf("\ngap after: %.4g dB RMS, NRMSE %.4g %%; cross-validated (each record predicted "
            "without it): %.4g dB\n", d->gap_after_db, 100 * d->nrmse_after,
            d->heldout_gap_after_db);
@@ -502,7 +575,17 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
         }
         printf("\n");
     }
-    if (!u->converged) printf("note: the fit did not converge\n");
+}
+
+static void write_text(const rf_records_diagnosis *d, const rf_system *s, const char *model,
+                       const loaded *l, size_t n, const loaded *hold)
+{
+    text_head(d, s, model, l, n, hold);
+    text_effects(d, s);
+    text_search(d, s, l, n, hold);
+    if (d->unsure) printf("UNSURE: %s\n", d->why);
+    text_after(d, s, hold);
+    if (!d->up.converged) printf("note: the fit did not converge\n");
 }
 
 static int write_holdout_table(const char *path, const rf_model *bare,
@@ -595,6 +678,90 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
     return fclose(f) == 0 ? 0 : cli_fail("diagnose", "--holdout-series %s: write error", path);
 }
 
+/* DATA path p may be a fit record: not the held-out one, and a time
+ * series (a MEASURED table is refused; anything else gets the reader's word). */
+static int check_fit_path(const char *p, const char *holdout, const rf_system *s)
+{
+    int yes = 0;
+    char err[512];
+    rf_measured t;
+    if (holdout && strcmp(p, holdout) == 0)
+        return cli_fail("diagnose", "%s: given both as a fit record and as --holdout: a "
+                        "held-out record takes part in no fit", holdout);
+    if (rf_timeseries_sniff_file(p, &yes, err, sizeof err) != RF_OK)
+        return cli_fail("diagnose", "%s", err);
+    if (!yes && rf_measured_load(p, s, &t, err, sizeof err) == RF_OK) {
+        rf_measured_free(&t);
+        return cli_fail("diagnose", "%s: a MEASURED table; several experiments and "
+                        "--holdout take time series ('# t zr ...') for now", p);
+    }
+    return 0;
+}
+
+/* The fit records into l[0..ndata-1], the held-out one (when given) into
+ * l[ndata]; every record measures the same columns. */
+static int load_all(const rf_system *s, const char *const *data, size_t ndata,
+                    const char *holdout, loaded *l)
+{
+    char a[256], b[256];
+    size_t i;
+    int r;
+    for (i = 0; i < ndata; i++) {
+        if ((r = check_fit_path(data[i], holdout, s)) != 0 ||
+            (r = load_record(data[i], s, &l[i])) != 0)
+            return r;
+        if (i > 0 && !same_columns(&l[0].rec, &l[i].rec)) {
+            columns(s, &l[0].rec, a, sizeof a);
+            columns(s, &l[i].rec, b, sizeof b);
+            return cli_fail("diagnose", "%s: columns '%s' differ from %s's '%s': every record "
+                            "must measure the same outputs", data[i], b, data[0], a);
+        }
+    }
+    if (!holdout) return 0;
+    if ((r = load_record(holdout, s, &l[ndata])) != 0) return r;
+    if (!same_columns(&l[0].rec, &l[ndata].rec)) {
+        columns(s, &l[0].rec, a, sizeof a);
+        columns(s, &l[ndata].rec, b, sizeof b);
+        return cli_fail("diagnose", "%s: columns '%s' differ from the fit records' '%s'",
+                        holdout, b, a);
+    }
+    return 0;
+}
+
+/* A free decay (the road still, no actuator) starts from its released
+ * state and has no road; held out, it has no frequency response to table. */
+static int set_release(const rf_model *m, const rf_system *s, loaded *x, int held_table)
+{
+    size_t miss = 0, w;
+    if (!rf_timeseries_road_still(&x->ts) || x->ts.act) return 0;
+    if (rf_records_release_state(m, &x->rec, x->x0, &miss) != RF_OK)
+        return cli_fail("diagnose", "%s: a free-decay record (the road is still, no "
+                        "actuator) needs a column for every DOF of the model, its first "
+                        "row the released state: '%s' is missing", x->rec.name, s->dof[miss]);
+    x->rec.x0 = x->x0;
+    for (w = 0; w < RF_MAX_WHEEL; w++) x->rec.u[w] = NULL;
+    if (held_table)
+        return cli_fail("diagnose", "--holdout-table: %s is a free decay, which has no "
+                        "frequency response (--holdout-series overlays its decay)",
+                        x->rec.name);
+    return 0;
+}
+
+static int write_outputs(const cli_common *c, const rf_model *m, const rf_system *s,
+                         const rf_records_diagnosis *d, const loaded *l, const rf_record *rec,
+                         size_t n, const loaded *hold, const char *holdout_table,
+                         const char *holdout_series, int json)
+{
+    int r;
+    if (holdout_table && (r = write_holdout_table(holdout_table, m, d, s, &hold->rec)) != 0)
+        return r;
+    if (holdout_series && (r = write_holdout_series(holdout_series, d, s, hold)) != 0)
+        return r;
+    if (json) return write_json(d, s, rec, n, hold ? &hold->rec : NULL);
+    write_text(d, s, c->model_path, l, n, hold);
+    return fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
+}
+
 int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system *s,
                          const char *const *data, size_t ndata, const char *holdout,
                          const char *holdout_table, const char *holdout_series, int json,
@@ -604,86 +771,20 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
     loaded *l = calloc(ndata + 1, sizeof *l), *hold = NULL;
     rf_records_diagnosis *d = malloc(sizeof *d);
     rf_record *rec = calloc(ndata ? ndata : 1, sizeof *rec);
-    size_t i, nl = 0;
+    size_t i;
     int r = 0;
     rf_status st;
     if (!l || !d || !rec) { r = cli_fail("diagnose", "out of memory"); goto out; }
-    for (i = 0; i < ndata; i++) {
-        int yes = 0;
-        char err[512];
-        if (holdout && strcmp(data[i], holdout) == 0) {
-            r = cli_fail("diagnose", "%s: given both as a fit record and as --holdout: a "
-                         "held-out record takes part in no fit", holdout);
-            goto out;
-        }
-        if (rf_timeseries_sniff_file(data[i], &yes, err, sizeof err) != RF_OK) {
-            r = cli_fail("diagnose", "%s", err);
-            goto out;
-        }
-        if (!yes) {   /* a MEASURED table is refused; anything else gets the reader's word */
-            rf_measured t;
-            if (rf_measured_load(data[i], s, &t, err, sizeof err) == RF_OK) {
-                rf_measured_free(&t);
-                r = cli_fail("diagnose", "%s: a MEASURED table; several experiments and "
-                             "--holdout take time series ('# t zr ...') for now", data[i]);
-                goto out;
-            }
-        }
-        if ((r = load_record(data[i], s, &l[nl])) != 0) goto out;
-        nl++;
-        if (nl > 1 && !same_columns(&l[0].rec, &l[nl - 1].rec)) {
-            char a[256], b[256];
-            columns(s, &l[0].rec, a, sizeof a);
-            columns(s, &l[nl - 1].rec, b, sizeof b);
-            r = cli_fail("diagnose", "%s: columns '%s' differ from %s's '%s': every record "
-                         "must measure the same outputs", data[i], b, data[0], a);
-            goto out;
-        }
-    }
-    if (holdout) {
-        hold = &l[nl];
-        if ((r = load_record(holdout, s, hold)) != 0) { hold = NULL; goto out; }
-        if (!same_columns(&l[0].rec, &hold->rec)) {
-            char a[256], b[256];
-            columns(s, &l[0].rec, a, sizeof a);
-            columns(s, &hold->rec, b, sizeof b);
-            r = cli_fail("diagnose", "%s: columns '%s' differ from the fit records' '%s'",
-                         holdout, b, a);
-            goto out;
-        }
-    }
+    if ((r = load_all(s, data, ndata, holdout, l)) != 0) goto out;
+    if (holdout) hold = &l[ndata];
     if ((holdout_table || holdout_series) && !hold) {
         r = cli_fail("diagnose", "--holdout-table and --holdout-series need --holdout DATA");
         goto out;
     }
-    for (i = 0; i <= nl; i++) {   /* the fit records and the held-out one */
-        const loaded *x = i < nl ? &l[i] : hold;
-        size_t k, w;
-        int still = 1;
-        if (!x) continue;
-        for (k = 1; k < x->ts.n && still; k++)
-            for (w = 0; w < x->ts.nroad; w++) still &= x->ts.road[w][k] == x->ts.road[w][0];
-        if (still && !x->ts.act) {   /* a free decay: from its released state */
-            loaded *y = i < nl ? &l[i] : hold;
-            size_t miss = 0;
-            if (rf_records_release_state(m, &y->rec, y->x0, &miss) != RF_OK) {
-                r = cli_fail("diagnose", "%s: a free-decay record (the road is still, no "
-                             "actuator) needs a column for every DOF of the model, its first "
-                             "row the released state: '%s' is missing", x->rec.name,
-                             s->dof[miss]);
-                goto out;
-            }
-            y->rec.x0 = y->x0;
-            for (w = 0; w < RF_MAX_WHEEL; w++) y->rec.u[w] = NULL;
-            if (!(i < nl) && holdout_table) {
-                r = cli_fail("diagnose", "--holdout-table: %s is a free decay, which has no "
-                             "frequency response (--holdout-series overlays its decay)",
-                             x->rec.name);
-                goto out;
-            }
-        }
-    }
-    for (i = 0; i < nl; i++) {
+    for (i = 0; i < ndata; i++)
+        if ((r = set_release(m, s, &l[i], 0)) != 0) goto out;
+    if (hold && (r = set_release(m, s, hold, holdout_table != NULL)) != 0) goto out;
+    for (i = 0; i < ndata; i++) {
         rec[i] = l[i].rec;
         if (rec[i].ns < 64) {
             r = cli_fail("diagnose", "%s: %zu samples; a record needs at least 64", data[i],
@@ -694,19 +795,9 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
     ro.threads = threads;
     ro.progress = isatty(STDERR_FILENO) ? cli_diag_progress : NULL;
     ro.ctx = NULL;
-    st = rf_records_diagnose(m, rec, nl, hold ? &hold->rec : NULL, &ro, d);
-    if (st != RF_OK) {
-        r = cli_fail("diagnose", "%s: %s", data[0], rf_strerror(st));
-        goto out;
-    }
-    if (holdout_table && (r = write_holdout_table(holdout_table, m, d, s, &hold->rec)) != 0)
-        goto out;
-    if (holdout_series && (r = write_holdout_series(holdout_series, d, s, hold)) != 0) goto out;
-    if (json) r = write_json(d, s, rec, nl, hold ? &hold->rec : NULL);
-    else {
-        write_text(d, s, c->model_path, l, nl, hold);
-        r = fflush(stdout) == 0 ? 0 : cli_fail("diagnose", "write error on stdout");
-    }
+    st = rf_records_diagnose(m, rec, ndata, hold ? &hold->rec : NULL, &ro, d);
+    if (st != RF_OK) r = cli_fail("diagnose", "%s: %s", data[0], rf_strerror(st));
+    else r = write_outputs(c, m, s, d, l, rec, ndata, hold, holdout_table, holdout_series, json);
 out:
     for (i = 0; l && i <= ndata; i++) rf_timeseries_free(&l[i].ts);
     free(l);

@@ -29,6 +29,15 @@ void rf_timeseries_free(rf_timeseries *ts)
     memset(ts, 0, sizeof *ts);
 }
 
+int rf_timeseries_road_still(const rf_timeseries *ts)
+{
+    size_t k, w;
+    for (k = 1; k < ts->n; k++)
+        for (w = 0; w < ts->nroad; w++)
+            if (ts->road[w][k] != ts->road[w][0]) return 0;
+    return 1;
+}
+
 size_t rf_timeseries_line(const rf_timeseries *ts, size_t k)
 {
     size_t lo = 0, hi;
