@@ -175,6 +175,7 @@ static void test_pads(void)
         CHECK(ts.nroad == 2 && ts.zr == ts.road[0] && ts.nout == 2 && ts.act == NULL);
         CHECK(ts.road[0][3] == 7.0 && ts.road[1][3] == 5.0);   /* zr_f, zr_r */
         CHECK(ts.y[0][3] == 4.0 && ts.y[1][3] == 6.0);
+        CHECK(rf_timeseries_road_still(&ts) == 0);
         rf_system_output(&sh, ts.out[0], &o0);
         rf_system_output(&sh, ts.out[1], &o1);
         CHECK(strcmp(o0.name, "z") == 0 && strcmp(o1.name, "pitch") == 0);
@@ -188,6 +189,17 @@ static void test_pads(void)
     if (CHECK(rf_timeseries_parse(b.p, b.n, "f.ts", &sf, &ts, err, sizeof err) == RF_OK)) {
         CHECK(ts.nroad == 4 && ts.road[0][5] == 1 && ts.road[1][5] == 2 && ts.road[2][5] == 3 &&
               ts.road[3][5] == 4 && ts.y[1][5] == 5.0);
+        CHECK(rf_timeseries_road_still(&ts) == 1);   /* every pad held where it is */
+        rf_timeseries_free(&ts);
+    }
+    free(b.p);
+    /* the same, but the last pad moves in the last sample: not still */
+    memset(&b, 0, sizeof b);
+    sb_printf(&b, "# t zr_fl zr_fr zr_rl zr_rr roll travel_rr\n");
+    for (k = 0; k < 20; k++)
+        sb_printf(&b, "%.3f 1 2 3 %g 5 %g\n", 0.01 * (double)k, k == 19 ? 4.25 : 4.0, (double)k);
+    if (CHECK(rf_timeseries_parse(b.p, b.n, "f.ts", &sf, &ts, err, sizeof err) == RF_OK)) {
+        CHECK(rf_timeseries_road_still(&ts) == 0);
         rf_timeseries_free(&ts);
     }
     free(b.p);
