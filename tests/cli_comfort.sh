@@ -172,6 +172,7 @@ expect_error "--at needs a half or full car" comfort $q --road iso8608:C --speed
 expect_error "a half car has no lateral offset" comfort $h --road iso8608:C --speed 5 --at 0.3,0.2
 expect_error "expected X,Y" comfort $f --road iso8608:C --speed 5 --at 0.3,x
 expect_error "expected X,Y" comfort $f --road iso8608:C --speed 5 --at nan
+expect_error "--at '150': expected X,Y, numbers in m from the CG (x forward, y left), at most 100 m" comfort $f --road iso8608:C --speed 5 --at 150
 expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence 1.5
 expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence -0.1
 expect_error "must be a number from 0" comfort $f --road iso8608:C --speed 5 --track-coherence nan

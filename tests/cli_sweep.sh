@@ -250,6 +250,8 @@ for key in seat_rms_acc_wk point_rms_acc_wk vtv rms_acc; do
         ok || bad "summary $key != comfort"
 done
 expect_error "--at needs a half or full car" sweep examples/rmit_quarter.car --param cs=1000 --summary --speed 20 --road iso8608:C --at 0.3
+# one --at parser with comfort: the same bound and message
+expect_error "--at '0.4,120': expected X,Y, numbers in m from the CG (x forward, y left), at most 100 m" sweep $f --param csf=1800 --summary --speed 20 --road iso8608:C --at 0.4,120
 expect_error "csr is swept by both" sweep $f --param csf,csr=1,2 --param csr=3 --speed 20
 expect_error "linked twice" sweep $f --param csf,csf=1,2 --speed 20
 

@@ -70,6 +70,13 @@ int cli_number(const char *text, double *out);
 #define CLI_SPEED_MAX_MPS 1e3
 int cli_speed_ok(double v);
 
+/* --at X[,Y] of comfort and sweep: a body point of a half or full car, X m
+ * ahead of and Y m left of the CG, into *x, *y (0 without Y). Prints the
+ * error and returns CLI_EXIT_USAGE, else 0. A point farther than
+ * CLI_AT_MAX_M from the CG is no point of a road vehicle. */
+#define CLI_AT_MAX_M 100.0
+int cli_at(const char *verb, const char *text, const rf_model *m, double *x, double *y);
+
 /* A table number (%.12g, 0 for -0): cli_put_num writes it to f, preceded
  * by the column separator unless first; cli_fmt_num writes the same into p
  * (room for RF_FMT_G_MAX + 1 bytes, some past the end used as scratch) and

@@ -14,8 +14,6 @@
 
 /* A speed list or range longer than this is almost surely a typo. */
 #define CLI_COMFORT_MAX_SPEEDS 10000
-/* A body point farther than this from the CG is no point of a road vehicle. */
-#define CLI_COMFORT_MAX_AT_M 100.0
 /* An ISO 8608 fit whose bands scatter by more than a factor e^0.7 = 2 RMS
  * around the waviness-2 line describes the profile poorly: say so. */
 #define CLI_COMFORT_FIT_POOR 0.7
@@ -513,38 +511,6 @@ static rf_status put_psd(rf_comfort *w, const layout *l, const cli_common *c,
     return worst;
 }
 
-/* --at X[,Y] into *x, *y; 0 after printing an error. */
-static int parse_at(const char *text, const rf_model *m, double *x, double *y)
-{
-    char buf[64];
-    const char *comma = strchr(text, ',');
-    size_t lx = comma ? (size_t)(comma - text) : strlen(text);
-    if (m->kind == RF_QUARTER) {
-        cli_fail("comfort", "--at '%s': a quarter car has one body point (rms_acc is "
-                 "its acceleration); --at needs a half or full car", text);
-        return 0;
-    }
-    if (lx == 0 || lx >= sizeof buf) {
-        cli_fail("comfort", "--at '%s': expected X,Y (m from the CG, x forward, y left)", text);
-        return 0;
-    }
-    memcpy(buf, text, lx);
-    buf[lx] = '\0';
-    *y = 0;
-    if (!cli_number(buf, x) || !isfinite(*x) || fabs(*x) > CLI_COMFORT_MAX_AT_M ||
-        (comma && (!cli_number(comma + 1, y) || !isfinite(*y) ||
-                   fabs(*y) > CLI_COMFORT_MAX_AT_M))) {
-        cli_fail("comfort", "--at '%s': expected X,Y, numbers in m from the CG (x forward, "
-                 "y left), at most %g m", text, CLI_COMFORT_MAX_AT_M);
-        return 0;
-    }
-    if (m->kind == RF_HALF && *y != 0) {
-        cli_fail("comfort", "--at '%s': a half car has no lateral offset (X or X,0)", text);
-        return 0;
-    }
-    return 1;
-}
-
 /* --track-coherence of a full car on a random road, into opt and l. */
 static int parse_coherence(const char *text, const rf_model *m, const rf_road *road,
                            rf_comfort_options *opt, layout *l)
@@ -754,7 +720,7 @@ int cli_comfort(int argc, char **argv)
     memset(&l, 0, sizeof l);
     rf_comfort_options_init(&opt);
     if (at_text) {
-        if (!parse_at(at_text, &m, &opt.at_x_m, &opt.at_y_m)) return CLI_EXIT_USAGE;
+        if ((r = cli_at("comfort", at_text, &m, &opt.at_x_m, &opt.at_y_m)) != 0) return r;
         opt.at = 1;
         l.at_x = opt.at_x_m;
         l.at_y = opt.at_y_m;

@@ -143,6 +143,29 @@ int cli_speed_ok(double v)
     return v >= CLI_SPEED_MIN_MPS && v <= CLI_SPEED_MAX_MPS;
 }
 
+int cli_at(const char *verb, const char *text, const rf_model *m, double *x, double *y)
+{
+    char buf[64];
+    const char *comma = strchr(text, ',');
+    size_t lx = comma ? (size_t)(comma - text) : strlen(text);
+    if (m->kind == RF_QUARTER)
+        return cli_fail(verb, "--at '%s': a quarter car has one body point (rms_acc is "
+                        "its acceleration); --at needs a half or full car", text);
+    if (lx == 0 || lx >= sizeof buf)
+        return cli_fail(verb, "--at '%s': expected X,Y (m from the CG, x forward, y left)",
+                        text);
+    memcpy(buf, text, lx);
+    buf[lx] = '\0';
+    *y = 0;
+    if (!cli_number(buf, x) || fabs(*x) > CLI_AT_MAX_M ||
+        (comma && (!cli_number(comma + 1, y) || fabs(*y) > CLI_AT_MAX_M)))
+        return cli_fail(verb, "--at '%s': expected X,Y, numbers in m from the CG (x forward, "
+                        "y left), at most %g m", text, CLI_AT_MAX_M);
+    if (m->kind == RF_HALF && *y != 0)
+        return cli_fail(verb, "--at '%s': a half car has no lateral offset (X or X,0)", text);
+    return 0;
+}
+
 /* 12 significant digits: what the interface promises, and what a double resolves
  * after an LU solve of a well-conditioned system. rf_fmt_g writes exactly
  * what printf("%.12g") would, several times faster (tables of 1e6 rows). */

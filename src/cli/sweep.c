@@ -427,30 +427,6 @@ static int run_points(const sweep_ctx *x, size_t begin, size_t end, unsigned nth
     return 0;
 }
 
-/* --at X,Y: comfort at a body point of a half or full car. */
-static int parse_at(const char *at_text, const rf_model *m, rf_comfort_options *copt)
-{
-    const char *comma = strchr(at_text, ',');
-    char xb[64];
-    size_t lx = comma ? (size_t)(comma - at_text) : strlen(at_text);
-    if (m->kind == RF_QUARTER)
-        return cli_fail("sweep", "--at '%s': a quarter car has one body point; --at "
-                        "needs a half or full car", at_text);
-    if (lx == 0 || lx >= sizeof xb)
-        return cli_fail("sweep", "--at '%s': expected X,Y (m from the CG)", at_text);
-    memcpy(xb, at_text, lx);
-    xb[lx] = '\0';
-    if (!cli_number(xb, &copt->at_x_m) || !isfinite(copt->at_x_m) ||
-        (comma && (!cli_number(comma + 1, &copt->at_y_m) || !isfinite(copt->at_y_m))))
-        return cli_fail("sweep", "--at '%s': expected X,Y, numbers in m from the CG",
-                        at_text);
-    if (m->kind == RF_HALF && copt->at_y_m != 0)
-        return cli_fail("sweep", "--at '%s': a half car has no lateral offset (X or X,0)",
-                        at_text);
-    copt->at = 1;
-    return 0;
-}
-
 int cli_sweep(int argc, char **argv)
 {
     cli_args a = {argc, 1, argv, "sweep"};
@@ -517,7 +493,8 @@ int cli_sweep(int argc, char **argv)
     if (at_text) {
         if (!road_text) return cli_fail("sweep", "--at goes with --summary --road (comfort "
                                         "at a body point)");
-        if ((r = parse_at(at_text, &m, &copt)) != 0) return r;
+        if ((r = cli_at("sweep", at_text, &m, &copt.at_x_m, &copt.at_y_m)) != 0) return r;
+        copt.at = 1;
     }
     if (nspec == 0)
         return cli_fail("sweep", "no --param KEY=SPEC given (see ridefrf sweep --help)");
