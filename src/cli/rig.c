@@ -299,18 +299,12 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     rf_timeseries ts;
     rf_rig_record rec;
     rf_rig_info info;
-    double rel[2] = {0, 0}, dt, *y, sc[RF_RIG_NOUT], sz, sa;
-    char err[512];
-    size_t k, q, nn = 0;
+    double rel[2] = {0, 0}, dt, *y;
+    size_t q;
     int r;
-    rf_rng gen;
     rf_status st;
     memset(&rec, 0, sizeof rec);
-    if (noise_text) {
-        if ((r = cli_rig_list("rig", "--noise", noise_text, rel, &nn, 2, 0)) != 0) return r;
-        if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
-            return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", noise_text);
-    }
+    if (noise_text && (r = cli_rig_series_noise(noise_text, rel)) != 0) return r;
     if (release) {
         double v[2];
         size_t nv;
@@ -320,9 +314,7 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
         if (!(fabs(rec.zs0) <= 10 && fabs(rec.zu0) <= 10))
             return cli_fail("rig", "--release '%s': offsets must be within 10 m", release);
     }
-    if (rf_timeseries_load_inputs(path, s, &ts, err, sizeof err) != RF_OK)
-        return cli_fail("rig", "--series %s", err);
-    dt = (ts.t[ts.n - 1] - ts.t[0]) / (double)(ts.n - 1);
+    if ((r = cli_rig_series_load(path, s, &ts, &dt)) != 0) return r;
     rec.ns = ts.n;
     rec.dt_s = dt;
     rec.zr = ts.zr;
@@ -336,14 +328,8 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     if (st != RF_OK) {
         free(y);
         rf_timeseries_free(&ts);
-        return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at "
-                        "most %.0f integration steps)", path, rec.ns, 1.0 / dt, rf_strerror(st),
-                        RF_RIG_DRIVE_MAX_STEPS);
+        return cli_rig_series_fail(path, rec.ns, dt, st);
     }
-    for (q = 0; q < RF_RIG_NOUT; q++) sc[q] = rf_rms(&y[q * ts.n], ts.n);
-    sz = rf_rms(ts.zr, ts.n);
-    sa = ts.act ? rf_rms(ts.act, ts.n) : 0;
-    gen = rf_rng_init(seed);
     if (!c->csv) {
         printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, road and "
                "actuator force linear between samples\n", RIDEFRF_VERSION_STRING, path, ts.n, 1.0 / dt);
@@ -355,14 +341,8 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
                    rec.zs0, rec.zu0);
         else
             printf("# start: at rest in static equilibrium\n");
-        if (noise_text)
-            printf("# noise: outputs + %.12g x their RMS N(0,1), zr and actuator + %.12g x their "
-                   "RMS N(0,1); seed %llu\n", rel[0], rel[1], seed);
-        else
-            printf("# noise: none\n");
-        printf("# integrator: RK4, %zu steps per sample (h = %.6g s, fastest linearised mode "
-               "%.6g Hz), %zu located stick-slip and kink events (src/rig/rig.c)\n",
-               info.steps_per_cycle, info.h_s, info.f_max_hz, info.events);
+        cli_rig_describe_series(noise_text, rel, "zr and actuator", seed, &info,
+                                "src/rig/rig.c");
         printf("# units: t s; zr zs zu travel m; zs_acc zu_acc m/s^2; tire_force N (dynamic); "
                "actuator N; all from static equilibrium\n");
         printf("# t zr%s", ts.act ? " actuator" : "");
@@ -373,19 +353,7 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
         for (q = 0; q < nout; q++) printf(",%s", out_names[outsel[q]]);
         putchar('\n');
     }
-    for (k = 0; k < ts.n; k++) {
-        cli_put_num(stdout, ts.t[k], c->csv, 1);
-        cli_put_num(stdout, ts.zr[k] + (rel[1] > 0 ? rel[1] * sz * rf_rng_normal(&gen) : 0), c->csv, 0);
-        if (ts.act)
-            cli_put_num(stdout, ts.act[k] + (rel[1] > 0 ? rel[1] * sa * rf_rng_normal(&gen) : 0),
-                        c->csv, 0);
-        for (q = 0; q < nout; q++) {
-            size_t o = (size_t)outsel[q];
-            cli_put_num(stdout, y[o * ts.n + k] + (rel[0] > 0 ? rel[0] * sc[o] * rf_rng_normal(&gen) : 0),
-                        c->csv, 0);
-        }
-        putchar('\n');
-    }
+    cli_rig_series_rows(c->csv, &ts, y, outsel, nout, rel, seed);
     free(y);
     rf_timeseries_free(&ts);
     if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");

@@ -4,6 +4,7 @@
 #include <string.h>
 #include "rig_cli.h"
 #include "ridefrf/grid.h"
+#include "ridefrf/rig_signal.h"
 
 int cli_rig_list(const char *verb, const char *opt, const char *text, double *v,
                  size_t *n, size_t max, int positive)
@@ -111,4 +112,69 @@ void cli_rig_put_row(int csv, double f_hz, const char *input, double amp, const 
     cli_put_num(stdout, h->h2_amp, csv, 0);
     cli_put_num(stdout, h->h3_amp, csv, 0);
     putchar('\n');
+}
+
+int cli_rig_series_noise(const char *text, double rel[2])
+{
+    size_t n = 0;
+    int r;
+    if ((r = cli_rig_list("rig", "--noise", text, rel, &n, 2, 0)) != 0) return r;
+    if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
+        return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", text);
+    return 0;
+}
+
+int cli_rig_series_load(const char *path, const rf_system *s, rf_timeseries *ts, double *dt)
+{
+    char err[512];
+    if (rf_timeseries_load_inputs(path, s, ts, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "--series %s", err);
+    *dt = (ts->t[ts->n - 1] - ts->t[0]) / (double)(ts->n - 1);
+    return 0;
+}
+
+int cli_rig_series_fail(const char *path, size_t ns, double dt, rf_status st)
+{
+    return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at most "
+                    "%.0f integration steps)", path, ns, 1.0 / dt, rf_strerror(st),
+                    RF_RIG_DRIVE_MAX_STEPS);
+}
+
+void cli_rig_describe_series(const char *noise_text, const double rel[2], const char *inputs,
+                             unsigned long long seed, const rf_rig_info *info, const char *src)
+{
+    if (noise_text)
+        printf("# noise: outputs + %.12g x their RMS N(0,1), %s + %.12g x their RMS N(0,1); "
+               "seed %llu\n", rel[0], inputs, rel[1], seed);
+    else
+        printf("# noise: none\n");
+    printf("# integrator: RK4, %zu steps per sample (h = %.6g s, fastest linearised mode "
+           "%.6g Hz), %zu located stick-slip and kink events (%s)\n",
+           info->steps_per_cycle, info->h_s, info->f_max_hz, info->events, src);
+}
+
+/* x plus rel times scale times N(0,1) (no draw when rel is 0). */
+static double noisy(double x, double rel, double scale, rf_rng *gen)
+{
+    return x + (rel > 0 ? rel * scale * rf_rng_normal(gen) : 0);
+}
+
+void cli_rig_series_rows(int csv, const rf_timeseries *ts, const double *y, const int *outs,
+                         size_t nout, const double rel[2], unsigned long long seed)
+{
+    const double *in[RF_MAX_WHEEL + 1];
+    double rms_in[RF_MAX_WHEEL + 1], rms_out[RF_MAX_OUTPUT];
+    size_t nin = 0, k, q, ns = ts->n;
+    rf_rng gen = rf_rng_init(seed);
+    for (q = 0; q < ts->nroad; q++) in[nin++] = ts->road[q];
+    if (ts->act) in[nin++] = ts->act;
+    for (q = 0; q < nin; q++) rms_in[q] = rf_rms(in[q], ns);
+    for (q = 0; q < nout; q++) rms_out[q] = rf_rms(&y[(size_t)outs[q] * ns], ns);
+    for (k = 0; k < ns; k++) {
+        cli_put_num(stdout, ts->t[k], csv, 1);
+        for (q = 0; q < nin; q++) cli_put_num(stdout, noisy(in[q][k], rel[1], rms_in[q], &gen), csv, 0);
+        for (q = 0; q < nout; q++)
+            cli_put_num(stdout, noisy(y[(size_t)outs[q] * ns + k], rel[0], rms_out[q], &gen), csv, 0);
+        putchar('\n');
+    }
 }

@@ -205,21 +205,13 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     rf_timeseries ts;
     rf_rig_car_record rec;
     rf_rig_info info;
-    double rel[2] = {0, 0}, *y, sc[RF_MAX_OUTPUT], sz[RF_MAX_WHEEL], dt, x0[RF_MAX_DOF];
-    size_t k, q, w, nn = 0, nsys = rf_system_output_count(s);
-    char err[512];
-    rf_rng gen;
+    double rel[2] = {0, 0}, *y, dt, x0[RF_MAX_DOF];
+    size_t k, q, w, nsys = rf_system_output_count(s);
     rf_status st;
     int r;
-    if (a->noise) {
-        if ((r = cli_rig_list("rig", "--noise", a->noise, rel, &nn, 2, 0)) != 0) return r;
-        if (!(rel[0] >= 0 && rel[1] >= 0 && rel[0] <= 10 && rel[1] <= 10))
-            return cli_fail("rig", "--noise '%s': REL and IN_REL must be from 0 to 10", a->noise);
-    }
+    if (a->noise && (r = cli_rig_series_noise(a->noise, rel)) != 0) return r;
     if (a->release && (r = release_state(m, s, a->release, x0)) != 0) return r;
-    if (rf_timeseries_load_inputs(a->series, s, &ts, err, sizeof err) != RF_OK)
-        return cli_fail("rig", "--series %s", err);
-    dt = (ts.t[ts.n - 1] - ts.t[0]) / (double)(ts.n - 1);
+    if ((r = cli_rig_series_load(a->series, s, &ts, &dt)) != 0) return r;
     memset(&rec, 0, sizeof rec);
     rec.ns = ts.n;
     rec.dt_s = dt;
@@ -234,13 +226,8 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     if (st != RF_OK) {
         free(y);
         rf_timeseries_free(&ts);
-        return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at most "
-                        "%.0f integration steps)", a->series, rec.ns, 1.0 / dt, rf_strerror(st),
-                        RF_RIG_DRIVE_MAX_STEPS);
+        return cli_rig_series_fail(a->series, rec.ns, dt, st);
     }
-    for (q = 0; q < no; q++) sc[q] = rf_rms(&y[(size_t)outs[q] * ts.n], ts.n);
-    for (w = 0; w < s->nw; w++) sz[w] = rf_rms(ts.road[w], ts.n);
-    gen = rf_rng_init(seed);
     if (!c->csv) {
         printf("# ridefrf %s rig driven by the record %s: %zu samples at %.12g Hz, every pad "
                "linear between samples\n", RIDEFRF_VERSION_STRING, a->series, ts.n, 1.0 / dt);
@@ -255,14 +242,7 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
         } else {
             printf("# start: at rest in static equilibrium\n");
         }
-        if (a->noise)
-            printf("# noise: outputs + %.12g x their RMS N(0,1), pads + %.12g x their RMS N(0,1); "
-                   "seed %llu\n", rel[0], rel[1], seed);
-        else
-            printf("# noise: none\n");
-        printf("# integrator: RK4, %zu steps per sample (h = %.6g s, fastest linearised mode "
-               "%.6g Hz), %zu located stick-slip and kink events (src/rig/rig_car.c)\n",
-               info.steps_per_cycle, info.h_s, info.f_max_hz, info.events);
+        cli_rig_describe_series(a->noise, rel, "pads", seed, &info, "src/rig/rig_car.c");
         printf("# units: t s; pads and displacements m; pitch, roll rad; accelerations m/s^2 "
                "(rad/s^2); tire_force N (dynamic); all from static equilibrium\n");
         printf("# t");
@@ -276,17 +256,7 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
         printf(c->csv ? ",%s" : " %s", o.name);
     }
     putchar('\n');
-    for (k = 0; k < ts.n; k++) {
-        cli_put_num(stdout, ts.t[k], c->csv, 1);
-        for (w = 0; w < s->nw; w++)
-            cli_put_num(stdout, ts.road[w][k] + (rel[1] > 0 ? rel[1] * sz[w] * rf_rng_normal(&gen) : 0),
-                        c->csv, 0);
-        for (q = 0; q < no; q++)
-            cli_put_num(stdout, y[(size_t)outs[q] * ts.n + k] +
-                                    (rel[0] > 0 ? rel[0] * sc[q] * rf_rng_normal(&gen) : 0),
-                        c->csv, 0);
-        putchar('\n');
-    }
+    cli_rig_series_rows(c->csv, &ts, y, outs, no, rel, seed);
     free(y);
     rf_timeseries_free(&ts);
     if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include "cli.h"
 #include "ridefrf/rig.h"
+#include "ridefrf/timeseries.h"
 
 #define CLI_RIG_MAX_LIST 4096
 #define CLI_RIG_MAX_EFFECTS 16
@@ -44,6 +45,26 @@ void cli_rig_describe_points(const cli_rig_args *a, const double *amps, size_t n
  * h3_amp (input omitted when NULL). */
 void cli_rig_put_row(int csv, double f_hz, const char *input, double amp, const char *output,
                      const rf_rig_harmonics *h);
+
+/* rig --series, for both rigs: --noise REL[,IN_REL] (the outputs' and the
+ * inputs' noise, each from 0 to 10 times the signal's RMS; rel[1] left when
+ * not given); the record's inputs read from path into ts, dt its mean sample
+ * interval; the message when the rig cannot drive it. Each returns the exit
+ * status. */
+int cli_rig_series_noise(const char *text, double rel[2]);
+int cli_rig_series_load(const char *path, const rf_system *s, rf_timeseries *ts, double *dt);
+int cli_rig_series_fail(const char *path, size_t ns, double dt, rf_status st);
+/* The header's "# noise: ..." (inputs: what IN_REL applies to) and "#
+ * integrator: ..." lines of rig --series (src: the integrator's file). */
+void cli_rig_describe_series(const char *noise_text, const double rel[2], const char *inputs,
+                             unsigned long long seed, const rf_rig_info *info, const char *src);
+
+/* The rows of rig --series: t, the record's inputs (its road columns, then
+ * the actuator force) and the outputs y + outs[q]·ns (ns = ts->n), each plus
+ * rel[1] (inputs) or rel[0] (outputs) times its RMS times N(0,1), drawn from
+ * seed in that order. */
+void cli_rig_series_rows(int csv, const rf_timeseries *ts, const double *y, const int *outs,
+                         size_t nout, const double rel[2], unsigned long long seed);
 
 /* `rig` for a half or full car m; returns the exit status. */
 int cli_rig_car(const cli_common *c, const rf_model *m, const cli_rig_args *a);
