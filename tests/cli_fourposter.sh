@@ -143,13 +143,28 @@ f=examples/sedan_full.car
 "$bin" rig $f --effect friction_susp_rl:F=60 --grid log:0.5:20:6 >/dev/null 2>"$tmp/e" &&
     [ ! -s "$tmp/e" ] && ok || bad "rig writes to stderr in a pipe: $(cat "$tmp/e")"
 if command -v script >/dev/null 2>&1; then
-    t0=$(date +%s)
-    timeout 300 script -qefc "$bin rig $f --effect friction_susp_rl:F=60 --grid log:0.5:20:40 >/dev/null" \
-        "$tmp/tty" >/dev/null 2>&1 </dev/null
-    t1=$(date +%s)
-    if tr '\r' '\n' <"$tmp/tty" | grep -q '^ridefrf rig: [0-9]*/320 points'; then ok
-    elif [ $((t1 - t0)) -le 2 ]; then skipped "rig progress: the run took under 2 s, nothing to show"
-    else bad "rig: no progress on a terminal after $((t1 - t0)) s"; fi
+    # on_tty LABEL PATTERN COMMAND: COMMAND on a terminal shows PATTERN
+    on_tty() {
+        t0=$(date +%s)
+        timeout 300 script -qefc "$3 >/dev/null" "$tmp/tty" >/dev/null 2>&1 </dev/null
+        t1=$(date +%s)
+        if tr '\r' '\n' <"$tmp/tty" | grep -q "$2"; then ok
+        elif [ $((t1 - t0)) -le 2 ]; then skipped "$1 progress: the run took under 2 s, nothing to show"
+        else bad "$1: no progress on a terminal after $((t1 - t0)) s"; fi
+    }
+    on_tty rig '^ridefrf rig: [0-9]*/320 points' "$bin rig $f --effect friction_susp_rl:F=60 --grid log:0.5:20:40"
+    # one long record (issue 12): progress over its samples, quarter and full car; a
+    # stiff tyre makes the steps per sample many (1.5-2 s of CPU each)
+    awk 'BEGIN {print "# t zr"; for (k = 0; k < 60000; k++) {t = k / 100; printf "%.2f %.9g\n", t, 0.01 * sin(4.398 * t)}}' >"$tmp/long.ts"
+    awk 'BEGIN {print "# t zr_fl zr_fr zr_rl zr_rr"; for (k = 0; k < 20000; k++) {t = k / 100; z = 0.01 * sin(4.398 * t)
+         printf "%.2f %.9g %.9g 0 %.9g\n", t, z, 0.5 * z, z}}' >"$tmp/longf.ts"
+    q=examples/rmit_quarter.car
+    qs="$bin rig $q --series $tmp/long.ts --effect friction_susp:F=200 -s kt=3e8"
+    fs="$bin rig $f --series $tmp/longf.ts --effect friction_susp_rl:F=60 -s ktf=2e8 -s ktr=2e8"
+    on_tty "rig --series (quarter car)" '^ridefrf rig: [0-9]*/60000 samples' "$qs"
+    on_tty "rig --series (full car)" '^ridefrf rig: [0-9]*/20000 samples' "$fs"
+    # and in a pipe, nothing
+    $qs >/dev/null 2>"$tmp/e" && [ ! -s "$tmp/e" ] && ok || bad "rig --series writes to stderr in a pipe: $(cat "$tmp/e")"
 else
     bad "script (util-linux) missing: rig progress on a terminal not checked"
 fi

@@ -10,6 +10,7 @@
  * and stops off rest where the friction can hold the suspension's force. */
 #include <complex.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 #include "check.h"
@@ -207,6 +208,14 @@ static double pad_signal(size_t w, double t)
     return z;
 }
 
+/* Progress calls: n[0] counts them, SIZE_MAX from the first that is out of
+ * order (done not the count so far + 1) or names a total other than n[1]. */
+static void count_samples(void *ctx, size_t done, size_t total)
+{
+    size_t *n = ctx;
+    n[0] = n[0] != SIZE_MAX && done == n[0] + 1 && total == n[1] ? done : SIZE_MAX;
+}
+
 static void test_drive_linear(void)
 {
     rf_model m = full_car();
@@ -248,6 +257,14 @@ static void test_drive_linear(void)
         }
         if (!CHECK(big > 0 && err <= 1e-8 * big))
             fprintf(stderr, "  %s: err %g of %g\n", outs[q].name, err, big);
+    }
+    {   /* progress: once per sample, in order, and the outputs unchanged */
+        size_t n[2] = {0, NS};
+        opt.progress = count_samples;
+        opt.progress_ctx = n;
+        CHECK(rf_rig_car_drive(&m, NULL, 0, &opt, &rec, yl, NULL) == RF_OK);
+        CHECK(n[0] == NS);
+        CHECK(memcmp(yl, yr, no * NS * sizeof *yr) == 0);
     }
 }
 

@@ -38,6 +38,19 @@ static void inputs(double *zr, double *fa, size_t ns, double dt)
 }
 
 /* No effect: the rig equals the linear simulator, every output. */
+/* A progress callback's calls: how many, and whether done ran 1, 2, ... of total. */
+typedef struct {
+    size_t calls, total;
+    int in_order;
+} progress_log;
+
+static void log_progress(void *ctx, size_t done, size_t total)
+{
+    progress_log *l = ctx;
+    l->in_order &= done == l->calls + 1 && total == l->total;
+    l->calls++;
+}
+
 static void vs_linear(void)
 {
     rf_model m = quarter_car(300, 40, 18000, 1200, 180000, 300);
@@ -90,6 +103,15 @@ static void vs_linear(void)
         worst = fmax(worst, d / sc);
     }
     CHECK(worst < 1e-5);
+    {   /* progress: once per sample, in order, and the outputs unchanged */
+        progress_log l = {0, ns, 1};
+        o = rf_rig_options_default();
+        o.progress = log_progress;
+        o.progress_ctx = &l;
+        CHECK(rf_rig_drive(&m, &e, &o, &r, yl, NULL) == RF_OK);
+        CHECK(l.calls == ns && l.in_order);
+        CHECK(memcmp(yl, yr, RF_RIG_NOUT * ns * sizeof *yr) == 0);
+    }
     free(zr);
     free(fa);
     free(yr);

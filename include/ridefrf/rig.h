@@ -105,6 +105,11 @@ typedef struct {
                                      fundamental, is below this, > 0 */
     double max_time_s;            /* give up (RF_ENOCONV) after this much
                                      simulated time (or settle + 2 blocks) */
+    /* Records (rf_rig_drive, rf_rig_car_drive): when not NULL, called after
+     * every sample with the samples done and their total, for a progress
+     * display (NULL by default; the stepped-sine points do not call it). */
+    void (*progress)(void *ctx, size_t done, size_t total);
+    void *progress_ctx;
 } rf_rig_options;
 
 rf_rig_options rf_rig_options_default(void);
@@ -167,7 +172,7 @@ typedef struct {
  * no effect the result is the linear simulator's (rf_sim_run) to the RK4
  * error. The step is dt_s / n with n >= 1 the fewest whole steps per sample
  * for opt->steps_per_mode steps per period of the fastest linearised mode
- * (the other options are unused; opt NULL: defaults); events inside a step
+ * (of the other options only progress is used; opt NULL: defaults); events inside a step
  * are located as on the sine road. Friction elements start stuck when their
  * relative velocity is 0 and they can hold. Outputs at each sample, output
  * q of sample k in y[q * ns + k] (RF_RIG_* order): states, and the

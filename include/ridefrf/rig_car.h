@@ -89,7 +89,7 @@ typedef struct {
  * the RK4 error; the same integrator and event location as
  * rf_rig_car_point. The step is dt_s / n, n >= 1 the fewest whole steps per
  * sample for opt->steps_per_mode steps per period of the fastest linearised
- * frequency (the other options unused; opt NULL: defaults). Friction starts
+ * frequency (of the other options only progress is used; opt NULL: defaults). Friction starts
  * stuck where its relative velocity is 0 and it can hold; a top mount's
  * node starts carrying the damper force cs·s'. Output q of
  * rf_system_output order at sample k in y[q * ns + k] (rf_system_output_count

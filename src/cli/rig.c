@@ -117,7 +117,8 @@ static void rig_help(void)
            "                          't zr [actuator] OUTPUTS' on the record's samples,\n"
            "                          the input of `ridefrf diagnose` (default outputs:\n"
            "                          all six). --amps, --grid, --freqs, --timeseries\n"
-           "                          and --ts-* do not apply\n"
+           "                          and --ts-* do not apply. On a terminal, stderr\n"
+           "                          shows how many samples are done\n"
            "  --release ZS[,ZU]       with --series: start released from rest at body ZS\n"
            "                          and wheel ZU (m from static equilibrium; ZU default\n"
            "                          ks ZS/(ks+kt), the wheel hanging at rest) - a drop\n"
@@ -303,6 +304,8 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
     size_t q;
     int r;
     rf_status st;
+    rf_rig_options opt;
+    cli_progress prog;
     memset(&rec, 0, sizeof rec);
     if (noise_text && (r = cli_rig_series_noise(noise_text, rel)) != 0) return r;
     if (release) {
@@ -324,7 +327,9 @@ static int rig_series(const cli_common *c, const rf_model *m, const rf_system *s
         rf_timeseries_free(&ts);
         return cli_fail("rig", "--series %s: out of memory", path);
     }
-    st = rf_rig_drive(m, fx, NULL, &rec, y, &info);
+    opt = cli_rig_series_options(&prog, rec.ns);
+    st = rf_rig_drive(m, fx, &opt, &rec, y, &info);
+    cli_progress_end(&prog);
     if (st != RF_OK) {
         free(y);
         rf_timeseries_free(&ts);

@@ -133,6 +133,23 @@ int cli_rig_series_load(const char *path, const rf_system *s, rf_timeseries *ts,
     return 0;
 }
 
+static void series_progress(void *ctx, size_t done, size_t total)
+{
+    (void)total;
+    cli_progress_step(ctx, done);
+}
+
+rf_rig_options cli_rig_series_options(cli_progress *p, size_t ns)
+{
+    rf_rig_options o = rf_rig_options_default();
+    cli_progress_start(p, "rig", "samples", ns);
+    if (p->on) {
+        o.progress = series_progress;
+        o.progress_ctx = p;
+    }
+    return o;
+}
+
 int cli_rig_series_fail(const char *path, size_t ns, double dt, rf_status st)
 {
     return cli_fail("rig", "--series %s: cannot simulate %zu samples at %.6g Hz (%s; at most "

@@ -208,6 +208,8 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     double rel[2] = {0, 0}, *y, dt, x0[RF_MAX_DOF];
     size_t k, q, w, nsys = rf_system_output_count(s);
     rf_status st;
+    rf_rig_options opt;
+    cli_progress prog;
     int r;
     if (a->noise && (r = cli_rig_series_noise(a->noise, rel)) != 0) return r;
     if (a->release && (r = release_state(m, s, a->release, x0)) != 0) return r;
@@ -222,7 +224,9 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
         rf_timeseries_free(&ts);
         return cli_fail("rig", "--series %s: out of memory", a->series);
     }
-    st = rf_rig_car_drive(m, fx, nfx, NULL, &rec, y, &info);
+    opt = cli_rig_series_options(&prog, rec.ns);
+    st = rf_rig_car_drive(m, fx, nfx, &opt, &rec, y, &info);
+    cli_progress_end(&prog);
     if (st != RF_OK) {
         free(y);
         rf_timeseries_free(&ts);

@@ -54,6 +54,9 @@ void cli_rig_put_row(int csv, double f_hz, const char *input, double amp, const 
 int cli_rig_series_noise(const char *text, double rel[2]);
 int cli_rig_series_load(const char *path, const rf_system *s, rf_timeseries *ts, double *dt);
 int cli_rig_series_fail(const char *path, size_t ns, double dt, rf_status st);
+/* The rig options of --series: the defaults, and progress over the samples
+ * on a terminal through p (cli_progress_end after the drive). */
+rf_rig_options cli_rig_series_options(cli_progress *p, size_t ns);
 /* The header's "# noise: ..." (inputs: what IN_REL applies to) and "#
  * integrator: ..." lines of rig --series (src: the integrator's file). */
 void cli_rig_describe_series(const char *noise_text, const double rel[2], const char *inputs,

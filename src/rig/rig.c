@@ -129,6 +129,8 @@ rf_rig_options rf_rig_options_default(void)
     o.steps_per_mode = 60;
     o.steady_tol = 1e-5;
     o.max_time_s = 120;
+    o.progress = NULL;
+    o.progress_ctx = NULL;
     return o;
 }
 
@@ -1198,6 +1200,7 @@ rf_status rf_rig_drive(const rf_model *m, const rf_rig_effects *e, const rf_rig_
         rig_eval(&s.r, &s.md, &raw, s.y, dy, lam, &ft);
         outputs_of(s.y, dy, ft, o6);
         for (q = 0; q < RF_RIG_NOUT; q++) y[q * ns + k] = o6[q];
+        if (o.progress) o.progress(o.progress_ctx, k + 1, ns);
         if (k + 1 == ns) break;
         for (j = 0; j < s.n; j++) {
             double t0 = (double)j * s.h;

@@ -780,6 +780,7 @@ rf_status rf_rig_car_drive(const rf_model *m, const rf_corner_effect *fx, size_t
         else refresh_modes(&c, &p0, st_y);   /* the pad rates jump at a sample */
         outputs(&c, &raw, st_y, out);
         for (q = 0; q < c.nout; q++) y[q * ns + k] = out[q];
+        if (o.progress) o.progress(o.progress_ctx, k + 1, ns);
         if (k + 1 == ns) break;
         for (i = 0; i < (size_t)nd; i++) {
             double t0 = (double)i * h;
