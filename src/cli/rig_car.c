@@ -267,128 +267,191 @@ static int rig_car_series(const cli_common *c, const rf_model *m, const rf_syste
     return 0;
 }
 
-int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *a)
-{
-    static double amps[CLI_RIG_MAX_LIST], flist[CLI_RIG_MAX_LIST];
-    rf_model m = *model;
+/* The stepped-sine four-poster: its model, effects, points and channels. */
+typedef struct {
+    rf_model m;
     rf_system s;
     rf_corner_effect fx[RF_RIG_CAR_MAX_EFFECTS];
-    size_t nfx = 0, nf = 0, namps = 0, i, j, q, ni, no, nsys, ndropped = 0, nunsettled = 0;
-    int inputs[RF_PAD_COUNT], outs[RF_MAX_OUTPUT], r, n;
-    double noise_rel = 0, noise_ph = 0;
-    unsigned long long seed = 1;
-    rf_rig_harmonics *res;
-    cli_progress prog;
+    size_t nfx, nf, namps, ni, no, nsys;
+    double *f_hz, *amps, noise_rel, noise_ph;
+    int inputs[RF_PAD_COUNT], outs[RF_MAX_OUTPUT];
+    unsigned long long seed;
+} car_run;
+
+/* The model with the --effect changes (into r->m, r->s) and the corner
+ * effects (into r->fx). */
+static int setup_car(const cli_common *c, const cli_rig_args *a, car_run *r)
+{
     char err[512];
-    rf_rng gen;
-    int full = m.kind == RF_FULL;
+    size_t i;
+    int rc;
+    if (rf_system_assemble(&r->m, &r->s) != RF_OK)
+        return cli_fail("rig", "%s: cannot assemble", c->model_path);
+    for (i = 0; i < a->neffects; i++)
+        if ((rc = parse_effect(a->effects[i], &r->s, &r->m, r->fx, &r->nfx)) != 0) return rc;
+    if (rf_model_validate(&r->m, c->model_path, err, sizeof err) != RF_OK)
+        return cli_fail("rig", "%s (after --effect)", err);
+    if (rf_system_assemble(&r->m, &r->s) != RF_OK)
+        return cli_fail("rig", "%s: cannot assemble", c->model_path);
+    return 0;
+}
+
+/* rig --series: its options checked, every output by default. */
+static int car_series(const cli_common *c, const cli_rig_args *a, car_run *r)
+{
+    int n, rc;
+    if (a->grid || a->freqs || a->amps || a->inputs)
+        return cli_fail("rig", "--series drives the pads by a record: --amps, --grid, --freqs "
+                        "and --inputs do not apply");
+    if (a->outputs) {
+        if ((n = parse_names("--outputs", a->outputs, &r->s, 0, r->outs, RF_MAX_OUTPUT)) < 0)
+            return CLI_EXIT_USAGE;
+        r->no = (size_t)n;
+    } else {
+        for (r->no = 0; r->no < rf_system_output_count(&r->s); r->no++) r->outs[r->no] = (int)r->no;
+    }
+    if ((rc = cli_rig_seed(a->seed, &r->seed)) != 0) return rc;
+    return rig_car_series(c, &r->m, &r->s, a, r->fx, r->nfx, r->outs, r->no, r->seed);
+}
+
+/* The test points, the patterns and outputs (defaults per model kind), the noise. */
+static int car_points(const cli_rig_args *a, car_run *r)
+{
+    int full = r->m.kind == RF_FULL, n, rc;
     const char *outputs = a->outputs ? a->outputs
         : full ? "z_acc,pitch_acc,roll_acc,zu_fl_acc,zu_rr_acc,travel_fl,travel_fr,travel_rl,travel_rr"
                : "z_acc,pitch_acc,zu_f_acc,zu_r_acc,travel_f,travel_r";
     const char *ins = a->inputs ? a->inputs : full ? "heave,pitch,roll,warp" : "heave,pitch";
+    if ((rc = cli_rig_points(a, "0.003,0.006", r->f_hz, &r->nf, r->amps, &r->namps)) != 0)
+        return rc;
+    if ((n = parse_names("--inputs", ins, &r->s, 1, r->inputs, RF_PAD_COUNT)) < 0)
+        return CLI_EXIT_USAGE;
+    r->ni = (size_t)n;
+    if ((n = parse_names("--outputs", outputs, &r->s, 0, r->outs, RF_MAX_OUTPUT)) < 0)
+        return CLI_EXIT_USAGE;
+    r->no = (size_t)n;
+    if (a->noise && (rc = cli_rig_noise(a->noise, &r->noise_rel, &r->noise_ph)) != 0) return rc;
+    return cli_rig_seed(a->seed, &r->seed);
+}
 
-    if (rf_system_assemble(&m, &s) != RF_OK) return cli_fail("rig", "%s: cannot assemble", c->model_path);
-    for (i = 0; i < a->neffects; i++)
-        if ((r = parse_effect(a->effects[i], &s, &m, fx, &nfx)) != 0) return r;
-    if (rf_model_validate(&m, c->model_path, err, sizeof err) != RF_OK)
-        return cli_fail("rig", "%s (after --effect)", err);
-    if (rf_system_assemble(&m, &s) != RF_OK) return cli_fail("rig", "%s: cannot assemble", c->model_path);
-    if (a->release && !a->series) return cli_fail("rig", "--release needs --series FILE");
-    if (a->series) {
-        if (a->grid || a->freqs || a->amps || a->inputs)
-            return cli_fail("rig", "--series drives the pads by a record: --amps, --grid, --freqs "
-                            "and --inputs do not apply");
-        if (a->outputs) {
-            if ((n = parse_names("--outputs", a->outputs, &s, 0, outs, RF_MAX_OUTPUT)) < 0)
-                return CLI_EXIT_USAGE;
-            no = (size_t)n;
-        } else {   /* every output */
-            for (no = 0; no < rf_system_output_count(&s); no++) outs[no] = (int)no;
-        }
-        if ((r = cli_rig_seed(a->seed, &seed)) != 0) return r;
-        return rig_car_series(c, &m, &s, a, fx, nfx, outs, no, seed);
-    }
-    if ((r = cli_rig_points(a, "0.003,0.006", flist, &nf, amps, &namps)) != 0) return r;
-    if ((n = parse_names("--inputs", ins, &s, 1, inputs, RF_PAD_COUNT)) < 0) return CLI_EXIT_USAGE;
-    ni = (size_t)n;
-    if ((n = parse_names("--outputs", outputs, &s, 0, outs, RF_MAX_OUTPUT)) < 0) return CLI_EXIT_USAGE;
-    no = (size_t)n;
-    if (a->noise && (r = cli_rig_noise(a->noise, &noise_rel, &noise_ph)) != 0) return r;
-    if ((r = cli_rig_seed(a->seed, &seed)) != 0) return r;
-    nsys = rf_system_output_count(&s);
-    res = malloc(nf * nsys * sizeof *res);
-    if (!res) return cli_fail("rig", "out of memory");
-    gen = rf_rng_init(seed);
-    if (!c->csv) {
-        printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
-        printf("# virtual four-poster rig: every wheel pad driven with amplitude road_amp_m in the "
-               "pattern `input`, zr_w = sign_w road_amp_m sin(2 pi f t)\n");
-        printf("# (heave + + + +, pitch + + - -, roll + - + -, warp + - - + for fl fr rl rr; half "
-               "car: heave + +, pitch + -; a wheel alone)\n");
-        cli_rig_describe_model(c, &m);
-        printf("# truth:");
-        for (i = 0; i < a->neffects; i++) printf(" %s", a->effects[i]);
-        printf("%s\n", a->neffects ? "" : " the linear model");
-        cli_rig_describe_points(a, amps, namps, noise_rel, noise_ph, seed);
-        printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
-               "at steady state (src/rig/rig_car.c)\n");
-        printf("# amp: fundamental amplitude (SI units of the output; tire_force dynamic); "
-               "phase_deg: relative to the fl (half car: f) pad, or to the wheel driven alone\n");
-        printf("# f_hz input road_amp_m output amp phase_deg mean h2_amp h3_amp\n");
-    } else {
+static void car_header(const cli_common *c, const cli_rig_args *a, const car_run *r)
+{
+    size_t i;
+    if (c->csv) {
         printf("f_hz,input,road_amp_m,output,amp,phase_deg,mean,h2_amp,h3_amp\n");
+        return;
     }
-    cli_progress_start(&prog, "rig", "points", namps * ni * nf);
-    for (j = 0; j < namps; j++)
-        for (i = 0; i < ni; i++) {
-            double sign[RF_MAX_WHEEL];
-            size_t k;
-            rf_pad_signs(&s, inputs[i], sign);
-            for (k = 0; k < nf; k++) {
-                rf_status st;
-                cli_progress_step(&prog, (j * ni + i) * nf + k);
-                st = rf_rig_car_point(&m, fx, nfx, NULL, flist[k], amps[j], sign, &res[k * nsys]);
-                if (st == RF_ENOCONV) {
-                    cli_progress_end(&prog);
-                    fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m, input %s did "
-                            "not settle to a periodic response; its rows report the last cycles\n",
-                            flist[k], amps[j], rf_pad_name(&s, inputs[i]));
-                    nunsettled++;
-                    st = RF_OK;
-                }
-                if (st != RF_OK) {
-                    fflush(stdout);
-                    cli_progress_end(&prog);
-                    fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", flist[k],
-                            amps[j], rf_strerror(st));
-                    free(res);
-                    return CLI_EXIT_USAGE;
-                }
-            }
-            for (q = 0; q < no; q++) {
-                rf_output o;
-                rf_system_output(&s, (size_t)outs[q], &o);
-                for (k = 0; k < nf; k++) {
-                    rf_rig_harmonics h = res[k * nsys + (size_t)outs[q]];
-                    double w = 2 * 3.14159265358979323846 * flist[k];
-                    double scale = amps[j] * (o.deriv == 2 ? w * w : 1) *
-                                   (strncmp(o.name, "tire_force", 10) == 0
-                                        ? fmax(m.v[RF_K_KTF], m.v[RF_K_KTR]) : 1);
-                    if (!(h.amp > RIG_CAR_QUIET * scale)) {
-                        ndropped++;
-                        continue;
-                    }
-                    if (a->noise) rf_rig_noise_harmonics(&gen, &h, noise_rel, noise_ph);
-                    cli_rig_put_row(c->csv, flist[k], rf_pad_name(&s, inputs[i]), amps[j], o.name, &h);
-                }
-            }
+    printf("# ridefrf %s rig\n", RIDEFRF_VERSION_STRING);
+    printf("# virtual four-poster rig: every wheel pad driven with amplitude road_amp_m in the "
+           "pattern `input`, zr_w = sign_w road_amp_m sin(2 pi f t)\n");
+    printf("# (heave + + + +, pitch + + - -, roll + - + -, warp + - - + for fl fr rl rr; half "
+           "car: heave + +, pitch + -; a wheel alone)\n");
+    cli_rig_describe_model(c, &r->m);
+    printf("# truth:");
+    for (i = 0; i < a->neffects; i++) printf(" %s", a->effects[i]);
+    printf("%s\n", a->neffects ? "" : " the linear model");
+    cli_rig_describe_points(a, r->amps, r->namps, r->noise_rel, r->noise_ph, r->seed);
+    printf("# integrator: RK4 with located stick-slip and kink events; DFT over whole cycles "
+           "at steady state (src/rig/rig_car.c)\n");
+    printf("# amp: fundamental amplitude (SI units of the output; tire_force dynamic); "
+           "phase_deg: relative to the fl (half car: f) pad, or to the wheel driven alone\n");
+    printf("# f_hz input road_amp_m output amp phase_deg mean h2_amp h3_amp\n");
+}
+
+/* Every frequency of amplitude j and pattern i into res (nf blocks of nsys
+ * harmonics); a point that does not settle is reported and counted. */
+static int run_pattern(const car_run *r, size_t j, size_t i, rf_rig_harmonics *res,
+                       cli_progress *prog, size_t *nunsettled)
+{
+    double sign[RF_MAX_WHEEL];
+    size_t k;
+    rf_pad_signs(&r->s, r->inputs[i], sign);
+    for (k = 0; k < r->nf; k++) {
+        rf_status st;
+        cli_progress_step(prog, (j * r->ni + i) * r->nf + k);
+        st = rf_rig_car_point(&r->m, r->fx, r->nfx, NULL, r->f_hz[k], r->amps[j], sign,
+                              &res[k * r->nsys]);
+        if (st == RF_ENOCONV) {
+            cli_progress_end(prog);
+            fprintf(stderr, "ridefrf rig: warning: f = %.12g Hz, A = %.12g m, input %s did "
+                    "not settle to a periodic response; its rows report the last cycles\n",
+                    r->f_hz[k], r->amps[j], rf_pad_name(&r->s, r->inputs[i]));
+            (*nunsettled)++;
+            st = RF_OK;
         }
+        if (st != RF_OK) {
+            fflush(stdout);
+            cli_progress_end(prog);
+            fprintf(stderr, "ridefrf rig: f = %.12g Hz, A = %.12g m: %s\n", r->f_hz[k],
+                    r->amps[j], rf_strerror(st));
+            return CLI_EXIT_USAGE;
+        }
+    }
+    return 0;
+}
+
+/* The rows of amplitude j and pattern i from res, with noise when asked;
+ * rows the pattern does not move are counted in *ndropped. */
+static void put_pattern(const cli_common *c, const cli_rig_args *a, const car_run *r,
+                        size_t j, size_t i, const rf_rig_harmonics *res, rf_rng *gen,
+                        size_t *ndropped)
+{
+    size_t q, k;
+    for (q = 0; q < r->no; q++) {
+        rf_output o;
+        rf_system_output(&r->s, (size_t)r->outs[q], &o);
+        for (k = 0; k < r->nf; k++) {
+            rf_rig_harmonics h = res[k * r->nsys + (size_t)r->outs[q]];
+            double w = 2 * 3.14159265358979323846 * r->f_hz[k];
+            double scale = r->amps[j] * (o.deriv == 2 ? w * w : 1) *
+                           (strncmp(o.name, "tire_force", 10) == 0
+                                ? fmax(r->m.v[RF_K_KTF], r->m.v[RF_K_KTR]) : 1);
+            if (!(h.amp > RIG_CAR_QUIET * scale)) {
+                (*ndropped)++;
+                continue;
+            }
+            if (a->noise) rf_rig_noise_harmonics(gen, &h, r->noise_rel, r->noise_ph);
+            cli_rig_put_row(c->csv, r->f_hz[k], rf_pad_name(&r->s, r->inputs[i]), r->amps[j],
+                            o.name, &h);
+        }
+    }
+}
+
+int cli_rig_car(const cli_common *c, const rf_model *model, const cli_rig_args *a)
+{
+    static double amps[CLI_RIG_MAX_LIST], flist[CLI_RIG_MAX_LIST];
+    static car_run r;
+    size_t i, j, ndropped = 0, nunsettled = 0;
+    int rc = 0;
+    rf_rig_harmonics *res;
+    cli_progress prog;
+    rf_rng gen;
+    memset(&r, 0, sizeof r);
+    r.m = *model;
+    r.f_hz = flist;
+    r.amps = amps;
+    r.seed = 1;
+    if ((rc = setup_car(c, a, &r)) != 0) return rc;
+    if (a->release && !a->series) return cli_fail("rig", "--release needs --series FILE");
+    if (a->series) return car_series(c, a, &r);
+    if ((rc = car_points(a, &r)) != 0) return rc;
+    r.nsys = rf_system_output_count(&r.s);
+    res = malloc(r.nf * r.nsys * sizeof *res);
+    if (!res) return cli_fail("rig", "out of memory");
+    gen = rf_rng_init(r.seed);
+    car_header(c, a, &r);
+    cli_progress_start(&prog, "rig", "points", r.namps * r.ni * r.nf);
+    for (j = 0; j < r.namps && rc == 0; j++)
+        for (i = 0; i < r.ni && rc == 0; i++)
+            if ((rc = run_pattern(&r, j, i, res, &prog, &nunsettled)) == 0)
+                put_pattern(c, a, &r, j, i, res, &gen, &ndropped);
+    free(res);
+    if (rc) return rc;
     cli_progress_end(&prog);
     if (ndropped && !c->csv)
         printf("# dropped %zu rows whose output the pattern does not move (below %g of the pads' "
                "scale), as a channel floor would\n", ndropped, RIG_CAR_QUIET);
     if (nunsettled) fprintf(stderr, "ridefrf rig: %zu test points did not settle\n", nunsettled);
-    free(res);
     if (fflush(stdout) != 0) return cli_fail("rig", "write error on stdout");
     return 0;
 }
