@@ -102,14 +102,6 @@ static void make_record(const truth *q, const excitation *x, double noise, rec_b
     b->r.name = "synthetic";
 }
 
-static int is_term(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nterm; i++)
-        if (strcmp(d->up.p[d->up.term[i]].name, name) == 0) return 1;
-    return 0;
-}
-
 static rec_buf bufs[3];
 static const truth nominal = {4.2, 0.93, 1850, 17.5, 4100, 4.5};
 

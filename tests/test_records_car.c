@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
+#include "records_suite.h"
 #include "ridefrf/records.h"
 
 #define PI 3.14159265358979323846
@@ -30,13 +31,6 @@ typedef struct {
 
 static const truth nominal = {420, 310, 1.1, 1.3, 38, 34, 19000, 17000, 1400, 1300, 180000, 170000,
                               0, 0};
-
-static unsigned long long rng;
-static double urand(void)
-{
-    rng ^= rng >> 12; rng ^= rng << 25; rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
 
 static double chirp(const excitation *x, double t)
 {
@@ -144,22 +138,6 @@ static rf_model half_model(const truth *q)
         m.set[k[i]] = 1;
     }
     return m;
-}
-
-static const rf_update_param *param(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nparam; i++)
-        if (strcmp(d->up.p[i].name, name) == 0) return &d->up.p[i];
-    return NULL;
-}
-
-static int is_term(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nterm; i++)
-        if (strcmp(d->up.p[d->up.term[i]].name, name) == 0) return 1;
-    return 0;
 }
 
 static rec_buf bufs[3];

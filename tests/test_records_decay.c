@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "check.h"
+#include "records_suite.h"
 #include "vehicle.h"
 #include "ridefrf/records.h"
 
@@ -19,13 +20,6 @@
 #define SUB 200
 #define V0 1e-5    /* friction regularisation velocity, m/s */
 #define MAXY 7     /* a full car's DOFs */
-
-static unsigned long long rng;
-static double urand(void)
-{
-    rng ^= rng >> 12; rng ^= rng << 25; rng ^= rng >> 27;
-    return (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
 
 /* A car of nb body DOFs (quarter: zs; half: z pitch; full: z pitch roll)
  * and nw wheels, the wheels' DOFs after them, velocities after those. Wheel w
@@ -158,22 +152,6 @@ static rf_model model_of(const car *q)
     set_key(&m, RF_K_CSF, q->cs[0]); set_key(&m, RF_K_CSR, q->cs[1]);
     set_key(&m, RF_K_KTF, q->kt[0]); set_key(&m, RF_K_KTR, q->kt[1]);
     return m;
-}
-
-static const rf_update_param *param(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nparam; i++)
-        if (strcmp(d->up.p[i].name, name) == 0) return &d->up.p[i];
-    return NULL;
-}
-
-static int is_term(const rf_records_diagnosis *d, const char *name)
-{
-    size_t i;
-    for (i = 0; i < d->up.nterm; i++)
-        if (strcmp(d->up.p[d->up.term[i]].name, name) == 0) return 1;
-    return 0;
 }
 
 static rec_buf bufs[3];
