@@ -119,7 +119,7 @@ static void harmonic(const quarter *q, double w, double c_damper, double kt, dou
     amp[RF_RIG_TIRE_FORCE] = cabs(-(kt + CMPLX(0.0, w * q->ct)) * zu + tire_extra);
 }
 
-/* The rig's start state (lin_describe in rig.c) iterates the same describing
+/* The rig's start state (lin_describe in rig_point.c) iterates the same describing
  * functions its own way: why there are two loops is said there. */
 rf_status rf_describing_point(const rf_model *m, const rf_rig_effects *e, double f_hz,
                               double road_amp_m, rf_rig_harmonics out[RF_RIG_NOUT])

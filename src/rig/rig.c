@@ -1,4 +1,6 @@
-/* ridefrf — the virtual quarter-car rig (equations in rig.h).
+/* ridefrf — the virtual quarter-car rig (equations in rig.h): its equations,
+ * the integrator and the linearised rig's step size, shared by its drivers
+ * (rig_point.c: a stepped-sine point; rig_series.c: a record).
  *
  * Integrator: classical fixed-step RK4 with h = T/n, n a whole number of
  * steps per cycle, so that every cycle starts on the grid. The road's
@@ -33,31 +35,14 @@
  * (amplitude) and < 1e-4 deg (phase). Cost on the practice vehicle: 0.25 ms
  * per (f, A) point linear, 0.5–2 ms with a nonlinear effect (mostly spent
  * settling the slow mean drift of asymmetric effects).
- *
- * Steady state: start from the steady state of a linearised rig (describing
- * functions: damper, friction c_eq = 4F/(πωV), k_eq = kt + ¾k3X², lift-off,
- * and the mean offsets that asymmetric effects cause; a friction element
- * that can hold all cycle starts exactly locked); run settle_cycles (2);
- * then compare the harmonics of consecutive blocks of measure_cycles (3). A
- * transient decaying as exp(−σt) leaves, after a block change δ, a remainder
- * of about δ·r/(1 − r), r = exp(−σ·T_block), σ the slowest decay rate of the
- * linearised rig; the block is accepted when δ/(1 − r) < steady_tol (1e-5;
- * 1e-4 for mean, h2, h3). With no effect this takes 8 cycles; the practice
- * cases' simulator settled >= max(8 s, 10 cycles) and agrees (tests). */
-#include <float.h>
+ */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
-#include "ridefrf/closed.h"
 #include "ridefrf/describing.h"
 #include "ridefrf/linalg.h"
 #include "ridefrf/rig.h"
-#include "ridefrf/simulate.h"
 #include "internal.h"
-
-enum { DAMP_LIN, DAMP_ASYM, DAMP_TABLE };
-#define NS_MAX 5
-#define NEL 2   /* friction elements: body, suspension */
+#include "rig_impl.h"
 
 /* Largest number of located events within one step; a Zeno-like cascade
  * beyond it finishes the step in the current mode (the next step's check
@@ -65,46 +50,7 @@ enum { DAMP_LIN, DAMP_ASYM, DAMP_TABLE };
 #define RIG_MAX_EVENTS_PER_STEP 16
 /* Event time resolution as a fraction of the step. */
 #define RIG_EVENT_TOL 1e-11
-/* Steps per cycle above which a point is refused (about 1e-5 Hz). */
-#define RIG_MAX_STEPS_PER_CYCLE 100000000.0
-/* Describing-function iterations for the initial state. */
-#define RIG_DF_ITER 12
-/* Cap on the extrapolation factor 1/(1 − r) of the steady-state test
- * (undamped models: the exact linear start leaves no transient). */
-#define RIG_MAX_EXTRAP 1000.0
-/* Safety margin on the expected tire deflection for the tangent stiffness
- * kt + 3 k3 X² used in the step choice. */
-#define RIG_DEFLECTION_MARGIN 1.5
 
-typedef struct {
-    double ms, mu, ks, kt, ct, k3;
-    int damp;
-    double cs, c_comp, c_reb;
-    const rf_damper_table *tab;
-    double tab_f0;
-    int mount;
-    double kb;
-    int liftoff;
-    double load;
-    double fr[NEL];   /* friction limits, N (0: element absent) */
-    double amp, w;
-    int rec;          /* driven by a record: the road and actuator force are
-                         linear over the current sample interval */
-    double seg_z, seg_v, seg_f, seg_fv;   /* their values at its start and slopes */
-    size_t ns;
-    int has_events;   /* friction or kinks present */
-} rig;
-
-/* The inputs at one instant: road displacement and rate, actuator force
- * (positive pushing body and wheel apart). */
-typedef struct {
-    double z, v, f;
-} rig_in;
-
-typedef struct {
-    int stick[NEL];
-    double dir[NEL];  /* slip direction ±1 while not stuck */
-} rig_mode;
 
 rf_rig_effects rf_rig_effects_none(void)
 {
@@ -155,7 +101,7 @@ static double interp(const double *x, const double *y, size_t n, double v)
     return y[i] + (y[i + 1] - y[i]) * (v - x[i]) / (x[i + 1] - x[i]);
 }
 
-static double damper_force(const rig *r, double v)
+double rf_rig_damper_force(const rig *r, double v)
 {
     switch (r->damp) {
     case DAMP_ASYM: return v < 0 ? r->c_comp * v : r->c_reb * v;
@@ -198,8 +144,7 @@ static void damper_slopes(const rig *r, double *lo, double *hi)
 
 /* Describing function of the damper at velocity amplitude V:
  * c_eq = (1/(πV)) ∫ F(V sin θ) sin θ dθ over one period (midpoint rule). */
-#define RIG_DF_POINTS RF_DESCRIBING_POINTS
-static double damper_ceq(const rig *r, double V)
+double rf_rig_damper_ceq(const rig *r, double V)
 {
     double s = 0;
     int i;
@@ -211,7 +156,7 @@ static double damper_ceq(const rig *r, double V)
     }
     for (i = 0; i < RIG_DF_POINTS; i++) {
         double th = RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS, sn = sin(th);
-        s += damper_force(r, V * sn) * sn;
+        s += rf_rig_damper_force(r, V * sn) * sn;
     }
     return s * (RF_TWO_PI / RIG_DF_POINTS) / (3.14159265358979323846 * V);
 }
@@ -221,15 +166,15 @@ static double damper_ceq(const rig *r, double V)
 /* Derivatives dy of state y (zs, zs', zu, zu', p) in mode md at inputs in;
  * lam: force held (stuck) or transmitted (slipping) by each friction element,
  * positive when it pushes the body down; *ft: dynamic tire force. */
-static void rig_eval(const rig *r, const rig_mode *md, const rig_in *in, const double *y,
-                     double *dy, double *lam, double *ft)
+void rf_rig_eval(const rig *r, const rig_mode *md, const rig_in *in, const double *y,
+                 double *dy, double *lam, double *ft)
 {
     double d = y[0] - y[2], fd, fsus, x = in->z - y[2], tire, fb, fu, lb, ls, as, au;
     if (r->mount) {
         fd = r->kb * (y[0] - y[4]);
         dy[4] = y[3] + damper_rate(r, fd);
     } else {
-        fd = damper_force(r, y[1] - y[3]);
+        fd = rf_rig_damper_force(r, y[1] - y[3]);
         dy[4] = 0;
     }
     fsus = r->ks * d + fd;
@@ -267,7 +212,7 @@ static void rig_eval(const rig *r, const rig_mode *md, const rig_in *in, const d
 static double el_velocity(int i, const double *y) { return i == 0 ? y[1] : y[1] - y[3]; }
 
 /* The outputs (RF_RIG_* order) at a state y with derivative dy. */
-static void outputs_of(const double *y, const double *dy, double ft, double *o)
+void rf_rig_outputs(const double *y, const double *dy, double ft, double *o)
 {
     o[RF_RIG_ZS] = y[0];
     o[RF_RIG_ZU] = y[2];
@@ -294,32 +239,28 @@ static void rk4(const rig *r, const rig_mode *md, const double *y, const double 
     double k2[NS_MAX], k3[NS_MAX], k4[NS_MAX], t[NS_MAX], lam[NEL], ft2, ft3, ft4;
     size_t i, n = NS_MAX;   /* the unused p state stays 0 */
     for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k1[i];
-    rig_eval(r, md, im, t, k2, lam, &ft2);
-    if (g) outputs_of(t, k2, ft2, g->gm);
+    rf_rig_eval(r, md, im, t, k2, lam, &ft2);
+    if (g) rf_rig_outputs(t, k2, ft2, g->gm);
     for (i = 0; i < n; i++) t[i] = y[i] + 0.5 * H * k2[i];
-    rig_eval(r, md, im, t, k3, lam, &ft3);
+    rf_rig_eval(r, md, im, t, k3, lam, &ft3);
     if (g) {
         double o[RF_RIG_NOUT];
         int q;
-        outputs_of(t, k3, ft3, o);
+        rf_rig_outputs(t, k3, ft3, o);
         for (q = 0; q < RF_RIG_NOUT; q++) g->gm[q] += o[q];
     }
     for (i = 0; i < n; i++) t[i] = y[i] + H * k3[i];
-    rig_eval(r, md, ie, t, k4, lam, &ft4);
+    rf_rig_eval(r, md, ie, t, k4, lam, &ft4);
     if (g) {
-        outputs_of(t, k4, ft4, g->ge);
-        outputs_of(y, k1, ft1, g->g0);
+        rf_rig_outputs(t, k4, ft4, g->ge);
+        rf_rig_outputs(y, k1, ft1, g->g0);
     }
     for (i = 0; i < n; i++) out[i] = y[i] + H / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 }
 
-/* DFT integrals of one output over a block: ∫y dt, then ∫y·sin kφ dt,
- * ∫y·cos kφ dt for k = 1, 2, 3 (φ = ωt from the block start). */
-#define NSUM 7
-typedef double block_sums[RF_RIG_NOUT][NSUM];
 
 /* Weights 1, sin φ, cos φ, sin 2φ, cos 2φ, sin 3φ, cos 3φ from sin φ, cos φ. */
-static void weights(double sn, double cs, double *w)
+void rf_rig_weights(double sn, double cs, double *w)
 {
     w[0] = 1;
     w[1] = sn;
@@ -344,18 +285,10 @@ static void accumulate(block_sums sums, const stage_out *g, double H, const doub
 
 /* ---- simulation state ---------------------------------------------------- */
 
-typedef struct {
-    rig r;
-    rig_mode md;
-    double y[NS_MAX], k1[NS_MAX], lam[NEL], ft;  /* k1, lam, ft: f at y */
-    size_t n;        /* steps per cycle */
-    double h, cd, sd;  /* step; rotation by ω h / 2 */
-    size_t events;
-} sim;
 
 /* Inputs at time tau: from the cycle start on a sine road, from the
  * sample interval's start when driven by a record. */
-static void road_at(const rig *r, double tau, rig_in *in)
+void rf_rig_road_at(const rig *r, double tau, rig_in *in)
 {
     double ph = r->w * tau;
     if (r->rec) {
@@ -383,13 +316,13 @@ static void clamp_stuck(const rig *r, const rig_mode *md, double *y)
 
 /* Release stuck elements whose holding force exceeds their limit (largest
  * excess first), then refresh f at the state. */
-static void resolve(sim *s, const rig_in *in)
+void rf_rig_resolve(sim *s, const rig_in *in)
 {
     int it;
     for (it = 0; it <= NEL; it++) {
         int i, worst = -1;
         double excess = 1;
-        rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
+        rf_rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
         for (i = 0; i < NEL; i++)
             if (s->md.stick[i] && fabs(s->lam[i]) > excess * s->r.fr[i]) {
                 excess = fabs(s->lam[i]) / s->r.fr[i];
@@ -399,7 +332,7 @@ static void resolve(sim *s, const rig_in *in)
         s->md.stick[worst] = 0;
         s->md.dir[worst] = s->lam[worst] > 0 ? 1.0 : -1.0;
     }
-    rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
+    rf_rig_eval(&s->r, &s->md, in, s->y, s->k1, s->lam, &s->ft);
 }
 
 /* Event function of friction element i: >= 0 while its mode holds. */
@@ -487,11 +420,11 @@ static double trial_g(trial *t, double th)
     double dy[NS_MAX], ft;
     rig_in im, ie;
     const rig *r = &t->s->r;
-    road_at(r, t->tau0 + 0.5 * th * t->H, &im);
-    road_at(r, t->tau0 + th * t->H, &ie);
+    rf_rig_road_at(r, t->tau0 + 0.5 * th * t->H, &im);
+    rf_rig_road_at(r, t->tau0 + th * t->H, &ie);
     rk4(r, &t->s->md, t->y0, t->k1, 0, th * t->H, &im, &ie, t->y, NULL);
     if (t->el >= NEL) return t->kdir * (t->kb - kink_u(r, t->el - NEL, t->y, &ie));
-    if (t->s->md.stick[t->el]) rig_eval(r, &t->s->md, &ie, t->y, dy, t->lam, &ft);
+    if (t->s->md.stick[t->el]) rf_rig_eval(r, &t->s->md, &ie, t->y, dy, t->lam, &ft);
     return event_g(r, &t->s->md, t->el, t->y, t->lam);
 }
 
@@ -544,12 +477,12 @@ static int any_event(const sim *s, const double *y0, const rig_in *i0, const dou
 static void weights_at(const rig *r, double tau, double *w)
 {
     double ph = r->w * tau;
-    if (!r->rec) weights(sin(ph), cos(ph), w);
+    if (!r->rec) rf_rig_weights(sin(ph), cos(ph), w);
 }
 
 /* Advance one grid step from time tau0 (inputs at start, mid and end and,
  * on a sine road, the DFT weights there given), adding to sums (NULL: none). */
-static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const rig_in *ie,
+void rf_rig_step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const rig_in *ie,
                  const double *w0, const double *wm, const double *we, block_sums sums)
 {
     double ye[NS_MAX], ke[NS_MAX], lame[NEL], fte;
@@ -559,7 +492,7 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
     stage_out g;
 
     rk4(&s->r, &s->md, s->y, s->k1, s->ft, H, im, ie, ye, &g);
-    rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
+    rf_rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
     if (s->r.has_events && any_event(s, s->y, i0, ye, ie, lame)) {
         double wa[NSUM] = {0}, wb[NSUM] = {0}, wc[NSUM] = {0};
         memcpy(y0, s->y, sizeof y0);
@@ -569,7 +502,7 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
             int which = -1;
             rig_in is0, im2, ie2, ir;
             trial t;
-            road_at(&s->r, tau, &is0);
+            rf_rig_road_at(&s->r, tau, &is0);
             t.s = s;
             t.y0 = y0;
             t.k1 = s->k1;
@@ -603,8 +536,8 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
                 }
             }
             /* integrate to the event, then switch the mode there */
-            road_at(&s->r, tau + 0.5 * th * H, &im2);
-            road_at(&s->r, tau + th * H, &ie2);
+            rf_rig_road_at(&s->r, tau + 0.5 * th * H, &im2);
+            rf_rig_road_at(&s->r, tau + th * H, &ie2);
             rk4(&s->r, &s->md, y0, s->k1, s->ft, th * H, &im2, &ie2, s->y, &g);
             weights_at(&s->r, tau, wa);
             weights_at(&s->r, tau + 0.5 * th * H, wb);
@@ -615,14 +548,14 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
             if (which >= NEL) {
                 /* a kink: nothing switches */
             } else if (s->md.stick[which]) {
-                rig_eval(&s->r, &s->md, &ir, s->y, s->k1, s->lam, &s->ft);
+                rf_rig_eval(&s->r, &s->md, &ir, s->y, s->k1, s->lam, &s->ft);
                 s->md.stick[which] = 0;
                 s->md.dir[which] = s->lam[which] > 0 ? 1.0 : -1.0;
             } else {
                 s->md.stick[which] = 1;
                 clamp_stuck(&s->r, &s->md, s->y);
             }
-            resolve(s, &ir);
+            rf_rig_resolve(s, &ir);
             s->events++;
             memcpy(y0, s->y, sizeof y0);
             memcpy(lam0, s->lam, sizeof lam0);
@@ -631,9 +564,9 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
                 memcpy(ye, s->y, sizeof ye);
                 break;
             }
-            road_at(&s->r, tau + 0.5 * H, &im2);
+            rf_rig_road_at(&s->r, tau + 0.5 * H, &im2);
             rk4(&s->r, &s->md, y0, s->k1, s->ft, H, &im2, ie, ye, &g);
-            rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
+            rf_rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
             if (nev + 1 >= RIG_MAX_EVENTS_PER_STEP || !any_event(s, y0, &ir, ye, ie, lame)) {
                 weights_at(&s->r, tau, wa);
                 weights_at(&s->r, tau + 0.5 * H, wb);
@@ -642,7 +575,7 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
             }
         }
         clamp_stuck(&s->r, &s->md, ye);
-        rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
+        rf_rig_eval(&s->r, &s->md, ie, ye, ke, lame, &fte);
     } else {
         accumulate(sums, &g, H, w0, wm, we);
     }
@@ -655,214 +588,11 @@ static void step(sim *s, double tau0, const rig_in *i0, const rig_in *im, const 
     s->ft = fte;
 }
 
-/* Simulate one cycle from the current state, adding to sums; fn (if set)
- * receives the grid samples. */
-static void run_cycle(sim *s, block_sums sums, rf_rig_sample_fn fn, void *ctx, double t0)
-{
-    double sn = 0, cs = 1, w0[NSUM], wm[NSUM], we[NSUM];
-    size_t k;
-    weights(sn, cs, w0);
-    for (k = 0; k < s->n; k++) {
-        double s1, c1, s2, c2;
-        if (fn) {
-            double o[RF_RIG_NOUT];
-            outputs_of(s->y, s->k1, s->ft, o);
-            fn(ctx, t0 + (double)k * s->h, s->r.amp * sn, o);
-        }
-        s1 = sn * s->cd + cs * s->sd;
-        c1 = cs * s->cd - sn * s->sd;
-        if (k + 1 == s->n) {
-            s2 = 0;
-            c2 = 1;
-        } else {
-            s2 = s1 * s->cd + c1 * s->sd;
-            c2 = c1 * s->cd - s1 * s->sd;
-        }
-        weights(s1, c1, wm);
-        weights(s2, c2, we);
-        {
-            double aw = s->r.amp * s->r.w;
-            rig_in i0 = {s->r.amp * sn, aw * cs, 0}, im = {s->r.amp * s1, aw * c1, 0};
-            rig_in ie = {s->r.amp * s2, aw * c2, 0};
-            step(s, (double)k * s->h, &i0, &im, &ie, w0, wm, we, sums);
-        }
-        sn = s2;
-        cs = c2;
-        memcpy(w0, we, sizeof w0);
-    }
-}
-
-/* Complex amplitude of harmonic k (a_sin + j a_cos) from block integrals
- * over duration dur. */
-static double complex harmonic(const double *sum, int k, double dur)
-{
-    return CMPLX(2.0 * sum[2 * k - 1] / dur, 2.0 * sum[2 * k] / dur);
-}
-
-static void harmonics_of(block_sums sums, double dur, rf_rig_harmonics *out)
-{
-    int q;
-    for (q = 0; q < RF_RIG_NOUT; q++) {
-        double complex x1 = harmonic(sums[q], 1, dur);
-        double ph = atan2(cimag(x1), creal(x1)) * (360.0 / RF_TWO_PI);
-        if (ph <= -180.0) ph += 360.0;
-        out[q].amp = cabs(x1);
-        out[q].phase_deg = out[q].amp > 0 ? ph : 0.0;
-        out[q].mean = sums[q][0] / dur;
-        out[q].h2_amp = cabs(harmonic(sums[q], 2, dur));
-        out[q].h3_amp = cabs(harmonic(sums[q], 3, dur));
-    }
-}
-
-/* The mean and the 2nd/3rd harmonics are evidence at the 0.1 %-of-the-
- * fundamental level (the practice data's noise floor), so their block
- * change is held to this multiple of steady_tol; the slow mean drift of
- * asymmetric effects would otherwise set the run length. */
-#define RIG_OTHER_TOL_FACTOR 10.0
-
-/* Largest change between two blocks' harmonics, relative to each output's
- * fundamental (floor: scale[q], a small part of its linear estimate). */
-static double block_change(block_sums a, block_sums b, double dur, const double *scale)
-{
-    double worst = 0;
-    int q, k;
-    for (q = 0; q < RF_RIG_NOUT; q++) {
-        double ref = cabs(harmonic(b[q], 1, dur)) + scale[q], d1, d;
-        d1 = cabs(harmonic(a[q], 1, dur) - harmonic(b[q], 1, dur));
-        d = fabs(a[q][0] - b[q][0]) / dur;
-        for (k = 2; k <= 3; k++) d = fmax(d, cabs(harmonic(a[q], k, dur) - harmonic(b[q], k, dur)));
-        d = fmax(d1, d / RIG_OTHER_TOL_FACTOR);
-        if (ref > 0) worst = fmax(worst, d / ref);
-    }
-    return worst;
-}
-
-/* ---- linearised rig: initial state, step size, decay rate --------------- */
-
-typedef struct {
-    double complex xs, xu, p;   /* complex amplitudes, x(t) = Im(X e^{jωt}) */
-    double mean;                /* static offset of zs, zu and p */
-    double mean_travel;         /* extra offset of zs and p (damper bias) */
-    double cd, cfb, cfs, kt;    /* equivalent coefficients used */
-} lin_state;
-
-static void lin_solve(const rig *r, double w, double cd, double cfb, double cfs, double kt,
-                      lin_state *ls)
-{
-    double complex jw = CMPLX(0, w), zd, zs, zt;
-    zd = r->mount ? rf_describing_mount(jw * cd, r->kb) : jw * cd;
-    zs = r->ks + zd + jw * cfs;
-    zt = kt + jw * r->ct;
-    (void)rf_closed_quarter_solve(r->ms, r->mu, jw, zs, zt, jw * cfb, r->amp, 0, 0, &ls->xs,
-                                  &ls->xu);
-    ls->p = r->mount ? (r->kb * ls->xs + jw * cd * ls->xu) / (r->kb + jw * cd) : ls->xs;
-    ls->cd = cd;
-    ls->cfb = cfb;
-    ls->cfs = cfs;
-    ls->kt = kt;
-}
-
-/* Mean of the damper force at velocity amplitude V (asymmetric dampers
- * push the body off its static position). */
-static double damper_bias(const rig *r, double V)
-{
-    double s = 0;
-    int i;
-    if (r->damp == DAMP_LIN) return 0;
-    if (r->damp == DAMP_ASYM) return (r->c_reb - r->c_comp) * V / 3.14159265358979323846;
-    for (i = 0; i < RIG_DF_POINTS; i++)
-        s += damper_force(r, V * sin(RF_TWO_PI * (i + 0.5) / RIG_DF_POINTS));
-    return s / RIG_DF_POINTS;
-}
-
-/* Exactly locked starts: a friction element that can hold through the whole
- * linear locked cycle starts stuck (undamped locked systems would otherwise
- * keep their start-up transient for ever). Returns 1 when used. */
-static int lin_locked(const rig *r, lin_state *ls)
-{
-    double w = r->w;
-    double complex jw = CMPLX(0, w), zt = r->kt + jw * r->ct;
-    memset(ls, 0, sizeof *ls);
-    ls->cd = damper_ceq(r, 0);
-    ls->kt = r->kt;
-    if (r->liftoff || r->k3 != 0 || r->damp != DAMP_LIN) return 0;
-    if (r->fr[1] > 0 && r->fr[0] == 0) {
-        double complex x = zt * r->amp / (-w * w * (r->ms + r->mu) + zt);
-        double complex hold = -w * w * r->mu * x - zt * (r->amp - x);
-        if (cabs(hold) <= r->fr[1] * (1 - 1e-9)) {
-            ls->xs = ls->xu = ls->p = x;
-            return 1;
-        }
-    }
-    if (r->fr[0] > 0 && r->fr[1] == 0) {
-        double cd = r->cs;
-        double complex zd = r->mount ? rf_describing_mount(jw * cd, r->kb) : jw * cd;
-        double complex xu = zt * r->amp / (-w * w * r->mu + r->ks + zd + zt);
-        double complex hold = (r->ks + zd) * xu;
-        if (cabs(hold) <= r->fr[0] * (1 - 1e-9)) {
-            ls->xs = 0;
-            ls->xu = xu;
-            ls->p = r->mount ? jw * cd * xu / (r->kb + jw * cd) : 0;
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* Fixed point of the describing functions at (ω, A), geometric relaxation
- * for the friction terms (their c_eq ~ 1/V is stiff as a map).
- * Not the loop of rf_describing_point (describing.c), on purpose; they share
- * the describing functions, not the iteration. This one is only the start
- * of the time-domain run, whose steady-state test sets the result, so 12
- * plain steps do (an error here costs settling time, not accuracy); and it
- * covers what the predictor refuses: a damper table (c_eq and the mean
- * force by quadrature), the mount's internal state p, exactly locked starts,
- * a locked element capped at 1e3 c_crit, lift-off with a cubic tire
- * (rf_describing_tire). The predictor is the answer itself: iterated to
- * 1e-10 with its own ENOCONV, a velocity floor instead of the cap, the
- * closed-form lift-off angle. One loop for both would move every rig output
- * by up to its steady tolerance and the predictor's by the cap and floor. */
-static void lin_describe(const rig *r, lin_state *ls)
-{
-    double w = r->w, cd = damper_ceq(r, 0), cfb = 0, cfs = 0, kt = r->kt, m = 0, bias = 0;
-    double ccrit = 2.0 * sqrt((r->ks + r->kt) * (r->ms + r->mu));
-    double cap = 1e3 * ccrit;  /* a locked element, numerically */
-    int it;
-    if (lin_locked(r, ls)) return;
-    if (r->damp == DAMP_TABLE) cd = damper_ceq(r, 0.1);
-    lin_solve(r, w, cd, cfb, cfs, kt, ls);
-    for (it = 0; it < RIG_DF_ITER; it++) {
-        double complex jw = CMPLX(0, w);
-        double vd = cabs(jw * (ls->p - ls->xu)), vb = cabs(jw * ls->xs);
-        double vs = cabs(jw * (ls->xs - ls->xu)), x = cabs(r->amp - ls->xu), t;
-        cd = damper_ceq(r, vd);
-        bias = damper_bias(r, vd);
-        if (r->liftoff) {
-            rf_describing_tire(r->load, r->kt, r->k3, x, &m, &kt);
-        } else {
-            kt = rf_describing_progressive(r->kt, r->k3, x);
-        }
-        if (kt < 0.05 * r->kt) kt = 0.05 * r->kt;
-        if (r->fr[0] > 0) {
-            t = vb > 0 ? fmin(rf_describing_friction(r->fr[0], vb), cap) : cap;
-            cfb = cfb > 0 ? sqrt(cfb * t) : t;
-        }
-        if (r->fr[1] > 0) {
-            t = vs > 0 ? fmin(rf_describing_friction(r->fr[1], vs), cap) : cap;
-            cfs = cfs > 0 ? sqrt(cfs * t) : t;
-        }
-        lin_solve(r, w, cd, cfb, cfs, kt, ls);
-    }
-    /* mean tire deflection m: zu (and all above it) sits m lower; the
-     * damper's bias shortens the suspension by bias/ks (and the mount by
-     * bias/kb) */
-    ls->mean = -m;
-    ls->mean_travel = -bias / r->ks;
-}
+/* ---- linearised rig: step size and decay rate ----------------------------- */
 
 /* Eigenvalues of the free linearised rig with damper slope c and tire
  * stiffness kt: largest |λ| and smallest decay rate −Re λ. */
-static rf_status lin_eig(const rig *r, double c, double kt, double *lmax, double *sigma)
+rf_status rf_rig_lin_eig(const rig *r, double c, double kt, double *lmax, double *sigma)
 {
     double a[NS_MAX * NS_MAX];
     double complex ev[NS_MAX];
@@ -919,7 +649,7 @@ static int table_ok(const rf_damper_table *t, int strict)
 }
 
 /* The rig of model m with effects e (no input set). */
-static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, rig *r)
+rf_status rf_rig_setup(const rf_model *m, const rf_rig_effects *e, rig *r)
 {
     const double *v;
     memset(r, 0, sizeof *r);
@@ -968,7 +698,7 @@ static rf_status rig_setup(const rf_model *m, const rf_rig_effects *e, rig *r)
     return RF_OK;
 }
 
-static int options_ok(const rf_rig_options *o)
+int rf_rig_options_ok(const rf_rig_options *o)
 {
     return isfinite(o->steps_per_cycle_min) && o->steps_per_cycle_min >= 8 &&
            o->steps_per_cycle_min <= RIG_MAX_STEPS_PER_CYCLE &&
@@ -981,7 +711,7 @@ static int options_ok(const rf_rig_options *o)
 
 /* The modes at the start state: an element at zero relative velocity
  * sticks unless its holding force exceeds its limit. */
-static void init_modes(sim *s, const rig_in *in)
+void rf_rig_init_modes(sim *s, const rig_in *in)
 {
     int i;
     for (i = 0; i < NEL; i++) {
@@ -991,232 +721,22 @@ static void init_modes(sim *s, const rig_in *in)
         else s->md.stick[i] = 1;
     }
     clamp_stuck(&s->r, &s->md, s->y);
-    resolve(s, in);
+    rf_rig_resolve(s, in);
 }
 
 /* The step of the linearised rig's fastest mode: f_max from both damper
  * slopes (and c_mount, the node's slope with a top mount) at tire tangent
  * stiffness kt_tan. */
-static rf_status rig_fmax(const rig *r, double c_mount, double kt_tan, double *fmax_hz)
+rf_status rf_rig_fmax(const rig *r, double c_mount, double kt_tan, double *fmax_hz)
 {
     double clo, chi, l1, s1, lmax = 0;
     rf_status st;
     damper_slopes(r, &clo, &chi);
     if (r->mount) clo = fmin(clo, c_mount);
-    if ((st = lin_eig(r, clo, kt_tan, &l1, &s1)) != RF_OK) return st;
+    if ((st = rf_rig_lin_eig(r, clo, kt_tan, &l1, &s1)) != RF_OK) return st;
     lmax = fmax(lmax, l1);
-    if ((st = lin_eig(r, chi, kt_tan, &l1, &s1)) != RF_OK) return st;
+    if ((st = rf_rig_lin_eig(r, chi, kt_tan, &l1, &s1)) != RF_OK) return st;
     lmax = fmax(lmax, l1);
     *fmax_hz = lmax / RF_TWO_PI;
-    return RF_OK;
-}
-
-/* ---- the point ----------------------------------------------------------- */
-
-rf_status rf_rig_point_ex(const rf_model *m, const rf_rig_effects *e,
-                          const rf_rig_options *opt, double f_hz, double road_amp_m,
-                          rf_rig_harmonics out[RF_RIG_NOUT], rf_rig_info *info,
-                          rf_rig_sample_fn fn, void *ctx)
-{
-    rf_rig_options o = opt ? *opt : rf_rig_options_default();
-    sim s;
-    lin_state ls;
-    double sigma = INFINITY, l1, x, kt_tan, fmax_hz, T, nd, tblock;
-    double scale[RF_RIG_NOUT], extrap, change = INFINITY, maxc;
-    rig_in in0;
-    double complex jw, lin[RF_RIG_NOUT];
-    size_t settle, meas, cyc, c, q, i;
-    int settled = 1;
-    block_sums prev, cur;
-    double y_start[NS_MAX], k_start[NS_MAX], lam_start[NEL], ft_start;
-    rig_mode md_start;
-    rf_status st;
-
-    if (!out || !options_ok(&o)) return RF_EINVAL;
-    memset(&s, 0, sizeof s);
-    if (!(f_hz >= RF_RIG_F_MIN_HZ && f_hz <= RF_RIG_F_MAX_HZ && isfinite(road_amp_m) &&
-          road_amp_m > 0))
-        return RF_EINVAL;
-    if ((st = rig_setup(m, e, &s.r)) != RF_OK) return st;
-    s.r.amp = road_amp_m;
-    s.r.w = RF_TWO_PI * f_hz;
-
-    /* linearised rig: initial state, step, decay rate */
-    lin_describe(&s.r, &ls);
-    x = cabs(s.r.amp - ls.xu) * RIG_DEFLECTION_MARGIN;
-    kt_tan = s.r.kt + 3.0 * fabs(s.r.k3) * x * x;
-    if ((st = rig_fmax(&s.r, ls.cd, kt_tan, &fmax_hz)) != RF_OK) return st;
-    if ((st = lin_eig(&s.r, ls.cd, s.r.kt, &l1, &sigma)) != RF_OK) return st;
-    fmax_hz = fmax(fmax_hz, l1 / RF_TWO_PI);
-    T = 1.0 / f_hz;
-    nd = ceil(fmax(o.steps_per_cycle_min, o.steps_per_mode * fmax_hz * T) - 1e-9);
-    if (!(nd <= RIG_MAX_STEPS_PER_CYCLE)) return RF_EINVAL;
-    s.n = (size_t)nd;
-    s.h = T / nd;
-    s.cd = cos(0.5 * s.r.w * s.h);
-    s.sd = sin(0.5 * s.r.w * s.h);
-
-    /* initial state and modes */
-    jw = CMPLX(0, s.r.w);
-    s.y[0] = cimag(ls.xs) + ls.mean + ls.mean_travel;
-    s.y[1] = s.r.w * creal(ls.xs);   /* x'(0) = Im(jωX) */
-    s.y[2] = cimag(ls.xu) + ls.mean;
-    s.y[3] = s.r.w * creal(ls.xu);
-    s.y[4] = cimag(ls.p) + ls.mean + ls.mean_travel -
-             (s.r.mount ? damper_bias(&s.r, cabs(jw * (ls.p - ls.xu))) / s.r.kb : 0);
-    road_at(&s.r, 0, &in0);
-    init_modes(&s, &in0);
-
-    /* floors for the relative change: a millionth of the linear estimate */
-    lin[RF_RIG_ZS] = ls.xs;
-    lin[RF_RIG_ZU] = ls.xu;
-    lin[RF_RIG_ZS_ACC] = -s.r.w * s.r.w * ls.xs;
-    lin[RF_RIG_ZU_ACC] = -s.r.w * s.r.w * ls.xu;
-    lin[RF_RIG_TRAVEL] = ls.xs - ls.xu;
-    lin[RF_RIG_TIRE_FORCE] = (s.r.kt + jw * s.r.ct) * (s.r.amp - ls.xu);
-    for (q = 0; q < RF_RIG_NOUT; q++) scale[q] = 1e-6 * cabs(lin[q]) + DBL_MIN;
-
-    settle = (size_t)ceil(o.settle_cycles);
-    meas = (size_t)ceil(o.measure_cycles);
-    tblock = (double)meas * T;
-    extrap = sigma > 0 ? 1.0 / (1.0 - exp(-sigma * tblock)) : RIG_MAX_EXTRAP;
-    if (!(extrap <= RIG_MAX_EXTRAP)) extrap = RIG_MAX_EXTRAP;
-    maxc = fmax((double)(settle + 2 * meas), ceil(o.max_time_s * f_hz));
-
-    for (cyc = 0; cyc < settle; cyc++) {
-        memset(cur, 0, sizeof cur);
-        run_cycle(&s, cur, NULL, NULL, 0);
-    }
-    memset(prev, 0, sizeof prev);
-    for (c = 0;; c++) {
-        memcpy(y_start, s.y, sizeof y_start);
-        memcpy(k_start, s.k1, sizeof k_start);
-        memcpy(lam_start, s.lam, sizeof lam_start);
-        ft_start = s.ft;
-        md_start = s.md;
-        memset(cur, 0, sizeof cur);
-        for (i = 0; i < meas; i++) run_cycle(&s, cur, NULL, NULL, 0);
-        cyc += meas;
-        if (c > 0) {
-            change = block_change(cur, prev, tblock, scale) * extrap;
-            if (change < o.steady_tol) break;
-        }
-        memcpy(prev, cur, sizeof prev);
-        if ((double)(cyc + meas) > maxc) {
-            settled = 0;   /* report the last block anyway */
-            break;
-        }
-    }
-    harmonics_of(cur, tblock, out);
-    if (info) {
-        info->h_s = s.h;
-        info->f_max_hz = fmax_hz;
-        info->steps_per_cycle = s.n;
-        info->cycles = cyc;
-        info->events = s.events;
-        info->change = change;
-    }
-    if (fn) {  /* replay the reported block exactly */
-        memcpy(s.y, y_start, sizeof y_start);
-        memcpy(s.k1, k_start, sizeof k_start);
-        memcpy(s.lam, lam_start, sizeof lam_start);
-        s.ft = ft_start;
-        s.md = md_start;
-        memset(cur, 0, sizeof cur);
-        for (i = 0; i < meas; i++) run_cycle(&s, cur, fn, ctx, (double)i * T);
-    }
-    return settled ? RF_OK : RF_ENOCONV;
-}
-
-rf_status rf_rig_point(const rf_model *m, const rf_rig_effects *e,
-                       const rf_rig_options *opt, double f_hz, double road_amp_m,
-                       rf_rig_harmonics out[RF_RIG_NOUT])
-{
-    return rf_rig_point_ex(m, e, opt, f_hz, road_amp_m, out, NULL, NULL, NULL);
-}
-
-/* ---- a record -------------------------------------------------------------- */
-
-static int finite_all(const double *u, size_t n)
-{
-    size_t k;
-    for (k = 0; u && k < n; k++)
-        if (!isfinite(u[k])) return 0;
-    return 1;
-}
-
-rf_status rf_rig_drive(const rf_model *m, const rf_rig_effects *e, const rf_rig_options *opt,
-                       const rf_rig_record *rec, double *y, rf_rig_info *info)
-{
-    rf_rig_options o = opt ? *opt : rf_rig_options_default();
-    sim s;
-    double x = 0, kt_tan, fmax_hz, nd, dt;
-    size_t ns, k, j, q;
-    rf_status st;
-
-    if (!rec || !y || !options_ok(&o)) return RF_EINVAL;
-    ns = rec->ns;
-    dt = rec->dt_s;
-    if (ns < 2 || !(isfinite(dt) && dt > 0) || !finite_all(rec->zr, ns) ||
-        !finite_all(rec->act, ns) ||
-        !(isfinite(rec->zs0) && isfinite(rec->zu0) && isfinite(rec->vs0) && isfinite(rec->vu0)))
-        return RF_EINVAL;
-    memset(&s, 0, sizeof s);
-    if ((st = rig_setup(m, e, &s.r)) != RF_OK) return st;
-    s.r.rec = 1;
-
-    /* step: the tire's tangent stiffness at the largest deflection the
-     * record can plausibly cause (road travel plus the start offsets) */
-    for (k = 0; rec->zr && k < ns; k++) x = fmax(x, fabs(rec->zr[k]));
-    x = (x + fabs(rec->zs0) + fabs(rec->zu0)) * RIG_DEFLECTION_MARGIN;
-    kt_tan = s.r.kt + 3.0 * fabs(s.r.k3) * x * x;
-    if ((st = rig_fmax(&s.r, damper_ceq(&s.r, 0), kt_tan, &fmax_hz)) != RF_OK) return st;
-    nd = fmax(1.0, ceil(o.steps_per_mode * fmax_hz * dt - 1e-9));
-    if (!(nd * (double)(ns - 1) <= RF_RIG_DRIVE_MAX_STEPS)) return RF_EINVAL;
-    s.n = (size_t)nd;
-    s.h = dt / nd;
-
-    s.y[0] = s.y[4] = rec->zs0;
-    s.y[1] = rec->vs0;
-    s.y[2] = rec->zu0;
-    s.y[3] = rec->vu0;
-    for (k = 0; k < ns; k++) {
-        double dy[NS_MAX], lam[NEL], ft, o6[RF_RIG_NOUT];
-        rig_in raw, in0;
-        /* the inputs over [k, k + 1]: linear between the prefiltered samples */
-        s.r.seg_z = rf_sim_drive_sample(rec->zr, k, ns);
-        s.r.seg_f = rf_sim_drive_sample(rec->act, k, ns);
-        s.r.seg_v = s.r.seg_fv = 0;
-        if (k + 1 < ns) {
-            s.r.seg_v = (rf_sim_drive_sample(rec->zr, k + 1, ns) - s.r.seg_z) / dt;
-            s.r.seg_fv = (rf_sim_drive_sample(rec->act, k + 1, ns) - s.r.seg_f) / dt;
-        }
-        road_at(&s.r, 0, &in0);
-        if (k == 0) init_modes(&s, &in0);
-        else resolve(&s, &in0);   /* the road rate jumps at a sample */
-        raw.z = rec->zr ? rec->zr[k] : 0.0;
-        raw.v = rf_sim_rate(rec->zr, k, ns, dt);
-        raw.f = rec->act ? rec->act[k] : 0.0;
-        rig_eval(&s.r, &s.md, &raw, s.y, dy, lam, &ft);
-        outputs_of(s.y, dy, ft, o6);
-        for (q = 0; q < RF_RIG_NOUT; q++) y[q * ns + k] = o6[q];
-        if (o.progress) o.progress(o.progress_ctx, k + 1, ns);
-        if (k + 1 == ns) break;
-        for (j = 0; j < s.n; j++) {
-            double t0 = (double)j * s.h;
-            rig_in i0, im, ie;
-            road_at(&s.r, t0, &i0);
-            road_at(&s.r, t0 + 0.5 * s.h, &im);
-            road_at(&s.r, j + 1 == s.n ? dt : t0 + s.h, &ie);
-            step(&s, t0, &i0, &im, &ie, NULL, NULL, NULL, NULL);
-        }
-    }
-    if (info) {
-        memset(info, 0, sizeof *info);
-        info->h_s = s.h;
-        info->f_max_hz = fmax_hz;
-        info->steps_per_cycle = s.n;
-        info->events = s.events;
-    }
     return RF_OK;
 }
