@@ -427,99 +427,130 @@ static int run_points(const sweep_ctx *x, size_t begin, size_t end, unsigned nth
     return 0;
 }
 
-int cli_sweep(int argc, char **argv)
+/* The command line, and what the checks before loading the model make of it. */
+typedef struct {
+    cli_common c;
+    const char *grid_spec, *outputs, *input, *speed_text, *shard_text, *road_text, *jobs_text,
+        *at_text, *specs[RF_SWEEP_MAX_PARAM];
+    size_t nspec, shard, nshard;
+    int log_spacing, summary, help;
+    unsigned nthreads;
+    double speed;
+    rf_grid g;
+    rf_road road;
+} sweep_args;
+
+static int parse_args(int argc, char **argv, sweep_args *o)
 {
     cli_args a = {argc, 1, argv, "sweep"};
-    cli_common c = {0};
-    const char *grid_spec = "log:0.1:100:500", *outputs = NULL, *input = "road",
-               *speed_text = NULL, *shard_text = NULL, *road_text = NULL, *v, *specs[RF_SWEEP_MAX_PARAM],
-               *jobs_text = NULL, *at_text = NULL;
     const cli_opt_value values[] = {
-        {"-j", &jobs_text}, {"--grid", &grid_spec}, {"--outputs", &outputs}, {"--input", &input},
-        {"--speed", &speed_text}, {"--shard", &shard_text}, {"--road", &road_text},
-        {"--at", &at_text}, {NULL, NULL}};
-    unsigned nthreads = 1;
-    char names[CLI_MAX_OUT][RF_NAME_MAX];
-    double speed = 0;
-    size_t nspec = 0, nout = 0, i, k, shard = 1, nshard = 1, begin, end, nsing = 0;
-    int log_spacing = 0, summary = 0, r;
-    static rf_sweep sw;   /* 64 kB of listed values: not on the stack */
-    rf_model m, pm;
-    rf_system s;
-    rf_grid g;
-    rf_input in;
-    rf_output outs[CLI_MAX_OUT];
-    char err[768];
-    rf_road road;
-    rf_comfort_options copt;
-    size_t ncomfort_warn = 0;
-
+        {"-j", &o->jobs_text}, {"--grid", &o->grid_spec}, {"--outputs", &o->outputs},
+        {"--input", &o->input}, {"--speed", &o->speed_text}, {"--shard", &o->shard_text},
+        {"--road", &o->road_text}, {"--at", &o->at_text}, {NULL, NULL}};
+    const char *v;
+    int r;
     while (a.i < argc) {
-        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { sweep_help(); return 0; }
+        if ((r = cli_opt(&a, "--help", 0, &v)) > 0) { o->help = 1; return 0; }
         if ((r = cli_opt(&a, "--param", 1, &v)) != 0) {
             if (r < 0) return CLI_EXIT_USAGE;
-            if (nspec >= RF_SWEEP_MAX_PARAM)
+            if (o->nspec >= RF_SWEEP_MAX_PARAM)
                 return cli_fail("sweep", "at most %d --param options (a grid of two)",
                                 RF_SWEEP_MAX_PARAM);
-            specs[nspec++] = v;
+            o->specs[o->nspec++] = v;
             continue;
         }
-        if ((r = cli_opt(&a, "--log", 0, &v)) > 0) { log_spacing = 1; continue; }
-        if ((r = cli_opt(&a, "--summary", 0, &v)) > 0) { summary = 1; continue; }
-        if ((r = cli_opt_values(&a, values)) || (r = cli_common_arg(&a, &c))) {
+        if ((r = cli_opt(&a, "--log", 0, &v)) > 0) { o->log_spacing = 1; continue; }
+        if ((r = cli_opt(&a, "--summary", 0, &v)) > 0) { o->summary = 1; continue; }
+        if ((r = cli_opt_values(&a, values)) || (r = cli_common_arg(&a, &o->c))) {
             if (r < 0) return CLI_EXIT_USAGE;
             continue;
         }
         return cli_unknown(&a, sweep_opts);
     }
-    if (rf_grid_parse(grid_spec, &g, err, sizeof err) != RF_OK) return cli_fail("sweep", "%s", err);
-    if ((r = cli_threads("sweep", jobs_text, &nthreads)) != 0) return r;
-    if (speed_text && !(cli_number(speed_text, &speed) && speed > 0 && cli_speed_ok(speed)))
-        return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
-                        speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
-    if (shard_text && rf_sweep_shard_parse(shard_text, &shard, &nshard, err, sizeof err) != RF_OK)
+    return 0;
+}
+
+/* The grid, threads, speed, shard and road. */
+static int check_args(sweep_args *o)
+{
+    char err[768];
+    int r;
+    if (rf_grid_parse(o->grid_spec, &o->g, err, sizeof err) != RF_OK)
         return cli_fail("sweep", "%s", err);
-    if (road_text) {
-        if (!summary) return cli_fail("sweep", "--road goes with --summary (comfort columns)");
-        if (!speed_text) return cli_fail("sweep", "--road needs --speed V (m/s)");
-        if (rf_road_parse(road_text, &road, err, sizeof err) != RF_OK)
+    if ((r = cli_threads("sweep", o->jobs_text, &o->nthreads)) != 0) return r;
+    if (o->speed_text &&
+        !(cli_number(o->speed_text, &o->speed) && o->speed > 0 && cli_speed_ok(o->speed)))
+        return cli_fail("sweep", "--speed '%s': must be a number > 0 (m/s), from %g to %g",
+                        o->speed_text, CLI_SPEED_MIN_MPS, CLI_SPEED_MAX_MPS);
+    if (o->shard_text &&
+        rf_sweep_shard_parse(o->shard_text, &o->shard, &o->nshard, err, sizeof err) != RF_OK)
+        return cli_fail("sweep", "%s", err);
+    if (o->road_text) {
+        if (!o->summary) return cli_fail("sweep", "--road goes with --summary (comfort columns)");
+        if (!o->speed_text) return cli_fail("sweep", "--road needs --speed V (m/s)");
+        if (rf_road_parse(o->road_text, &o->road, err, sizeof err) != RF_OK)
             return cli_fail("sweep", "%s", err);
     }
-    if ((r = cli_load("sweep", &c, &m, &s)) != 0) return r;
+    return 0;
+}
+
+int cli_sweep(int argc, char **argv)
+{
+    static sweep_args o;
+    char names[CLI_MAX_OUT][RF_NAME_MAX];
+    size_t nout = 0, i, k, begin, end, nsing = 0;
+    int r;
+    static rf_sweep sw;   /* 64 kB of listed values: not on the stack */
+    rf_model m, pm;
+    rf_system s;
+    rf_input in;
+    rf_output outs[CLI_MAX_OUT];
+    char err[768];
+    rf_comfort_options copt;
+    size_t ncomfort_warn = 0;
+
+    memset(&o, 0, sizeof o);
+    o.grid_spec = "log:0.1:100:500";
+    o.input = "road";
+    o.nthreads = 1;
+    o.shard = o.nshard = 1;
+    if ((r = parse_args(argc, argv, &o)) != 0) return r;
+    if (o.help) { sweep_help(); return 0; }
+    if ((r = check_args(&o)) != 0 || (r = cli_load("sweep", &o.c, &m, &s)) != 0) return r;
     rf_comfort_options_init(&copt);
-    if (road_text && road.kind == RF_ROAD_PROFILE)
+    if (o.road_text && o.road.kind == RF_ROAD_PROFILE)
         return cli_fail("sweep", "--road profile:FILE is for ridefrf comfort; sweep takes "
                         "sine or iso8608 roads");
-    if (at_text) {
-        if (!road_text) return cli_fail("sweep", "--at goes with --summary --road (comfort "
-                                        "at a body point)");
-        if ((r = cli_at("sweep", at_text, &m, &copt.at_x_m, &copt.at_y_m)) != 0) return r;
+    if (o.at_text) {
+        if (!o.road_text) return cli_fail("sweep", "--at goes with --summary --road (comfort "
+                                          "at a body point)");
+        if ((r = cli_at("sweep", o.at_text, &m, &copt.at_x_m, &copt.at_y_m)) != 0) return r;
         copt.at = 1;
     }
-    if (nspec == 0)
+    if (o.nspec == 0)
         return cli_fail("sweep", "no --param KEY=SPEC given (see ridefrf sweep --help)");
-    if (rf_sweep_init(&sw, m.kind, specs, nspec, log_spacing, err, sizeof err) != RF_OK)
+    if (rf_sweep_init(&sw, m.kind, o.specs, o.nspec, o.log_spacing, err, sizeof err) != RF_OK)
         return cli_fail("sweep", "%s", err);
-    if ((r = cli_input("sweep", &m, &s, input, speed_text ? speed : 0, &in)) != 0) return r;
-    if (outputs) {
-        if ((r = cli_parse_outputs("sweep", &s, outputs, outs, &nout, CLI_MAX_OUT)) != 0) return r;
+    if ((r = cli_input("sweep", &m, &s, o.input, o.speed_text ? o.speed : 0, &in)) != 0) return r;
+    if (o.outputs) {
+        if ((r = cli_parse_outputs("sweep", &s, o.outputs, outs, &nout, CLI_MAX_OUT)) != 0) return r;
     } else {
         for (nout = 0; nout < s.n; nout++) rf_system_output(&s, nout, &outs[nout]);
     }
     for (k = 0; k < nout; k++) memcpy(names[k], outs[k].name, RF_NAME_MAX);
     /* every point valid before any output, in every shard alike */
     for (i = 0; i < sw.npoints; i++)
-        if (rf_sweep_point(&sw, &m, c.model_path, i, &pm, NULL, err, sizeof err) != RF_OK)
+        if (rf_sweep_point(&sw, &m, o.c.model_path, i, &pm, NULL, err, sizeof err) != RF_OK)
             return cli_fail("sweep", "%s", err);
-    rf_sweep_shard(sw.npoints, shard, nshard, &begin, &end);
+    rf_sweep_shard(sw.npoints, o.shard, o.nshard, &begin, &end);
     {
         static char buf[1 << 16];
-        sweep_ctx x = {&sw, &m, &c, &g, input, speed_text ? speed : 0, outs, nout,
-                       (const char (*)[RF_NAME_MAX])names, summary, road_text ? &road : NULL,
-                       &copt, road_text && rf_model_has_seat(&m)};
+        sweep_ctx x = {&sw, &m, &o.c, &o.g, o.input, o.speed_text ? o.speed : 0, outs, nout,
+                       (const char (*)[RF_NAME_MAX])names, o.summary,
+                       o.road_text ? &o.road : NULL, &copt, o.road_text && rf_model_has_seat(&m)};
         setvbuf(stdout, buf, _IOFBF, sizeof buf);
-        if (shard == 1) print_header(&x, &s, &in, grid_spec, road_text, speed_text);
-        if ((r = run_points(&x, begin, end, nthreads, &nsing, &ncomfort_warn)) != 0) return r;
+        if (o.shard == 1) print_header(&x, &s, &in, o.grid_spec, o.road_text, o.speed_text);
+        if ((r = run_points(&x, begin, end, o.nthreads, &nsing, &ncomfort_warn)) != 0) return r;
     }
     if (fflush(stdout) != 0) return cli_fail("sweep", "write error on stdout");
     if (ncomfort_warn)
