@@ -80,6 +80,24 @@ else
 fi
 "$bin" diagnose --batch $list --shard 2/3 -j 1 >/dev/null 2>"$tmp/err"
 [ -s "$tmp/err" ] && bad "diagnose --batch: stderr in a pipe: $(head -c 200 "$tmp/err")" || ok
+# diagnose.sbatch outside Slurm (its array variables set by hand): a shard
+# file only from a task that completed, so a failed task is a missing shard
+if command -v bash >/dev/null 2>&1; then
+    mkdir -p "$tmp/task/examples"
+    cp $list "$tmp/task/examples/" && ln -s "$(pwd)/tests" "$tmp/task/tests"
+    printf '%s --candidate none\n' "$(sed -n 8p $list | cut -d' ' -f1,2)" >"$tmp/task/bad.txt"
+    bin_abs=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
+    (cd "$tmp/task" && SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_ID=2 RIDEFRF="$bin_abs" \
+        bash "$OLDPWD/examples/slurm/diagnose.sbatch" $list) 2>/dev/null &&
+        cmp -s "$tmp/task/shards/00002.diag" "$tmp/d3/00002.diag" &&
+        ok || bad "diagnose.sbatch by hand: shard 2 of 3 differs"
+    if (cd "$tmp/task" && SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_ID=3 RIDEFRF="$bin_abs" \
+        bash "$OLDPWD/examples/slurm/diagnose.sbatch" bad.txt) 2>/dev/null ||
+       [ -e "$tmp/task/shards/00003.diag" ]; then bad "diagnose.sbatch: a failed task left a shard"
+    else ok; fi
+else
+    bad "bash missing: diagnose.sbatch not run by hand"
+fi
 rm "$tmp/d3/00002.diag"
 if sh examples/slurm/merge.sh 3 "$tmp/d3" diag >/dev/null 2>&1; then bad "missing diagnosis shard not reported"; else ok; fi
 
