@@ -245,7 +245,7 @@ static int run_cases(const batch_list *l, size_t begin, size_t end, int json)
                     l->path, c->line);
         rc = run_captured(c, CLI_DIAG_RUN, STDOUT_FILENO, &out);
         if (!out) return rc;
-        put_case(l, k, rc, out, json);
+        if (put_case(l, k, rc, out, json) != 0 && !rc) rc = CLI_EXIT_USAGE;
         fclose(out);
         if (rc) {
             fprintf(stderr, "ridefrf diagnose: %s:%zu: case %zu failed\n", l->path, c->line,
