@@ -144,7 +144,7 @@ static void test_predict(void)
                                         freqs[i], rf_pad_name(&s, p), outs[o]);
     if (!CHECK(parse(&m, text, &meas, err, sizeof err) == 1)) { fprintf(stderr, "%s\n", err); return; }
     n = meas.n;
-    CHECK(rf_fourposter_predict(&m, NULL, NULL, 0, &meas, amp, ph) == RF_OK);
+    CHECK(rf_fourposter_predict(&m, NULL, NULL, NULL, 0, &meas, 1, amp, ph) == RF_OK);
     w = rf_frf_alloc(&s);
     for (i = 0; i < n; i++) {
         const rf_meas_row *r = &meas.rows[i];
@@ -177,7 +177,7 @@ static void test_predict(void)
         CHECK(parse(&m2, "0.01 heave 0.002 z 1 0\n0.01 pitch 0.002 pitch 1 0\n"
                          "0.01 roll 0.002 roll 1 0\n0.01 warp 0.002 roll 1 0\n", &meas, err,
                     sizeof err) == 1);
-        CHECK(rf_fourposter_predict(&m2, NULL, NULL, 0, &meas, amp, ph) == RF_OK);
+        CHECK(rf_fourposter_predict(&m2, NULL, NULL, NULL, 0, &meas, 1, amp, ph) == RF_OK);
         CHECK_CLOSE(amp[0], 0.002, 0, 1e-3);
         CHECK_CLOSE(amp[1], 2 * 0.002 / (1.185 + 1.515), 0, 1e-3);
         CHECK_CLOSE(amp[2], 2 * 0.002 / 1.55, 0, 1e-3);
@@ -441,6 +441,26 @@ static int rig_data(const rf_model *m, const rf_corner_effect *fx, size_t nf, co
     return rig_data_h(m, fx, nf, amps, pats, npat, outs, nout, 0, meas);
 }
 
+/* The final model as rf_fourposter_predict gives it (what --table draws):
+ * its RMS dB gap over every row is the diagnosis's, corner effects included. */
+static int final_prediction(const rf_model *m, const rf_measured *meas, const rf_fp_diagnosis *d)
+{
+    size_t n = meas->n, i;
+    double *amp = malloc(2 * n * sizeof *amp), s = 0;
+    int ok = CHECK(amp != NULL) &&
+             CHECK(rf_fourposter_predict(m, d->effects, d->effect_value, d->effect_value2,
+                                         d->neffects, meas, 0, amp, amp + n) == RF_OK);
+    if (ok) {
+        for (i = 0; i < n; i++) {
+            double r = 20 * log10(amp[i] / meas->rows[i].amp);
+            s += r * r;
+        }
+        ok = CHECK_CLOSE(sqrt(s / (double)n), d->final_gap_after_db, 1e-12, 1e-9);
+    }
+    free(amp);
+    return ok;
+}
+
 /* Diagnose m against rig data with effect fx: the chosen effect must be
  * want, its value want_v within 5 %, sure, the held-out gap at least halved. */
 static void corner_case(const char *want, const rf_model *m, const rf_corner_effect *fx,
@@ -455,6 +475,7 @@ static void corner_case(const char *want, const rf_model *m, const rf_corner_eff
         ok &= CHECK_CLOSE(d.cand[0].value, want_v, 0, 0.05);
         ok &= CHECK(!d.unsure && !d.cand[0].at_bound);
         ok &= CHECK(d.final_heldout_gap_after_db < 0.5 * d.heldout_gap_before_db);
+        ok &= final_prediction(m, &meas, &d);
         if (!ok || getenv("FP_VERBOSE"))
             fprintf(stderr, "%s: chosen %s = %g (want %g), unsure %d (%s), z %g, gap %g -> %g dB, "
                     "runner-up %s\n", want, d.cand[0].effect.name, d.cand[0].value, want_v,

@@ -141,12 +141,15 @@ size_t rf_fourposter_candidates(const rf_model *m, rf_fp_effect *out, size_t max
 rf_status rf_fourposter_effect_find(const rf_model *m, const char *name, rf_fp_effect *out);
 
 /* Amplitude (SI units of the output) and phase (deg, relative to the pads'
- * reference, measured.h) of every row of meas predicted by the linear model
- * m with the effects e[0..n) at values v. RF_EINVAL for a quarter car or a
- * model the effects make invalid; RF_ENOMEM. */
+ * reference, measured.h) of every row of meas predicted by model m with the
+ * effects e[0..n), n <= 2, at values v (second parameters v2, NULL when
+ * none): linear ones by the FRF, corner effects by the rig on nthreads
+ * threads (0: the number of cores), as the diagnosis predicts its final
+ * model (rf_fp_diagnosis's effects, effect_value, effect_value2). RF_EINVAL
+ * for a quarter car or a model the effects make invalid; RF_ENOMEM. */
 rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const double *v,
-                                size_t n, const rf_measured *meas, double *amp,
-                                double *phase_deg);
+                                const double *v2, size_t n, const rf_measured *meas,
+                                unsigned nthreads, double *amp, double *phase_deg);
 
 typedef struct {
     /* threads for the rig runs of a prediction: 0 = the number of cores, 1

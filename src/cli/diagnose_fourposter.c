@@ -242,7 +242,7 @@ static void write_text(const rf_fp_diagnosis *d, const rf_system *s, const char 
 
 /* One gnuplot index per (output, input, road amplitude), as diagnose.gp reads. */
 static int write_table(const char *path, const rf_model *m, const rf_system *s,
-                       const rf_measured *meas, const rf_fp_diagnosis *d)
+                       const rf_measured *meas, const rf_fp_diagnosis *d, unsigned nthreads)
 {
     size_t n = meas->n, i, j, o;
     double *v = malloc(4 * n * sizeof *v);
@@ -250,9 +250,9 @@ static int write_table(const char *path, const rf_model *m, const rf_system *s,
     FILE *f = NULL;
     int rc = 0, block = 0;
     if (!v || !done) { rc = cli_fail("diagnose", "out of memory"); goto out; }
-    if (rf_fourposter_predict(m, NULL, NULL, 0, meas, v, v + n) != RF_OK ||
-        rf_fourposter_predict(m, d->effects, d->effect_value, d->neffects, meas, v + 2 * n,
-                              v + 3 * n) != RF_OK) {
+    if (rf_fourposter_predict(m, NULL, NULL, NULL, 0, meas, nthreads, v, v + n) != RF_OK ||
+        rf_fourposter_predict(m, d->effects, d->effect_value, d->effect_value2, d->neffects,
+                              meas, nthreads, v + 2 * n, v + 3 * n) != RF_OK) {
         rc = cli_fail("diagnose", "prediction failed for the table");
         goto out;
     }
@@ -312,7 +312,7 @@ int cli_diagnose_fourposter(const cli_common *c, const rf_model *m, const rf_sys
     st = rf_fourposter_diagnose(m, &meas, ncand ? cands : NULL, ncand, &opt, d);
     if (st != RF_OK) {
         r = cli_fail("diagnose", "%s: %s", meas_path, rf_strerror(st));
-    } else if (table && (r = write_table(table, m, s, &meas, d)) != 0) {
+    } else if (table && (r = write_table(table, m, s, &meas, d, nthreads)) != 0) {
         /* message printed */
     } else if (json) {
         r = write_json(d, s);

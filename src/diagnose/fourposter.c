@@ -224,7 +224,9 @@ static void predictor_free(predictor *p)
     free(p->f);
     free(p->row_f);
     free(p->h);
-    memset(p, 0, sizeof *p);
+    p->f = NULL;   /* freeing again (after a failed init) is harmless */
+    p->row_f = NULL;
+    p->h = NULL;
 }
 
 static rf_status predictor_init(predictor *p, const rf_model *m, const rf_measured *meas)
@@ -346,21 +348,6 @@ static rf_status apply(const rf_model *base, const rf_fp_effect *e, const double
     return rf_model_validate(m, NULL, NULL, 0) == RF_OK ? RF_OK : RF_EINVAL;
 }
 
-rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const double *v,
-                                size_t n, const rf_measured *meas, double *amp,
-                                double *phase_deg)
-{
-    predictor p;
-    rf_model mm;
-    rf_status st;
-    if (!m || !meas || !amp || !phase_deg || (n && (!e || !v)) || m->kind == RF_QUARTER)
-        return RF_EINVAL;
-    if ((st = apply(m, e, v, n, &mm)) != RF_OK) return st;
-    if ((st = predictor_init(&p, m, meas)) != RF_OK) return st;
-    st = predictor_run(&p, &mm, amp, phase_deg);
-    predictor_free(&p);
-    return st;
-}
 
 /* ---- the diagnosis's working state --------------------------------------- */
 
@@ -1526,6 +1513,76 @@ static rf_status refit_chosen(fp *d, rf_fp_diagnosis *out)
     return predict(d, &cd->effect, cd->value, cd->value2);
 }
 
+static void fp_close(fp *d)
+{
+    predictor_free(&d->p);
+    free(d->amp);
+    free(d->held);
+    free(d->row_pt);
+    free(d->pt_in);
+    free(d->pt_f);
+    free(d->pt_st);
+    free(d->pt_need);
+    free(d->pt_h);
+    rf_parallel_free(d->pool);
+}
+
+/* The working state for model m and the rows of meas, every row in the
+ * set; fp_close frees it, also after a failure. */
+static rf_status fp_open(fp *d, const rf_model *m, const rf_measured *meas, unsigned nthreads)
+{
+    size_t n = meas->n;
+    rf_status st;
+    memset(d, 0, sizeof *d);
+    d->m = m;
+    d->meas = meas;
+    if ((st = predictor_init(&d->p, m, meas)) != RF_OK) return st;
+    d->amp = malloc(5 * n * sizeof *d->amp);
+    d->held = malloc(n);
+    if (!d->amp || !d->held) return RF_ENOMEM;
+    d->ph = d->amp + n;
+    d->mean = d->amp + 2 * n;
+    d->h2 = d->amp + 3 * n;
+    d->h3 = d->amp + 4 * n;
+    d->harm = 1;
+    memset(d->held, 0, n);
+    if ((st = make_points(d)) != RF_OK) return st;
+    /* without threads (none wanted, or none to be had) on this one: the
+     * result is the same */
+    if (nthreads != 1) d->pool = rf_parallel_alloc(nthreads);
+    d->set = SET_ALL;
+    d->refine_step = 0.25;
+    d->rig = rf_rig_options_default();
+    d->rig.steady_tol = FP_RIG_STEADY_TOL;
+    d->rig.max_time_s = FP_RIG_MAX_TIME_S;
+    return RF_OK;
+}
+
+rf_status rf_fourposter_predict(const rf_model *m, const rf_fp_effect *e, const double *v,
+                                const double *v2, size_t n, const rf_measured *meas,
+                                unsigned nthreads, double *amp, double *phase_deg)
+{
+    fp d;
+    rf_status st;
+    if (!m || !meas || !amp || !phase_deg || (n && (!e || !v)) || n > 2 ||
+        m->kind == RF_QUARTER)
+        return RF_EINVAL;
+    if ((st = fp_open(&d, m, meas, nthreads)) == RF_OK) {
+        d.nfixed = n == 2;
+        if (n == 2) {
+            d.fixed = e[0];
+            d.fixed_value = v[0];
+        }
+        st = predict(&d, n ? &e[n - 1] : NULL, n ? v[n - 1] : 0, n && v2 ? v2[n - 1] : NAN);
+    }
+    if (st == RF_OK) {
+        memcpy(amp, d.amp, meas->n * sizeof *amp);
+        memcpy(phase_deg, d.ph, meas->n * sizeof *phase_deg);
+    }
+    fp_close(&d);
+    return st;
+}
+
 rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
                                  const rf_fp_effect *cands, size_t ncand,
                                  const rf_fp_options *opt, rf_fp_diagnosis *out)
@@ -1545,30 +1602,8 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
         auto_cands = 1;
     }
     memset(out, 0, sizeof *out);
-    memset(&d, 0, sizeof d);
-    d.m = m;
-    d.meas = meas;
     n = meas->n;
-    if ((st = predictor_init(&d.p, m, meas)) != RF_OK) return st;
-    d.amp = malloc(5 * n * sizeof *d.amp);
-    d.held = malloc(n);
-    st = RF_ENOMEM;
-    if (!d.amp || !d.held) goto done;
-    d.ph = d.amp + n;
-    d.mean = d.amp + 2 * n;
-    d.h2 = d.amp + 3 * n;
-    d.h3 = d.amp + 4 * n;
-    d.harm = 1;
-    memset(d.held, 0, n);
-    if ((st = make_points(&d)) != RF_OK) goto done;
-    /* without threads (none wanted, or none to be had) on this one: the
-     * result is the same */
-    if (opt && opt->nthreads != 1) d.pool = rf_parallel_alloc(opt->nthreads);
-    d.set = SET_ALL;
-    d.refine_step = 0.25;
-    d.rig = rf_rig_options_default();
-    d.rig.steady_tol = FP_RIG_STEADY_TOL;
-    d.rig.max_time_s = FP_RIG_MAX_TIME_S;
+    if ((st = fp_open(&d, m, meas, opt ? opt->nthreads : 0)) != RF_OK) goto done;
     out->n_rows = n;
     out->heldout_amp_m = hold_out(&d);
     for (i = 0; i < n; i++) out->n_heldout += d.held[i];
@@ -1666,15 +1701,6 @@ rf_status rf_fourposter_diagnose(const rf_model *m, const rf_measured *meas,
     report(opt, FP_STEPS(ncand), ncand, "");
     st = RF_OK;
 done:
-    predictor_free(&d.p);
-    free(d.amp);
-    free(d.held);
-    free(d.row_pt);
-    free(d.pt_in);
-    free(d.pt_f);
-    free(d.pt_st);
-    free(d.pt_need);
-    free(d.pt_h);
-    rf_parallel_free(d.pool);
+    fp_close(&d);
     return st;
 }
