@@ -53,6 +53,15 @@ if [ "$(grep -c '^{"batch": {"case": [0-9]*, "list": "examples/diagnose_batch.tx
    [ "$(wc -l <"$tmp/batch.jsonl")" -eq "$ncase" ]; then ok
 else bad "diagnose --batch --json: not one JSON line per case: $(head -c 300 "$tmp/batch.jsonl")"; fi
 "$bin" diagnose --batch $list -j 2 | cmp -s - "$tmp/batch.txt" && ok || bad "diagnose --batch: -j 2 differs from -j 1"
+# its captures go to $TMPDIR and leave nothing there; one it cannot write to fails cleanly
+mkdir "$tmp/td"
+TMPDIR="$tmp/td" "$bin" diagnose --batch $list --shard 1/3 -j 1 >"$tmp/td.out" 2>/dev/null
+if [ $? -eq 0 ] && [ -z "$(ls -A "$tmp/td")" ] && [ -s "$tmp/td.out" ] &&
+   head -c "$(wc -c <"$tmp/td.out")" "$tmp/batch.txt" | cmp -s - "$tmp/td.out"; then ok
+else bad "diagnose --batch with TMPDIR: output or leftovers wrong"; fi
+TMPDIR="$tmp/no-such-dir" "$bin" diagnose --batch $list --shard 1/3 -j 1 >"$tmp/td.out" 2>"$tmp/td.err"
+if [ $? -ne 0 ] && grep -q "cannot make a temporary file" "$tmp/td.err"; then ok
+else bad "diagnose --batch: an unwritable TMPDIR not reported: $(cat "$tmp/td.err")"; fi
 for split in 3 4 10; do   # 10 > the cases: some shards are empty
     mkdir -p "$tmp/d$split"
     i=1

@@ -120,6 +120,10 @@ char *cli_frf_fmt_row(char *p, double f_hz, const double complex *h, size_t nout
  * Prints the error and returns CLI_EXIT_USAGE for anything else. */
 int cli_threads(const char *verb, const char *jobs_text, unsigned *nthreads);
 
+/* An anonymous temporary file in $TMPDIR (default /tmp), open for reading
+ * and writing, gone when closed; NULL on failure. */
+FILE *cli_tmpfile(void);
+
 /* Progress of a loop over points on stderr when it is a terminal: at most
  * one "\rridefrf VERB: DONE/TOTAL UNIT" a second (so runs under a second
  * show nothing), the line cleared by cli_progress_end. */

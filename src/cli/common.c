@@ -1,6 +1,7 @@
 /* ridefrf CLI — argument scanning, model loading and number output. */
 #include <math.h>
 #include <stdarg.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -287,4 +288,18 @@ void cli_progress_end(cli_progress *p)
 {
     if (p->shown) fputs("\r\033[K", stderr);
     p->shown = 0;
+}
+
+FILE *cli_tmpfile(void)
+{
+    const char *dir = getenv("TMPDIR");
+    char path[4096];
+    FILE *f;
+    int fd;
+    if (!dir || !*dir) dir = "/tmp";
+    if (snprintf(path, sizeof path, "%s/ridefrf.XXXXXX", dir) >= (int)sizeof path) return NULL;
+    if ((fd = mkstemp(path)) < 0) return NULL;
+    unlink(path);   /* anonymous: nothing is left behind, whatever happens next */
+    if (!(f = fdopen(fd, "w+"))) close(fd);
+    return f;
 }

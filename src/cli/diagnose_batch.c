@@ -105,7 +105,7 @@ static int run_captured(const batch_case *c, cli_diag_stage stage, int fd, FILE 
     FILE *stream = fd == STDOUT_FILENO ? stdout : stderr;
     int saved, rc;
     fflush(stream);
-    *cap = tmpfile();
+    *cap = cli_tmpfile();
     saved = *cap ? dup(fd) : -1;
     if (saved < 0 || dup2(fileno(*cap), fd) < 0) {
         if (saved >= 0) close(saved);
@@ -191,7 +191,7 @@ static int put_case(const batch_list *l, size_t k, int status, FILE *out, int js
     const batch_case *c = &l->c[k];
     int i = 1 + c->nopt;
     if (json) {
-        FILE *meta = tmpfile();
+        FILE *meta = cli_tmpfile();
         rf_json j;
         if (!meta) return cli_fail("diagnose", "--batch: cannot make a temporary file");
         rf_json_init(&j, meta);
