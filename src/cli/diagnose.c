@@ -375,14 +375,7 @@ static int records_route(const char *const *data, size_t ndata, int holdout,
         *rc = cli_fail("diagnose", "%s", err);
         return 1;
     }
-    yes = ts.act != NULL;
-    {   /* a free decay: the road still */
-        size_t k, w;
-        int still = 1;
-        for (k = 1; k < ts.n && still; k++)
-            for (w = 0; w < ts.nroad; w++) still &= ts.road[w][k] == ts.road[w][0];
-        yes |= still;
-    }
+    yes = ts.act != NULL || rf_timeseries_road_still(&ts);   /* forced, or a free decay */
     if (!yes && mode == RF_SINES_AUTO && rf_sines_detect(&ts, &mode, NULL, 0, err, sizeof err) == RF_OK)
         yes = mode == RF_SINES_BROADBAND;
     rf_timeseries_free(&ts);
