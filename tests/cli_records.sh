@@ -129,6 +129,14 @@ awk '{exit !(NF == 3 && $1 > 3 && $2 < 0.5 && $3 < 0.02)}' "$tmp/h" && ok || bad
 tr -d '\n ' <"$tmp/j" | grep -q '"ms":{"value":300,"sigma":[^,]*,"model_value":300,"state":"notdeterminedbythedata"}' && ok || bad "halfcar_drop: the mass scale kept"
 grep '^#' "$tmp/dhs" | tail -1 | grep -qx '# t z pitch zu_f zu_r travel_f travel_r z_acc pitch_acc' && ok || bad "halfcar_drop series header"
 [ "$(grep -vc '^#' "$tmp/dhs")" -eq 3001 ] && ok || bad "halfcar_drop series: the record's samples"
+# its sensor noise: pitch and pitch_acc of a drop at the CG do not move above their noise
+# and are not counted; z's is the records' 20 um against z's own RMS
+tr -d '\n ' <"$tmp/j" | sed -n 's/.*"noise":{"nrmse":[^,]*,"outputs":{"z":{"nrmse":\([-0-9.e+]*\),"estimate":"signal"},"pitch":{"nrmse":[^,]*,"estimate":"noise_only"}.*"pitch_acc":{"nrmse":[^,]*,"estimate":"noise_only"}}}.*/\1/p' >"$tmp/nz"
+want=$(for f in 20 40; do grep -v '^#' $c/drop_${f}mm.ts | awk '{s += $4 * $4; n++} END {print 4e-10 / (s / n)}'; done | awk '{s += $1} END {print sqrt(s / 2)}')
+awk -v g="$(cat "$tmp/nz")" -v w="$want" 'BEGIN {exit !(g != "" && g > 0.85 * w && g < 1.15 * w)}' && ok || bad "halfcar_drop: z noise $(cat "$tmp/nz"), want $want"
+for f in 20 40; do awk '/^#/ {print; next} {$11 = 0; print}' $c/drop_${f}mm.ts >"$tmp/d$f.ts"; done
+"$bin" diagnose $c/model.car "$tmp/d20.ts" "$tmp/d40.ts" >"$tmp/txt" && ok || bad "halfcar_drop, pitch_acc zero: run"
+grep -qx 'sensor noise (estimated from the data): NRMSE [0-9.]* % over 6 of 8 outputs; noise alone, not counted (no motion above it): pitch; not estimated, taken as 0 (the third differences vanish): pitch_acc' "$tmp/txt" && ok || bad "halfcar_drop: the noise line: $(grep 'sensor noise' "$tmp/txt")"
 # ... with the file's front spring 9 % stiff as well: friction and ksf fitted jointly
 "$bin" diagnose $c/model.car $c/drop_20mm.ts $c/drop_40mm.ts --holdout $c/drop_30mm.ts --json \
     -s ksf=17500 >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop ksf run: $(cat "$tmp/e")"

@@ -65,6 +65,33 @@ extern "C" {
 #define RF_REC_DECAY_OFFREST 0.01
 #define RF_REC_MAX_DECAY 64
 
+/* Sensor noise of each output column (rf_records_diagnosis.noise), from
+ * third differences (rf_diag_noise_sigma: they cancel a smooth signal and keep
+ * the sample-to-sample noise) of the measured signal, or of the final
+ * model's residual where the signal itself reaches them: the residual's
+ * below RF_REC_NOISE_NYQUIST of the signal's means content near the Nyquist
+ * frequency (a white actuator force on an acceleration) that the model
+ * explains. Its estimate is then the noise while the residual is white at
+ * that level (RMS about its mean within RF_REC_NOISE_WHITE of it), else an
+ * upper bound (the residual holds model error as well). A column whose RMS
+ * about its mean is within RF_REC_NOISE_ONLY of its noise does not move
+ * above it (a symmetric drop's pitch): not counted in the figure. */
+#define RF_REC_NOISE_NYQUIST 0.8
+#define RF_REC_NOISE_WHITE 1.5
+#define RF_REC_NOISE_ONLY 2.0
+typedef enum {
+    RF_REC_NOISE_SIGNAL = 0,   /* the measured signal's third differences */
+    RF_REC_NOISE_RESIDUAL,     /* the final model's residual (content near Nyquist) */
+    RF_REC_NOISE_UPPER,        /* the same, the residual not white: an upper bound */
+    RF_REC_NOISE_ONLY_NOISE,   /* no motion above the noise: not counted */
+    RF_REC_NOISE_NONE          /* not estimated: the third differences vanish
+                                  (noiseless or quantised data); taken as 0 */
+} rf_rec_noise;
+
+/* Name of a noise estimate's kind, as JSON prints it ("signal", "residual",
+ * "upper_bound", "noise_only", "not_estimated"). */
+const char *rf_rec_noise_name(rf_rec_noise how);
+
 /* The shape of one output's decay. */
 typedef struct {
     size_t nhalf;              /* half-cycles counted */
@@ -126,6 +153,15 @@ typedef struct {
     int corner_at_bound[RF_RIG_CAR_MAX_EFFECTS];
     int corner_sides;            /* a full car: left and right fitted apart (the decays
                                     roll); else one F per axle */
+    struct {                     /* sensor noise per column of the fit records */
+        double nrmse;            /* σ / RMS of the column (RMS over the records) */
+        rf_rec_noise how;
+    } noise[RF_UPDATE_MAX_OUT];
+    double noise_nrmse;          /* RMS of noise[].nrmse over the columns where it was
+                                    estimated and that move (NAN: none) */
+    double noise_loss;           /* the loss sensor noise alone gives, from noise[] (every
+                                    column, as the loss counts them); the unexplained-gap
+                                    test compares the fit with it */
     int unsure;
     char why[256];
 } rf_records_diagnosis;
@@ -165,6 +201,11 @@ rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double
  * y[j * ns + k] (rf_rig_car_drive). */
 rf_status rf_records_car_predict(const rf_model *m, const rf_corner_effect *fx, size_t nfx,
                                  const rf_record *r, double *y);
+
+/* Outputs of diagnosis d's final model (its corner friction, nonlinear
+ * effect or linear part, actuator times its gain) on record r from rest or
+ * r->x0, column j at sample k in y[j * ns + k]. */
+rf_status rf_records_final_predict(const rf_records_diagnosis *d, const rf_record *r, double *y);
 
 /* One row of the held-out table: the estimate and both models' road FRF. */
 typedef struct {

@@ -168,6 +168,29 @@ static void json_corner(rf_json *j, const rf_records_diagnosis *d, const rf_syst
     rf_json_end_object(j);
 }
 
+/* "noise": the figure over the columns that move and per output how. */
+static void json_noise(rf_json *j, const rf_records_diagnosis *d, const rf_system *s,
+                       const rf_record *r)
+{
+    size_t i;
+    rf_json_key(j, "noise");
+    rf_json_begin_object(j);
+    rf_json_key(j, "nrmse"); rf_json_number(j, d->noise_nrmse);
+    rf_json_key(j, "outputs");
+    rf_json_begin_object(j);
+    for (i = 0; i < r->nout; i++) {
+        rf_output o;
+        rf_system_output(s, r->out[i], &o);
+        rf_json_key(j, o.name);
+        rf_json_begin_object(j);
+        rf_json_key(j, "nrmse"); rf_json_number(j, d->noise[i].nrmse);
+        rf_json_key(j, "estimate"); rf_json_string(j, rf_rec_noise_name(d->noise[i].how));
+        rf_json_end_object(j);
+    }
+    rf_json_end_object(j);
+    rf_json_end_object(j);
+}
+
 static void json_shape(rf_json *j, const char *key, const rf_decay_shape *d)
 {
     rf_json_key(j, key);
@@ -409,10 +432,59 @@ static int write_json(const rf_records_diagnosis *d, const rf_system *s, const r
     cli_json_unsure(&j, d->unsure, d->why);
     json_at_bound(&j, d, s);
     json_fit(&j, d);
+    json_noise(&j, d, s, &rec[0]);
     if (d->ndecay) json_decays(&j, d, s, rec, nrec, hold);
     if (d->has_holdout) json_holdout(&j, d, s, hold);
     rf_json_end_object(&j);
     return rf_json_finish(&j) == RF_OK ? 0 : cli_fail("diagnose", "write error on stdout");
+}
+
+/* The outputs whose noise estimate is of kind how, after text (none: nothing). */
+static void noise_columns(const rf_records_diagnosis *d, const rf_system *s, const rf_record *r,
+                          rf_rec_noise how, const char *text)
+{
+    size_t j, n = 0;
+    for (j = 0; j < r->nout; j++)
+        if (d->noise[j].how == how) {
+            rf_output o;
+            rf_system_output(s, r->out[j], &o);
+            printf("%s%s", n++ ? ", " : text, o.name);
+        }
+}
+
+/* The sensor-noise line: the figure over the columns that move, and how it
+ * was found where not from the signals' own third differences. */
+static void write_noise(const rf_records_diagnosis *d, const rf_system *s, const rf_record *r)
+{
+    size_t j, upper = 0, only = 0, none = 0;
+    for (j = 0; j < r->nout; j++) {
+        upper += d->noise[j].how == RF_REC_NOISE_UPPER;
+        only += d->noise[j].how == RF_REC_NOISE_ONLY_NOISE;
+        none += d->noise[j].how == RF_REC_NOISE_NONE;
+    }
+    if (only == 0 && none == r->nout)
+        printf("sensor noise: not estimated (the third differences vanish: noiseless or "
+               "quantised data); taken as 0");
+    else if (only + none == r->nout)
+        printf("sensor noise (estimated from the data): no output moves above it");
+    else if (only + none == 0)
+        printf("sensor noise (estimated from the data): NRMSE %s%.3g %% over all outputs",
+               upper ? "at most " : "", 100 * d->noise_nrmse);
+    else
+        printf("sensor noise (estimated from the data): NRMSE %s%.3g %% over %zu of %zu outputs",
+               upper ? "at most " : "", 100 * d->noise_nrmse, r->nout - only - none, r->nout);
+    noise_columns(d, s, r, RF_REC_NOISE_RESIDUAL, "; from the fitted model's residual (the "
+                  "signal has content near the Nyquist frequency, which its third differences "
+                  "would count as noise): ");
+    noise_columns(d, s, r, RF_REC_NOISE_UPPER, "; an upper bound from the fitted model's "
+                  "residual (content near the Nyquist frequency, and the residual is not noise "
+                  "alone): ");
+    noise_columns(d, s, r, RF_REC_NOISE_ONLY_NOISE, "; noise alone, not counted (no motion "
+                  "above it): ");
+    if (only || none < r->nout)
+        noise_columns(d, s, r, RF_REC_NOISE_NONE, "; not estimated, taken as 0 (the third "
+                      "differences vanish): ");
+    printf("\n");
 }
 
 /* The rest of a line of candidates: name and validation loss each. */
@@ -459,8 +531,7 @@ static void text_head(const rf_records_diagnosis *d, const rf_system *s, const c
         printf("inputs: %zu pads, fitted together in time; gaps from the response relative to "
                "pad %s (the model's side from its outputs simulated from every pad)\n", s->nw,
                s->wheel[d->ref_pad]);
-    printf("sensor noise (estimated from the data): NRMSE %.3g %% over all outputs\n",
-           100 * sqrt(d->up.noise_loss / (double)(l[0].rec.nout * n)));
+    write_noise(d, s, &l[0].rec);
     printf("gap before: %.4g dB RMS (%s), NRMSE %.4g %% in time\n", d->gap_before_db,
            d->ndecay ? "road FRF against the estimate; free decays: amplitude per half-cycle"
                      : "road FRF against the estimate", 100 * d->nrmse_before);
@@ -646,9 +717,7 @@ static int write_holdout_series(const char *path, const rf_records_diagnosis *d,
     size_t i, k;
     rf_status st;
     if (!y) return cli_fail("diagnose", "out of memory");
-    if ((st = d->ncorner ? rf_records_car_predict(&d->fitted, d->corner, d->ncorner, r, y)
-              : d->nl.neffect ? rf_nlrec_predict(&d->fitted, &d->fx, d->up.gain, r, 0, y)
-                                             : rf_update_predict(&d->fitted, d->up.gain, r, 0, y)) != RF_OK) {
+    if ((st = rf_records_final_predict(d, r, y)) != RF_OK) {
         free(y);
         return cli_fail("diagnose", "--holdout-series: %s", rf_strerror(st));
     }

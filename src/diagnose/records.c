@@ -670,6 +670,88 @@ static rf_status nrmse_final(const rf_model *m, const rf_rig_effects *fx, double
     return st;
 }
 
+rf_status rf_records_final_predict(const rf_records_diagnosis *d, const rf_record *r, double *y)
+{
+    if (!d || !r || !y) return RF_EINVAL;
+    if (d->ncorner) return rf_records_car_predict(&d->fitted, d->corner, d->ncorner, r, y);
+    return predict(&d->fitted, &d->fx, d->up.gain, r, y);
+}
+
+const char *rf_rec_noise_name(rf_rec_noise how)
+{
+    static const char *const name[] = {"signal", "residual", "upper_bound", "noise_only",
+                                       "not_estimated"};
+    return (unsigned)how < sizeof name / sizeof *name ? name[how] : "?";
+}
+
+/* Pooled over the fit records, per column: the signal's and the residual's
+ * third-difference noise variances, the signal's and the residual's
+ * variances, and the loss share of the chosen estimate. */
+typedef struct { double sig2, res2, var, rvar, ms, sh_sig, sh_res; } noise_sums;
+
+static rf_status noise_add(const rf_records_diagnosis *d, const rf_record *r, noise_sums *ns)
+{
+    double *y = malloc((r->nout + 1) * r->ns * sizeof *y), *e;
+    size_t j, k;
+    rf_status st;
+    if (!y) return RF_ENOMEM;
+    e = y + r->nout * r->ns;
+    if ((st = rf_records_final_predict(d, r, y)) == RF_OK)
+        for (j = 0; j < r->nout; j++) {
+            double s, q, ms = 0;
+            for (k = 0; k < r->ns; k++) {
+                e[k] = r->y[j][k] - y[j * r->ns + k];
+                ms += r->y[j][k] * r->y[j][k];
+            }
+            ms /= (double)r->ns;
+            s = rf_diag_noise_sigma(r->y[j], r->ns);
+            q = rf_diag_noise_sigma(e, r->ns);
+            ns[j].sig2 += s * s;
+            ns[j].res2 += q * q;
+            ns[j].var += power(r->y[j], r->ns);
+            ns[j].rvar += power(e, r->ns);
+            ns[j].sh_sig += ms > 0 ? s * s / ms : 0;   /* as update.h's noise loss */
+            ns[j].sh_res += ms > 0 ? q * q / ms : 0;
+        }
+    free(y);
+    return st;
+}
+
+/* The sensor noise of the fit records' columns (records.h: rf_rec_noise):
+ * out->noise, noise_nrmse and noise_loss. */
+static rf_status noise_estimate(const rf_record *rec, size_t nrec, rf_records_diagnosis *out)
+{
+    noise_sums ns[RF_UPDATE_MAX_OUT];
+    double sum = 0;
+    size_t r, j, counted = 0;
+    rf_status st = RF_OK;
+    memset(ns, 0, sizeof ns);
+    for (r = 0; r < nrec && st == RF_OK; r++) st = noise_add(out, &rec[r], ns);
+    if (st != RF_OK) return st;
+    out->noise_loss = 0;
+    for (j = 0; j < rec[0].nout; j++) {
+        const noise_sums *n = &ns[j];
+        int res = n->res2 < RF_REC_NOISE_NYQUIST * RF_REC_NOISE_NYQUIST * n->sig2;
+        double sh = res ? n->sh_res : n->sh_sig, n2 = res ? n->res2 : n->sig2;
+        rf_rec_noise how = !(n2 > 0) ? RF_REC_NOISE_NONE
+                         : n->var <= RF_REC_NOISE_ONLY * RF_REC_NOISE_ONLY * n2
+                             ? RF_REC_NOISE_ONLY_NOISE
+                         : !res ? RF_REC_NOISE_SIGNAL
+                         : n->rvar <= RF_REC_NOISE_WHITE * RF_REC_NOISE_WHITE * n->res2
+                             ? RF_REC_NOISE_RESIDUAL
+                             : RF_REC_NOISE_UPPER;
+        out->noise[j].how = how;
+        out->noise[j].nrmse = sqrt(sh / (double)nrec);
+        out->noise_loss += sh;
+        if (how != RF_REC_NOISE_ONLY_NOISE && how != RF_REC_NOISE_NONE) {
+            sum += sh / (double)nrec;
+            counted++;
+        }
+    }
+    out->noise_nrmse = counted ? sqrt(sum / (double)counted) : NAN;
+    return RF_OK;
+}
+
 /* Median condition of the two inputs over the records that have two. */
 static double median_cond(const est *e, size_t n)
 {
@@ -904,6 +986,8 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
             goto done;
     }
 
+    if ((st = noise_estimate(rec, nrec, out)) != RF_OK) goto done;
+
     /* honesty: what the data cannot decide */
     for (t = 0; t < out->up.nparam; t++)
         if (out->up.p[t].state == RF_UP_AT_BOUND) {
@@ -952,19 +1036,19 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     /* the final model's cross-validated loss: the effects' when any is kept */
     val = out->nl.neffect ? out->nl.val_after : out->ncorner ? cval : out->up.val_loss_after;
     if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
-        val > RF_REC_UNEXPLAINED * (out->ncorner ? cnoise : out->up.noise_loss)) {
+        val > RF_REC_UNEXPLAINED * (out->ncorner ? cnoise : out->noise_loss)) {
         snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
                  "the model fitted to the others than the fit itself", val /
                  (out->up.loss_after > 0 ? out->up.loss_after : 1));
         because(out, why);
     }
-    if (out->up.loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
+    if (out->up.loss_after > RF_REC_UNEXPLAINED * out->noise_loss) {
         snprintf(why, sizeof why, "a gap remains that %s (NRMSE %.3g %%, sensor noise alone "
                  "%.3g %%): an unmodelled effect", out->nl.sought ?
                  "neither the model's linear parameters nor up to two effects of the catalogue "
                  "explain" :
                  "the model's linear parameters do not explain", 100 * out->nrmse_after,
-                 100 * sqrt(out->up.noise_loss / (double)(rec[0].nout * nrec)));
+                 100 * sqrt(out->noise_loss / (double)(rec[0].nout * nrec)));
         because(out, why);
     }
 done:
