@@ -114,12 +114,32 @@ grep -q '^free decays (no excited band)' "$tmp/txt" && ok || bad "drop text: no 
 grep -q '^decay .*drop0.02.ts zs: [0-9]* half-cycles' "$tmp/txt" && ok || bad "drop text: decay line"
 "$bin" rig $qd --series "$tmp/still.ts" --release 0.02 --outputs zs >"$tmp/drop_zs.ts"
 expect_error "drop_zs.ts: a free-decay record (the road is still, no actuator) needs a column for every DOF of the model, its first row the released state: 'zu' is missing" diagnose $qd "$tmp/drop_zs.ts" --mode record
-expect_error "--holdout-table: $tmp/drop0.03.ts is a free decay, which has no frequency response" diagnose $qd "$tmp/drop0.02.ts" --holdout "$tmp/drop0.03.ts" --holdout-table "$tmp/x"
+# suspension friction of 1500 N, beyond its search limit (30 % of the static tire load:
+# 1059 N), on two 4 s chirps (the rig's records: the CLI's plumbing; blind test in
+# tests/test_nlrecords.c): printed at the limit, not a finding, and unsure saying so
+for a in 0.008 0.012; do
+    awk -v a=$a 'BEGIN {print "# t zr"; for (k = 0; k < 2000; k++) {t = k / 500; printf "%.6f %.9g\n", t, a * (t < 0.5 ? 2 * t : 1) * sin(6.283185307179586 * (0.5 * t + 1.8 * t * t))}}' >"$tmp/c$a.ts"
+    "$bin" rig $qd --series "$tmp/c$a.ts" --effect friction_susp:F=1500 --outputs zs_acc,travel --noise 0.005 --seed 4 >"$tmp/fb$a.ts"
+done
+"$bin" diagnose $qd "$tmp/fb0.008.ts" "$tmp/fb0.012.ts" >"$tmp/txt" && ok || bad "friction at the limit: run"
+grep -q '^  friction_susp: F = 1059\.[0-9]* +/- [0-9.e+]* AT A SEARCH LIMIT' "$tmp/txt" && ok || bad "friction at the limit: the effect line"
+grep -qx 'UNSURE: friction_susp: F ended at its search limit (1059\.[0-9]*): not a finding' "$tmp/txt" && ok || bad "friction at the limit: unsure"
+# a held-out drop's table: amplitude per half-cycle, the first the release (30 mm)
+"$bin" diagnose $qd "$tmp/drop0.02.ts" --holdout "$tmp/drop0.03.ts" --holdout-table "$tmp/dt" >/dev/null && ok || bad "drop table run"
+grep '^#' "$tmp/dt" | tail -1 | grep -qx '# output half t_s meas_amp bare_amp fitted_amp meas_decrement bare_decrement fitted_decrement' && ok || bad "drop table header"
+awk '$1 == "zs" && $2 == 0 {exit !($3 < 0.01 && $4 > 0.0295 && $4 < 0.0305)}' "$tmp/dt" && grep -q '^zs 0 ' "$tmp/dt" && ok || bad "drop table: the release"
 # the half car's drops with friction (tests/data/cases/halfcar_drop): friction's
 # signature seen, 15 N in each suspension fitted through the four-poster rig
 c=tests/data/cases/halfcar_drop
 "$bin" diagnose $c/model.car $c/drop_20mm.ts $c/drop_40mm.ts --holdout $c/drop_30mm.ts --json \
-    --holdout-series "$tmp/dhs" >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop run: $(cat "$tmp/e")"
+    --holdout-series "$tmp/dhs" --holdout-table "$tmp/dt" >"$tmp/j" 2>"$tmp/e" && ok || bad "halfcar_drop run: $(cat "$tmp/e")"
+# its decay table: the fitted friction follows the measured half-cycles (3 % down to a
+# quarter of the first, 6 % below, near sticking), and the decrement grows as the
+# amplitude falls; the bare model's stays, so it rings on
+awk '$1 != "z" {next} $2 == 0 {a0 = $4} $4 != "nan" && $6 != "nan" {n++; d = $6 / $4 - 1; if (d < 0) d = -d; if (d > ($4 > a0 / 4 ? 0.03 : 0.06)) off++}
+     $7 != "nan" {if (!m++) {f = $7; fb = $8} l = $7; lb = $8; ab = $5; am = $4}
+     END {exit !(n >= 8 && !off && l > 1.5 * f && lb < 1.1 * fb && lb > 0.9 * fb && ab > 1.5 * am)}' "$tmp/dt" && ok || bad "halfcar_drop: the decay table"
+grep -q '^pitch ' "$tmp/dt" && bad "halfcar_drop table: pitch has no half-cycles" || ok
 grep -q '"friction_signature": true' "$tmp/j" && ok || bad "halfcar_drop: friction signature"
 fr() { tr -d '\n ' <"$tmp/j" | sed -n "s/.*\"effects\":\[.*{\"effect\":\"friction_susp_$1\",\"params\":{\"F\":\([-0-9.e+]*\)}.*/\1/p" | head -1; }
 awk -v a="$(fr f)" -v b="$(fr r)" 'BEGIN {exit !(a > 13.5 && a < 16.5 && b > 13.5 && b < 16.5)}' && ok || bad "halfcar_drop: friction $(fr f) $(fr r)"

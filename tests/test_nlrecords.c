@@ -5,7 +5,9 @@
  * sample step, the inputs in closed form, Coulomb friction regularised as
  * F·tanh(v/v0) (a stiff smooth law where the rig has exact stick–slip),
  * an asymmetric damper as two slopes, and uniform sensor noise. Chirps and a
- * random road (many random-phase sines), two fit records each. */
+ * random road (many random-phase sines), two fit records each; and, on 4 s
+ * records, the honesty of the search: friction beyond its search limit, and
+ * a progressive suspension spring that no effect of the catalogue models. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,12 +27,15 @@ typedef struct {
     double ms, mu, ks, kt;
     double c_comp, c_reb;        /* damper slopes (equal: linear) */
     double f_susp, f_body;       /* friction, N */
+    double k3_susp;              /* a progressive suspension spring k3·x³, N/m³ (no
+                                    effect of the catalogue) */
 } truth;
 
 typedef struct {
     int random;                  /* 0: chirp f0 -> f1; 1: random road */
     double amp, f0, f1;
     unsigned seed;
+    double dur;                  /* s (0: DUR) */
 } road_spec;
 
 
@@ -59,7 +64,7 @@ static void road(const road_spec *x, double t, double *z, double *zd)
             sd += ra[i] * w * cos(w * t + rp[i]);
         }
     } else {
-        double k = (x->f1 - x->f0) / DUR, ph = 2 * PI * (x->f0 * t + 0.5 * k * t * t);
+        double k = (x->f1 - x->f0) / (x->dur > 0 ? x->dur : DUR), ph = 2 * PI * (x->f0 * t + 0.5 * k * t * t);
         s = x->amp * sin(ph);
         sd = x->amp * cos(ph) * 2 * PI * (x->f0 + k * t);
     }
@@ -75,7 +80,8 @@ static void deriv(const void *qv, const void *xv, double t, const double *s, dou
     double zr, zrd, vrel = s[2] - s[3], fd, fs, ft;
     road(x, t, &zr, &zrd);
     fd = vrel < 0 ? q->c_comp * vrel : q->c_reb * vrel;
-    fs = q->ks * (s[0] - s[1]) + fd + q->f_susp * tanh(vrel / V0);
+    fs = q->ks * (s[0] - s[1]) + q->k3_susp * pow(s[0] - s[1], 3) + fd +
+         q->f_susp * tanh(vrel / V0);
     ft = q->kt * (zr - s[1]);
     d[0] = s[2];
     d[1] = s[3];
@@ -91,10 +97,10 @@ typedef struct {
 static void make_record(const truth *q, const road_spec *x, rec_buf *b)
 {
     double s[4] = {0, 0, 0, 0}, h = 1.0 / FS / SUB, t = 0;
-    size_t k;
+    size_t k, ns = x->dur > 0 ? (size_t)(x->dur * FS) : NS;
     int j;
     road_init(x);
-    for (k = 0; k < NS; k++) {
+    for (k = 0; k < ns; k++) {
         double zr, zrd, d[4];
         road(x, (double)k / FS, &zr, &zrd);
         deriv(q, x, t, s, d);
@@ -107,7 +113,7 @@ static void make_record(const truth *q, const road_spec *x, rec_buf *b)
         }
     }
     memset(&b->r, 0, sizeof b->r);
-    b->r.ns = NS;
+    b->r.ns = ns;
     b->r.dt_s = 1.0 / FS;
     b->r.u[0] = b->zr;
     b->r.nout = 2;
@@ -119,7 +125,7 @@ static void make_record(const truth *q, const road_spec *x, rec_buf *b)
 }
 
 static rec_buf bufs[2];
-static const truth nominal = {300, 40, 18000, 180000, 1200, 1200, 0, 0};
+static const truth nominal = {300, 40, 18000, 180000, 1200, 1200, 0, 0, 0};
 
 static void run(const truth *q, const road_spec *x, rf_records_diagnosis *d)
 {
@@ -146,7 +152,7 @@ static int only_terms(const rf_records_diagnosis *d, const char *allowed)
     return 1;
 }
 
-static const road_spec chirps[2] = {{0, 0.006, 0.5, 20, 1}, {0, 0.010, 0.5, 20, 2}};
+static const road_spec chirps[2] = {{0, 0.006, 0.5, 20, 1, 0}, {0, 0.010, 0.5, 20, 2, 0}};
 
 static void test_friction_susp(void)
 {
@@ -166,7 +172,7 @@ static void test_friction_susp(void)
 static void test_friction_body_random(void)
 {
     static rf_records_diagnosis d;
-    static const road_spec x[2] = {{1, 0.004, 0, 0, 3}, {1, 0.007, 0, 0, 4}};
+    static const road_spec x[2] = {{1, 0.004, 0, 0, 3, 0}, {1, 0.007, 0, 0, 4, 0}};
     truth q = nominal;
     q.f_body = 100;
     run(&q, x, &d);
@@ -252,6 +258,42 @@ static void test_none(void)
     CHECK(!d.unsure);
 }
 
+/* Honesty on short records (4 s): suspension friction of 1400 N, beyond
+ * its search limit (30 % of the static tire load, 1000 N here), slipping
+ * near wheel hop: reported at the limit, not as a finding, and the report
+ * unsure saying so. */
+static void test_friction_at_bound(void)
+{
+    static rf_records_diagnosis d;
+    static const road_spec x[2] = {{0, 0.008, 0.5, 15, 5, 4}, {0, 0.012, 0.5, 15, 6, 4}};
+    truth q = nominal;
+    q.f_susp = 1400;
+    run(&q, x, &d);
+    if (CHECK(d.nl.neffect >= 1)) {
+        CHECK(d.nl.eff[0].effect == RF_EFFECT_FRICTION_SUSP);
+        CHECK(d.nl.eff[0].at_bound[0]);
+        CHECK_CLOSE(d.nl.eff[0].p[0], 0.3 * 340 * 9.80665, 0, 0.01);
+    }
+    CHECK(d.unsure);
+    CHECK(strstr(d.why, "friction_susp: F ended at its search limit") != NULL);
+}
+
+/* A progressive suspension spring, which no effect of the catalogue models
+ * (tire_stiffening acts on the tire): the search is made and a gap is left,
+ * named as such. */
+static void test_unmodelled(void)
+{
+    static rf_records_diagnosis d;
+    static const road_spec x[2] = {{0, 0.010, 0.5, 15, 7, 4}, {0, 0.016, 0.5, 15, 8, 4}};
+    truth q = nominal;
+    q.k3_susp = 4e8;
+    run(&q, x, &d);
+    CHECK(d.nl.sought);
+    CHECK(d.unsure);
+    CHECK(strstr(d.why, "a gap remains that neither the model's linear parameters nor up to "
+                        "two effects of the catalogue explain") != NULL);
+}
+
 int main(void)
 {
     test_friction_susp();
@@ -260,5 +302,7 @@ int main(void)
     test_compound();
     test_two_effects();
     test_none();
+    test_friction_at_bound();
+    test_unmodelled();
     return check_summary();
 }

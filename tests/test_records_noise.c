@@ -1,5 +1,6 @@
 /* The records route's sensor-noise figure and its honesty
- * (src/diagnose/records.c: rf_records_diagnosis.noise). Records from an
+ * (src/diagnose/records.c: rf_records_diagnosis.noise), and a held-out
+ * drop's decay table (rf_records_decay_table). Records from an
  * independent simulator written here: the quarter car's Newton equations by
  * classical RK4 at a twentieth of the sample step, uniform sensor noise of
  * known size (σ = half-width/√3), against which each estimate is checked:
@@ -8,7 +9,9 @@
  *   acceleration has content up to the Nyquist frequency, so its third
  *   differences read several times the noise (checked here with our own
  *   median); the estimate comes from the fitted model's residual, and is
- *   within 15 % of the truth. */
+ *   within 15 % of the truth;
+ * - the decay table of a held-out drop against the simulator's noiseless
+ *   trace, read by our own peak finder. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,9 +199,81 @@ static void test_white_force(void)
     CHECK(!d.unsure);
 }
 
+/* Extremes about the final value (mean of the last tenth) between sign
+ * changes beyond 1 % of the first, down to 5 % of it: our own reading of a
+ * noiseless trace. */
+static size_t extremes(const double *y, size_t n, double *amp, size_t cap)
+{
+    double rest = 0, a0 = 0;
+    size_t k, m = 0;
+    int sign = 0;
+    for (k = n - n / 10; k < n; k++) rest += y[k];
+    rest /= (double)(n / 10);
+    for (k = 0; k < n; k++) a0 = fmax(a0, fabs(y[k] - rest));
+    for (k = 0; k < n; k++) {
+        double v = y[k] - rest;
+        int sg = v > 0.01 * a0 ? 1 : v < -0.01 * a0 ? -1 : 0;
+        if (sg && sg != sign) {
+            if (m && amp[m - 1] < 0.05 * amp[0]) break;
+            if (m == cap) break;
+            amp[m++] = 0;
+            sign = sg;
+        }
+        if (m && sg == sign) amp[m - 1] = fmax(amp[m - 1], fabs(v));
+    }
+    while (m > 1 && amp[m - 1] < 0.05 * amp[0]) m--;
+    return m;
+}
+
+/* The held-out drop's decay table: the measured amplitudes are the
+ * simulator's (to its noise), the final model's follow them, the bare
+ * model's (damper twice the truth) fall faster; decrements ln(A_i/A_i+2). */
+static void test_decay_table(void)
+{
+    static rf_records_diagnosis d;
+    static rec_buf drop[4];   /* two to fit, the held-out one, and it without noise */
+    rf_model m = quarter_car(rig.ms, rig.mu, rig.ks, 2 * rig.cs, rig.kt, 0);
+    excitation x = {0, NULL};
+    double amp[64];
+    rf_record rec[2];
+    rf_records_decay_row *rows;
+    size_t r, n, i, na, nz = 0, nb = 0;
+    for (r = 0; r < 4; r++) {
+        double s0[2], lift = r < 3 ? 0.01 * (1.0 + 0.7 * (double)r) : 0.024;
+        s0[0] = lift;
+        s0[1] = lift * rig.ks / (rig.ks + rig.kt);
+        make_record(&x, s0, DROP_NS, r < 3 ? 2e-5 : 0, 0, 21 + (unsigned)(r % 3), &drop[r]);
+    }
+    rec[0] = drop[0].r;
+    rec[1] = drop[1].r;
+    CHECK(rf_records_diagnose(&m, rec, 2, &drop[2].r, NULL, &d) == RF_OK);
+    CHECK_CLOSE(param(&d, "cs")->value, rig.cs, 0, 0.05);
+    CHECK(rf_records_decay_table(&m, &d, &drop[2].r, &rows, &n) == RF_OK);
+    na = extremes(drop[3].y[0], DROP_NS, amp, 64);
+    CHECK(na >= 4);
+    for (i = 0; i < n; i++) {
+        const rf_records_decay_row *q = &rows[i];
+        if (q->output != 0) continue;
+        CHECK(q->half == nz++);
+        if (q->half < na && isfinite(q->amp[0])) {
+            CHECK_CLOSE(q->amp[0], amp[q->half], 6e-5, 0);
+            CHECK_CLOSE(q->amp[2], amp[q->half], 1e-4, 0.01);
+            if (q->half + 2 < na)
+                CHECK_CLOSE(q->decrement[2], log(amp[q->half] / amp[q->half + 2]), 0.02, 0);
+            if (q->half >= 1) nb += q->amp[1] < 0.8 * amp[q->half];
+            CHECK(q->t_s > 0 || q->half == 0);
+        }
+    }
+    CHECK(nz >= na && nb >= 1);
+    free(rows);
+    drop[2].r.x0 = NULL;   /* no free decay: refused */
+    CHECK(rf_records_decay_table(&m, &d, &drop[2].r, &rows, &n) == RF_EINVAL);
+}
+
 int main(void)
 {
     test_drop();
     test_white_force();
+    test_decay_table();
     return check_summary();
 }

@@ -233,6 +233,27 @@ rf_status rf_records_table(const rf_model *bare, const rf_model *fitted,
 rf_status rf_records_table_car(const rf_model *bare, const rf_model *fitted,
                                const rf_corner_effect *fx, size_t nfx, const rf_record *r,
                                rf_records_row **rows, size_t *n);
+/* One row of a free decay's table: half-cycle `half` (0: the first, from
+ * the release) of one output, each signal's own half-cycles (as the gaps
+ * count them: about its final value, down to RF_REC_DECAY_FLOOR of its
+ * first extreme). */
+typedef struct {
+    size_t output;          /* index into the record's columns */
+    size_t half;
+    double t_s;             /* time of the measured extreme (NAN beyond the measured
+                               half-cycles) */
+    double amp[3];          /* the extreme about the final value: measured, bare model,
+                               final model (NAN beyond that signal's half-cycles) */
+    double decrement[3];    /* ln(A_half / A_half+2) of each (NAN for its last two) */
+} rf_records_decay_row;
+
+/* The rows of free-decay record r (r->x0 set) for the model file bare and
+ * diagnosis d's final model, both from the record's released state: per
+ * column, as many rows as the longest of the three signals has half-cycles,
+ * columns in the record's order. *rows malloc'd (caller frees), *n set.
+ * RF_EINVAL for bad arguments or a record that is no free decay, RF_ENOMEM. */
+rf_status rf_records_decay_table(const rf_model *bare, const rf_records_diagnosis *d,
+                                 const rf_record *r, rf_records_decay_row **rows, size_t *n);
 
 #ifdef __cplusplus
 }

@@ -60,6 +60,7 @@ static void diag_help(void)
            "  --holdout DATA    a record that takes part in no fit, predicted by the\n"
            "                    final model (JSON 'holdout')\n"
            "  --holdout-table FILE   its road FRF: estimate, bare and fitted model\n"
+           "                    (a free decay: its amplitude per half-cycle instead)\n"
            "  --holdout-series FILE  the final model driven by its measured inputs\n\n"
            "Method (doc/diagnose.md): the scatter is estimated from the data (second\n"
            "differences across frequency, the harmonic noise floor); the middle road\n"

@@ -659,6 +659,39 @@ static void write_text(const rf_records_diagnosis *d, const rf_system *s, const 
     if (!d->up.converged) printf("note: the fit did not converge\n");
 }
 
+/* --holdout-table for a held-out free decay: its amplitude per half-cycle. */
+static int write_decay_table(const char *path, const rf_model *bare,
+                             const rf_records_diagnosis *d, const rf_system *s,
+                             const rf_record *r)
+{
+    rf_records_decay_row *rows;
+    size_t n, i, e;
+    FILE *f;
+    rf_status st = rf_records_decay_table(bare, d, r, &rows, &n);
+    if (st != RF_OK) return cli_fail("diagnose", "--holdout-table: %s", rf_strerror(st));
+    if (!(f = fopen(path, "w"))) {
+        free(rows);
+        return cli_fail("diagnose", "--holdout-table %s: cannot write", path);
+    }
+    fprintf(f, "# ridefrf %s diagnose: held-out free decay %s, amplitude per half-cycle (each "
+            "signal's extremes about its final value, from the release)\n# units: t_s s (the "
+            "measured extreme); amplitudes in the output's units; decrement = ln(A_i / "
+            "A_i+2) 1; bare = the model file, fitted = the final model, both from the "
+            "released state\n# output half t_s meas_amp bare_amp fitted_amp meas_decrement "
+            "bare_decrement fitted_decrement\n", RIDEFRF_VERSION_STRING, r->name);
+    for (i = 0; i < n; i++) {
+        rf_output o;
+        rf_system_output(s, r->out[rows[i].output], &o);
+        fprintf(f, "%s %zu", o.name, rows[i].half);
+        cli_put_num(f, rows[i].t_s, 0, 0);
+        for (e = 0; e < 3; e++) cli_put_num(f, rows[i].amp[e], 0, 0);
+        for (e = 0; e < 3; e++) cli_put_num(f, rows[i].decrement[e], 0, 0);
+        fputc('\n', f);
+    }
+    free(rows);
+    return fclose(f) == 0 ? 0 : cli_fail("diagnose", "--holdout-table %s: write error", path);
+}
+
 static int write_holdout_table(const char *path, const rf_model *bare,
                                const rf_records_diagnosis *d, const rf_system *s,
                                const rf_record *r)
@@ -666,9 +699,10 @@ static int write_holdout_table(const char *path, const rf_model *bare,
     rf_records_row *rows;
     size_t n, i;
     FILE *f;
-    rf_status st = d->ncorner ? rf_records_table_car(bare, &d->fitted, d->corner, d->ncorner, r,
-                                                     &rows, &n)
-                              : rf_records_table(bare, &d->fitted, &d->fx, d->up.gain, r, &rows, &n);
+    rf_status st;
+    if (r->x0) return write_decay_table(path, bare, d, s, r);
+    st = d->ncorner ? rf_records_table_car(bare, &d->fitted, d->corner, d->ncorner, r, &rows, &n)
+                    : rf_records_table(bare, &d->fitted, &d->fx, d->up.gain, r, &rows, &n);
     if (st != RF_OK) return cli_fail("diagnose", "--holdout-table: %s", rf_strerror(st));
     if (!(f = fopen(path, "w"))) {
         free(rows);
@@ -798,8 +832,8 @@ static int load_all(const rf_system *s, const char *const *data, size_t ndata,
 }
 
 /* A free decay (the road still, no actuator) starts from its released
- * state and has no road; held out, it has no frequency response to table. */
-static int set_release(const rf_model *m, const rf_system *s, loaded *x, int held_table)
+ * state and has no road. */
+static int set_release(const rf_model *m, const rf_system *s, loaded *x)
 {
     size_t miss = 0, w;
     if (!rf_timeseries_road_still(&x->ts) || x->ts.act) return 0;
@@ -809,10 +843,6 @@ static int set_release(const rf_model *m, const rf_system *s, loaded *x, int hel
                         "row the released state: '%s' is missing", x->rec.name, s->dof[miss]);
     x->rec.x0 = x->x0;
     for (w = 0; w < RF_MAX_WHEEL; w++) x->rec.u[w] = NULL;
-    if (held_table)
-        return cli_fail("diagnose", "--holdout-table: %s is a free decay, which has no "
-                        "frequency response (--holdout-series overlays its decay)",
-                        x->rec.name);
     return 0;
 }
 
@@ -851,8 +881,8 @@ int cli_diagnose_records(const cli_common *c, const rf_model *m, const rf_system
         goto out;
     }
     for (i = 0; i < ndata; i++)
-        if ((r = set_release(m, s, &l[i], 0)) != 0) goto out;
-    if (hold && (r = set_release(m, s, hold, holdout_table != NULL)) != 0) goto out;
+        if ((r = set_release(m, s, &l[i])) != 0) goto out;
+    if (hold && (r = set_release(m, s, hold)) != 0) goto out;
     for (i = 0; i < ndata; i++) {
         rec[i] = l[i].rec;
         if (rec[i].ns < 64) {

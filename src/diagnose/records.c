@@ -324,7 +324,7 @@ static rf_status gap_sums_sim(const rf_model *m, const rf_rig_effects *fx, doubl
 
 /* ---- free-decay records ------------------------------------------------ */
 
-typedef struct { size_t k0, k1; double amp; } half_cycle;
+typedef struct { size_t k0, k1, kpk; double amp; } half_cycle;
 
 /* Half-cycles of y about its final value *rest, down to RF_REC_DECAY_FLOOR of
  * the first, sign changes beyond 3 noise sigma too; none when the decay is
@@ -356,11 +356,15 @@ static size_t half_cycles(const double *y, size_t ns, double *rest, half_cycle *
             if (n) (*hc)[n - 1].k1 = k;
             (*hc)[n].k0 = k;
             (*hc)[n].k1 = ns;
+            (*hc)[n].kpk = k;
             (*hc)[n].amp = 0;
             n++;
             sign = sg;
         }
-        if (n && sg == sign) (*hc)[n - 1].amp = fmax((*hc)[n - 1].amp, fabs(d));
+        if (n && sg == sign && fabs(d) > (*hc)[n - 1].amp) {
+            (*hc)[n - 1].amp = fabs(d);
+            (*hc)[n - 1].kpk = k;
+        }
     }
     while (n > 1 && (*hc)[n - 1].amp < RF_REC_DECAY_FLOOR * (*hc)[0].amp) n--;
     return n;
@@ -1166,6 +1170,65 @@ rf_status rf_records_table_car(const rf_model *bare, const rf_model *fitted,
 {
     if (nfx && !fx) return RF_EINVAL;
     return table(bare, fitted, NULL, 1.0, fx, nfx, r, rows, n);
+}
+
+/* The half-cycles of signal y into entry e (0 measured, 1 bare, 2 fitted)
+ * of the rows row[0 .. cap), extending *len (rows beyond its half-cycles keep
+ * NAN); none when its first extreme is below hide (a model's decay that
+ * the measurement's noise would hide). */
+static void decay_column(const double *y, size_t ns, double dt_s, double hide, size_t e,
+                         rf_records_decay_row *row, size_t cap, size_t *len)
+{
+    half_cycle *hc;
+    double rest;
+    size_t n = half_cycles(y, ns, &rest, &hc), i;
+    if (n > cap) n = cap;
+    if (n && hc[0].amp < hide) n = 0;
+    for (i = 0; i < n; i++) {
+        row[i].amp[e] = hc[i].amp;
+        if (i + 2 < n) row[i].decrement[e] = log(hc[i].amp / hc[i + 2].amp);
+        if (e == 0) row[i].t_s = (double)hc[i].kpk * dt_s;
+    }
+    if (n > *len) *len = n;
+    free(hc);
+}
+
+rf_status rf_records_decay_table(const rf_model *bare, const rf_records_diagnosis *d,
+                                 const rf_record *r, rf_records_decay_row **rows, size_t *n)
+{
+    double *y;
+    size_t j, i, cap, e;
+    rf_status st;
+    if (!bare || !d || !r || !rows || !n || !r->x0 || r->ns < 4) return RF_EINVAL;
+    *rows = NULL;
+    *n = 0;
+    cap = r->ns / 2;   /* at most one half-cycle per two samples */
+    y = malloc(2 * r->nout * r->ns * sizeof *y);
+    *rows = malloc(r->nout * cap * sizeof **rows);
+    if (!y || !*rows) { st = RF_ENOMEM; goto done; }
+    if ((st = predict(bare, NULL, 1.0, r, y)) != RF_OK ||
+        (st = rf_records_final_predict(d, r, y + r->nout * r->ns)) != RF_OK)
+        goto done;
+    for (j = 0; j < r->nout; j++) {
+        rf_records_decay_row *row = *rows + *n;
+        double hide = RF_REC_DECAY_SNR * rf_diag_noise_sigma(r->y[j], r->ns);
+        size_t len = 0;
+        for (i = 0; i < cap; i++) {
+            row[i].output = j;
+            row[i].half = i;
+            row[i].t_s = NAN;
+            for (e = 0; e < 3; e++) row[i].amp[e] = row[i].decrement[e] = NAN;
+        }
+        decay_column(r->y[j], r->ns, r->dt_s, 0, 0, row, cap, &len);
+        for (e = 1; e < 3; e++)
+            decay_column(y + ((e - 1) * r->nout + j) * r->ns, r->ns, r->dt_s, hide, e, row,
+                         cap, &len);
+        *n += len;
+    }
+done:
+    free(y);
+    if (st != RF_OK) { free(*rows); *rows = NULL; *n = 0; }
+    return st;
 }
 
 rf_status rf_records_release_state(const rf_model *m, const rf_record *r, double *x0,
