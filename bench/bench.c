@@ -263,50 +263,77 @@ static double diag_run(char *const *args)
     return run_to(args, NULL);
 }
 
-/* diagnose_records_nl: a 30 s, 500 Hz record of a quarter car with
- * suspension friction (a 0.5-12.5 Hz chirp of 8 mm through `ridefrf rig
- * --effect friction_susp:F=150` with 0.5 % noise), the nonlinear search on
- * records (target 30 s); the files under TMPDIR. */
-static void diag_records_nl(char *bin, const char *examples)
+/* A scratch file under TMPDIR: path filled, opened for writing (NULL and
+ * failed set when it cannot be made). */
+static FILE *bench_tmp(char *path, size_t n)
 {
     const char *tmpdir = getenv("TMPDIR");
-    char in[512], rec[512], model[512], verb_rig[] = "rig", verb[] = "diagnose",
-         series[] = "--series", eff[] = "--effect", effv[] = "friction_susp:F=150",
-         outs[] = "--outputs", outv[] = "zs_acc,travel", noise[] = "--noise", nv[] = "0.005",
-         mode[] = "--mode", mv[] = "record";
-    char *rig[] = {bin, verb_rig, model, series, in, eff, effv, outs, outv, noise, nv, NULL};
-    char *diag[] = {bin, verb, model, rec, mode, mv, NULL};
     FILE *f;
     int fd;
+    snprintf(path, n, "%s/ridefrf-bench-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
+    if ((fd = mkstemp(path)) < 0 || !(f = fdopen(fd, "w"))) {
+        fprintf(stderr, "bench: cannot write %s\n", path);
+        failed = 1;
+        return NULL;
+    }
+    return f;
+}
+
+/* Line `name`: the record made by `ridefrf rig MODEL --series IN rig_opts`
+ * (IN: k/500 s and zr(k) for k < 15000 from road, or a still road of ns
+ * samples) diagnosed by `ridefrf diagnose MODEL REC --mode record`
+ * (target 30 s); the files under TMPDIR. */
+static void diag_rig_record(char *bin, const char *examples, const char *name, size_t ns,
+                            double (*road)(double), char **rig_opts, size_t nopt)
+{
+    char in[512], rec[512], model[512], verb_rig[] = "rig", verb[] = "diagnose",
+         series[] = "--series", mode[] = "--mode", mv[] = "record";
+    char *rig[16] = {bin, verb_rig, model, series, in}, *diag[] = {bin, verb, model, rec, mode, mv, NULL};
+    FILE *f;
     size_t k;
     double t;
+    for (k = 0; k < nopt && k < 10; k++) rig[5 + k] = rig_opts[k];
+    rig[5 + k] = NULL;
     snprintf(model, sizeof model, "%s/rmit_quarter.car", examples);
-    snprintf(in, sizeof in, "%s/ridefrf-bench-XXXXXX", tmpdir && *tmpdir ? tmpdir : "/tmp");
-    snprintf(rec, sizeof rec, "%s", in);
-    if ((fd = mkstemp(in)) < 0 || !(f = fdopen(fd, "w"))) {
-        fprintf(stderr, "bench: cannot write %s\n", in);
-        failed = 1;
-        return;
-    }
+    if (!(f = bench_tmp(in, sizeof in))) return;
     fprintf(f, "# t zr\n");
-    for (k = 0; k < 15000; k++) {
-        double tk = (double)k / 500, env = tk < 1 ? tk : 1;
-        fprintf(f, "%.6f %.9g\n", tk, 0.008 * env * sin(TWO_PI * (0.5 * tk + 0.2 * tk * tk)));
-    }
+    for (k = 0; k < ns; k++) fprintf(f, "%.6f %.9g\n", (double)k / 500, road ? road((double)k / 500) : 0.0);
     fclose(f);
-    if ((fd = mkstemp(rec)) >= 0) {
-        close(fd);
-        if (run_to(rig, rec) > 0 && (t = diag_run(diag)) > 0)
-            report("diagnose_records_nl", 1, t, "s", 30.0 / t, -1);
+    if ((f = bench_tmp(rec, sizeof rec))) {
+        fclose(f);
+        if (run_to(rig, rec) > 0 && (t = diag_run(diag)) > 0) report(name, 1, t, "s", 30.0 / t, -1);
         remove(rec);
-    } else {
-        failed = 1;
     }
     remove(in);
 }
 
+/* A 0.5-12.5 Hz chirp of 8 mm, faded in over the first second. */
+static double chirp_road(double t)
+{
+    return 0.008 * (t < 1 ? t : 1) * sin(TWO_PI * (0.5 * t + 0.2 * t * t));
+}
+
+/* diagnose_records_nl: a 30 s, 500 Hz chirp record of a quarter car with
+ * suspension friction (`ridefrf rig --effect friction_susp:F=150`, 0.5 %
+ * noise), the nonlinear search on records; diagnose_drop_quarter: a 10 s,
+ * 500 Hz drop of it from 30 mm (`--release 0.03`), friction sought through
+ * the rig started at the released state. Targets 30 s. */
+static void diag_records_nl(char *bin, const char *examples)
+{
+    char eff[] = "--effect", effv[] = "friction_susp:F=150", outs[] = "--outputs",
+         outv[] = "zs_acc,travel", dropv[] = "zs,zu", noise[] = "--noise", nv[] = "0.005",
+         rel[] = "--release", relv[] = "0.03";
+    char *chirp[] = {eff, effv, outs, outv, noise, nv};
+    char *drop[] = {rel, relv, eff, effv, outs, dropv, noise, nv};
+    diag_rig_record(bin, examples, "diagnose_records_nl", 15000, chirp_road, chirp, 6);
+    diag_rig_record(bin, examples, "diagnose_drop_quarter", 5000, NULL, drop, 8);
+}
+
 /* The diagnosis lines: two 30 s, 500 Hz chirp records and a held-out one of
- * the lab rig (target 30 s), diagnose_records_nl (target 30 s), a compound
+ * the lab rig (target 30 s), diagnose_records_nl and diagnose_drop_quarter
+ * (target 30 s), the half car's drops of tests/data/cases/halfcar_drop (two
+ * 6 s, 500 Hz records and a held-out third, friction per axle through the
+ * four-poster rig; target 30 s), a compound
  * stepped-sine case (target 60 s) at 1 and at 2 threads, the faster of two
  * runs each, and a full car on a
  * four-poster rig (4 patterns x 30 frequencies x 2 pad amplitudes x 9
@@ -324,12 +351,18 @@ static void diag_bench(const char *bin, const char *examples)
          c3[] = "tests/data/cases/fourposter_ksr/model.car",
          m3[] = "tests/data/cases/fourposter_ksr/measured.tsv", jopt[] = "-j",
          jn[2][2] = {"1", "2"};
-    char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *fp[] = {b, verb, c3, m3, NULL};
+    char d1[] = "tests/data/cases/halfcar_drop/model.car",
+         d2[] = "tests/data/cases/halfcar_drop/drop_20mm.ts",
+         d3[] = "tests/data/cases/halfcar_drop/drop_40mm.ts",
+         d4[] = "tests/data/cases/halfcar_drop/drop_30mm.ts";
+    char *rec[] = {b, verb, c1, r1, r2, h, r3, NULL}, *fp[] = {b, verb, c3, m3, NULL},
+         *drop[] = {b, verb, d1, d2, d3, h, d4, NULL};
     double t, tj[2] = {INFINITY, INFINITY};
     int j, rep;
     snprintf(b, sizeof b, "%s", bin);
     if ((t = diag_run(rec)) > 0) report("diagnose_records", 3, t, "s", 30.0 / t, -1);
     diag_records_nl(b, examples);
+    if ((t = diag_run(drop)) > 0) report("diagnose_drop_half", 3, t, "s", 30.0 / t, -1);
     for (j = 0; j < 2; j++) {
         char *cmp[] = {b, verb, c2, m2, jopt, jn[j], NULL};
         for (rep = 0; rep < 2; rep++)
