@@ -159,9 +159,6 @@ typedef struct {
     } noise[RF_UPDATE_MAX_OUT];
     double noise_nrmse;          /* RMS of noise[].nrmse over the columns where it was
                                     estimated and that move (NAN: none) */
-    double noise_loss;           /* the loss sensor noise alone gives, from noise[] (every
-                                    column, as the loss counts them); the unexplained-gap
-                                    test compares the fit with it */
     int unsure;
     char why[256];
 } rf_records_diagnosis;

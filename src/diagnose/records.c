@@ -722,7 +722,7 @@ static rf_status noise_add(const rf_records_diagnosis *d, const rf_record *r, no
 }
 
 /* The sensor noise of the fit records' columns (records.h: rf_rec_noise):
- * out->noise, noise_nrmse and noise_loss. */
+ * out->noise and noise_nrmse. */
 static rf_status noise_estimate(const rf_record *rec, size_t nrec, rf_records_diagnosis *out)
 {
     noise_sums ns[RF_UPDATE_MAX_OUT];
@@ -732,7 +732,6 @@ static rf_status noise_estimate(const rf_record *rec, size_t nrec, rf_records_di
     memset(ns, 0, sizeof ns);
     for (r = 0; r < nrec && st == RF_OK; r++) st = noise_add(out, &rec[r], ns);
     if (st != RF_OK) return st;
-    out->noise_loss = 0;
     for (j = 0; j < rec[0].nout; j++) {
         const noise_sums *n = &ns[j];
         int res = n->res2 < RF_REC_NOISE_NYQUIST * RF_REC_NOISE_NYQUIST * n->sig2;
@@ -746,7 +745,6 @@ static rf_status noise_estimate(const rf_record *rec, size_t nrec, rf_records_di
                              : RF_REC_NOISE_UPPER;
         out->noise[j].how = how;
         out->noise[j].nrmse = sqrt(sh / (double)nrec);
-        out->noise_loss += sh;
         if (how != RF_REC_NOISE_ONLY_NOISE && how != RF_REC_NOISE_NONE) {
             sum += sh / (double)nrec;
             counted++;
@@ -1040,19 +1038,21 @@ rf_status rf_records_diagnose(const rf_model *m, const rf_record *rec, size_t nr
     /* the final model's cross-validated loss: the effects' when any is kept */
     val = out->nl.neffect ? out->nl.val_after : out->ncorner ? cval : out->up.val_loss_after;
     if (nrec > 1 && val > DISAGREE * out->up.loss_after &&
-        val > RF_REC_UNEXPLAINED * (out->ncorner ? cnoise : out->noise_loss)) {
+        val > RF_REC_UNEXPLAINED * (out->ncorner ? cnoise : out->up.noise_loss)) {
         snprintf(why, sizeof why, "the records disagree: each is predicted %.3g times worse by "
                  "the model fitted to the others than the fit itself", val /
                  (out->up.loss_after > 0 ? out->up.loss_after : 1));
         because(out, why);
     }
-    if (out->up.loss_after > RF_REC_UNEXPLAINED * out->noise_loss) {
+    /* against the signals' own third differences (an upper bound where they
+     * have content near Nyquist: doc/diagnose.md §9) */
+    if (out->up.loss_after > RF_REC_UNEXPLAINED * out->up.noise_loss) {
         snprintf(why, sizeof why, "a gap remains that %s (NRMSE %.3g %%, sensor noise alone "
                  "%.3g %%): an unmodelled effect", out->nl.sought ?
                  "neither the model's linear parameters nor up to two effects of the catalogue "
                  "explain" :
                  "the model's linear parameters do not explain", 100 * out->nrmse_after,
-                 100 * sqrt(out->noise_loss / (double)(rec[0].nout * nrec)));
+                 100 * sqrt(out->up.noise_loss / (double)(rec[0].nout * nrec)));
         because(out, why);
     }
 done:
